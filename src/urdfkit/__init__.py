@@ -1,0 +1,94 @@
+"""urdfkit: typed, lossless URDF parsing, batched forward kinematics and DH extraction.
+
+Load a robot with :func:`load` (or :func:`loads` for text), inspect the typed
+model, write it back with :func:`dumps`, and compute poses with ``robot.fk(q)``.
+"""
+
+from __future__ import annotations
+
+from .errors import (
+    CODES,
+    Diagnostic,
+    NotDHExpressible,
+    ResolveError,
+    Severity,
+    UnknownNameError,
+    URDFError,
+    URDFWarning,
+    XacroError,
+)
+from .model import (
+    Actuator,
+    Box,
+    Calibration,
+    Capsule,
+    Collision,
+    Cylinder,
+    Dynamics,
+    Inertia,
+    Inertial,
+    Joint,
+    JointType,
+    Limit,
+    Link,
+    Material,
+    Mesh,
+    Mimic,
+    Origin,
+    RawElement,
+    Robot,
+    SafetyController,
+    Sphere,
+    Transmission,
+    TransmissionJoint,
+    Visual,
+)
+from .parse import check, load, loads
+from .resolve import PackageResolver, find_package
+from .write import dump, dumps
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "CODES",
+    "Actuator",
+    "Box",
+    "Calibration",
+    "Capsule",
+    "Collision",
+    "Cylinder",
+    "Diagnostic",
+    "Dynamics",
+    "Inertia",
+    "Inertial",
+    "Joint",
+    "JointType",
+    "Limit",
+    "Link",
+    "Material",
+    "Mesh",
+    "Mimic",
+    "NotDHExpressible",
+    "Origin",
+    "PackageResolver",
+    "RawElement",
+    "ResolveError",
+    "Robot",
+    "SafetyController",
+    "Severity",
+    "Sphere",
+    "Transmission",
+    "TransmissionJoint",
+    "URDFError",
+    "URDFWarning",
+    "UnknownNameError",
+    "Visual",
+    "XacroError",
+    "__version__",
+    "check",
+    "dump",
+    "dumps",
+    "find_package",
+    "load",
+    "loads",
+]

@@ -1,0 +1,133 @@
+"""Rotation and homogeneous-transform helpers on plain numpy arrays (float64).
+
+URDF's rpy is fixed-axis roll-pitch-yaw: R = Rz(yaw) @ Ry(pitch) @ Rx(roll).
+Quaternions are (x, y, z, w), the order of URDF 1.1's ``quat_xyzw``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+F64 = NDArray[np.float64]
+
+
+def rpy_to_matrix(rpy: ArrayLike) -> F64:
+    """Rotation matrices ``(..., 3, 3)`` from roll, pitch, yaw ``(..., 3)`` in radians."""
+    a = np.asarray(rpy, dtype=np.float64)
+    r, p, y = a[..., 0], a[..., 1], a[..., 2]
+    cr, sr = np.cos(r), np.sin(r)
+    cp, sp = np.cos(p), np.sin(p)
+    cy, sy = np.cos(y), np.sin(y)
+    out = np.empty(a.shape[:-1] + (3, 3))
+    out[..., 0, 0] = cy * cp
+    out[..., 0, 1] = cy * sp * sr - sy * cr
+    out[..., 0, 2] = cy * sp * cr + sy * sr
+    out[..., 1, 0] = sy * cp
+    out[..., 1, 1] = sy * sp * sr + cy * cr
+    out[..., 1, 2] = sy * sp * cr - cy * sr
+    out[..., 2, 0] = -sp
+    out[..., 2, 1] = cp * sr
+    out[..., 2, 2] = cp * cr
+    return out
+
+
+def quat_to_matrix(quat_xyzw: ArrayLike) -> F64:
+    """Rotation matrices ``(..., 3, 3)`` from quaternions ``(..., 4)`` (x, y, z, w).
+
+    Quaternions are normalized first; an all-zero quaternion gives the identity, as
+    urdfdom does.
+    """
+    q = np.asarray(quat_xyzw, dtype=np.float64)
+    n = np.sqrt(np.sum(q * q, axis=-1, keepdims=True))
+    zero = n[..., 0] == 0.0
+    q = np.where(zero[..., None], np.array([0.0, 0.0, 0.0, 1.0]), q / np.where(n == 0.0, 1.0, n))
+    x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    out = np.empty(q.shape[:-1] + (3, 3))
+    out[..., 0, 0] = 1 - 2 * (y * y + z * z)
+    out[..., 0, 1] = 2 * (x * y - z * w)
+    out[..., 0, 2] = 2 * (x * z + y * w)
+    out[..., 1, 0] = 2 * (x * y + z * w)
+    out[..., 1, 1] = 1 - 2 * (x * x + z * z)
+    out[..., 1, 2] = 2 * (y * z - x * w)
+    out[..., 2, 0] = 2 * (x * z - y * w)
+    out[..., 2, 1] = 2 * (y * z + x * w)
+    out[..., 2, 2] = 1 - 2 * (x * x + y * y)
+    return out
+
+
+def matrix_to_quat(R: ArrayLike) -> F64:
+    """Unit quaternions (x, y, z, w) with w >= 0 from rotation matrices ``(..., 3, 3)``."""
+    m = np.asarray(R, dtype=np.float64)
+    shape = m.shape[:-2]
+    m = m.reshape(-1, 3, 3)
+    out = np.empty((m.shape[0], 4))
+    for i, r in enumerate(m):
+        t = r[0, 0] + r[1, 1] + r[2, 2]
+        if t > 0:
+            s = math.sqrt(t + 1.0) * 2
+            out[i] = [(r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s, s / 4]
+        elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
+            s = math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2]) * 2
+            out[i] = [s / 4, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s, (r[2, 1] - r[1, 2]) / s]
+        elif r[1, 1] > r[2, 2]:
+            s = math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2]) * 2
+            out[i] = [(r[0, 1] + r[1, 0]) / s, s / 4, (r[1, 2] + r[2, 1]) / s, (r[0, 2] - r[2, 0]) / s]
+        else:
+            s = math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1]) * 2
+            out[i] = [(r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, s / 4, (r[1, 0] - r[0, 1]) / s]
+    out[out[:, 3] < 0] *= -1
+    return out.reshape(shape + (4,))
+
+
+def matrix_to_rpy(R: ArrayLike) -> F64:
+    """Roll, pitch, yaw ``(..., 3)`` with R = Rz(y) Ry(p) Rx(r); pitch in [-pi/2, pi/2].
+
+    At gimbal lock (|pitch| = pi/2) roll is set to 0 and yaw takes the whole angle.
+    """
+    m = np.asarray(R, dtype=np.float64)
+    sp = np.clip(-m[..., 2, 0], -1.0, 1.0)
+    pitch = np.arcsin(sp)
+    cp = np.hypot(m[..., 0, 0], m[..., 1, 0])
+    lock = cp < 1e-12
+    roll = np.where(lock, 0.0, np.arctan2(m[..., 2, 1], m[..., 2, 2]))
+    yaw = np.where(lock, np.arctan2(-m[..., 0, 1], m[..., 1, 1]), np.arctan2(m[..., 1, 0], m[..., 0, 0]))
+    return np.stack([roll, pitch, yaw], axis=-1)
+
+
+def origin_matrix(xyz: Sequence[float], rpy: Sequence[float],
+                  quat_xyzw: Sequence[float] | None = None) -> F64:
+    """The 4x4 transform of an origin: translate by ``xyz`` (m), rotate by rpy or quaternion."""
+    T = np.eye(4)
+    if quat_xyzw is not None:
+        T[:3, :3] = quat_to_matrix(quat_xyzw)
+    elif rpy[0] != 0.0 or rpy[1] != 0.0 or rpy[2] != 0.0:
+        T[:3, :3] = rpy_to_matrix(rpy)
+    T[0, 3], T[1, 3], T[2, 3] = xyz
+    return T
+
+
+def axis_angle_matrix(axis: ArrayLike, angle: ArrayLike) -> F64:
+    """Rotations ``(..., 3, 3)`` by ``angle`` (rad, ``(...)``) about unit ``axis`` (3,)."""
+    k = np.asarray(axis, dtype=np.float64)
+    t = np.asarray(angle, dtype=np.float64)
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    K2 = K @ K
+    s = np.sin(t)[..., None, None]
+    c = np.cos(t)[..., None, None]
+    out: F64 = np.eye(3) + s * K + (1.0 - c) * K2
+    return out
+
+
+def inverse_transform(T: ArrayLike) -> F64:
+    """Inverse of rigid transforms ``(..., 4, 4)``."""
+    a = np.asarray(T, dtype=np.float64)
+    out = np.zeros_like(a)
+    Rt = np.swapaxes(a[..., :3, :3], -1, -2)
+    out[..., :3, :3] = Rt
+    out[..., :3, 3] = -np.einsum("...ij,...j->...i", Rt, a[..., :3, 3])
+    out[..., 3, 3] = 1.0
+    return out

@@ -1,0 +1,164 @@
+"""A hardened lxml front end: bytes in, an lxml element tree (or located diagnostics) out.
+
+The parser never resolves entities, never loads a DTD and never touches the
+network.  Documents that declare entities are refused, so neither an XXE file nor
+a billion-laughs bomb gets anywhere.  libxml2's own limits (depth, text size)
+stay on.  Undeclared namespace prefixes, which C++ parsers accept, are declared
+and the document parsed again, with a warning.
+"""
+
+from __future__ import annotations
+
+import re
+
+from lxml import etree
+
+from .errors import Diagnostic, Severity
+
+#: Default limit on a document's size in bytes (64 MiB); the largest real URDFs are a few MB.
+MAX_BYTES = 64 * 1024 * 1024
+
+_UNDECLARED_NS = "urn:urdfkit:undeclared:"
+_PREFIX_ERR = re.compile(r"Namespace prefix (\S+) (?:for \S+ )?on \S+ is not defined")
+_DECL_ENC = re.compile(rb"^\s*<\?xml[^>]*?encoding\s*=\s*[\"']([A-Za-z0-9._-]+)[\"']")
+_ROOT_START = re.compile(r"<(?![?!])([A-Za-z_][\w.-]*:)?[A-Za-z_][\w.-]*")
+
+
+def _make_parser() -> etree.XMLParser:
+    return etree.XMLParser(
+        resolve_entities=False,
+        no_network=True,
+        load_dtd=False,
+        dtd_validation=False,
+        huge_tree=False,
+        remove_blank_text=False,
+        remove_comments=False,
+        remove_pis=False,
+        strip_cdata=True,
+        collect_ids=False,
+    )
+
+
+def _diag(code: str, message: str, source: str, line: int | None,
+          severity: Severity = Severity.ERROR) -> Diagnostic:
+    return Diagnostic(code, severity, message, source, line, "")
+
+
+def parse_xml(data: bytes, source: str, *, max_bytes: int = MAX_BYTES
+              ) -> tuple[etree._Element | None, list[Diagnostic]]:
+    """Parse ``data`` into an lxml element.
+
+    Returns the root element (None when the document cannot be parsed) and the
+    diagnostics met on the way.  Never raises for bad input.
+    """
+    diags: list[Diagnostic] = []
+    if len(data) > max_bytes:
+        diags.append(_diag("xml-limit", f"the document is {len(data)} bytes, more than the "
+                           f"limit of {max_bytes} bytes (raise it with max_bytes=)", source, None))
+        return None, diags
+    if not data.strip():
+        diags.append(_diag("xml-syntax", "the document is empty; expected a <robot> element",
+                           source, 1))
+        return None, diags
+    try:
+        root = etree.fromstring(data, _make_parser())
+    except etree.XMLSyntaxError as err:
+        prefixes = _undeclared_prefixes(err)
+        if not prefixes:
+            diags.append(_syntax_diag(err, source))
+            return None, diags
+        fixed = _declare_prefixes(data, prefixes)
+        if fixed is None:
+            diags.append(_syntax_diag(err, source))
+            return None, diags
+        try:
+            root = etree.fromstring(fixed, _make_parser())
+        except etree.XMLSyntaxError as err2:
+            diags.append(_syntax_diag(err2, source))
+            return None, diags
+        line = err.lineno if err.lineno else None
+        for p in prefixes:
+            diags.append(_diag(
+                "undeclared-prefix",
+                f"namespace prefix '{p}' is used but never declared; declared it as "
+                f"'{_UNDECLARED_NS}{p}' to read the file (expected xmlns:{p}=\"...\" on <robot>)",
+                source, line, Severity.WARNING))
+    except (ValueError, MemoryError, RecursionError) as err:  # encoding trouble, lxml limits
+        diags.append(_diag("xml-syntax", f"cannot read the document: {err}", source, None))
+        return None, diags
+    docinfo = root.getroottree().docinfo
+    if docinfo.internalDTD is not None or docinfo.system_url or docinfo.public_id:
+        dtd = docinfo.internalDTD
+        has_entities = dtd is not None and any(True for _ in dtd.iterentities())
+        if has_entities or docinfo.system_url or docinfo.public_id:
+            what = "entities" if has_entities else "an external DTD"
+            diags.append(_diag(
+                "xml-entity",
+                f"the document declares {what} in a <!DOCTYPE>; urdfkit does not expand "
+                "entities or load DTDs (expected a plain URDF document)", source, 1))
+            return None, diags
+    return root, diags
+
+
+def _syntax_diag(err: etree.XMLSyntaxError, source: str) -> Diagnostic:
+    msg = str(err.msg if getattr(err, "msg", None) else err)
+    msg = re.sub(r",? line \d+, column \d+\s*$", "", msg).strip()
+    lower = msg.lower()
+    code = "xml-limit" if ("excessive depth" in lower or "huge" in lower
+                           or "amplification" in lower) else "xml-syntax"
+    col = f" (column {err.position[1]})" if err.position and err.position[1] else ""
+    line = err.lineno if err.lineno else None
+    return _diag(code, f"malformed XML: {msg}{col}", source, line)
+
+
+def _undeclared_prefixes(err: etree.XMLSyntaxError) -> list[str]:
+    found: list[str] = []
+    log = getattr(err, "error_log", None)
+    entries = list(log) if log is not None else []
+    texts = [e.message for e in entries] or [str(err)]
+    for text in texts:
+        m = _PREFIX_ERR.search(text)
+        if m and m.group(1) not in found:
+            found.append(m.group(1))
+    if not found:
+        return []
+    # Only recover when every error is an undeclared prefix (or its consequences).
+    for e in entries:
+        if e.type_name not in ("NS_ERR_UNDEFINED_NAMESPACE",) and "Namespace prefix" not in e.message:
+            return []
+    return found
+
+
+def _declare_prefixes(data: bytes, prefixes: list[str]) -> bytes | None:
+    """Insert ``xmlns:p`` declarations into the root start tag; None if it cannot."""
+    text: str
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        text = data.decode("utf-16")
+    else:
+        m = _DECL_ENC.match(data)
+        enc = m.group(1).decode("ascii") if m else "utf-8"
+        try:
+            text = data.decode(enc)
+        except (LookupError, UnicodeDecodeError):
+            return None
+    text = text.lstrip("\ufeff")
+    # Drop the XML declaration (its encoding no longer applies); keep the line count.
+    if text.startswith("<?xml"):
+        end = text.find("?>")
+        if end < 0:
+            return None
+        text = text[end + 2:]
+    pos = 0
+    while True:
+        m2 = _ROOT_START.search(text, pos)
+        if m2 is None:
+            return None
+        before = text[:m2.start()]
+        # Skip matches inside comments.
+        if before.count("<!--") > before.count("-->"):
+            pos = m2.end()
+            continue
+        break
+    decl = "".join(f' xmlns:{p}="{_UNDECLARED_NS}{p}"' for p in prefixes)
+    text = text[:m2.end()] + decl + text[m2.end():]
+    return text.encode("utf-8")

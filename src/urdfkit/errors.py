@@ -1,0 +1,348 @@
+"""Diagnostics, the error classes and the warning class of urdfkit.
+
+Every problem urdfkit finds in a document becomes a :class:`Diagnostic`: a stable
+code, a severity, the file, the XML line, the element path and a message that says
+what was found and what was expected.  Diagnostics are collected on the loaded
+robot (``robot.diagnostics``), issued through :mod:`warnings` as
+:class:`URDFWarning`, and carried by :class:`URDFError` when loading fails.
+
+The table :data:`CODES` lists every code urdfkit can emit; the documentation's
+error table is generated from it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+
+__all__ = [
+    "CODES",
+    "Code",
+    "Diagnostic",
+    "NotDHExpressible",
+    "ResolveError",
+    "Severity",
+    "URDFError",
+    "URDFWarning",
+    "UnknownNameError",
+    "XacroError",
+]
+
+
+class Severity(str, Enum):
+    """How bad a diagnostic is.
+
+    ``error`` marks what the reference parser (urdfdom) rejects, ``warning`` what it
+    accepts but is suspicious.  ``strict=True`` raises on both.
+    """
+
+    ERROR = "error"
+    WARNING = "warning"
+
+    def __str__(self) -> str:
+        return self.value
+
+
+@dataclass(frozen=True, slots=True)
+class Code:
+    """One entry of the diagnostic-code table.
+
+    Attributes:
+        code: The stable identifier, e.g. ``"bad-number"``.
+        severity: The severity diagnostics of this code are reported with.
+        fatal: True when the default (lenient) policy cannot represent the problem
+            and must raise.
+        summary: What the code means, in one sentence.
+        example: A minimal input that triggers it.
+    """
+
+    code: str
+    severity: Severity
+    fatal: bool
+    summary: str
+    example: str
+
+
+_E = Severity.ERROR
+_W = Severity.WARNING
+
+#: Every diagnostic code urdfkit emits, keyed by code.
+CODES: dict[str, Code] = {
+    c.code: c
+    for c in (
+        # --- document level -------------------------------------------------
+        Code("xml-syntax", _E, True, "The text is not well-formed XML.", "<robot><link></robot>"),
+        Code("xml-limit", _E, True,
+             "The document exceeds a safety limit (size, depth or entity expansion).",
+             "a billion-laughs entity bomb"),
+        Code("xml-entity", _E, True,
+             "The document declares an entity or DTD; urdfkit never expands or fetches them.",
+             '<!DOCTYPE r [<!ENTITY x SYSTEM "file:///etc/passwd">]>'),
+        Code("not-robot", _E, True, "The root element is not <robot>.", "<sdf/>"),
+        Code("undeclared-prefix", _W, False,
+             "A namespace prefix is used without a declaration; it was declared and the "
+             "document parsed again.",
+             '<limit drake:acceleration="1"/>'),
+        Code("bad-version", _E, False,
+             "The version attribute is not of the form <int>.<int>; it is read leniently "
+             "when it names a supported version, else loading fails.",
+             '<robot version="1.0.0">'),
+        Code("unsupported-version", _E, True,
+             "The URDF version is newer than urdfkit supports (1.0, 1.1, 1.2).",
+             '<robot version="2.0">'),
+        Code("version-feature", _W, False,
+             "A feature of a later URDF version is used in a file that declares an earlier "
+             "one; urdfdom silently ignores it, urdfkit keeps it.",
+             '<robot version="1.0"> ... <origin quat_xyzw="0 0 0 1"/>'),
+        Code("nested-robot", _W, False,
+             "A <robot> element inside <robot>; it is kept as an unknown element.",
+             "<robot><robot/></robot>"),
+        Code("no-links", _E, False, "The robot has no <link> (urdfdom requires one).",
+             '<robot name="r"/>'),
+        # --- attributes and numbers -----------------------------------------
+        Code("missing-attribute", _E, True,
+             "A required attribute is missing and has no default.", '<cylinder radius="1"/>'),
+        Code("missing-name", _E, True,
+             "An element that is looked up by name has no name.", "<link/>"),
+        Code("empty-name", _W, False, "A name attribute is empty or missing where urdfdom "
+             "does not need it.", '<link name=""/>'),
+        Code("unnamed-robot", _E, False, "<robot> has no name; urdfdom rejects it.", "<robot>"),
+        Code("bad-number", _E, True,
+             "An attribute that must hold numbers holds something else.", 'xyz="1,5 0 0"'),
+        Code("bad-count", _E, True,
+             "A vector attribute holds the wrong number of values.", 'xyz="1 0"'),
+        Code("non-finite", _W, False, "A number is NaN or infinite.", 'radius="inf"'),
+        Code("tab-separator", _W, False,
+             "Numbers are separated by a tab or newline character reference; urdfdom splits "
+             "on spaces only and rejects them.",
+             'xyz="0&#9;0 1"'),
+        Code("unknown-joint-type", _E, True,
+             "The joint type is not one of revolute, continuous, prismatic, fixed, floating, "
+             "planar.",
+             '<joint type="hinge">'),
+        Code("joint-type-case", _E, False,
+             "The joint type is a known type written with different letter case.",
+             '<joint type="Revolute">'),
+        # --- duplicates --------------------------------------------------------
+        Code("duplicate-link", _E, True, "Two links share a name.", '<link name="a"/><link name="a"/>'),
+        Code("duplicate-joint", _E, True, "Two joints share a name.", "two <joint name=\"j\">"),
+        Code("duplicate-material", _E, False,
+             "Two top-level materials share a name; the first is used.",
+             "two <material name=\"red\">"),
+        Code("duplicate-element", _W, False,
+             "An element that may appear once appears again; the first is used and the rest "
+             "kept as unknown elements.",
+             "two <origin> in one joint"),
+        # --- links, geometry, materials -------------------------------------
+        Code("empty-geometry", _E, False,
+             "<geometry> has no shape; urdfdom drops the visual or collision.", "<geometry/>"),
+        Code("missing-geometry", _E, False,
+             "A visual or collision has no <geometry>.", "<visual/>"),
+        Code("unknown-geometry", _E, False,
+             "<geometry> holds an element that is not a shape; it is kept as unknown.",
+             "<geometry><cone/></geometry>"),
+        Code("bad-size", _W, False,
+             "A geometry size is zero or negative.", '<sphere radius="-1"/>'),
+        Code("bad-scale", _W, False, "A mesh scale is zero or negative.", 'scale="-1 1 1"'),
+        Code("missing-filename", _E, False, "A mesh has no filename.", "<mesh/>"),
+        Code("empty-texture", _W, False,
+             "A <texture> has no filename; urdfdom ignores it.", "<texture/>"),
+        Code("bad-rgba", _W, False,
+             "An rgba colour does not hold four values in [0, 1]; urdfdom turns a 3-value "
+             "colour into black.",
+             'rgba="1 0 0"'),
+        Code("material-undefined", _W, False,
+             "A visual names a material that no top-level material defines and that has no "
+             "inline colour or texture.",
+             '<material name="steel"/>'),
+        Code("material-unnamed", _E, False,
+             "A material has no name; urdfdom rejects a visual's unnamed material.",
+             "<material><color rgba=\"1 0 0 1\"/></material>"),
+        Code("material-empty", _E, False,
+             "A top-level material has neither colour nor texture.", '<material name="m"/>'),
+        Code("bad-mass", _W, False, "The mass is negative.", '<mass value="-1"/>'),
+        Code("bad-inertia", _W, False,
+             "The inertia matrix is not positive semi-definite or breaks the triangle "
+             "inequality.",
+             '<inertia ixx="-1" .../>'),
+        Code("incomplete-inertial", _E, False,
+             "<inertial> lacks <mass>, <inertia> or one of the six inertia terms; urdfdom "
+             "rejects it (and drops the link's visuals).",
+             "<inertial><mass value=\"1\"/></inertial>"),
+        # --- joints ------------------------------------------------------------
+        Code("missing-limit", _E, False,
+             "A revolute or prismatic joint has no <limit>.", '<joint type="revolute">'),
+        Code("limit-effort", _W, False,
+             "<limit> lacks effort or velocity; urdfdom rejects the file, the spec's XSD "
+             "gives no default.",
+             '<limit lower="0" upper="1"/>'),
+        Code("limit-order", _W, False, "A joint's lower limit exceeds its upper limit.",
+             '<limit lower="1" upper="-1" .../>'),
+        Code("bad-limit", _W, False, "A limit effort, velocity or acceleration is negative.",
+             '<limit effort="-1" .../>'),
+        Code("empty-dynamics", _W, False,
+             "<dynamics/> with neither damping nor friction; urdfdom rejects it, both default "
+             "to 0.",
+             "<dynamics/>"),
+        Code("safety-k-velocity", _E, False,
+             "<safety_controller> lacks k_velocity, which urdfdom requires.",
+             '<safety_controller k_position="1"/>'),
+        Code("axis-missing-xyz", _W, False,
+             "<axis/> has no xyz; urdfkit uses (1, 0, 0) as the spec says, urdfdom uses "
+             "(0, 0, 0).",
+             "<axis/>"),
+        Code("zero-axis", _W, False, "A joint axis is the zero vector.", '<axis xyz="0 0 0"/>'),
+        Code("non-unit-axis", _W, False,
+             "A joint axis is not a unit vector; urdfkit normalizes it for kinematics.",
+             '<axis xyz="0 0 2"/>'),
+        Code("rpy-and-quat", _E, False,
+             "An origin gives both rpy and quat_xyzw; quat_xyzw is used.",
+             '<origin rpy="0 0 0" quat_xyzw="0 0 0 1"/>'),
+        Code("missing-parent", _E, False, "A joint has no parent link.", "<joint> without <parent>"),
+        Code("missing-child", _E, False, "A joint has no child link.", "<joint> without <child>"),
+        # --- references and topology -------------------------------------------
+        Code("unknown-link", _E, False,
+             "A joint names a link the document does not define (a fragment).",
+             '<parent link="elsewhere"/>'),
+        Code("multiple-roots", _E, False,
+             "More than one link has no parent joint.", "two unconnected links"),
+        Code("no-root", _E, False, "Every link has a parent joint: the links form a cycle.",
+             "a->b, b->a"),
+        Code("two-parents", _W, False,
+             "A link is the child of more than one joint; urdfdom keeps the last by name.",
+             "j1: a->c, j2: b->c"),
+        Code("cycle", _W, False, "Joints form a cycle not connected to the root.",
+             "root r, and b->c, c->b"),
+        Code("self-loop", _W, False, "A joint's parent and child are the same link.",
+             '<parent link="a"/><child link="a"/>'),
+        Code("mimic-missing", _W, False,
+             "A mimic names a joint the document lacks; the joint moves on its own.",
+             '<mimic joint="nowhere"/>'),
+        Code("mimic-self", _W, False, "A joint mimics itself; it moves on its own.",
+             '<joint name="j"><mimic joint="j"/>'),
+        Code("mimic-cycle", _W, False,
+             "Mimic joints follow each other in a cycle; the cycle is broken.",
+             "a mimics b, b mimics a"),
+        Code("mimic-fixed", _W, False, "A joint mimics a fixed joint (value always 0).",
+             "mimic of a fixed joint"),
+        Code("transmission-joint", _W, False,
+             "A transmission names a joint the document lacks.", '<joint name="nowhere"/>'),
+        Code("gazebo-reference", _W, False,
+             "A <gazebo reference> names neither a link nor a joint.",
+             '<gazebo reference="nowhere">'),
+        # --- files -------------------------------------------------------------
+        Code("unresolved-path", _E, False,
+             "A mesh or texture filename does not resolve to an existing file.",
+             'filename="package://pkg/missing.stl"'),
+        Code("xacro-error", _E, True, "xacro failed to expand the file.", "<xacro:undefined/>"),
+    )
+}
+
+
+@dataclass(frozen=True, slots=True)
+class Diagnostic:
+    """One problem found in a document.
+
+    Attributes:
+        code: Stable identifier from :data:`CODES`.
+        severity: ``error`` or ``warning``.
+        message: What was found and what was expected.
+        file: The file name (``<string>`` for text input).
+        line: The 1-based XML line, when known.
+        path: The element path, e.g. ``/robot/joint[@name='q2']/origin/@xyz``.
+    """
+
+    code: str
+    severity: Severity
+    message: str
+    file: str = "<string>"
+    line: int | None = None
+    path: str = ""
+
+    @property
+    def fatal(self) -> bool:
+        """Whether the lenient policy must raise on this diagnostic."""
+        entry = CODES.get(self.code)
+        return entry.fatal if entry is not None else self.severity is Severity.ERROR
+
+    def __str__(self) -> str:
+        where = f"{self.file}:{self.line}" if self.line is not None else self.file
+        at = f"{self.path}: " if self.path else ""
+        return f"{where}: {self.severity.value}: [{self.code}] {at}{self.message}"
+
+
+class URDFWarning(UserWarning):
+    """Issued for each diagnostic of a document that loads.
+
+    Filter it like any warning, e.g. ``warnings.simplefilter("ignore", URDFWarning)``.
+    The diagnostic is available as ``.diagnostic``.
+    """
+
+    def __init__(self, diagnostic: Diagnostic) -> None:
+        super().__init__(str(diagnostic))
+        self.diagnostic = diagnostic
+
+
+class URDFError(ValueError):
+    """A document could not be loaded or used.
+
+    Carries every diagnostic found (``.diagnostics``), not only the first; ``str()``
+    lists them, one compiler-style line each, so the first line names file and line.
+    """
+
+    def __init__(self, message: str | None = None, diagnostics: tuple[Diagnostic, ...] = ()) -> None:
+        self.diagnostics = tuple(diagnostics)
+        if message is None:
+            message = "\n".join(str(d) for d in self.diagnostics) or "invalid URDF"
+        super().__init__(message)
+
+    @property
+    def diagnostic(self) -> Diagnostic | None:
+        """The first diagnostic, if any."""
+        return self.diagnostics[0] if self.diagnostics else None
+
+
+class UnknownNameError(URDFError, KeyError):
+    """A link, joint or material name that the robot does not have."""
+
+    def __init__(self, kind: str, name: str, known: list[str] | tuple[str, ...]) -> None:
+        import difflib
+
+        self.kind = kind
+        self.name = name
+        close = difflib.get_close_matches(name, list(known), n=3)
+        hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+        super().__init__(f"no {kind} named {name!r}{hint}")
+
+    def __str__(self) -> str:  # KeyError would repr() the message otherwise
+        return str(self.args[0])
+
+
+class ResolveError(URDFError):
+    """A ``package://``, ``file://`` or relative path that does not resolve.
+
+    ``.tried`` lists every place that was looked at.
+    """
+
+    def __init__(self, message: str, tried: tuple[str, ...] = (),
+                 diagnostics: tuple[Diagnostic, ...] = ()) -> None:
+        self.tried = tried
+        super().__init__(message, diagnostics)
+
+
+class XacroError(URDFError):
+    """xacro could not expand a file (or the ``xacro`` extra is missing)."""
+
+
+class NotDHExpressible(URDFError):
+    """A chain cannot be written as a Denavit-Hartenberg table.
+
+    ``.joint`` names the joint at fault (or is None) and ``.reason`` says why.
+    """
+
+    def __init__(self, reason: str, joint: str | None = None,
+                 diagnostics: tuple[Diagnostic, ...] = ()) -> None:
+        self.reason = reason
+        self.joint = joint
+        text = f"joint {joint!r}: {reason}" if joint else reason
+        super().__init__(f"not DH-expressible: {text}", diagnostics)

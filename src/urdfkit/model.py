@@ -1,0 +1,716 @@
+"""The URDF document model: typed, slotted dataclasses for every element of the spec.
+
+The model stores what the file says, not what a consumer derives from it: an origin
+keeps its ``xyz`` and ``rpy`` (or ``quat_xyzw``) as written, optional attributes are
+``None`` when absent (spec defaults are applied by the kinematic tree), and anything
+urdfkit does not type (``<gazebo>``, vendor tags, comments) is kept as
+:class:`RawElement` in the ``extras`` of the element that holds it, so writing a
+loaded robot loses nothing.
+
+Units are SI throughout: metres, radians, kilograms, kg·m².  Collections are tuples,
+so a model is cheap to compare and safe to share; edit with
+:func:`dataclasses.replace`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import TYPE_CHECKING, Any, Union
+
+from .errors import Diagnostic, UnknownNameError
+
+if TYPE_CHECKING:
+    from lxml import etree
+
+    import numpy as np
+    from numpy.typing import NDArray
+
+__all__ = [
+    "Actuator",
+    "Attrib",
+    "Box",
+    "Calibration",
+    "Capsule",
+    "Collision",
+    "Cylinder",
+    "Dynamics",
+    "Geometry",
+    "Inertia",
+    "Inertial",
+    "Joint",
+    "JointType",
+    "Limit",
+    "Link",
+    "Material",
+    "Mesh",
+    "Mimic",
+    "Origin",
+    "RawElement",
+    "Robot",
+    "SafetyController",
+    "Sphere",
+    "Transmission",
+    "TransmissionJoint",
+    "Visual",
+]
+
+Vec3 = tuple[float, float, float]
+Vec4 = tuple[float, float, float, float]
+#: Unknown attributes of a typed element, as (qualified name, value) pairs in file order.
+Attrib = tuple[tuple[str, str], ...]
+
+
+class RawElement:
+    """An XML node urdfkit does not type, kept verbatim: an element, comment or PI.
+
+    ``xml`` is its serialization (without tail text); two raw elements are equal when
+    their serializations are.  The lxml element is built on demand by
+    :meth:`element`, so keeping unknown content costs almost nothing at load time.
+    """
+
+    __slots__ = ("_el", "_xml")
+
+    def __init__(self, xml: str | None = None, *, element: etree._Element | None = None) -> None:
+        if xml is None and element is None:
+            raise TypeError("RawElement needs xml text or an lxml element")
+        self._xml = xml
+        self._el = element
+
+    @property
+    def xml(self) -> str:
+        """The node's XML text."""
+        if self._xml is None:
+            from lxml import etree
+
+            assert self._el is not None
+            self._xml = etree.tostring(self._el, encoding="unicode", with_tail=False)
+        return self._xml
+
+    def element(self) -> etree._Element:
+        """A fresh lxml copy of the node (changing it does not change the model)."""
+        from copy import deepcopy
+
+        from lxml import etree
+
+        if self._el is not None:
+            return deepcopy(self._el)
+        return etree.fromstring(self.xml)
+
+    @property
+    def tag(self) -> str:
+        """The element's qualified tag (``{ns}local``), or ``"!comment"``/``"!pi"``."""
+        el = self._el if self._el is not None else self.element()
+        tag = el.tag
+        if isinstance(tag, str):
+            return tag
+        from lxml import etree
+
+        return "!comment" if isinstance(el, etree._Comment) else "!pi"
+
+    @property
+    def attrib(self) -> dict[str, str]:
+        """The element's attributes (a copy)."""
+        el = self._el if self._el is not None else self.element()
+        return dict(el.attrib) if isinstance(el.tag, str) else {}
+
+    def get(self, key: str, default: str | None = None) -> str | None:
+        """One attribute of the element, like ``lxml``'s ``get``."""
+        return self.attrib.get(key, default)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, RawElement):
+            return NotImplemented
+        return self.xml == other.xml
+
+    def __hash__(self) -> int:
+        return hash(self.xml)
+
+    def __repr__(self) -> str:
+        text = self.xml
+        return f"RawElement({text[:60] + '...' if len(text) > 60 else text!r})"
+
+
+_LINE = field(default=None, compare=False, repr=False)
+
+
+@dataclass(slots=True, kw_only=True)
+class Origin:
+    """A pose: translation ``xyz`` (m) then fixed-axis rotation.
+
+    The rotation is ``rpy`` (rad), R = Rz(yaw)·Ry(pitch)·Rx(roll), unless
+    ``quat_xyzw`` (URDF 1.1) is given, which then takes precedence.
+    """
+
+    xyz: Vec3 = (0.0, 0.0, 0.0)
+    rpy: Vec3 = (0.0, 0.0, 0.0)
+    quat_xyzw: Vec4 | None = None
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+    def matrix(self) -> NDArray[np.float64]:
+        """The 4x4 homogeneous transform of this origin."""
+        from ._so3 import origin_matrix
+
+        return origin_matrix(self.xyz, self.rpy, self.quat_xyzw)
+
+    @property
+    def is_identity(self) -> bool:
+        """True when the origin is exactly the identity pose."""
+        if self.quat_xyzw is not None:
+            q = self.quat_xyzw
+            return self.xyz == (0.0, 0.0, 0.0) and q[0] == q[1] == q[2] == 0.0 and q[3] > 0
+        return self.xyz == (0.0, 0.0, 0.0) and self.rpy == (0.0, 0.0, 0.0)
+
+
+@dataclass(slots=True, kw_only=True)
+class Box:
+    """A box centred on its origin; ``size`` is the full extent along x, y, z (m)."""
+
+    size: Vec3
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Cylinder:
+    """A cylinder along z, centred on its origin (m)."""
+
+    radius: float
+    length: float
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Sphere:
+    """A sphere centred on its origin (m)."""
+
+    radius: float
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Capsule:
+    """A capsule along z (URDF 1.1): a cylinder of ``length`` with hemispherical caps (m)."""
+
+    radius: float
+    length: float
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Mesh:
+    """A mesh file (``package://``, ``file://``, relative or absolute), scaled per axis.
+
+    ``scale`` is None when the file does not give one (the spec default is 1 1 1).
+    """
+
+    filename: str
+    scale: Vec3 | None = None
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+Geometry = Union[Box, Cylinder, Sphere, Capsule, Mesh]
+
+
+@dataclass(slots=True, kw_only=True)
+class Material:
+    """A material: a top-level definition, or a visual's reference/inline definition.
+
+    ``rgba`` components are in [0, 1]; ``texture`` is a filename.  Either may be None.
+    """
+
+    name: str | None = None
+    rgba: Vec4 | None = None
+    texture: str | None = None
+    extras: tuple[RawElement, ...] = ()
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Inertia:
+    """The six terms of the symmetric rotational inertia (kg·m²), about the inertial origin."""
+
+    ixx: float = 0.0
+    ixy: float = 0.0
+    ixz: float = 0.0
+    iyy: float = 0.0
+    iyz: float = 0.0
+    izz: float = 0.0
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+    def matrix(self) -> NDArray[np.float64]:
+        """The 3x3 inertia matrix."""
+        import numpy as np
+
+        return np.array([[self.ixx, self.ixy, self.ixz],
+                         [self.ixy, self.iyy, self.iyz],
+                         [self.ixz, self.iyz, self.izz]])
+
+
+@dataclass(slots=True, kw_only=True)
+class Inertial:
+    """Mass properties of a link: centre-of-mass frame ``origin``, ``mass`` (kg), ``inertia``."""
+
+    origin: Origin = field(default_factory=Origin)
+    mass: float = 0.0
+    inertia: Inertia = field(default_factory=Inertia)
+    extras: tuple[RawElement, ...] = ()
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Visual:
+    """Visual geometry of a link, placed by ``origin`` in the link frame."""
+
+    name: str | None = None
+    origin: Origin = field(default_factory=Origin)
+    geometry: Geometry | None = None
+    material: Material | None = None
+    geometry_extras: tuple[RawElement, ...] = ()
+    extras: tuple[RawElement, ...] = ()
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Collision:
+    """Collision geometry of a link, placed by ``origin`` in the link frame."""
+
+    name: str | None = None
+    origin: Origin = field(default_factory=Origin)
+    geometry: Geometry | None = None
+    geometry_extras: tuple[RawElement, ...] = ()
+    extras: tuple[RawElement, ...] = ()
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Link:
+    """A rigid body with optional mass properties and any number of visuals and collisions."""
+
+    name: str
+    inertial: Inertial | None = None
+    visuals: tuple[Visual, ...] = ()
+    collisions: tuple[Collision, ...] = ()
+    extras: tuple[RawElement, ...] = ()
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+class JointType(str, Enum):
+    """The six URDF joint types."""
+
+    REVOLUTE = "revolute"
+    CONTINUOUS = "continuous"
+    PRISMATIC = "prismatic"
+    FIXED = "fixed"
+    FLOATING = "floating"
+    PLANAR = "planar"
+
+    @property
+    def nq(self) -> int:
+        """Number of configuration values: 1, 0, 3 (planar x, y, angle) or 7 (floating)."""
+        return _NQ[self]
+
+    @property
+    def nv(self) -> int:
+        """Number of velocity values (degrees of freedom): 1, 0, 3 or 6."""
+        return _NV[self]
+
+    def __str__(self) -> str:
+        return self.value
+
+
+_NQ = {JointType.REVOLUTE: 1, JointType.CONTINUOUS: 1, JointType.PRISMATIC: 1,
+       JointType.FIXED: 0, JointType.FLOATING: 7, JointType.PLANAR: 3}
+_NV = {**_NQ, JointType.FLOATING: 6}
+
+
+@dataclass(slots=True, kw_only=True)
+class Limit:
+    """Joint limits: position (rad or m), effort (N·m or N), velocity, and URDF 1.2's
+    acceleration, deceleration and jerk.  None means the file does not say."""
+
+    lower: float | None = None
+    upper: float | None = None
+    effort: float | None = None
+    velocity: float | None = None
+    acceleration: float | None = None
+    deceleration: float | None = None
+    jerk: float | None = None
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Dynamics:
+    """Joint damping (N·s/m or N·m·s/rad) and static friction (N or N·m)."""
+
+    damping: float | None = None
+    friction: float | None = None
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Calibration:
+    """Joint positions of the calibration edges (rad or m)."""
+
+    rising: float | None = None
+    falling: float | None = None
+    reference_position: float | None = None
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Mimic:
+    """This joint's value is ``multiplier * value(joint) + offset``.
+
+    ``multiplier`` and ``offset`` are None when absent (defaults 1 and 0); use
+    :attr:`factor` and :attr:`shift` for the effective values.
+    """
+
+    joint: str
+    multiplier: float | None = None
+    offset: float | None = None
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+    @property
+    def factor(self) -> float:
+        """The effective multiplier (1 when absent)."""
+        return 1.0 if self.multiplier is None else self.multiplier
+
+    @property
+    def shift(self) -> float:
+        """The effective offset (0 when absent), in rad or m."""
+        return 0.0 if self.offset is None else self.offset
+
+
+@dataclass(slots=True, kw_only=True)
+class SafetyController:
+    """Soft limits (rad or m) and the gains of the PR2-style safety controller."""
+
+    soft_lower_limit: float | None = None
+    soft_upper_limit: float | None = None
+    k_position: float | None = None
+    k_velocity: float | None = None
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Joint:
+    """A joint from ``parent`` to ``child``; its frame is ``origin`` in the parent frame.
+
+    ``axis`` is None when the file has no ``<axis>`` (the spec default is (1, 0, 0));
+    it is expressed in the joint frame and, for planar joints, is the plane normal.
+    """
+
+    name: str
+    type: JointType
+    parent: str = ""
+    child: str = ""
+    origin: Origin = field(default_factory=Origin)
+    axis: Vec3 | None = None
+    limit: Limit | None = None
+    dynamics: Dynamics | None = None
+    calibration: Calibration | None = None
+    mimic: Mimic | None = None
+    safety_controller: SafetyController | None = None
+    extras: tuple[RawElement, ...] = ()
+    extra_attrib: Attrib = ()
+    axis_extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+    @property
+    def axis_or_default(self) -> Vec3:
+        """The axis as written, or the spec default (1, 0, 0) when absent."""
+        return (1.0, 0.0, 0.0) if self.axis is None else self.axis
+
+    @property
+    def is_actuated(self) -> bool:
+        """True when the joint moves and does not mimic another joint."""
+        return self.type is not JointType.FIXED and self.mimic is None
+
+
+@dataclass(slots=True, kw_only=True)
+class TransmissionJoint:
+    """A joint a transmission drives, with its hardware interfaces."""
+
+    name: str
+    hardware_interfaces: tuple[str, ...] = ()
+    extras: tuple[RawElement, ...] = ()
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Actuator:
+    """An actuator of a transmission.
+
+    ``tag`` is ``actuator`` in the ROS format; the PR2 format also has
+    ``leftActuator``/``rightActuator``.
+    """
+
+    name: str
+    mechanical_reduction: float | None = None
+    hardware_interfaces: tuple[str, ...] = ()
+    tag: str = "actuator"
+    extras: tuple[RawElement, ...] = ()
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+@dataclass(slots=True, kw_only=True)
+class Transmission:
+    """A transmission, in the ROS format (``<type>`` child) or the older PR2 format
+    (``type=`` attribute, ``legacy=True``)."""
+
+    name: str
+    type: str | None = None
+    legacy: bool = False
+    joints: tuple[TransmissionJoint, ...] = ()
+    actuators: tuple[Actuator, ...] = ()
+    mechanical_reduction: float | None = None
+    extras: tuple[RawElement, ...] = ()
+    extra_attrib: Attrib = ()
+    line: int | None = _LINE
+
+
+TopLevel = Union[Material, Link, Joint, Transmission, RawElement]
+
+
+@dataclass(slots=True, kw_only=True)
+class Robot:
+    """A URDF robot: the document model.
+
+    ``materials``, ``links``, ``joints`` and ``transmissions`` keep document order;
+    ``extras`` holds every other top-level node (``<gazebo>``, ``ros2_control``,
+    comments).  ``layout`` records how these kinds interleave in the file so writing
+    reproduces it; it is optional and ignored in comparisons.
+
+    Look elements up by name with :meth:`link`, :meth:`joint` and :meth:`material`
+    (O(1)).  ``diagnostics`` holds what the parser found (not compared).
+    """
+
+    name: str
+    version: str | None = None
+    materials: tuple[Material, ...] = ()
+    links: tuple[Link, ...] = ()
+    joints: tuple[Joint, ...] = ()
+    transmissions: tuple[Transmission, ...] = ()
+    extras: tuple[RawElement, ...] = ()
+    extra_attrib: Attrib = ()
+    namespaces: tuple[tuple[str | None, str], ...] = ()
+    layout: str | None = field(default=None, compare=False, repr=False)
+    diagnostics: tuple[Diagnostic, ...] = field(default=(), compare=False, repr=False)
+    source: str | None = field(default=None, compare=False, repr=False)
+    line: int | None = _LINE
+    _index: dict[str, Any] = field(default_factory=dict, init=False, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        for attr in ("materials", "links", "joints", "transmissions", "extras"):
+            value = getattr(self, attr)
+            if not isinstance(value, tuple):
+                setattr(self, attr, tuple(value))
+
+    # -- lookups -------------------------------------------------------------
+    def _lookup(self, kind: str, items: tuple[Any, ...]) -> dict[str, Any]:
+        cached = self._index.get(kind)
+        if cached is not None and cached[0] is items:
+            table: dict[str, Any] = cached[1]
+            return table
+        table = {}
+        for item in items:
+            if item.name is not None:
+                table.setdefault(item.name, item)
+        self._index[kind] = (items, table)
+        return table
+
+    def link(self, name: str) -> Link:
+        """The link called ``name``; raises :class:`UnknownNameError` (a KeyError)."""
+        try:
+            found: Link = self._lookup("link", self.links)[name]
+        except KeyError:
+            raise UnknownNameError("link", name, [x.name for x in self.links]) from None
+        return found
+
+    def joint(self, name: str) -> Joint:
+        """The joint called ``name``; raises :class:`UnknownNameError` (a KeyError)."""
+        try:
+            found: Joint = self._lookup("joint", self.joints)[name]
+        except KeyError:
+            raise UnknownNameError("joint", name, [x.name for x in self.joints]) from None
+        return found
+
+    def material(self, name: str) -> Material:
+        """The top-level material called ``name``; raises :class:`UnknownNameError`."""
+        try:
+            found: Material = self._lookup("material", self.materials)[name]
+        except KeyError:
+            names = [m.name for m in self.materials if m.name is not None]
+            raise UnknownNameError("material", name, names) from None
+        return found
+
+    def has_link(self, name: str) -> bool:
+        """Whether a link called ``name`` exists."""
+        return name in self._lookup("link", self.links)
+
+    def has_joint(self, name: str) -> bool:
+        """Whether a joint called ``name`` exists."""
+        return name in self._lookup("joint", self.joints)
+
+    @property
+    def link_names(self) -> tuple[str, ...]:
+        """Link names in document order."""
+        return tuple(x.name for x in self.links)
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Joint names in document order."""
+        return tuple(x.name for x in self.joints)
+
+    # -- structure -------------------------------------------------------------
+    @property
+    def roots(self) -> tuple[str, ...]:
+        """Links that are no joint's child, in document order (a valid robot has one)."""
+        children = {j.child for j in self.joints}
+        return tuple(x.name for x in self.links if x.name not in children)
+
+    @property
+    def root(self) -> str | None:
+        """The root link: the first link that is no joint's child (None if there is none)."""
+        roots = self.roots
+        return roots[0] if roots else None
+
+    @property
+    def leaves(self) -> tuple[str, ...]:
+        """Links that are no joint's parent, in document order."""
+        parents = {j.parent for j in self.joints}
+        return tuple(x.name for x in self.links if x.name not in parents)
+
+    @property
+    def actuated_joints(self) -> tuple[Joint, ...]:
+        """The joints that take configuration values, in :attr:`joint_order`."""
+        own = self._independent()
+        return tuple(j for j in self.joints if j.name in own)
+
+    @property
+    def joint_order(self) -> tuple[str, ...]:
+        """Names of the actuated joints, in document order: the order of ``q``.
+
+        A joint is actuated when it is not fixed and does not mimic another joint
+        of this robot (a mimic of a missing joint, or of itself, moves on its own).
+        """
+        return tuple(j.name for j in self.actuated_joints)
+
+    @property
+    def dof(self) -> int:
+        """Length of a configuration vector: 1 per revolute, continuous or prismatic
+        joint, 3 per planar and 7 per floating joint (xyz + quaternion)."""
+        return sum(j.type.nq for j in self.actuated_joints)
+
+    def _independent(self) -> frozenset[str]:
+        cached = self._index.get("independent")
+        if cached is not None and cached[0] is self.joints:
+            names: frozenset[str] = cached[1]
+            return names
+        names = independent_joints(self.joints)
+        self._index["independent"] = (self.joints, names)
+        return names
+
+    # -- iteration helpers ------------------------------------------------------
+    def iter_geometry(self) -> Iterator[tuple[Link, Visual | Collision]]:
+        """Every visual and collision with its link, in document order."""
+        for lk in self.links:
+            for v in lk.visuals:
+                yield lk, v
+            for c in lk.collisions:
+                yield lk, c
+
+    # -- writing, paths, kinematics (thin wrappers over later pipeline steps) ------
+    def to_xml(self) -> str:
+        """The robot as URDF text (see :func:`urdfkit.dumps`)."""
+        from .write import dumps
+
+        return dumps(self)
+
+    def resolve(self, filename: str, **kwargs: Any) -> Any:
+        """Resolve a mesh or texture filename to a path (see :mod:`urdfkit.resolve`)."""
+        from .resolve import resolve_for_robot
+
+        return resolve_for_robot(self, filename, **kwargs)
+
+    def tree(self, *, strict: bool = False) -> Any:
+        """The compiled kinematic tree (cached per robot while its joints are unchanged)."""
+        key = (self.links, self.joints, strict)
+        cached = self._index.get("tree")
+        if cached is not None and cached[0][0] is key[0] and cached[0][1] is key[1] \
+                and cached[0][2] == strict:
+            return cached[1]
+        from .tree import KinematicTree
+
+        tree = KinematicTree.from_robot(self, strict=strict)
+        self._index["tree"] = (key, tree)
+        return tree
+
+    def fk(self, q: Any = None, link: str | None = None, **kwargs: Any) -> Any:
+        """Forward kinematics; see :func:`urdfkit.kinematics.fk`."""
+        from .kinematics import fk
+
+        return fk(self.tree(), q, link=link, **kwargs)
+
+    def dh(self, base: str | None = None, tip: str | None = None, **kwargs: Any) -> Any:
+        """Denavit-Hartenberg table of the chain from ``base`` to ``tip``; see :mod:`urdfkit.dh`."""
+        from .dh import extract_dh
+
+        return extract_dh(self, base=base, tip=tip, **kwargs)
+
+
+def independent_joints(joints: tuple[Joint, ...]) -> frozenset[str]:
+    """Names of the joints that move on their own (the actuated joints).
+
+    A joint is dependent when it is fixed, or mimics a joint that exists and is not
+    itself.  Mimic cycles are broken at the first joint of the cycle in document
+    order, which then moves on its own.
+    """
+    by_name: dict[str, Joint] = {}
+    for j in joints:
+        by_name.setdefault(j.name, j)
+    own: set[str] = set()
+    for j in joints:
+        if j.type is JointType.FIXED:
+            continue
+        m = j.mimic
+        if m is None or m.joint not in by_name or m.joint == j.name:
+            own.add(j.name)
+    # Mimic cycles: follow each chain; a chain that comes back breaks at its first
+    # member in document order.
+    order = {j.name: i for i, j in reversed(list(enumerate(joints)))}
+    for j in joints:
+        if j.name in own or j.type is JointType.FIXED:
+            continue
+        seen: list[str] = []
+        cur: Joint | None = j
+        while cur is not None and cur.name not in own and cur.mimic is not None:
+            if cur.name in seen:
+                cycle = seen[seen.index(cur.name):]
+                own.add(min(cycle, key=order.__getitem__))
+                break
+            seen.append(cur.name)
+            cur = by_name.get(cur.mimic.joint)
+            if cur is not None and cur.type is JointType.FIXED:
+                break
+    return frozenset(own)

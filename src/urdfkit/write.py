@@ -1,0 +1,301 @@
+""":class:`~urdfkit.model.Robot` -> URDF text: ``dumps`` and ``dump``.
+
+The writer is lossless: every typed element is written back with exactly the
+attributes the model holds, floats are written with :func:`repr` (so they read
+back bit-identical), unknown elements and comments go back verbatim, and the
+top-level document order recorded at load time is kept.  Reading what
+``dumps`` writes gives a model equal to the one written.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Iterable
+from pathlib import Path
+
+from .model import (
+    Actuator,
+    Attrib,
+    Box,
+    Capsule,
+    Collision,
+    Cylinder,
+    Geometry,
+    Inertial,
+    Joint,
+    Link,
+    Material,
+    Mesh,
+    Origin,
+    RawElement,
+    Robot,
+    Sphere,
+    Transmission,
+    Visual,
+)
+
+__all__ = ["dump", "dumps", "format_float"]
+
+_ESC = str.maketrans({"&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;",
+                      "\t": "&#9;", "\n": "&#10;", "\r": "&#13;"})
+_TEXT_ESC = str.maketrans({"&": "&amp;", "<": "&lt;", ">": "&gt;"})
+
+
+def format_float(x: float) -> str:
+    """Shortest text that reads back as exactly ``x`` (``repr``, with ``1.0`` as ``1``)."""
+    r = repr(float(x))
+    return r[:-2] if r.endswith(".0") else r
+
+
+def _nums(v: Iterable[float]) -> str:
+    return " ".join(format_float(x) for x in v)
+
+
+def _attr(name: str, value: str) -> str:
+    return f' {name}="{value.translate(_ESC)}"'
+
+
+def _extra(attrib: Attrib) -> str:
+    return "".join(_attr(k, v) for k, v in attrib)
+
+
+class _Writer:
+    __slots__ = ("indent", "out", "root_ns")
+
+    def __init__(self, indent: str, root_ns: dict[str, str]) -> None:
+        self.out: list[str] = []
+        self.indent = indent
+        self.root_ns = root_ns
+
+    def line(self, depth: int, text: str) -> None:
+        self.out.append(self.indent * depth + text)
+
+    def raw(self, depth: int, x: RawElement) -> None:
+        text = x.xml
+        if self.root_ns and text.startswith("<") and not text.startswith(("<!", "<?")):
+            end = text.find(">")
+            head, rest = text[:end], text[end:]
+            for prefix, uri in self.root_ns.items():
+                head = head.replace(f' xmlns:{prefix}="{uri}"', "")
+            text = head + rest
+        self.line(depth, text)
+
+    def raws(self, depth: int, xs: Iterable[RawElement]) -> None:
+        for x in xs:
+            self.raw(depth, x)
+
+    def origin(self, depth: int, o: Origin, tag: str = "origin") -> None:
+        if o.quat_xyzw is not None:
+            rot = _attr("quat_xyzw", _nums(o.quat_xyzw))
+        else:
+            rot = _attr("rpy", _nums(o.rpy))
+        self.line(depth, f"<{tag}{_attr('xyz', _nums(o.xyz))}{rot}{_extra(o.extra_attrib)}/>")
+
+    def geometry(self, depth: int, g: Geometry | None, extras: tuple[RawElement, ...]) -> None:
+        if g is None and not extras:
+            return
+        self.line(depth, "<geometry>")
+        d = depth + 1
+        if isinstance(g, Box):
+            self.line(d, f"<box{_attr('size', _nums(g.size))}{_extra(g.extra_attrib)}/>")
+        elif isinstance(g, Cylinder | Capsule):
+            tag = "cylinder" if isinstance(g, Cylinder) else "capsule"
+            self.line(d, f"<{tag}{_attr('radius', format_float(g.radius))}"
+                         f"{_attr('length', format_float(g.length))}{_extra(g.extra_attrib)}/>")
+        elif isinstance(g, Sphere):
+            self.line(d, f"<sphere{_attr('radius', format_float(g.radius))}"
+                         f"{_extra(g.extra_attrib)}/>")
+        elif isinstance(g, Mesh):
+            scale = _attr("scale", _nums(g.scale)) if g.scale is not None else ""
+            self.line(d, f"<mesh{_attr('filename', g.filename)}{scale}{_extra(g.extra_attrib)}/>")
+        self.raws(d, extras)
+        self.line(depth, "</geometry>")
+
+    def material(self, depth: int, m: Material) -> None:
+        name = _attr("name", m.name) if m.name is not None else ""
+        head = f"<material{name}{_extra(m.extra_attrib)}"
+        if m.rgba is None and m.texture is None and not m.extras:
+            self.line(depth, head + "/>")
+            return
+        self.line(depth, head + ">")
+        if m.rgba is not None:
+            self.line(depth + 1, f"<color{_attr('rgba', _nums(m.rgba))}/>")
+        if m.texture is not None:
+            self.line(depth + 1, f"<texture{_attr('filename', m.texture)}/>")
+        self.raws(depth + 1, m.extras)
+        self.line(depth, "</material>")
+
+    def inertial(self, depth: int, i: Inertial) -> None:
+        self.line(depth, f"<inertial{_extra(i.extra_attrib)}>")
+        d = depth + 1
+        self.origin(d, i.origin)
+        self.line(d, f"<mass{_attr('value', format_float(i.mass))}/>")
+        n = i.inertia
+        terms = "".join(_attr(k, format_float(getattr(n, k)))
+                        for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"))
+        self.line(d, f"<inertia{terms}{_extra(n.extra_attrib)}/>")
+        self.raws(d, i.extras)
+        self.line(depth, "</inertial>")
+
+    def visual(self, depth: int, v: Visual | Collision) -> None:
+        tag = "visual" if isinstance(v, Visual) else "collision"
+        name = _attr("name", v.name) if v.name is not None else ""
+        self.line(depth, f"<{tag}{name}{_extra(v.extra_attrib)}>")
+        d = depth + 1
+        self.origin(d, v.origin)
+        self.geometry(d, v.geometry, v.geometry_extras)
+        if isinstance(v, Visual) and v.material is not None:
+            self.material(d, v.material)
+        self.raws(d, v.extras)
+        self.line(depth, f"</{tag}>")
+
+    def link(self, depth: int, lk: Link) -> None:
+        head = f"<link{_attr('name', lk.name)}{_extra(lk.extra_attrib)}"
+        if lk.inertial is None and not lk.visuals and not lk.collisions and not lk.extras:
+            self.line(depth, head + "/>")
+            return
+        self.line(depth, head + ">")
+        d = depth + 1
+        if lk.inertial is not None:
+            self.inertial(d, lk.inertial)
+        for v in lk.visuals:
+            self.visual(d, v)
+        for c in lk.collisions:
+            self.visual(d, c)
+        self.raws(d, lk.extras)
+        self.line(depth, "</link>")
+
+    def joint(self, depth: int, j: Joint) -> None:
+        self.line(depth, f"<joint{_attr('name', j.name)}{_attr('type', j.type.value)}"
+                         f"{_extra(j.extra_attrib)}>")
+        d = depth + 1
+        self.origin(d, j.origin)
+        if j.parent:
+            self.line(d, f"<parent{_attr('link', j.parent)}/>")
+        if j.child:
+            self.line(d, f"<child{_attr('link', j.child)}/>")
+        if j.axis is not None or j.axis_extra_attrib:
+            xyz = _attr("xyz", _nums(j.axis)) if j.axis is not None else ""
+            self.line(d, f"<axis{xyz}{_extra(j.axis_extra_attrib)}/>")
+        if j.calibration is not None:
+            self.line(d, f"<calibration{_opt(j.calibration, _CALIB)}"
+                         f"{_extra(j.calibration.extra_attrib)}/>")
+        if j.dynamics is not None:
+            self.line(d, f"<dynamics{_opt(j.dynamics, _DYN)}{_extra(j.dynamics.extra_attrib)}/>")
+        if j.limit is not None:
+            self.line(d, f"<limit{_opt(j.limit, _LIMIT)}{_extra(j.limit.extra_attrib)}/>")
+        if j.mimic is not None:
+            m = j.mimic
+            self.line(d, f"<mimic{_attr('joint', m.joint)}{_opt(m, _MIMIC)}"
+                         f"{_extra(m.extra_attrib)}/>")
+        if j.safety_controller is not None:
+            s = j.safety_controller
+            self.line(d, f"<safety_controller{_opt(s, _SAFETY)}{_extra(s.extra_attrib)}/>")
+        self.raws(d, j.extras)
+        self.line(depth, "</joint>")
+
+    def transmission(self, depth: int, t: Transmission) -> None:
+        ttype = _attr("type", t.type) if t.legacy and t.type is not None else ""
+        self.line(depth, f"<transmission{_attr('name', t.name)}{ttype}{_extra(t.extra_attrib)}>")
+        d = depth + 1
+        if not t.legacy and t.type is not None:
+            self.line(d, f"<type>{t.type.translate(_TEXT_ESC)}</type>")
+        for tj in t.joints:
+            self._interfaced(d, "joint", tj.name, tj.hardware_interfaces, None, tj.extras)
+        for a in t.actuators:
+            self._actuator(d, a)
+        if t.mechanical_reduction is not None:
+            self.line(d, f"<mechanicalReduction>{format_float(t.mechanical_reduction)}"
+                         "</mechanicalReduction>")
+        self.raws(d, t.extras)
+        self.line(depth, "</transmission>")
+
+    def _actuator(self, depth: int, a: Actuator) -> None:
+        self._interfaced(depth, a.tag, a.name, a.hardware_interfaces, a.mechanical_reduction,
+                         a.extras)
+
+    def _interfaced(self, depth: int, tag: str, name: str, ifaces: tuple[str, ...],
+                    reduction: float | None, extras: tuple[RawElement, ...]) -> None:
+        head = f"<{tag}{_attr('name', name)}"
+        if not ifaces and reduction is None and not extras:
+            self.line(depth, head + "/>")
+            return
+        self.line(depth, head + ">")
+        for h in ifaces:
+            self.line(depth + 1, f"<hardwareInterface>{h.translate(_TEXT_ESC)}</hardwareInterface>")
+        if reduction is not None:
+            self.line(depth + 1, f"<mechanicalReduction>{format_float(reduction)}"
+                                 "</mechanicalReduction>")
+        self.raws(depth + 1, extras)
+        self.line(depth, f"</{tag}>")
+
+
+_CALIB = ("rising", "falling", "reference_position")
+_DYN = ("damping", "friction")
+_LIMIT = ("lower", "upper", "effort", "velocity", "acceleration", "deceleration", "jerk")
+_MIMIC = ("multiplier", "offset")
+_SAFETY = ("soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity")
+
+
+def _opt(obj: object, names: tuple[str, ...]) -> str:
+    parts = []
+    for k in names:
+        v = getattr(obj, k)
+        if v is not None:
+            parts.append(_attr(k, format_float(v)))
+    return "".join(parts)
+
+
+_LAYOUT_OK = re.compile(r"\A[mljtx]*\Z")
+
+
+def _ordered(robot: Robot) -> list[tuple[str, object]]:
+    groups: dict[str, tuple[object, ...]] = {
+        "m": robot.materials, "l": robot.links, "j": robot.joints, "t": robot.transmissions,
+        "x": robot.extras}
+    layout = robot.layout
+    if layout is not None and _LAYOUT_OK.match(layout) and all(
+            layout.count(k) == len(v) for k, v in groups.items()):
+        pos = dict.fromkeys(groups, 0)
+        out = []
+        for k in layout:
+            out.append((k, groups[k][pos[k]]))
+            pos[k] += 1
+        return out
+    return [(k, item) for k in "mljtx" for item in groups[k]]
+
+
+def dumps(robot: Robot, *, indent: str = "  ", xml_declaration: bool = True) -> str:
+    """The robot as URDF text.
+
+    Args:
+        robot: The model to write.
+        indent: The indentation of one nesting level.
+        xml_declaration: Start with ``<?xml version="1.0" encoding="utf-8"?>``.
+    """
+    root_ns = {k: v for k, v in robot.namespaces if k is not None}
+    w = _Writer(indent, root_ns)
+    if xml_declaration:
+        w.out.append('<?xml version="1.0" encoding="utf-8"?>')
+    ns = "".join(_attr("xmlns" if k is None else f"xmlns:{k}", v) for k, v in robot.namespaces)
+    version = _attr("version", robot.version) if robot.version is not None else ""
+    w.out.append(f"<robot{_attr('name', robot.name)}{version}{ns}{_extra(robot.extra_attrib)}>")
+    for kind, item in _ordered(robot):
+        if kind == "m":
+            w.material(1, item)  # type: ignore[arg-type]
+        elif kind == "l":
+            w.link(1, item)  # type: ignore[arg-type]
+        elif kind == "j":
+            w.joint(1, item)  # type: ignore[arg-type]
+        elif kind == "t":
+            w.transmission(1, item)  # type: ignore[arg-type]
+        else:
+            w.raw(1, item)  # type: ignore[arg-type]
+    w.out.append("</robot>")
+    return "\n".join(w.out) + "\n"
+
+
+def dump(robot: Robot, path: str | os.PathLike[str], **kwargs: object) -> None:
+    """Write the robot as a UTF-8 URDF file at ``path`` (see :func:`dumps`)."""
+    Path(path).write_text(dumps(robot, **kwargs), encoding="utf-8")  # type: ignore[arg-type]
