@@ -1,0 +1,200 @@
+"""The ``urdfkit`` command line: ``check``, ``info``, ``tree``, ``fk``, ``dh``, ``dh2urdf``,
+``xacro`` and ``plot``.
+
+Exit codes: 0 success, 1 invalid input (diagnostics are printed to stderr as
+``FILE:LINE: severity: [code] message``), 2 usage errors.  Bad input never
+produces a Python traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+from collections import Counter
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from .errors import Diagnostic, Severity, URDFError, URDFWarning
+
+__all__ = ["main"]
+
+EXIT_OK = 0
+EXIT_INVALID = 1
+EXIT_USAGE = 2
+
+
+class _UsageError(Exception):
+    """A usage problem found after argument parsing (exit code 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> Any:  # exit 2 with a one-line message, as argparse does
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+
+def _print_diags(diags: Sequence[Diagnostic]) -> None:
+    for d in diags:
+        print(str(d), file=sys.stderr)
+
+
+def _load(path: str, args: argparse.Namespace, *, strict: bool = False) -> Any:
+    """Load ``path`` quietly; diagnostics are the caller's to print."""
+    from .parse import load
+
+    kwargs: dict[str, Any] = {}
+    xacro_args = getattr(args, "xacro_arg", None)
+    if xacro_args:
+        kwargs["xacro_args"] = _parse_assignments(xacro_args, ":=")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", URDFWarning)
+        return load(path, strict=strict, **kwargs)
+
+
+def _parse_assignments(items: Sequence[str], sep: str) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for item in items:
+        if sep not in item:
+            raise _UsageError(f"expected name{sep}value, got {item!r}")
+        k, v = item.split(sep, 1)
+        out[k.strip()] = v
+    return out
+
+
+# -- check ---------------------------------------------------------------------------
+
+def _add_check(sub: Any) -> None:
+    p = sub.add_parser("check", help="validate URDF files and print their diagnostics",
+                       description="Validate URDF files. Exit 0 when every file is a valid "
+                       "robot (warnings are printed), 1 when one has an error (with --strict, "
+                       "also a warning).")
+    p.add_argument("files", nargs="+", metavar="FILE")
+    p.add_argument("--strict", action="store_true", help="fail on warnings too")
+    p.add_argument("--meshes", action="store_true",
+                   help="also check that every mesh and texture file resolves")
+    p.add_argument("-q", "--quiet", action="store_true", help="print only problems")
+    p.set_defaults(func=_cmd_check)
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    from .parse import check
+    from .resolve import missing_files
+
+    status = EXIT_OK
+    for path in args.files:
+        diags = check(path)
+        robot = None
+        if not any(d.fatal for d in diags) and args.meshes:
+            robot = _load(path, args)
+            diags = diags + missing_files(robot)
+        _print_diags(diags)
+        errors = sum(d.severity is Severity.ERROR for d in diags)
+        warns = len(diags) - errors
+        bad = errors > 0 or (args.strict and warns > 0)
+        if bad:
+            status = EXIT_INVALID
+        if not args.quiet:
+            verdict = "invalid" if bad else "ok"
+            print(f"{path}: {verdict} ({errors} error{'s' * (errors != 1)}, "
+                  f"{warns} warning{'s' * (warns != 1)})")
+    return status
+
+
+# -- info ----------------------------------------------------------------------------
+
+def _add_info(sub: Any) -> None:
+    p = sub.add_parser("info", help="summarize a robot (name, root, counts, DoF, joints)")
+    p.add_argument("file", metavar="FILE")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_cmd_info)
+
+
+def robot_info(robot: Any) -> dict[str, Any]:
+    """The summary ``urdfkit info --json`` prints."""
+    types = Counter(j.type.value for j in robot.joints)
+    return {
+        "name": robot.name,
+        "version": robot.version,
+        "root": robot.root,
+        "roots": list(robot.roots),
+        "links": len(robot.links),
+        "joints": len(robot.joints),
+        "dof": robot.dof,
+        "joint_types": dict(sorted(types.items())),
+        "joint_order": list(robot.joint_order),
+        "leaves": list(robot.leaves),
+        "materials": len(robot.materials),
+        "transmissions": len(robot.transmissions),
+        "mimic_joints": [j.name for j in robot.joints if j.mimic is not None],
+        "diagnostics": {"errors": sum(d.severity is Severity.ERROR for d in robot.diagnostics),
+                        "warnings": sum(d.severity is Severity.WARNING
+                                        for d in robot.diagnostics)},
+    }
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    robot = _load(args.file, args)
+    info = robot_info(robot)
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return EXIT_OK
+    print(f"robot {info['name']!r}" + (f" (URDF {info['version']})" if info["version"] else ""))
+    print(f"  root:        {info['root']}")
+    print(f"  links:       {info['links']}")
+    print(f"  joints:      {info['joints']} "
+          f"({', '.join(f'{n} {t}' for t, n in info['joint_types'].items()) or 'none'})")
+    print(f"  dof:         {info['dof']}")
+    print(f"  joint order: {', '.join(info['joint_order']) or '-'}")
+    print(f"  leaves:      {', '.join(info['leaves']) or '-'}")
+    d = info["diagnostics"]
+    if d["errors"] or d["warnings"]:
+        print(f"  diagnostics: {d['errors']} errors, {d['warnings']} warnings "
+              "(run 'urdfkit check' to list them)")
+    return EXIT_OK
+
+
+# -- registry --------------------------------------------------------------------------
+# Each command adds its parser here; the later pipeline steps (tree, fk, dh, xacro, plot)
+# register theirs in the same way.
+
+_COMMANDS: list[Callable[[Any], None]] = [_add_check, _add_info]
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    from . import __version__
+
+    parser = _Parser(prog="urdfkit", description="Inspect, check and compute with URDF robots.")
+    parser.add_argument("--version", action="version", version=f"urdfkit {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    for add in _COMMANDS:
+        add(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code."""
+    parser = _build_parser()
+    args = parser.parse_args(argv)
+    try:
+        code: int = args.func(args)
+        return code
+    except _UsageError as err:
+        print(f"urdfkit {args.command}: error: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    except URDFError as err:
+        if err.diagnostics:
+            _print_diags(err.diagnostics)
+        else:
+            print(f"urdfkit {args.command}: error: {err}", file=sys.stderr)
+        return EXIT_INVALID
+    except BrokenPipeError:
+        return EXIT_OK
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
