@@ -60,10 +60,12 @@ def parse_xml(data: bytes, source: str, *, max_bytes: int = MAX_BYTES
         diags.append(_diag("xml-syntax", "the document is empty; expected a <robot> element",
                            source, 1))
         return None, diags
+    parser = _make_parser()
     try:
-        root = etree.fromstring(data, _make_parser())
+        root = etree.fromstring(data, parser)
     except etree.XMLSyntaxError as err:
-        prefixes = _undeclared_prefixes(err)
+        # The parser's own log: the exception's log also holds earlier documents' errors.
+        prefixes = _undeclared_prefixes(err, list(parser.error_log))
         if not prefixes:
             diags.append(_syntax_diag(err, source))
             return None, diags
@@ -111,10 +113,9 @@ def _syntax_diag(err: etree.XMLSyntaxError, source: str) -> Diagnostic:
     return _diag(code, f"malformed XML: {msg}{col}", source, line)
 
 
-def _undeclared_prefixes(err: etree.XMLSyntaxError) -> list[str]:
+def _undeclared_prefixes(err: etree.XMLSyntaxError, entries: list[etree._LogEntry]
+                         ) -> list[str]:
     found: list[str] = []
-    log = getattr(err, "error_log", None)
-    entries = list(log) if log is not None else []
     texts = [e.message for e in entries] or [str(err)]
     for text in texts:
         m = _PREFIX_ERR.search(text)
