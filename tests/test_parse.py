@@ -8,9 +8,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import EXAMPLES, loads_quiet
 
 import urdfkit
+from conftest import EXAMPLES, loads_quiet
 from urdfkit import JointType, Severity, URDFError, URDFWarning
 
 
@@ -380,6 +380,6 @@ def test_check_never_raises() -> None:
 
 def test_lookup_errors_suggest_names() -> None:
     r = urdfkit.load(EXAMPLES / "planar2.urdf")
-    with pytest.raises(urdfkit.UnknownNameError, match="did you mean .*'link1'") as info:
+    with pytest.raises(urdfkit.UnknownNameError, match=r"did you mean .*'link1'") as info:
         r.link("linkl")
     assert isinstance(info.value, KeyError) and isinstance(info.value, URDFError)

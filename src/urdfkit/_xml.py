@@ -10,6 +10,7 @@ and the document parsed again, with a warning.
 from __future__ import annotations
 
 import re
+from typing import Any
 
 from lxml import etree
 
@@ -88,9 +89,9 @@ def parse_xml(data: bytes, source: str, *, max_bytes: int = MAX_BYTES
     except (ValueError, MemoryError, RecursionError) as err:  # encoding trouble, lxml limits
         diags.append(_diag("xml-syntax", f"cannot read the document: {err}", source, None))
         return None, diags
-    docinfo = root.getroottree().docinfo
+    docinfo: Any = root.getroottree().docinfo
     if docinfo.internalDTD is not None or docinfo.system_url or docinfo.public_id:
-        dtd = docinfo.internalDTD
+        dtd: Any = docinfo.internalDTD
         has_entities = dtd is not None and any(True for _ in dtd.iterentities())
         if has_entities or docinfo.system_url or docinfo.public_id:
             what = "entities" if has_entities else "an external DTD"

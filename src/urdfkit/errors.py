@@ -235,6 +235,9 @@ CODES: dict[str, Code] = {
              "A mesh or texture filename does not resolve to an existing file.",
              'filename="package://pkg/missing.stl"'),
         Code("xacro-error", _E, True, "xacro failed to expand the file.", "<xacro:undefined/>"),
+        Code("xacro-warning", _W, False,
+             "xacro printed a warning or message while expanding the file.",
+             '<xacro:property name="pi" value="3"/> (redefines a global symbol)'),
     )
 }
 

@@ -22,9 +22,8 @@ from typing import TYPE_CHECKING, Any, Union
 from .errors import Diagnostic, UnknownNameError
 
 if TYPE_CHECKING:
-    from lxml import etree
-
     import numpy as np
+    from lxml import etree
     from numpy.typing import NDArray
 
 __all__ = [
@@ -113,7 +112,15 @@ class RawElement:
     def attrib(self) -> dict[str, str]:
         """The element's attributes (a copy)."""
         el = self._el if self._el is not None else self.element()
-        return dict(el.attrib) if isinstance(el.tag, str) else {}
+        if not isinstance(el.tag, str):
+            return {}
+        return {str(k): str(v) for k, v in el.attrib.items()}
+
+    @property
+    def line(self) -> int | None:
+        """The node's line in the file it was read from (None when built in code)."""
+        line = self._el.sourceline if self._el is not None else None
+        return line if isinstance(line, int) else None
 
     def get(self, key: str, default: str | None = None) -> str | None:
         """One attribute of the element, like ``lxml``'s ``get``."""

@@ -13,7 +13,7 @@ import math
 import os
 import re
 import warnings
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 from pathlib import Path
 from typing import IO, Any
 
@@ -329,7 +329,7 @@ class _Parser:
             self.report("material-empty", el, f"material {name!r} has neither <color> nor "
                         "<texture> (expected at least one)")
         extra = self.extra_attrib(el, _NAME_ATTRS) if len(el.attrib) > (name is not None) else ()
-        return Material(name=name, rgba=rgba, texture=texture,  # type: ignore[arg-type]
+        return Material(name=name, rgba=rgba, texture=texture,
                         extras=tuple(extras), extra_attrib=extra, line=el.sourceline)
 
     def inertial(self, el: Any) -> Inertial:
@@ -928,10 +928,10 @@ def _to_bytes(text: str | bytes) -> bytes:
 
 def _read_source(source: PathLike | IO[Any]) -> tuple[bytes, str]:
     if hasattr(source, "read"):
-        data = source.read()  # type: ignore[union-attr]
+        data = source.read()
         name = str(getattr(source, "name", "<stream>"))
         return _to_bytes(data), name
-    path = Path(os.fspath(source))  # type: ignore[arg-type]
+    path = Path(os.fspath(source))
     try:
         return path.read_bytes(), str(source)
     except OSError as err:
@@ -989,10 +989,7 @@ def check(source: PathLike | IO[Any] | str | bytes, *, text: bool = False,
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", URDFWarning)
-            if text:
-                robot = loads(source, **kwargs)  # type: ignore[arg-type]
-            else:
-                robot = load(source, **kwargs)  # type: ignore[arg-type]
+            robot = loads(source, **kwargs) if text else load(source, **kwargs)  # type: ignore[arg-type]
     except URDFError as err:
         return list(err.diagnostics)
     return list(robot.diagnostics)

@@ -141,7 +141,7 @@ def resolve_uri(uri: str, *, base_dir: str | os.PathLike[str] | None = None,
                 tried.append(str(cand))
                 continue
             declared = _package_xml_name(cand)
-            if pkg in resolver.packages and cand == Path(resolver.packages[pkg]) \
+            if (pkg in resolver.packages and cand == Path(resolver.packages[pkg])) \
                     or declared == pkg or (declared is None and cand.name == pkg):
                 path = cand / sub
                 tried.append(str(path))

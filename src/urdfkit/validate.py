@@ -152,12 +152,11 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
                 add("transmission-joint", tj.line, _path("transmission", t.name, "/joint"),
                     f"transmission {t.name!r} drives joint {tj.name!r}, which this document "
                     "does not define (expected a joint of that name)")
-    for x in robot.extras:
-        if x.tag == "gazebo":
-            ref = x.get("reference")
+    for extra in robot.extras:
+        if extra.tag == "gazebo":
+            ref = extra.get("reference")
             if ref is not None and ref not in link_names and ref not in joints_by_name:
-                el = x._el
-                add("gazebo-reference", el.sourceline if el is not None else None,
+                add("gazebo-reference", extra.line,
                     f"/robot/gazebo[@reference={ref!r}]",
                     f"<gazebo reference={ref!r}> names neither a link nor a joint (expected "
                     "the name of one)")

@@ -1,0 +1,396 @@
+"""xacro -> URDF text, without ROS: the front step of the pipeline.
+
+The PyPI ``xacro`` package (the ``xacro`` extra) does the expansion; it is imported
+when a file is expanded, never at import time.  Its ``$(find pkg)`` asks ROS's
+``ament_index_python``, which is not on PyPI, so for the duration of one expansion
+it is pointed at urdfkit's :class:`~urdfkit.resolve.PackageResolver` instead
+(explicit mapping, ``ROS_PACKAGE_PATH``, ``AMENT_PREFIX_PATH``, a walk up to a
+folder with a ``package.xml``).  Everything else (``$(arg)``, includes,
+properties, macros, conditionals, ``${...}`` maths) is xacro's own.
+
+xacro keeps its state in module globals.  :func:`expand_xacro` saves every global
+it or xacro touches and restores it in a ``finally`` block, serializes expansions
+with a lock, and captures what xacro prints (warnings become ``xacro-warning``
+diagnostics).  xacro evaluates Python expressions from the file: only expand
+trusted input.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib
+import io
+import os
+import re
+import threading
+import xml.parsers.expat
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .errors import CODES, Diagnostic, XacroError
+from .resolve import PackageHook, PackageResolver
+
+__all__ = ["INSTALL_HINT", "XacroResult", "expand", "expand_xacro", "parse_assignments"]
+
+#: The command that installs xacro support.
+INSTALL_HINT = 'pip install "urdfkit[xacro]"'
+
+# xacro's globals are process-wide, so two expansions must not overlap.
+_LOCK = threading.RLock()
+
+_PathLike = str | os.PathLike[str]
+
+
+@dataclass(frozen=True, slots=True)
+class XacroResult:
+    """One expanded xacro document.
+
+    Attributes:
+        text: The URDF text, exactly as ``urdfkit xacro FILE`` prints it.
+        source: The name diagnostics on ``text`` show, e.g. ``arm.urdf.xacro (expanded)``;
+            their line numbers refer to ``text``, not to the ``.xacro`` file.
+        diagnostics: What xacro printed while expanding (``xacro-warning``), located
+            in the ``.xacro`` file that caused it when xacro says which.
+        files: Every file xacro read (the input first, then includes and YAML files).
+    """
+
+    text: str
+    source: str
+    diagnostics: tuple[Diagnostic, ...] = ()
+    files: tuple[str, ...] = ()
+
+
+class _PackageNotFound(LookupError):
+    def __init__(self, name: str, tried: list[str]) -> None:
+        self.name = name
+        self.tried = tried
+        where = f"; looked in {', '.join(tried[:6])}" + (" ..." if len(tried) > 6 else "") \
+            if tried else ""
+        super().__init__(f"$(find {name}): package {name!r} not found (give packages="
+                         f"{{{name!r}: DIR}}, or set ROS_PACKAGE_PATH){where}")
+
+
+def _import_xacro(path: Path) -> tuple[Any, Any]:
+    try:
+        xacro = importlib.import_module("xacro")
+        subst = importlib.import_module("xacro.substitution_args")
+    except ImportError as err:
+        msg = (f"expanding a xacro file needs the 'xacro' package ({err}); install it with: "
+               f"{INSTALL_HINT}")
+        raise XacroError(msg, (_error(msg, str(path), None),)) from None
+    return xacro, subst
+
+
+def _error(message: str, file: str, line: int | None) -> Diagnostic:
+    return Diagnostic("xacro-error", CODES["xacro-error"].severity, message, file, line, "")
+
+
+def parse_assignments(items: list[str] | tuple[str, ...]) -> dict[str, str]:
+    """Parse xacro command-line arguments ``name:=value`` into a dict.
+
+    Raises:
+        ValueError: An item is not of the form ``name:=value``.
+    """
+    out: dict[str, str] = {}
+    for item in items:
+        name, sep, value = item.partition(":=")
+        if not sep or not name.strip():
+            raise ValueError(f"expected name:=value, got {item!r}")
+        out[name.strip()] = value
+    return out
+
+
+# -- the one expansion entry point --------------------------------------------------------
+
+def expand_xacro(path: _PathLike, args: Mapping[str, str] | None = None, *,
+                 packages: Mapping[str, _PathLike] | None = None,
+                 hook: PackageHook | None = None, use_env: bool = True) -> XacroResult:
+    """Expand a xacro file into URDF text.
+
+    Args:
+        path: The ``.xacro`` file.
+        args: Values for ``$(arg name)`` (like ``name:=value`` on xacro's command line);
+            they override the files' ``<xacro:arg default=...>``.
+        packages: ``{package: directory}`` for ``$(find package)``; wins over everything.
+        hook: Called with a package name the mapping lacks; returns a directory or None.
+        use_env: Also look in ``ROS_PACKAGE_PATH`` and ``AMENT_PREFIX_PATH``.
+
+    Returns:
+        The expanded text with its diagnostics.
+
+    Raises:
+        XacroError: The ``xacro`` extra is missing, or xacro failed; the diagnostic
+            (code ``xacro-error``) names the ``.xacro`` file and, where it can be
+            found, the line.
+    """
+    src = Path(os.fspath(path))
+    shown = str(path)
+    if not src.is_file():
+        msg = "cannot read the file: " + ("it is a directory" if src.is_dir() else
+                                          "no such file")
+        raise XacroError(None, (_error(msg, shown, None),))
+    xacro, subst = _import_xacro(src)
+    top = str(src.resolve())
+    resolver = PackageResolver(packages=dict(packages or {}), hook=hook, use_env=use_env,
+                               search_from=src.parent)
+    mappings = {str(k): str(v) for k, v in (args or {}).items()}
+    with _LOCK, _xacro_state(xacro, subst, resolver) as files:
+        out, err = io.StringIO(), io.StringIO()
+        try:
+            with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+                doc = xacro.process_file(top, mappings=mappings, verbosity=1)
+                text: str = doc.toprettyxml(indent="  ")
+        except Exception as exc:  # xacro raises many kinds; all become XacroError
+            raise _to_error(exc, xacro, top, shown, err.getvalue()) from exc
+        finally:
+            _detach_shared_node(xacro)
+        read = [top, *(str(f) for f in files)]
+    diags = _printed_diagnostics(err.getvalue() + out.getvalue(), top, shown)
+    return XacroResult(text, f"{shown} (expanded)", tuple(diags), tuple(dict.fromkeys(read)))
+
+
+def expand(path: Path, xacro_args: Mapping[str, str], packages: Mapping[str, _PathLike]
+           | None = None, *, hook: PackageHook | None = None,
+           use_env: bool = True) -> tuple[str, str]:
+    """Expand ``path`` for :func:`urdfkit.load`: ``(urdf_text, source_name)``.
+
+    What xacro printed is issued as :class:`~urdfkit.errors.URDFWarning`
+    (code ``xacro-warning``).  See :func:`expand_xacro` for the arguments.
+    """
+    import warnings
+
+    from .errors import URDFWarning
+
+    result = expand_xacro(path, xacro_args, packages=packages, hook=hook, use_env=use_env)
+    for d in result.diagnostics:
+        warnings.warn(URDFWarning(d), stacklevel=3)
+    return result.text, result.source
+
+
+# -- xacro's global state -----------------------------------------------------------------
+
+@contextlib.contextmanager
+def _xacro_state(xacro: Any, subst: Any, resolver: PackageResolver) -> Iterator[list[str]]:
+    """Point ``$(find)`` at ``resolver`` and restore every xacro global afterwards.
+
+    Yields the list xacro appends the files it includes to.
+    """
+    saved = {name: getattr(xacro, name) for name in
+             ("filestack", "macrostack", "all_includes", "verbosity")}
+    saved_args = dict(xacro.substitution_args_context)
+    saved_find = subst._eval_find
+    saved_eval_find = subst._eval_dict.get("find")
+    saved_yaml = _yaml_constructors()
+
+    def find(name: str) -> str:
+        # What the caller names (mapping, then hook) is trusted as is; the rest must
+        # look like the package (package.xml or folder name), as PackageResolver decides.
+        given = resolver.packages.get(name)
+        if given is None and resolver.hook is not None:
+            given = resolver.hook(name)
+        found = Path(given) if given is not None else resolver.find(name)
+        if found is None and xacro.filestack:
+            # A package next to an included file (the walk up starts from it too).
+            here = PackageResolver(packages={}, use_env=False,
+                                   search_from=Path(str(xacro.filestack[-1])).parent)
+            found = here.find(name)
+        if found is None:
+            raise _PackageNotFound(name, list(dict.fromkeys(resolver.tried(name))))
+        return str(found)
+
+    includes: list[str] = []
+    xacro.all_includes = includes
+    subst._eval_find = find
+    subst._eval_dict["find"] = find
+    try:
+        yield includes
+    finally:
+        for name, value in saved.items():
+            setattr(xacro, name, value)
+        xacro.substitution_args_context.clear()
+        xacro.substitution_args_context.update(saved_args)
+        subst._eval_find = saved_find
+        if saved_eval_find is None:
+            subst._eval_dict.pop("find", None)
+        else:
+            subst._eval_dict["find"] = saved_eval_find
+        _restore_yaml_constructors(saved_yaml)
+
+
+def _yaml_constructors() -> tuple[bool, dict[Any, Any]] | None:
+    # xacro's load_yaml registers !degrees, !radians, ... on yaml.SafeLoader for everyone.
+    try:
+        import yaml
+    except ImportError:
+        return None
+    own = "yaml_constructors" in yaml.SafeLoader.__dict__
+    return own, dict(yaml.SafeLoader.yaml_constructors)
+
+
+def _restore_yaml_constructors(saved: tuple[bool, dict[Any, Any]] | None) -> None:
+    if saved is None:
+        return
+    import yaml
+
+    own, table = saved
+    if own:
+        yaml.SafeLoader.yaml_constructors = table
+    elif "yaml_constructors" in yaml.SafeLoader.__dict__:
+        del yaml.SafeLoader.yaml_constructors
+
+
+def _detach_shared_node(xacro: Any) -> None:
+    # xacro moves one module-level text node into every document it processes;
+    # unlink it so the module does not keep the last document alive.
+    node = getattr(xacro, "_empty_text_node", None)
+    parent = getattr(node, "parentNode", None)
+    if parent is not None:
+        parent.removeChild(node)
+
+
+# -- errors and printed messages ----------------------------------------------------------
+
+_EXPR_SUFFIX = re.compile(r"when evaluating expression '(.*)'\s*\Z", re.S)
+_PRINTED_PREFIX = re.compile(r"\A(warning|error): ", re.I)
+_LOCATION = re.compile(r"\A(when processing file|in file|included from): (.+)\Z")
+_MACRO_LOCATION = re.compile(r"\A(when instantiating macro|instantiated from): (\S+) \((.*)\)\Z")
+
+
+def _to_error(exc: BaseException, xacro: Any, top: str, shown: str, printed: str) -> XacroError:
+    """Turn whatever xacro raised into a located XacroError."""
+    filestack = [str(f) for f in (xacro.filestack or []) if f]
+    macros = [m for m in (xacro.macrostack or []) if getattr(m, "history", None)]
+    line: int | None = None
+    if isinstance(exc, xml.parsers.expat.ExpatError):
+        file = filestack[-1] if filestack else top
+        line = getattr(exc, "lineno", None)
+        col = getattr(exc, "offset", None)
+        code = xml.parsers.expat.ErrorString(exc.code) if getattr(exc, "code", None) else str(exc)
+        msg = f"XML syntax error: {code}" + (f" (column {col + 1})" if col is not None else "")
+    else:
+        msg = _message(exc)
+        candidates = []
+        if macros:
+            last = macros[-1].history[-1]
+            if last and last[-1]:
+                candidates.append(str(last[-1]))
+        candidates += list(reversed(filestack)) or [top]
+        file, line = _find_line(exc, candidates)
+        if macros:
+            names = " <- ".join(str(m.body.getAttribute("name")) for m in reversed(macros))
+            msg += f" (in macro {names})"
+    if len(filestack) > 1 or file != top:
+        chain = [f for f in reversed(filestack) if f != file]
+        if chain:
+            msg += f"; included from {' <- '.join(_show(f, top, shown) for f in chain)}"
+    extra = [s for s in _clean_lines(printed) if not _LOCATION.match(s)
+             and not _MACRO_LOCATION.match(s)]
+    if extra:
+        msg += "; xacro also said: " + " | ".join(extra[:5])
+    return XacroError(None, (_error(msg, _show(file, top, shown), line),))
+
+
+def _message(exc: BaseException) -> str:
+    inner = getattr(exc, "exc", None)
+    if isinstance(inner, _PackageNotFound):
+        return str(inner)
+    if isinstance(inner, OSError) and inner.filename:
+        return f"cannot include {inner.filename!r}: {inner.strerror or inner}"
+    text = str(exc).strip() or type(exc).__name__
+    if type(exc).__name__ != "XacroException":
+        text = f"{type(exc).__name__}: {text}"
+    # xacro prefixes wrapped exceptions with their class: "<class 'NameError'>: ..."
+    text = re.sub(r"<class '(?:[\w.]+\.)?(\w+)'>: ", r"\1: ", text)
+    return re.sub(r"\s*\n\s*", "; ", text)
+
+
+def _needles(exc: BaseException) -> list[str]:
+    """Strings whose first occurrence in the source marks where ``exc`` happened."""
+    inner = getattr(exc, "exc", None)
+    text = str(exc)
+    out: list[str] = []
+    if isinstance(inner, _PackageNotFound):
+        out.append(f"$(find {inner.name})")
+    if isinstance(inner, OSError) and inner.filename:
+        out.append(os.path.basename(str(inner.filename)))
+    m = _EXPR_SUFFIX.search(text)
+    if m:
+        out.append("${" + m.group(1) + "}")
+    arg = getattr(inner, "args", None)
+    if type(inner).__name__ == "ArgException" and arg:
+        out.append(f"$(arg {arg[0]})")
+    m = re.search(r"unknown macro name: (\S+)", text)
+    if m:
+        out.append(f"<{m.group(1)}")
+    m = re.search(r"Invalid parameter \"(\w+)\"", text)
+    if m:
+        out.append(f"{m.group(1)}=")
+    m = re.search(r"Undefined block \"(\w+)\"", text)
+    if m:
+        out.append(f'name="{m.group(1)}"')
+    m = re.search(r"[Ff]ailed|fatal", text)
+    if m and not out:
+        out.append("xacro.fatal")
+    return out
+
+
+def _find_line(exc: BaseException, files: list[str]) -> tuple[str, int | None]:
+    """The first of ``files`` holding a needle of ``exc``, and the needle's first line."""
+    needles = _needles(exc)
+    for f in files:
+        try:
+            lines = Path(f).read_text(encoding="utf-8", errors="replace").splitlines()
+        except OSError:
+            continue
+        for needle in needles:
+            for i, line in enumerate(lines, 1):
+                if needle in line:
+                    return f, i
+    return files[0], None
+
+
+def _show(file: str, top: str, shown: str) -> str:
+    """A file name as the user gave it (the top file) or as xacro opened it."""
+    return shown if file == top else file
+
+
+def _clean_lines(printed: str) -> list[str]:
+    out = []
+    for raw in printed.splitlines():
+        s = re.sub(r"\x1b\[[0-9;]*m", "", raw).strip()
+        if s:
+            out.append(s)
+    return out
+
+
+def _printed_diagnostics(printed: str, top: str, shown: str) -> list[Diagnostic]:
+    """Group what xacro printed into one ``xacro-warning`` per message.
+
+    xacro prints a message line, then where it was (``when processing file: F``,
+    ``included from: G``, ``when instantiating macro: m (F)``).
+    """
+    sev = CODES["xacro-warning"].severity
+    groups: list[tuple[str, str | None]] = []
+    for s in _clean_lines(printed):
+        loc = _LOCATION.match(s)
+        mloc = _MACRO_LOCATION.match(s)
+        if (loc or mloc) and groups:
+            text, file = groups[-1]
+            if file is None:
+                file = mloc.group(3) if mloc else loc.group(2) if loc else None
+                groups[-1] = (text, file)
+            continue
+        if loc or mloc:
+            continue
+        groups.append((_PRINTED_PREFIX.sub("", s), None))
+    seen: set[tuple[str, str]] = set()
+    out: list[Diagnostic] = []
+    for text, file in groups:
+        where = _show(file or top, top, shown)
+        if (text, where) in seen:
+            continue
+        seen.add((text, where))
+        out.append(Diagnostic("xacro-warning", sev, f"xacro: {text}", where, None, ""))
+    return out
