@@ -21,6 +21,7 @@ MAX_BYTES = 64 * 1024 * 1024
 
 _UNDECLARED_NS = "urn:urdfkit:undeclared:"
 _PREFIX_ERR = re.compile(r"Namespace prefix (\S+) (?:for \S+ )?on \S+ is not defined")
+_DECL_VERSION = re.compile(rb"\A(\xef\xbb\xbf)?(\s*<\?xml\s+version\s*=\s*)([\"'])[^\"']*\3")
 _DECL_ENC = re.compile(rb"^\s*<\?xml[^>]*?encoding\s*=\s*[\"']([A-Za-z0-9._-]+)[\"']")
 _ROOT_START = re.compile(r"<(?![?!])([A-Za-z_][\w.-]*:)?[A-Za-z_][\w.-]*")
 
@@ -57,7 +58,7 @@ def parse_xml(data: bytes, source: str, *, max_bytes: int = MAX_BYTES
         diags.append(_diag("xml-limit", f"the document is {len(data)} bytes, more than the "
                            f"limit of {max_bytes} bytes (raise it with max_bytes=)", source, None))
         return None, diags
-    if not data.strip():
+    if len(data) < 4096 and not data.strip():
         diags.append(_diag("xml-syntax", "the document is empty; expected a <robot> element",
                            source, 1))
         return None, diags
@@ -66,6 +67,8 @@ def parse_xml(data: bytes, source: str, *, max_bytes: int = MAX_BYTES
         root = etree.fromstring(data, parser)
     except etree.XMLSyntaxError as err:
         # The parser's own log: the exception's log also holds earlier documents' errors.
+        if any(e.message.startswith("Unsupported version") for e in parser.error_log):
+            return _reparse_as_xml_1_0(data, source, max_bytes, err)
         prefixes = _undeclared_prefixes(err, list(parser.error_log))
         if not prefixes:
             diags.append(_syntax_diag(err, source))
@@ -101,6 +104,20 @@ def parse_xml(data: bytes, source: str, *, max_bytes: int = MAX_BYTES
                 "entities or load DTDs (expected a plain URDF document)", source, 1))
             return None, diags
     return root, diags
+
+
+def _reparse_as_xml_1_0(data: bytes, source: str, max_bytes: int, err: etree.XMLSyntaxError
+                        ) -> tuple[etree._Element | None, list[Diagnostic]]:
+    """Read a document whose declaration names an unknown XML version (``0.0``) as 1.0."""
+    m = _DECL_VERSION.match(data)
+    if m is None:
+        return None, [_syntax_diag(err, source)]
+    version = data[m.end(3):m.end() - 1].decode("ascii", "replace")
+    root, diags = parse_xml(data[:m.end(3)] + b"1.0" + data[m.end() - 1:], source,
+                            max_bytes=max_bytes)
+    warn = _diag("xml-version", f"the XML declaration names version {version!r}; read as "
+                 "XML 1.0 (expected <?xml version=\"1.0\"?>)", source, 1, Severity.WARNING)
+    return root, [warn, *diags]
 
 
 def _syntax_diag(err: etree.XMLSyntaxError, source: str) -> Diagnostic:

@@ -71,7 +71,7 @@ class _Fatal(Exception):
 class _Parser:
     """Walks one lxml tree and builds the model, collecting diagnostics."""
 
-    __slots__ = ("diags", "namespaces", "seen", "source", "version")
+    __slots__ = ("diags", "fcache", "namespaces", "seen", "source", "vcache", "version")
 
     def __init__(self, source: str) -> None:
         self.source = source
@@ -79,6 +79,10 @@ class _Parser:
         self.seen: set[tuple[str, int | None, str]] = set()
         self.version = (1, 0)
         self.namespaces: dict[str, str] = {}
+        # Attribute text -> parsed value, for text that parsed cleanly.  Real files repeat
+        # "0 0 0" and "1" thousands of times; a dict hit is ten times cheaper than a parse.
+        self.fcache: dict[str, float] = {}
+        self.vcache: dict[str, tuple[float, ...]] = {}
 
     # -- reporting -------------------------------------------------------------
     def report(self, code: str, el: Any, message: str, attr: str | None = None) -> None:
@@ -106,9 +110,15 @@ class _Parser:
         s: str | None = el.get(attr)
         if s is None:
             return None
+        v = self.fcache.get(s)
+        if v is not None:
+            return v
         return self.to_float(s, el, attr, what)
 
     def to_float(self, s: str, el: Any, attr: str | None, what: str) -> float:
+        cached = self.fcache.get(s)
+        if cached is not None:
+            return cached
         try:
             if not s.isascii() or "_" in s:
                 raise ValueError
@@ -121,12 +131,17 @@ class _Parser:
                         "reads numbers separated by spaces only", attr)
         if not math.isfinite(v):
             self.report("non-finite", el, f"{s!r} is not finite (expected {what})", attr)
+        elif "\t" not in s and "\n" not in s and "\r" not in s:
+            self.fcache[s] = v  # only clean values: a cached hit reports nothing
         return v
 
     def vec(self, el: Any, attr: str, n: int, what: str) -> tuple[float, ...] | None:
         s: str | None = el.get(attr)
         if s is None:
             return None
+        cached = self.vcache.get(s)
+        if cached is not None and len(cached) == n:
+            return cached
         try:
             if not s.isascii() or "_" in s:
                 raise ValueError
@@ -141,9 +156,12 @@ class _Parser:
         if "\t" in s or "\n" in s or "\r" in s:
             self.report("tab-separator", el, f"{s!r} is separated by tabs or newlines; "
                         "urdfdom splits on spaces only and rejects it", attr)
+            return vals
         if ("n" in s or "N" in s or "e" in s or "E" in s) and not all(map(math.isfinite, vals)):
             self.report("non-finite", el, f"{s!r} holds a value that is not finite (expected "
                         f"{what})", attr)
+            return vals
+        self.vcache[s] = vals  # only clean values: a cached hit reports nothing
         return vals
 
     def extra_attrib(self, el: Any, known: frozenset[str]) -> Attrib:
@@ -179,6 +197,16 @@ class _Parser:
 
     # -- elements --------------------------------------------------------------
     def origin(self, el: Any) -> Origin:
+        # Fast path: only xyz and/or rpy, both already seen and clean.
+        a = el.attrib
+        xs = a.get("xyz")
+        rs = a.get("rpy")
+        if len(a) == (xs is not None) + (rs is not None):
+            vc = self.vcache
+            xyz_c = _ZERO3 if xs is None else vc.get(xs)
+            rpy_c = _ZERO3 if rs is None else vc.get(rs)
+            if xyz_c is not None and rpy_c is not None and len(xyz_c) == 3 and len(rpy_c) == 3:
+                return Origin(xyz=xyz_c, rpy=rpy_c, line=el.sourceline)  # type: ignore[arg-type]
         xyz = self.vec(el, "xyz", 3, "3 numbers x y z, metres")
         rpy = self.vec(el, "rpy", 3, "3 numbers roll pitch yaw, radians")
         quat = el.get("quat_xyzw")
@@ -200,7 +228,7 @@ class _Parser:
         extras: list[RawElement] = []
         for c in el:
             tag = c.tag
-            if not isinstance(tag, str):
+            if not isinstance(tag, str) or tag[0] == "{":  # comment, PI, vendor tag
                 extras.append(self.raw(c))
                 continue
             if shape is not None:
@@ -264,7 +292,7 @@ class _Parser:
                 self.report("unknown-geometry", c, f"<{_local(tag)}> is not a URDF shape "
                             "(expected box, cylinder, sphere, mesh or capsule); kept as unknown")
                 extras.append(self.raw(c))
-        if shape is None and not any(isinstance(x.tag, str) for x in extras):
+        if shape is None and all(x.tag[0] in "!{" for x in extras):
             self.report("empty-geometry", el, "<geometry> holds no shape (expected one of box, "
                         "cylinder, sphere, mesh, capsule); urdfdom drops this "
                         f"{_local(owner.tag)}")
@@ -321,7 +349,7 @@ class _Parser:
         name = el.get("name")
         extras: list[RawElement] = []
         rgba, texture = self.color_texture(el, extras) if len(el) else (None, None)
-        if name is None:
+        if name is None and top:  # a visual's unnamed material is validate_robot's to report
             self.report("material-unnamed", el,
                         "<material> has no name (expected name=\"...\"); urdfdom rejects it",
                         "name")
@@ -748,7 +776,7 @@ class _Parser:
                      line=root.sourceline)
 
     def _version(self, root: Any, version: str) -> tuple[int, int]:
-        m = _VERSION_EXACT.match(version)
+        m = _VERSION_EXACT.match(version.lstrip())  # urdfdom skips leading blanks
         if m is None:
             loose = _VERSION_LOOSE.match(version)
             if loose is None:
@@ -787,7 +815,11 @@ def _local(tag: str) -> str:
 
 
 def _check_inertia(p: _Parser, el: Any, t: list[float]) -> None:
-    scale = max(abs(x) for x in t)
+    ixx, ixy, ixz, iyy, iyz, izz = t
+    if ixy == 0.0 and ixz == 0.0 and iyz == 0.0 and ixx >= 0.0 and iyy >= 0.0 and izz >= 0.0 \
+            and ixx + iyy >= izz and ixx + izz >= iyy and iyy + izz >= ixx:
+        return  # diagonal and physical: the common case
+    scale = max(map(abs, t))
     if scale < 1e-15 or not math.isfinite(scale):
         return  # all terms are zero (or round-off noise): nothing physical to check
     # Work on the matrix scaled to unit size, with a tolerance for values written to
