@@ -72,6 +72,10 @@ CODES: dict[str, Code] = {
     for c in (
         # --- document level -------------------------------------------------
         Code("xml-syntax", _E, True, "The text is not well-formed XML.", "<robot><link></robot>"),
+        Code("xml-version", _W, False,
+             "The XML declaration names an XML version libxml2 does not know; the "
+             "document is read as XML 1.0 (tinyxml2, used by urdfdom, ignores it).",
+             '<?xml version="0.0"?>'),
         Code("xml-limit", _E, True,
              "The document exceeds a safety limit (size, depth or entity expansion).",
              "a billion-laughs entity bomb"),

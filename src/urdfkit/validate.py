@@ -65,7 +65,8 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
             add("multiple-roots", roots[1].line, _path("link", roots[1].name),
                 f"{len(roots)} links have no parent joint: {names} (expected exactly one root "
                 "link)")
-        elif not roots:
+        elif not roots and all(j.parent in link_names for j in robot.joints if j.parent):
+            # (a link hanging from a link defined elsewhere is a fragment, not a cycle)
             add("no-root", robot.links[0].line, "/robot",
                 "every link has a parent joint, so the links form a cycle (expected one root "
                 "link)")
@@ -139,7 +140,10 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
                 add("material-unnamed", mat.line, _path("link", lk.name, "/visual/material"),
                     f"a visual of link {lk.name!r} has a material without a name (expected "
                     "name=\"...\"; urdfdom drops the visual)")
-            elif mat.name not in material_names and mat.rgba is None and mat.texture is None:
+            elif mat.name not in material_names and (mat.rgba is not None
+                                                     or mat.texture is not None):
+                material_names.add(mat.name)  # urdfdom promotes an inline definition
+            elif mat.name not in material_names:
                 add("material-undefined", mat.line, _path("link", lk.name, "/visual/material"),
                     f"a visual of link {lk.name!r} uses material {mat.name!r}, which no "
                     "top-level <material> defines (expected a definition, or an inline "

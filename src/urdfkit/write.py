@@ -89,12 +89,9 @@ class _Writer:
         # An identity origin the file did not write (no line) is the default: omit it.
         if o.line is None and not o.extra_attrib and o.is_identity:
             return
-        if o.quat_xyzw is not None:
-            rot = _attr("quat_xyzw", _nums(o.quat_xyzw))
-        elif o.rpy != (0.0, 0.0, 0.0):
-            rot = _attr("rpy", _nums(o.rpy))
-        else:
-            rot = ""
+        rot = _attr("rpy", _nums(o.rpy)) if o.rpy != (0.0, 0.0, 0.0) else ""
+        if o.quat_xyzw is not None:  # both when the file gave both (rpy-and-quat)
+            rot += _attr("quat_xyzw", _nums(o.quat_xyzw))
         self.line(depth, f"<{tag}{_attr('xyz', _nums(o.xyz))}{rot}{_extra(o.extra_attrib)}/>")
 
     def geometry(self, depth: int, g: Geometry | None, extras: tuple[RawElement, ...]) -> None:

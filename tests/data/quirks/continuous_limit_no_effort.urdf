@@ -1,0 +1,11 @@
+<!-- continuous, velocity only -->
+<robot name="quirk">
+  <link name="base"/>
+  <link name="arm"/>
+  <joint name="j1" type="continuous">
+    <parent link="base"/>
+    <child link="arm"/>
+    <axis xyz="0 0 1"/>
+    <limit velocity="1"/>
+  </joint>
+</robot>

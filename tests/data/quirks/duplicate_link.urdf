@@ -1,0 +1,5 @@
+<!-- base twice -->
+<robot name="quirk">
+  <link name="base"/>
+  <link name="base"/>
+</robot>

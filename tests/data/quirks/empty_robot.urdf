@@ -1,0 +1,2 @@
+<!-- nothing inside -->
+<robot name="quirk"/>

@@ -1,0 +1,20 @@
+<!-- comments and PIs -->
+<robot name="quirk">
+  <link name="base"/>
+  <link name="arm">
+    <visual>
+      <geometry>
+        <!-- exported by a CAD tool -->
+        <?cad part="42"?>
+        <box size="0.1 0.2 0.3"/>
+        <!-- end -->
+      </geometry>
+    </visual>
+  </link>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="arm"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/>
+  </joint>
+</robot>

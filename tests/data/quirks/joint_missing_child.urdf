@@ -1,0 +1,8 @@
+<!-- child without link -->
+<robot name="quirk">
+  <link name="base"/>
+  <joint name="j1" type="fixed">
+    <parent link="base"/>
+    <child/>
+  </joint>
+</robot>

@@ -1,0 +1,4 @@
+<!-- empty name -->
+<robot name="quirk">
+  <link name=""/>
+</robot>

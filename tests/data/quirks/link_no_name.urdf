@@ -1,0 +1,4 @@
+<!-- no name -->
+<robot name="quirk">
+  <link/>
+</robot>

@@ -1,0 +1,4 @@
+<!-- unquoted attribute -->
+<robot name="quirk">
+  <link name=base/>
+</robot>

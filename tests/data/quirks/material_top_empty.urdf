@@ -1,0 +1,5 @@
+<!-- empty material -->
+<robot name="quirk">
+  <material name="nothing"/>
+  <link name="base"/>
+</robot>

@@ -1,0 +1,17 @@
+<!-- Windows backslashes -->
+<robot name="quirk">
+  <link name="base"/>
+  <link name="arm">
+    <visual>
+      <geometry>
+        <mesh filename="meshes\arm.STL"/>
+      </geometry>
+    </visual>
+  </link>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="arm"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/>
+  </joint>
+</robot>

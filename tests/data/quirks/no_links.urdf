@@ -1,0 +1,6 @@
+<!-- only a material -->
+<robot name="quirk">
+  <material name="red">
+    <color rgba="1 0 0 1"/>
+  </material>
+</robot>

@@ -1,0 +1,4 @@
+<!-- no name -->
+<robot>
+  <link name="base"/>
+</robot>

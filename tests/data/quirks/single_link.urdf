@@ -1,0 +1,4 @@
+<!-- the smallest valid robot -->
+<robot name="quirk">
+  <link name="base"/>
+</robot>

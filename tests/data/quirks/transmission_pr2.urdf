@@ -1,0 +1,16 @@
+<!-- PR2 style -->
+<robot name="quirk">
+  <link name="base"/>
+  <link name="arm"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="arm"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/>
+  </joint>
+  <transmission name="t1" type="pr2_mechanism_model/SimpleTransmission">
+    <joint name="j1"/>
+    <actuator name="m1"/>
+    <mechanicalReduction>50</mechanicalReduction>
+  </transmission>
+</robot>

@@ -1,0 +1,18 @@
+<!-- c has parents a and b -->
+<robot name="quirk">
+  <link name="a"/>
+  <link name="b"/>
+  <link name="c"/>
+  <joint name="ab" type="fixed">
+    <parent link="a"/>
+    <child link="b"/>
+  </joint>
+  <joint name="ac" type="fixed">
+    <parent link="a"/>
+    <child link="c"/>
+  </joint>
+  <joint name="bc" type="fixed">
+    <parent link="b"/>
+    <child link="c"/>
+  </joint>
+</robot>

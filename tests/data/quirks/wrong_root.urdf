@@ -1,0 +1,6 @@
+<!-- an SDFormat file -->
+<sdf version="1.7">
+  <model name="m">
+    <link name="base"/>
+  </model>
+</sdf>
