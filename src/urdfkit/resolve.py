@@ -88,21 +88,23 @@ class PackageResolver:
 
     def find(self, name: str) -> Path | None:
         """The directory of package ``name``, or None."""
-        for i, cand in enumerate(self.candidates(name)):
-            explicit = i == 0 and name in self.packages
-            if explicit and cand.is_dir():
-                return cand
-            if not cand.is_dir():
-                continue
-            declared = _package_xml_name(cand)
-            if declared == name or (declared is None and cand.name == name
-                                    and not self._is_env_root(cand)):
+        for cand in self.candidates(name):
+            if self.accepts(name, cand):
                 return cand
         return None
 
-    def _is_env_root(self, cand: Path) -> bool:
-        roots = os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if self.use_env else []
-        return any(r and Path(r) == cand for r in roots)
+    def accepts(self, name: str, cand: Path) -> bool:
+        """Whether directory ``cand`` is package ``name``.
+
+        An explicitly mapped directory always is; otherwise the directory must exist and
+        either be named so (as ament's ``share/<pkg>`` folders are) or declare that name in
+        its ``package.xml``.
+        """
+        if name in self.packages and cand == Path(self.packages[name]):
+            return cand.is_dir()
+        if not cand.is_dir():
+            return False
+        return cand.name == name or _package_xml_name(cand) == name
 
 
 def find_package(name: str, *, packages: Mapping[str, str | os.PathLike[str]] | None = None,
@@ -137,12 +139,7 @@ def resolve_uri(uri: str, *, base_dir: str | os.PathLike[str] | None = None,
             raise ResolveError(f"{uri!r}: expected package://<package>/<path>", ())
         pkg, sub = rest.split("/", 1)
         for cand in resolver.candidates(pkg):
-            if not cand.is_dir():
-                tried.append(str(cand))
-                continue
-            declared = _package_xml_name(cand)
-            if (pkg in resolver.packages and cand == Path(resolver.packages[pkg])) \
-                    or declared == pkg or (declared is None and cand.name == pkg):
+            if resolver.accepts(pkg, cand):
                 path = cand / sub
                 tried.append(str(path))
                 if not must_exist or path.exists():
