@@ -325,6 +325,12 @@ def _compile(robot: Robot, diags: list[Diagnostic]) -> KinematicTree:
     link_idx = {lk.name: i for i, lk in enumerate(links)}
     joint_idx = {j.name: i for i, j in enumerate(joints)}
     nl, nj = len(links), len(joints)
+    for kind, table, n in (("link", link_idx, nl), ("joint", joint_idx, nj)):
+        if len(table) != n:
+            names = [x.name for x in (links if kind == "link" else joints)]
+            dup = next(x for i, x in enumerate(names) if x in names[:i])
+            raise URDFError(f"{robot.source or '<robot>'}: error: two {kind}s are named "
+                            f"{dup!r} (expected unique {kind} names)")
 
     # Tree edges: per child link, the last joint by name (urdfdom's choice).
     edge_of: dict[int, int] = {}

@@ -1,0 +1,429 @@
+"""Compiled forward-kinematics programs: the batched and single-configuration engines.
+
+A :class:`Plan` is compiled once per (tree, requested links) and cached on the tree.
+It lists only the joints that the requested links depend on.
+
+Batched engine.  Poses are kept as structure-of-arrays buffers ``Y[col, row, config]``
+of shape (4, 3, n): the top three rows of a 4x4 pose, stored column by column, each
+entry a contiguous vector over a chunk of ``n`` configurations.  For a joint whose
+axis is ``a``, a constant rotation A (columns e1, e2, a; see
+:func:`urdfkit.tree.plane_basis`) turns the motion into one about or along z:
+
+    X_WC = X_WP @ X_PJ @ Rot(a, q) = (X_WP @ X_PJ @ A) @ Rz(q) @ A^T
+
+so a link is held as a buffer ``Y`` and a constant ``K`` with X_WC = Y @ K.  Each
+moving joint costs one small GEMM with a constant (``K_parent @ X_PJ @ A``, which
+also absorbs chains of fixed joints) and then a few vector operations: Rz mixes two
+columns, Tz adds a multiple of one column to another.  Large batches run in chunks
+that fit in cache.
+
+Single-configuration engine.  The local transforms of all moving joints are built at
+once (Rodrigues, vectorized across joints) and composed level by level down the tree.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .tree import KinematicTree, plane_basis
+
+F64 = NDArray[np.float64]
+
+#: Configurations per chunk in the batched engine.
+CHUNK = 2048
+
+_REV, _PRI, _PLA, _FLO = 0, 1, 2, 3
+_KIND = {1: _REV, 2: _REV, 3: _PRI, 4: _PLA, 5: _FLO}
+_EYE4 = np.eye(4)
+
+
+@dataclass(frozen=True, slots=True)
+class _Op:
+    kind: int      # _REV, _PRI, _PLA, _FLO
+    src: int       # parent buffer slot, -1 for the identity (root)
+    dst: int       # buffer slot written
+    CT: F64        # (4, 4) C^T for the GEMM, or (4, 3, 1) initial value when src == -1
+    row: int       # first row in the value table (revolute/prismatic: 1; planar: 3; floating: 7)
+    trig: int      # row in the cos/sin tables (revolute, planar), else -1
+
+
+@dataclass(frozen=True, slots=True)
+class _Out:
+    target: int    # position in the output
+    src: int       # buffer slot, -1 for a constant pose
+    KT: F64 | None  # (4, 4) K^T to apply, None when K is the identity
+    const: F64     # (4, 4) the pose when src == -1
+
+
+@dataclass(frozen=True, slots=True)
+class Plan:
+    """A compiled forward-kinematics program for a set of target links."""
+
+    targets: tuple[int, ...]
+    steps: tuple[_Op | _Out, ...]
+    n_slots: int
+    qcol: NDArray[np.int64]   # value-table rows: column of q (dof = a zero column)
+    mult: F64
+    off: F64
+    affine: bool              # some value row has mult != 1 or off != 0
+    trig_rows: NDArray[np.int64]
+    # single-configuration engine
+    s_moving: NDArray[np.int64]     # joints whose local transform depends on q
+    s_row: NDArray[np.int64]        # their first value row
+    s_kind: NDArray[np.int64]
+    s_K: F64                        # (m, 3, 3) cross-product matrices of the axes
+    s_K2: F64
+    s_axis: F64                     # (m, 3)
+    s_basis: F64                    # (m, 3, 3) planar bases
+    s_levels: tuple[tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]], ...]
+    s_joints: NDArray[np.int64]     # joints in the composition (tree edges to needed links)
+    s_out: NDArray[np.int64]        # link index of each target
+
+
+def get_plan(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
+    """The cached plan computing the poses of link indices ``targets``."""
+    key = ("plan", targets)
+    plan = tree._cache.get(key)
+    if plan is None:
+        plan = _compile(tree, targets)
+        tree._cache[key] = plan
+    assert isinstance(plan, Plan)
+    return plan
+
+
+def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
+    needed = np.zeros(tree.n_links, dtype=bool)
+    for t in targets:
+        cur = t
+        while cur >= 0 and not needed[cur]:
+            needed[cur] = True
+            cur = int(tree.parent[cur])
+    want: dict[int, list[int]] = {}
+    for pos, t in enumerate(targets):
+        want.setdefault(t, []).append(pos)
+
+    # Value table rows, one per scalar coordinate a moving joint uses.
+    qcol: list[int] = []
+    mult: list[float] = []
+    off: list[float] = []
+    trig: list[int] = []
+
+    def value_row(j: int, k: int = 0, sign: float = 1.0) -> int:
+        src = int(tree.mimic_src[j])
+        if tree.q_index[j] >= 0:
+            qcol.append(int(tree.q_index[j]) + k)
+            mult.append(sign)
+            off.append(0.0)
+        else:
+            qcol.append(int(tree.q_index[src]) if src >= 0 else tree.dof)
+            mult.append(sign * float(tree.mimic_mult[j]))
+            off.append(sign * float(tree.mimic_off[j]))
+        return len(qcol) - 1
+
+    # Walk the needed links parents-first: each link is (node, K) with X_WL = Y[node] @ K.
+    rep: dict[int, tuple[int, F64]] = {int(tree.topo_order[0]): (-1, _EYE4)}
+    raw: list[tuple[str, tuple[object, ...]]] = []   # ops before slot allocation
+    n_nodes = 0
+    for link in tree.topo_order:
+        link = int(link)
+        if not needed[link]:
+            continue
+        j = int(tree.parent_joint_index[link])
+        if j >= 0:
+            node_p, K_p = rep[int(tree.parent[link])]
+            code = int(tree.jtype[j])
+            a = tree.axis[j]
+            moving = code == 5 or (code != 0 and bool(a.any()))
+            if not moving:
+                rep[link] = (node_p, K_p @ tree.X_PJ[j])
+            else:
+                kind = _KIND[code]
+                sign = 1.0
+                if kind == _FLO:
+                    A = _EYE4
+                else:
+                    n = np.array(a)
+                    if kind != _PLA and n[int(np.argmax(np.abs(n)))] < 0:
+                        n, sign = -n, -1.0     # Rot(-n, q) = Rot(n, -q)
+                    A = np.eye(4)
+                    A[:3, :3] = plane_basis(n)
+                C = K_p @ tree.X_PJ[j] @ A
+                if kind in (_REV, _PRI):
+                    row = value_row(j, 0, sign)
+                    t_row = len(trig) if kind == _REV else -1
+                    if kind == _REV:
+                        trig.append(row)
+                else:
+                    row = value_row(j, 0)
+                    for k in range(1, 7 if kind == _FLO else 3):
+                        value_row(j, k)
+                    t_row = -1
+                    if kind == _PLA:
+                        t_row = len(trig)
+                        trig.append(row + 2)
+                raw.append(("op", (kind, node_p, n_nodes, C, row, t_row)))
+                rep[link] = (n_nodes, A.T.copy())
+                n_nodes += 1
+        for pos in want.get(link, ()):
+            node, K = rep[link]
+            raw.append(("out", (pos, node, K)))
+
+    # Buffer slots: a node's slot is reused once its last reader has run.
+    last: dict[int, int] = {}
+    for i, (what, args) in enumerate(raw):
+        src = args[1]
+        assert isinstance(src, int)
+        if src >= 0:
+            last[src] = i
+    slot_of: dict[int, int] = {}
+    free: list[int] = []
+    n_slots = 0
+    steps: list[_Op | _Out] = []
+    for i, (what, args) in enumerate(raw):
+        if what == "op":
+            kind, node_p, node, C, row, t_row = args
+            assert isinstance(node_p, int) and isinstance(node, int)
+            assert isinstance(C, np.ndarray)
+            if free:
+                s = free.pop()
+            else:
+                s = n_slots
+                n_slots += 1
+            slot_of[node] = s
+            if node_p < 0:
+                CT = np.ascontiguousarray(C[:3, :].T[:, :, None])
+            else:
+                CT = np.ascontiguousarray(C.T)
+            steps.append(_Op(int(kind), slot_of.get(node_p, -1), s, CT, int(row),  # type: ignore[call-overload]
+                             int(t_row)))  # type: ignore[call-overload]
+            if node not in last:  # computed but never read (cannot happen for targets)
+                free.append(s)
+        else:
+            pos, node, K = args
+            assert isinstance(node, int) and isinstance(K, np.ndarray)
+            ident = bool(np.array_equal(K, _EYE4))
+            steps.append(_Out(int(pos), slot_of.get(node, -1) if node >= 0 else -1,  # type: ignore[call-overload]
+                              None if ident else np.ascontiguousarray(K.T), K.copy()))
+        if what == "op" or what == "out":
+            src = args[1]
+            if isinstance(src, int) and src >= 0 and last.get(src) == i:
+                free.append(slot_of[src])
+
+    s = _single_tables(tree, needed, value_row)
+    return Plan(
+        targets=targets,
+        steps=tuple(steps),
+        n_slots=n_slots,
+        qcol=np.array(qcol, dtype=np.int64),
+        mult=np.array(mult),
+        off=np.array(off),
+        affine=any(m != 1.0 for m in mult) or any(o != 0.0 for o in off),
+        trig_rows=np.array(trig, dtype=np.int64),
+        s_out=np.array(targets, dtype=np.int64),
+        **s,
+    )
+
+
+def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], value_row: object
+                   ) -> dict[str, object]:
+    """Tables of the single-configuration engine (value rows appended to the plan's)."""
+    assert callable(value_row)
+    joints = [int(tree.parent_joint_index[i]) for i in tree.topo_order
+              if needed[i] and tree.parent_joint_index[i] >= 0]
+    moving: list[int] = []
+    rows: list[int] = []
+    kinds: list[int] = []
+    for j in joints:
+        code = int(tree.jtype[j])
+        if code == 5 or (code != 0 and bool(tree.axis[j].any())):
+            moving.append(j)
+            kinds.append(_KIND[code])
+            nq = 7 if code == 5 else 3 if code == 4 else 1
+            r = value_row(j, 0)
+            for k in range(1, nq):
+                value_row(j, k)
+            rows.append(r)
+    axes = tree.axis[moving] if moving else np.zeros((0, 3))
+    K = np.zeros((len(moving), 3, 3))
+    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -axes[:, 2], axes[:, 1], -axes[:, 0]
+    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = axes[:, 2], -axes[:, 1], axes[:, 0]
+    basis = np.array([plane_basis(a) if k == _PLA else np.eye(3)
+                      for a, k in zip(axes, kinds)]).reshape(-1, 3, 3)
+    # Levels: joints grouped by depth; each level is (joints, parent links, child links).
+    depth = np.zeros(tree.n_links, dtype=np.int64)
+    by_depth: dict[int, list[int]] = {}
+    for j in joints:
+        c = int(tree.joint_child[j])
+        depth[c] = depth[int(tree.joint_parent[j])] + 1
+        by_depth.setdefault(int(depth[c]), []).append(j)
+    levels = tuple((np.array(js, dtype=np.int64), tree.joint_parent[js].copy(),
+                    tree.joint_child[js].copy()) for _, js in sorted(by_depth.items()))
+    return {
+        "s_moving": np.array(moving, dtype=np.int64),
+        "s_row": np.array(rows, dtype=np.int64),
+        "s_kind": np.array(kinds, dtype=np.int64),
+        "s_K": K,
+        "s_K2": K @ K,
+        "s_axis": axes,
+        "s_basis": basis,
+        "s_levels": levels,
+        "s_joints": np.array(joints, dtype=np.int64),
+    }
+
+
+def _values(plan: Plan, qT: F64) -> F64:
+    """The value table (rows, n) from the transposed configurations (dof + 1, n)."""
+    V = qT[plan.qcol]
+    if plan.affine:
+        V *= plan.mult[:, None]
+        V += plan.off[:, None]
+    return V
+
+
+def _quat_rows(V: F64, row: int) -> tuple[F64, ...]:
+    """Rotation-matrix entries (row-major, each (n,)) of the unit quaternions at rows 3..6."""
+    x, y, z, w = V[row + 3], V[row + 4], V[row + 5], V[row + 6]
+    n2 = x * x + y * y + z * z + w * w
+    zero = n2 == 0.0
+    s = 2.0 / np.where(zero, 1.0, n2)
+    w = np.where(zero, 1.0, w)
+    xs, ys, zs = x * s, y * s, z * s
+    return (1 - (y * ys + z * zs), x * ys - z * w * s, x * zs + y * w * s,
+            x * ys + z * w * s, 1 - (x * xs + z * zs), y * zs - x * w * s,
+            x * zs - y * w * s, y * zs + x * w * s, 1 - (x * xs + y * ys))
+
+
+def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
+    """Fill ``out`` (N, n_targets, 4, 4) with the poses for configurations ``q`` (N, dof)."""
+    N = q.shape[0]
+    out[..., 3, :3] = 0.0
+    out[..., 3, 3] = 1.0
+    n0 = min(chunk, N)
+    if n0 == 0:
+        return
+    bufs = np.empty((max(plan.n_slots, 1), 4, 3, n0))
+    tmp = np.empty((4, 3, n0))
+    t1 = np.empty((3, n0))
+    t2 = np.empty((3, n0))
+    dof = q.shape[1]
+    qT = np.zeros((dof + 1, n0))
+    matmul, multiply, copyto = np.matmul, np.multiply, np.copyto
+    for start in range(0, N, chunk):
+        stop = min(start + chunk, N)
+        n = stop - start
+        if n != n0:  # the last, shorter chunk
+            bufs, tmp, t1, t2 = bufs[..., :n], tmp[..., :n], t1[:, :n], t2[:, :n]
+            qT = qT[:, :n]
+            n0 = n
+        qT[:dof] = q[start:stop].T
+        V = _values(plan, qT)
+        if len(plan.trig_rows):
+            ang = V[plan.trig_rows]
+            COS, SIN = np.cos(ang), np.sin(ang)
+        oc = out[start:stop]
+        for st in plan.steps:
+            if isinstance(st, _Op):
+                Y = bufs[st.dst]
+                if st.src < 0:
+                    copyto(Y, st.CT)
+                else:
+                    matmul(st.CT, bufs[st.src].reshape(4, -1), out=Y.reshape(4, -1))
+                kind = st.kind
+                if kind == _REV:
+                    c, s = COS[st.trig], SIN[st.trig]
+                    Y0, Y1 = Y[0], Y[1]
+                    multiply(Y1, s, out=t1)
+                    multiply(Y0, s, out=t2)
+                    Y0 *= c
+                    Y0 += t1
+                    Y1 *= c
+                    Y1 -= t2
+                elif kind == _PRI:
+                    multiply(Y[2], V[st.row], out=t1)
+                    Y[3] += t1
+                elif kind == _PLA:
+                    multiply(Y[0], V[st.row], out=t1)
+                    Y[3] += t1
+                    multiply(Y[1], V[st.row + 1], out=t1)
+                    Y[3] += t1
+                    c, s = COS[st.trig], SIN[st.trig]
+                    Y0, Y1 = Y[0], Y[1]
+                    multiply(Y1, s, out=t1)
+                    multiply(Y0, s, out=t2)
+                    Y0 *= c
+                    Y0 += t1
+                    Y1 *= c
+                    Y1 -= t2
+                else:
+                    r = st.row
+                    for k in range(3):
+                        multiply(Y[k], V[r + k], out=t1)
+                        Y[3] += t1
+                    R = _quat_rows(V, r)
+                    for col in range(3):
+                        T = tmp[col]
+                        multiply(Y[0], R[col], out=T)
+                        for k in (1, 2):
+                            multiply(Y[k], R[3 * k + col], out=t1)
+                            T += t1
+                    Y[:3] = tmp[:3]
+            else:
+                dst = oc[:, st.target, :3, :]
+                if st.src < 0:
+                    dst[...] = st.const[:3, :]
+                elif st.KT is None:
+                    copyto(dst, bufs[st.src].transpose(2, 1, 0))
+                else:
+                    matmul(st.KT, bufs[st.src].reshape(4, -1), out=tmp.reshape(4, -1))
+                    copyto(dst, tmp.transpose(2, 1, 0))
+
+
+def run_single(tree: KinematicTree, plan: Plan, q: F64) -> F64:
+    """Poses (n_targets, 4, 4) of the plan's targets for one configuration ``q`` (dof,)."""
+    qe = np.empty(tree.dof + 1)
+    qe[:-1] = q
+    qe[-1] = 0.0
+    V = qe[plan.qcol]
+    if plan.affine:
+        V = V * plan.mult + plan.off
+    L = np.array(tree.X_PJ)  # local transforms X_PJ @ M(q); fixed joints keep X_PJ
+    m = plan.s_moving
+    if len(m):
+        kinds = plan.s_kind
+        rows = plan.s_row
+        M = np.zeros((len(m), 4, 4))
+        M[:, 3, 3] = 1.0
+        rev = kinds == _REV
+        if rev.any():
+            t = V[rows[rev]][:, None, None]
+            M[rev, :3, :3] = (np.eye(3) + np.sin(t) * plan.s_K[rev]
+                              + (1.0 - np.cos(t)) * plan.s_K2[rev])
+        pri = kinds == _PRI
+        if pri.any():
+            M[pri, :3, :3] = np.eye(3)
+            M[pri, :3, 3] = V[rows[pri]][:, None] * plan.s_axis[pri]
+        for i in np.flatnonzero(kinds >= _PLA):
+            r = int(rows[i])
+            if kinds[i] == _PLA:
+                B = plan.s_basis[i]
+                th = V[r + 2]
+                c, s = np.cos(th), np.sin(th)
+                Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+                M[i, :3, :3] = B @ Rz @ B.T
+                M[i, :3, 3] = B[:, 0] * V[r] + B[:, 1] * V[r + 1]
+            else:
+                M[i, :3, :3] = np.array(_quat_rows(V[:, None], r))[:, 0].reshape(3, 3)
+                M[i, :3, 3] = V[r:r + 3]
+        L[m] = np.matmul(tree.X_PJ[m], M)
+    X = np.empty((tree.n_links, 4, 4))
+    X[int(tree.topo_order[0])] = _EYE4
+    matmul = np.matmul
+    for js, ps, cs in plan.s_levels:
+        if len(js) == 1:
+            matmul(X[ps[0]], L[js[0]], out=X[cs[0]])
+        else:
+            X[cs] = matmul(X[ps], L[js])
+    return X[plan.s_out]

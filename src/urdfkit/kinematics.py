@@ -1,0 +1,434 @@
+"""Forward kinematics and geometric Jacobians on a :class:`~urdfkit.tree.KinematicTree`.
+
+Arrays in, arrays out (float64).  A configuration ``q`` is an array of shape
+``(dof,)`` or ``(..., dof)`` in the tree's ``joint_order``, a ``{joint_name: value}``
+mapping (missing joints take their neutral value), or None for the neutral
+configuration.  Batch dimensions are kept exactly:
+
+* ``fk(tree, q)`` gives ``(..., n_links, 4, 4)``, links in ``tree.link_names`` order;
+* ``fk(tree, q, link="tool")`` gives ``(..., 4, 4)``;
+* ``jacobian(tree, q, "tool")`` gives ``(..., 6, nv)``, rows (v; omega).
+
+Poses are of each link frame in the root link frame (or in ``base``).  Large batches
+are processed in cache-sized chunks and only the requested links and their
+ancestors are computed, so the end-effector poses of 10^6 configurations take
+128 MB.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Literal, Union
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ._fk_plan import get_plan, run_batch, run_single
+from ._so3 import inverse_transform
+from .errors import UnknownNameError, URDFError
+from .model import Collision, JointType, Robot, Visual
+from .tree import KinematicTree
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+
+__all__ = [
+    "GeometryPose",
+    "as_configuration",
+    "clamp",
+    "fk",
+    "fk_all",
+    "fk_link",
+    "geometry_poses",
+    "jacobian",
+    "neutral",
+    "random_configuration",
+    "relative",
+    "within_limits",
+]
+
+F64 = NDArray[np.float64]
+QLike = Union[ArrayLike, Mapping[str, Any], None]
+TreeLike = Union[KinematicTree, Robot]
+
+
+def _tree(obj: TreeLike) -> KinematicTree:
+    if isinstance(obj, KinematicTree):
+        return obj
+    if isinstance(obj, Robot):
+        tree: KinematicTree = obj.tree()
+        return tree
+    raise TypeError(f"expected a KinematicTree or Robot, got {type(obj).__name__}")
+
+
+# -- configurations ------------------------------------------------------------------
+
+def neutral(tree: TreeLike) -> F64:
+    """The neutral configuration (dof,): zeros, and the identity quaternion (0, 0, 0, 1)
+    for floating joints."""
+    t = _tree(tree)
+    key = "neutral"
+    q = t._cache.get(key)
+    if q is None:
+        q = np.zeros(t.dof)
+        for j, jt in enumerate(t.joint_types):
+            if jt is JointType.FLOATING and t.q_index[j] >= 0:
+                q[int(t.q_index[j]) + 6] = 1.0
+        q.flags.writeable = False
+        t._cache[key] = q
+    return np.array(q)
+
+
+def _names_hint(names: Sequence[str], limit: int = 12) -> str:
+    if not names:
+        return "(no actuated joints)"
+    shown = list(names[:limit])
+    more = f", ... ({len(names) - limit} more)" if len(names) > limit else ""
+    return ", ".join(shown) + more
+
+
+def as_configuration(tree: TreeLike, q: QLike = None) -> F64:
+    """Check ``q`` and return it as a float64 array of shape (..., dof).
+
+    Args:
+        tree: The kinematic tree (or a robot).
+        q: None (neutral), an array (dof,) or (..., dof), or a mapping from actuated
+            joint names to values (scalars, batches (...), or for planar and floating
+            joints arrays (..., 3) and (..., 7)); missing joints take neutral values.
+
+    Raises:
+        URDFError: Wrong shape, a non-numeric value, or a mapping naming a joint that
+            takes no value (fixed, mimic) or does not exist.
+    """
+    t = _tree(tree)
+    if q is None:
+        return neutral(t)
+    if isinstance(q, Mapping):
+        return _from_mapping(t, q)
+    try:
+        a = np.asarray(q)
+        if a.dtype.kind not in "biuf":
+            raise TypeError(f"dtype {a.dtype}")
+        arr = a.astype(np.float64, copy=False)
+    except (TypeError, ValueError) as err:
+        raise URDFError(f"q is not an array of numbers ({err}); expected (..., {t.dof}): "
+                        f"{_names_hint(t.joint_order)}") from None
+    if arr.ndim == 0 or arr.shape[-1] != t.dof:
+        raise URDFError(f"q has shape {arr.shape}, expected (..., {t.dof}): "
+                        f"{_names_hint(t.joint_order)}")
+    return arr
+
+
+def _from_mapping(t: KinematicTree, q: Mapping[str, Any]) -> F64:
+    parts: list[tuple[slice, F64, int]] = []
+    batch: tuple[int, ...] = ()
+    for name, value in q.items():
+        if not isinstance(name, str) or name not in t._joint_idx:
+            raise UnknownNameError("joint", str(name), t.joint_order)
+        j = t._joint_idx[name]
+        if t.q_index[j] < 0:
+            if t.joint_types[j] is JointType.FIXED:
+                raise URDFError(f"joint {name!r} is fixed and takes no value; q holds: "
+                                f"{_names_hint(t.joint_order)}")
+            src = int(t.mimic_src[j])
+            follows = t.joint_names[src] if src >= 0 else "a fixed joint"
+            raise URDFError(f"joint {name!r} is a mimic joint (it follows {follows!r}); "
+                            "give the value of the joint it follows instead")
+        nq = t.joint_types[j].nq
+        try:
+            v = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise URDFError(f"value of joint {name!r} is not a number: {value!r}") from None
+        if nq > 1 and (v.ndim == 0 or v.shape[-1] != nq):
+            raise URDFError(f"value of {t.joint_types[j]} joint {name!r} has shape {v.shape}, "
+                            f"expected (..., {nq})")
+        vb = v.shape[:-1] if nq > 1 else v.shape
+        try:
+            batch = np.broadcast_shapes(batch, vb)
+        except ValueError:
+            raise URDFError(f"value of joint {name!r} has batch shape {vb}, which does not "
+                            f"broadcast with {batch}") from None
+        start = int(t.q_index[j])
+        parts.append((slice(start, start + nq), v, nq))
+    out = np.broadcast_to(neutral(t), batch + (t.dof,)).copy()
+    for sl, v, nq in parts:
+        out[..., sl] = v if nq > 1 else v[..., None]
+    return out
+
+
+def random_configuration(tree: TreeLike, n: int | tuple[int, ...] | None = None,
+                         rng: np.random.Generator | int | None = None) -> F64:
+    """Random configurations inside the joint limits, uniformly.
+
+    Unlimited angles (continuous joints, revolute joints without ``<limit>``, planar
+    angles) are drawn in [-pi, pi]; unlimited translations (planar x, y, floating
+    x, y, z, prismatic without ``<limit>``) in [-1, 1] m; floating rotations as uniform
+    random unit quaternions.
+
+    Args:
+        tree: The kinematic tree (or a robot).
+        n: Batch shape; None for a single configuration (dof,).
+        rng: A numpy Generator or a seed.
+
+    Returns:
+        An array (dof,) or (n, dof) / (*n, dof).
+    """
+    t = _tree(tree)
+    g = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+    batch = () if n is None else (n,) if isinstance(n, int) else tuple(n)
+    lo, hi = _sampling_bounds(t)
+    q = g.uniform(lo, hi, size=batch + (t.dof,))
+    for j, jt in enumerate(t.joint_types):
+        if jt is JointType.FLOATING and t.q_index[j] >= 0:
+            s = int(t.q_index[j]) + 3
+            u = g.standard_normal(batch + (4,))
+            u /= np.linalg.norm(u, axis=-1, keepdims=True)
+            q[..., s:s + 4] = u
+    return q
+
+
+def _sampling_bounds(t: KinematicTree) -> tuple[F64, F64]:
+    lo = np.array(t.lower)
+    hi = np.array(t.upper)
+    angular = np.zeros(t.dof, dtype=bool)
+    for j, jt in enumerate(t.joint_types):
+        s = int(t.q_index[j])
+        if s < 0:
+            continue
+        if jt in (JointType.REVOLUTE, JointType.CONTINUOUS):
+            angular[s] = True
+        elif jt is JointType.PLANAR:
+            angular[s + 2] = True
+    bound = np.where(angular, np.pi, 1.0)
+    lo = np.where(np.isfinite(lo), lo, -bound)
+    hi = np.where(np.isfinite(hi), hi, bound)
+    return lo, hi
+
+
+def within_limits(tree: TreeLike, q: QLike, tol: float = 0.0) -> NDArray[np.bool_]:
+    """Whether each configuration respects every position limit (within ``tol``).
+
+    Floating-joint quaternions are not checked.  Returns a bool array of the batch
+    shape (a 0-d array for a single configuration).
+    """
+    t = _tree(tree)
+    a = as_configuration(t, q)
+    ok = (a >= t.lower - tol) & (a <= t.upper + tol)
+    result: NDArray[np.bool_] = np.all(ok, axis=-1)
+    return result
+
+
+def clamp(tree: TreeLike, q: QLike) -> F64:
+    """``q`` clipped to the position limits, with floating quaternions normalized."""
+    t = _tree(tree)
+    a = np.clip(as_configuration(t, q), t.lower, t.upper)
+    for j, jt in enumerate(t.joint_types):
+        if jt is JointType.FLOATING and t.q_index[j] >= 0:
+            s = int(t.q_index[j]) + 3
+            n = np.linalg.norm(a[..., s:s + 4], axis=-1, keepdims=True)
+            a[..., s:s + 4] = np.where(n > 0, a[..., s:s + 4] / np.where(n > 0, n, 1.0),
+                                       [0.0, 0.0, 0.0, 1.0])
+    return a
+
+
+# -- forward kinematics -------------------------------------------------------------
+
+def _poses(t: KinematicTree, q: F64, targets: tuple[int, ...]) -> F64:
+    """Poses (..., len(targets), 4, 4) in the root frame."""
+    plan = get_plan(t, targets)
+    if q.ndim == 1:
+        return run_single(t, plan, q)
+    batch = q.shape[:-1]
+    flat = np.ascontiguousarray(q.reshape(int(np.prod(batch)), t.dof))
+    out = np.empty((flat.shape[0], len(targets), 4, 4))
+    run_batch(plan, flat, out)
+    return out.reshape(batch + (len(targets), 4, 4))
+
+
+def _rebase(t: KinematicTree, q: F64, X: F64, base: str | None) -> F64:
+    if base is None or base == t.root:
+        return X
+    X_WB = _poses(t, q, (t.link_index(base),))[..., 0, :, :]
+    inv = inverse_transform(X_WB)
+    if X.ndim == inv.ndim + 1:  # all-links output
+        inv = inv[..., None, :, :]
+    rebased: F64 = np.matmul(inv, X)
+    return rebased
+
+
+def fk(tree: TreeLike, q: QLike = None, link: str | None = None, *,
+       base: str | None = None) -> F64:
+    """Forward kinematics: link poses as 4x4 homogeneous matrices (m).
+
+    Args:
+        tree: The kinematic tree (or a robot).
+        q: Configuration(s), see :func:`as_configuration`.
+        link: One link's name, or None for every link.
+        base: Express poses in this link's frame instead of the root's.
+
+    Returns:
+        ``(..., n_links, 4, 4)`` in ``tree.link_names`` order, or ``(..., 4, 4)`` for
+        one link.
+    """
+    t = _tree(tree)
+    a = as_configuration(t, q)
+    if link is None:
+        return _rebase(t, a, _poses(t, a, tuple(range(t.n_links))), base)
+    X = _poses(t, a, (t.link_index(link),))[..., 0, :, :]
+    return _rebase(t, a, X, base)
+
+
+def fk_link(tree: TreeLike, q: QLike, link: str, *, base: str | None = None) -> F64:
+    """Pose (..., 4, 4) of one link; see :func:`fk`."""
+    return fk(tree, q, link, base=base)
+
+
+def fk_all(tree: TreeLike, q: QLike = None, *, base: str | None = None) -> F64:
+    """Poses (..., n_links, 4, 4) of every link in ``tree.link_names`` order."""
+    return fk(tree, q, None, base=base)
+
+
+def fk_links(tree: TreeLike, q: QLike, links: Iterable[str], *,
+             base: str | None = None) -> F64:
+    """Poses (..., len(links), 4, 4) of the named links, in the given order."""
+    t = _tree(tree)
+    a = as_configuration(t, q)
+    targets = tuple(t.link_index(n) for n in links)
+    return _rebase(t, a, _poses(t, a, targets), base)
+
+
+def relative(tree: TreeLike, q: QLike, frm: str, to: str) -> F64:
+    """Pose (..., 4, 4) of link ``to`` in the frame of link ``frm``."""
+    t = _tree(tree)
+    a = as_configuration(t, q)
+    X = _poses(t, a, (t.link_index(frm), t.link_index(to)))
+    rel: F64 = np.matmul(inverse_transform(X[..., 0, :, :]), X[..., 1, :, :])
+    return rel
+
+
+@dataclass(frozen=True, slots=True)
+class GeometryPose:
+    """The pose of one visual or collision element.
+
+    Attributes:
+        link: The link's name.
+        kind: ``"visual"`` or ``"collision"``.
+        index: Position in ``link.visuals`` or ``link.collisions``.
+        element: The :class:`~urdfkit.Visual` or :class:`~urdfkit.Collision`.
+        pose: ``(..., 4, 4)`` link pose times the element's origin, in the root frame.
+    """
+
+    link: str
+    kind: Literal["visual", "collision"]
+    index: int
+    element: Visual | Collision
+    pose: F64
+
+
+def geometry_poses(tree: TreeLike, q: QLike = None, *,
+                   kind: Literal["visual", "collision", "all"] = "all") -> list[GeometryPose]:
+    """Poses of every visual and/or collision element, in document order.
+
+    Each pose is the link pose times the element's ``<origin>``; mesh ``scale`` is not
+    included.
+    """
+    t = _tree(tree)
+    X = fk(t, q)
+    out: list[GeometryPose] = []
+    for i, lk in enumerate(t.robot.links):
+        groups: list[tuple[Literal["visual", "collision"], tuple[Visual | Collision, ...]]] = []
+        if kind in ("visual", "all"):
+            groups.append(("visual", lk.visuals))
+        if kind in ("collision", "all"):
+            groups.append(("collision", lk.collisions))
+        for k, elements in groups:
+            for n, e in enumerate(elements):
+                pose = X[..., i, :, :] @ e.origin.matrix()
+                out.append(GeometryPose(lk.name, k, n, e, pose))
+    return out
+
+
+# -- Jacobians ----------------------------------------------------------------------
+
+def jacobian(tree: TreeLike, q: QLike, link: str, *,
+             frame: Literal["world", "local"] = "world") -> F64:
+    """Geometric Jacobian (..., 6, nv) of a link's origin: rows (v; omega).
+
+    ``J @ qdot`` is the spatial velocity of the link: the linear velocity of its
+    origin and its angular velocity.  ``frame="world"`` expresses both in the root
+    frame; ``frame="local"`` in the link's own frame.
+
+    Columns follow ``joint_order``: one per revolute, continuous or prismatic joint;
+    three per planar joint (the rates of x, y and the angle); six per floating joint:
+    the rates of x, y, z and then the angular velocity of the floating frame relative
+    to its parent, expressed in the parent (joint origin) frame, so the quaternion
+    rate is qdot_xyzw = 0.5 * (omega, 0) * q_xyzw (quaternion product).  A mimic
+    joint's motion is credited to the joint it follows, times its multiplier.
+    """
+    t = _tree(tree)
+    a = as_configuration(t, q)
+    tip = t.link_index(link)
+    path = t.joint_path(tip)
+    targets = tuple(int(t.joint_child[j]) for j in path) + (tip,)
+    X = _poses(t, a, targets)
+    batch = a.shape[:-1]
+    J = np.zeros(batch + (6, t.nv))
+    p_tip = X[..., -1, :3, 3]
+    for k, j in enumerate(path):
+        code = int(t.jtype[j])
+        if code == 0:
+            continue
+        if t.q_index[j] >= 0:
+            col, scale = int(t.v_index[j]), 1.0
+        else:
+            src = int(t.mimic_src[j])
+            if src < 0:
+                continue
+            col, scale = int(t.v_index[src]), float(t.mimic_mult[j])
+        X_WJ = X[..., k, :, :]
+        R = X_WJ[..., :3, :3]
+        p = X_WJ[..., :3, 3]
+        if code in (1, 2, 3):
+            w = R @ t.axis[j]            # the axis is invariant under its own motion
+            if code == 3:
+                J[..., :3, col] += scale * w
+            else:
+                J[..., :3, col] += scale * np.cross(w, p_tip - p)
+                J[..., 3:, col] += scale * w
+            continue
+        qs = a[..., int(t.q_index[j]):int(t.q_index[j]) + t.joint_types[j].nq]
+        if code == 4:  # planar: R_WF = R_WJ @ Rot(n, -theta)
+            from .tree import plane_basis
+
+            B = plane_basis(t.axis[j]) if t.axis[j].any() else np.eye(3)
+            th = qs[..., 2]
+            c, s = np.cos(th)[..., None], np.sin(th)[..., None]
+            # In the joint frame, e1 and e2 rotated back by -theta about n.
+            e1 = c * B[:, 0] - s * B[:, 1]
+            e2 = s * B[:, 0] + c * B[:, 1]
+            J[..., :3, col] = np.einsum("...ij,...j->...i", R, e1)
+            J[..., :3, col + 1] = np.einsum("...ij,...j->...i", R, e2)
+            if t.axis[j].any():
+                w = R @ t.axis[j]
+                J[..., :3, col + 2] = np.cross(w, p_tip - p)
+                J[..., 3:, col + 2] = w
+            else:
+                J[..., :3, col:col + 2] = 0.0
+        else:  # floating: R_WF = R_WJ @ R(quat)^T
+            from ._so3 import quat_to_matrix
+
+            R_WF = R @ np.swapaxes(quat_to_matrix(qs[..., 3:7]), -1, -2)
+            J[..., :3, col:col + 3] = R_WF
+            J[..., 3:, col + 3:col + 6] = R_WF
+            r = p_tip - p
+            # linear part of rotation columns: omega_k x r for omega_k = R_WF e_k
+            J[..., :3, col + 3:col + 6] = np.cross(
+                np.swapaxes(R_WF, -1, -2), r[..., None, :]).swapaxes(-1, -2)
+    if frame == "local":
+        Rt = np.swapaxes(X[..., -1, :3, :3], -1, -2)
+        J[..., :3, :] = Rt @ J[..., :3, :]
+        J[..., 3:, :] = Rt @ J[..., 3:, :]
+    elif frame != "world":
+        raise URDFError(f"frame must be 'world' or 'local', got {frame!r}")
+    return J
