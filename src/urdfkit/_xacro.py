@@ -222,7 +222,7 @@ def _xacro_state(xacro: Any, subst: Any, resolver: PackageResolver) -> Iterator[
 def _yaml_constructors() -> tuple[bool, dict[Any, Any]] | None:
     # xacro's load_yaml registers !degrees, !radians, ... on yaml.SafeLoader for everyone.
     try:
-        import yaml
+        yaml = importlib.import_module("yaml")
     except ImportError:
         return None
     own = "yaml_constructors" in yaml.SafeLoader.__dict__
@@ -232,7 +232,7 @@ def _yaml_constructors() -> tuple[bool, dict[Any, Any]] | None:
 def _restore_yaml_constructors(saved: tuple[bool, dict[Any, Any]] | None) -> None:
     if saved is None:
         return
-    import yaml
+    yaml = importlib.import_module("yaml")
 
     own, table = saved
     if own:
@@ -296,6 +296,10 @@ def _message(exc: BaseException) -> str:
     inner = getattr(exc, "exc", None)
     if isinstance(inner, _PackageNotFound):
         return str(inner)
+    if type(inner).__name__ == "ArgException" and inner is not None and inner.args:
+        name = inner.args[0]
+        return (f"undefined xacro argument {name!r} (give it as {name}:=VALUE, or declare "
+                f'<xacro:arg name="{name}" default="..."/>)')
     if isinstance(inner, OSError) and inner.filename:
         return f"cannot include {inner.filename!r}: {inner.strerror or inner}"
     text = str(exc).strip() or type(exc).__name__
@@ -340,20 +344,21 @@ def _find_line(exc: BaseException, files: list[str]) -> tuple[str, int | None]:
     """The first of ``files`` holding a needle of ``exc``, and the needle's first line."""
     needles = _needles(exc)
     for f in files:
-        try:
-            lines = Path(f).read_text(encoding="utf-8", errors="replace").splitlines()
-        except OSError:
-            continue
-        for needle in needles:
-            for i, line in enumerate(lines, 1):
-                if needle in line:
-                    return f, i
+        line = _line_of(f, needles) if needles else None
+        if line is not None:
+            return f, line
     return files[0], None
 
 
 def _show(file: str, top: str, shown: str) -> str:
-    """A file name as the user gave it (the top file) or as xacro opened it."""
-    return shown if file == top else file
+    """A file name as the user gave it: relative to the top file's name where possible."""
+    if file == top:
+        return shown
+    try:
+        rel = Path(file).relative_to(Path(top).parent)
+    except ValueError:
+        return file
+    return str(Path(shown).parent / rel)
 
 
 def _clean_lines(printed: str) -> list[str]:
@@ -365,32 +370,54 @@ def _clean_lines(printed: str) -> list[str]:
     return out
 
 
+def _warning_needles(text: str) -> list[str]:
+    m = re.search(r"redefining global symbol: (\w+)", text)
+    if m:
+        return [f'name="{m.group(1)}"', f"name='{m.group(1)}'"]
+    m = re.search(r"unknown attribute\(s\): ([\w:.-]+)", text)
+    if m:
+        return [f" {m.group(1)}="]
+    return [text] if len(text) >= 4 else []
+
+
+def _line_of(file: str, needles: list[str]) -> int | None:
+    try:
+        lines = Path(file).read_text(encoding="utf-8", errors="replace").splitlines()
+    except OSError:
+        return None
+    for needle in needles:
+        for i, line in enumerate(lines, 1):
+            if needle in line:
+                return i
+    return None
+
+
 def _printed_diagnostics(printed: str, top: str, shown: str) -> list[Diagnostic]:
     """Group what xacro printed into one ``xacro-warning`` per message.
 
     xacro prints a message line, then where it was (``when processing file: F``,
-    ``included from: G``, ``when instantiating macro: m (F)``).
+    ``included from: G``, ``when instantiating macro: m (F)``); the line is the
+    first one in F that holds the symbol or text the message names.
     """
     sev = CODES["xacro-warning"].severity
     groups: list[tuple[str, str | None]] = []
     for s in _clean_lines(printed):
         loc = _LOCATION.match(s)
         mloc = _MACRO_LOCATION.match(s)
-        if (loc or mloc) and groups:
-            text, file = groups[-1]
-            if file is None:
-                file = mloc.group(3) if mloc else loc.group(2) if loc else None
-                groups[-1] = (text, file)
-            continue
         if loc or mloc:
+            if groups and groups[-1][1] is None:
+                file = mloc.group(3) if mloc else loc.group(2) if loc else None
+                groups[-1] = (groups[-1][0], file)
             continue
         groups.append((_PRINTED_PREFIX.sub("", s), None))
     seen: set[tuple[str, str]] = set()
     out: list[Diagnostic] = []
     for text, file in groups:
-        where = _show(file or top, top, shown)
+        real = file if file and file != "???" else top
+        where = _show(real, top, shown)
         if (text, where) in seen:
             continue
         seen.add((text, where))
-        out.append(Diagnostic("xacro-warning", sev, f"xacro: {text}", where, None, ""))
+        line = _line_of(real, _warning_needles(text))
+        out.append(Diagnostic("xacro-warning", sev, text, where, line, ""))
     return out

@@ -44,13 +44,32 @@ def _load(path: str, args: argparse.Namespace, *, strict: bool = False) -> Any:
     """Load ``path`` quietly; diagnostics are the caller's to print."""
     from .parse import load
 
+    kwargs = _load_kwargs(args)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", URDFWarning)
+        return load(path, strict=strict, **kwargs)
+
+
+def _load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
+    """``xacro_args`` and ``packages`` for :func:`load`, from ``NAME:=VALUE`` and --package."""
     kwargs: dict[str, Any] = {}
     xacro_args = getattr(args, "xacro_arg", None)
     if xacro_args:
         kwargs["xacro_args"] = _parse_assignments(xacro_args, ":=")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", URDFWarning)
-        return load(path, strict=strict, **kwargs)
+    packages = getattr(args, "package", None)
+    if packages:
+        kwargs["packages"] = _parse_assignments(packages, "=")
+    return kwargs
+
+
+def _add_xacro_options(p: Any, *, positional: bool = True) -> None:
+    """``NAME:=VALUE`` xacro arguments and ``--package NAME=DIR`` for a command reading FILE."""
+    if positional:
+        p.add_argument("xacro_arg", nargs="*", metavar="NAME:=VALUE",
+                       help="xacro argument, for .xacro files (like xacro's own command line)")
+    p.add_argument("--package", action="append", default=[], metavar="NAME=DIR",
+                   help="where ROS package NAME is, for $(find NAME) and package://NAME "
+                   "(repeatable)")
 
 
 def _parse_assignments(items: Sequence[str], sep: str) -> dict[str, str]:
@@ -70,7 +89,9 @@ def _add_check(sub: Any) -> None:
                        description="Validate URDF files. Exit 0 when every file is a valid "
                        "robot (warnings are printed), 1 when one has an error (with --strict, "
                        "also a warning).")
-    p.add_argument("files", nargs="+", metavar="FILE")
+    p.add_argument("files", nargs="+", metavar="FILE",
+                   help="URDF or xacro files; NAME:=VALUE items are xacro arguments")
+    _add_xacro_options(p, positional=False)
     p.add_argument("--strict", action="store_true", help="fail on warnings too")
     p.add_argument("--meshes", action="store_true",
                    help="also check that every mesh and texture file resolves")
@@ -83,12 +104,17 @@ def _cmd_check(args: argparse.Namespace) -> int:
     from .resolve import missing_files
 
     status = EXIT_OK
-    for path in args.files:
-        diags = check(path)
+    args.xacro_arg = [f for f in args.files if ":=" in f]
+    kwargs = _load_kwargs(args)
+    for path in [f for f in args.files if ":=" not in f]:
+        if path.endswith(".xacro") or "xacro_args" in kwargs:
+            diags = _check_xacro(path, kwargs)
+        else:
+            diags = check(path, **kwargs)
         robot = None
         if not any(d.fatal for d in diags) and args.meshes:
             robot = _load(path, args)
-            diags = diags + missing_files(robot)
+            diags = diags + missing_files(robot, packages=kwargs.get("packages"))
         _print_diags(diags)
         errors = sum(d.severity is Severity.ERROR for d in diags)
         warns = len(diags) - errors
@@ -102,11 +128,27 @@ def _cmd_check(args: argparse.Namespace) -> int:
     return status
 
 
+def _check_xacro(path: str, kwargs: dict[str, Any]) -> list[Diagnostic]:
+    """xacro's own messages, then the diagnostics of the expanded document."""
+    from ._xacro import expand_xacro
+    from .parse import loads
+
+    try:
+        res = expand_xacro(path, kwargs.get("xacro_args"), packages=kwargs.get("packages"))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", URDFWarning)
+            found = loads(res.text, source=res.source).diagnostics
+    except URDFError as err:
+        return list(err.diagnostics)
+    return list(res.diagnostics) + list(found)
+
+
 # -- info ----------------------------------------------------------------------------
 
 def _add_info(sub: Any) -> None:
     p = sub.add_parser("info", help="summarize a robot (name, root, counts, DoF, joints)")
     p.add_argument("file", metavar="FILE")
+    _add_xacro_options(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_cmd_info)
 
@@ -159,7 +201,40 @@ def _cmd_info(args: argparse.Namespace) -> int:
 # Each command adds its parser here; the later pipeline steps (tree, fk, dh, xacro, plot)
 # register theirs in the same way.
 
-_COMMANDS: list[Callable[[Any], None]] = [_add_check, _add_info]
+# -- xacro ---------------------------------------------------------------------------
+
+def _add_xacro(sub: Any) -> None:
+    p = sub.add_parser("xacro", help="expand a xacro file and print the URDF",
+                       description="Expand a xacro file without ROS and print the URDF "
+                       "(line numbers in diagnostics on .xacro files refer to this text). "
+                       "xacro evaluates Python expressions from the file: expand trusted "
+                       "files only.")
+    p.add_argument("file", metavar="FILE")
+    _add_xacro_options(p)
+    p.add_argument("-o", "--output", metavar="OUT", help="write the URDF to OUT, not stdout")
+    p.set_defaults(func=_cmd_xacro)
+
+
+def _cmd_xacro(args: argparse.Namespace) -> int:
+    from ._xacro import expand_xacro
+
+    kwargs = _load_kwargs(args)
+    res = expand_xacro(args.file, kwargs.get("xacro_args"), packages=kwargs.get("packages"))
+    _print_diags(res.diagnostics)
+    if args.output:
+        try:
+            with open(args.output, "w", encoding="utf-8") as fh:
+                fh.write(res.text)
+        except OSError as err:
+            print(f"urdfkit xacro: error: cannot write {args.output!r}: "
+                  f"{err.strerror or err}", file=sys.stderr)
+            return EXIT_INVALID
+    else:
+        sys.stdout.write(res.text)
+    return EXIT_OK
+
+
+_COMMANDS: list[Callable[[Any], None]] = [_add_check, _add_info, _add_xacro]
 
 
 def _build_parser() -> argparse.ArgumentParser:

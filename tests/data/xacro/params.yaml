@@ -1,0 +1,2 @@
+height: 0.75
+limit: !degrees 90
