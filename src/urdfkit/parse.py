@@ -399,9 +399,10 @@ class _Parser:
                     self.first_only(c, tag)
                 extras.append(self.raw(c))
         if mass is None or inertia is None:
-            self.report("incomplete-inertial", el, "<inertial> lacks "
-                        f"{'<mass>' if mass is None else '<inertia>'} (expected both; urdfdom "
-                        "rejects it and drops the link's visuals and collisions)")
+            lacks = " and ".join(t for t, v in (("<mass>", mass), ("<inertia>", inertia))
+                                 if v is None)
+            self.report("incomplete-inertial", el, f"<inertial> lacks {lacks} (expected both; "
+                        "urdfdom rejects it and drops the link's visuals and collisions)")
         return Inertial(origin=origin or Origin(), mass=mass or 0.0, inertia=inertia or Inertia(),
                         extras=tuple(extras), extra_attrib=self.extra_attrib(el, _NONE)
                         if len(el.attrib) else (), line=el.sourceline)
@@ -832,8 +833,8 @@ def _check_inertia(p: _Parser, el: Any, t: list[float]) -> None:
     bad = min(minors) < -eps
     tri = (ixx + iyy < izz - eps) or (ixx + izz < iyy - eps) or (iyy + izz < ixx - eps)
     if bad or tri:
-        what = "not positive semi-definite" if bad else "breaks the triangle inequality"
-        p.report("bad-inertia", el, f"inertia (ixx ixy ixz iyy iyz izz) = {_fmt(t)} is {what} "
+        what = "is not positive semi-definite" if bad else "breaks the triangle inequality"
+        p.report("bad-inertia", el, f"inertia (ixx ixy ixz iyy iyz izz) = {_fmt(t)} {what} "
                  "(expected a physical inertia matrix)")
 
 
