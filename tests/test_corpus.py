@@ -11,11 +11,11 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import erd_urdfs, load_quiet, loads_quiet
 from lxml import etree
 from urdf_parser_py.urdf import URDF as UPP_URDF
 
 import urdfkit
+from conftest import erd_urdfs, load_quiet, loads_quiet
 
 FILES = erd_urdfs()
 IDS = [f"{p.parent.parent.name}/{p.name}" for p in FILES]

@@ -5,9 +5,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from conftest import erd_file, erd_urdfs, load_quiet
 
 import urdfkit
+from conftest import erd_file, erd_urdfs, load_quiet
 from urdfkit.errors import ResolveError
 from urdfkit.resolve import PackageResolver, missing_files, resolve_uri
 
