@@ -60,9 +60,13 @@ class PackageResolver:
     search_from: str | os.PathLike[str] | None = None
 
     def candidates(self, name: str) -> Iterator[Path]:
-        """Every directory that could be package ``name``, in search order."""
+        """Every directory that could be package ``name``, in search order.
+
+        An explicit mapping is authoritative: a mapped package is looked for nowhere else.
+        """
         if name in self.packages:
             yield Path(self.packages[name])
+            return
         if self.hook is not None:
             found = self.hook(name)
             if found is not None:
