@@ -1,0 +1,581 @@
+"""The machinery behind :mod:`urdfkit.dh`: the serial chain, its axis lines, the
+common-normal construction of the DH frames (both conventions) and the FK used to
+prove a table.
+
+Everything here works on the document model directly and on plain numpy arrays;
+:mod:`urdfkit.dh` wraps the results in its public types.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._so3 import axis_angle_matrix, inverse_transform, origin_matrix
+from .errors import NotDHExpressible
+from .model import Joint, JointType, Origin, Robot
+
+F64 = NDArray[np.float64]
+Kind = Literal["R", "P"]
+Convention = Literal["standard", "modified"]
+
+_HALF_PI = math.pi / 2
+#: |x . u| below this counts as "x has no useful component off u" (cosmetic choices only).
+_DEGENERATE = 1e-3
+#: A reference direction within this of a candidate counts as "the URDF already chose it".
+_ALIGNED = 1.0 - 1e-6
+#: Axis pairs closer than this to parallel (but not parallel) get a warning note.
+_NEAR_PARALLEL = 1e-4
+
+
+# -- the chain -------------------------------------------------------------------------
+
+@dataclass(slots=True)
+class Step:
+    """One movable joint of the chain, with the constant transform before it.
+
+    ``pre`` is the pose of the joint frame in the frame of the previous movable joint
+    (or of the base link) at q = 0: fixed joints in between are folded into it.
+    """
+
+    name: str
+    kind: Kind
+    pre: F64
+    axis: F64
+    qlim: tuple[float, float] | None
+
+
+@dataclass(slots=True)
+class Chain:
+    """A serial chain of 1-DoF joints from ``base`` to ``tip``.
+
+    ``post`` is the pose of the tip link in the frame of the last movable joint.
+    ``scale`` (m, >= 1) is the length scale for relative distance tests.
+    """
+
+    base: str
+    tip: str
+    steps: tuple[Step, ...]
+    post: F64
+    snapped: tuple[str, ...] = ()
+    scale: float = field(default=1.0)
+
+    @property
+    def n(self) -> int:
+        """Number of movable joints."""
+        return len(self.steps)
+
+    def frames(self) -> tuple[list[F64], F64]:
+        """Joint frames (child frames at q = 0) in the base frame, and the tip pose."""
+        out: list[F64] = []
+        T = np.eye(4)
+        for s in self.steps:
+            T = T @ s.pre
+            out.append(T)
+        return out, T @ self.post
+
+    def fk(self, q: F64) -> F64:
+        """Pose (N, 4, 4) of the tip in the base frame for configurations ``q`` (N, n)."""
+        N = q.shape[0]
+        T = np.broadcast_to(np.eye(4), (N, 4, 4)).copy()
+        for i, s in enumerate(self.steps):
+            M = np.broadcast_to(np.eye(4), (N, 4, 4)).copy()
+            if s.kind == "R":
+                M[:, :3, :3] = axis_angle_matrix(s.axis, q[:, i])
+            else:
+                M[:, :3, 3] = q[:, i, None] * s.axis
+            T = T @ s.pre @ M
+        out: F64 = T @ self.post
+        return out
+
+
+def _parent_joints(robot: Robot) -> dict[str, Joint]:
+    """Child link -> parent joint; with several parents the last by name wins (urdfdom)."""
+    out: dict[str, Joint] = {}
+    for j in sorted(robot.joints, key=lambda j: j.name):
+        out[j.child] = j
+    return out
+
+
+def _descendant_leaves(robot: Robot, base: str) -> list[str]:
+    kids: dict[str, list[str]] = {}
+    parent = _parent_joints(robot)
+    for child, j in parent.items():
+        kids.setdefault(j.parent, []).append(child)
+    out: list[str] = []
+    stack, seen = [base], set()
+    while stack:
+        cur = stack.pop()
+        if cur in seen:
+            continue
+        seen.add(cur)
+        if cur not in kids:
+            out.append(cur)
+        stack.extend(kids.get(cur, ()))
+    order = {name: i for i, name in enumerate(robot.link_names)}
+    return sorted(out, key=lambda n: order.get(n, 0))
+
+
+def _snap_value(v: float, eps: float, unit: float) -> float:
+    k = round(v / unit)
+    return k * unit if abs(v - k * unit) <= eps else v
+
+
+def _snap_origin(o: Origin, eps: float) -> tuple[Origin, bool]:
+    xyz = tuple(0.0 if abs(v) <= eps else v for v in o.xyz)
+    rpy = tuple(_snap_value(v, eps, _HALF_PI) for v in o.rpy)
+    changed = xyz != o.xyz or rpy != o.rpy
+    return Origin(xyz=(xyz[0], xyz[1], xyz[2]), rpy=(rpy[0], rpy[1], rpy[2]),
+                  quat_xyzw=o.quat_xyzw), changed
+
+
+def _snap_axis(axis: tuple[float, float, float], eps: float) -> tuple[float, ...]:
+    a = np.asarray(axis, dtype=np.float64)
+    a = a / np.linalg.norm(a)
+    return tuple(0.0 if abs(v) <= eps else float(v) for v in a)
+
+
+def build_chain(robot: Robot, base: str | None, tip: str | None,
+                snap: float | None = None) -> Chain:
+    """Walk the model from ``tip`` up to ``base`` and fold it into :class:`Chain` steps.
+
+    Raises:
+        NotDHExpressible: the chain cannot be a DH table (see :mod:`urdfkit.dh`).
+        UnknownNameError: ``base`` or ``tip`` is not a link of the robot.
+    """
+    if base is None:
+        roots = robot.roots
+        if not roots:
+            raise NotDHExpressible("the robot has no root link (its links form a cycle)")
+        base = roots[0]
+    else:
+        robot.link(base)
+    if tip is None:
+        leaves = _descendant_leaves(robot, base)
+        if len(leaves) != 1:
+            raise NotDHExpressible(
+                f"the robot branches below {base!r}; choose a tip among: "
+                + ", ".join(leaves))
+        tip = leaves[0]
+    else:
+        robot.link(tip)
+    parent = _parent_joints(robot)
+    path: list[Joint] = []
+    cur, seen = tip, {tip}
+    while cur != base:
+        j = parent.get(cur)
+        if j is None:
+            raise NotDHExpressible(f"link {tip!r} is not a descendant of link {base!r}")
+        path.append(j)
+        cur = j.parent
+        if cur in seen:
+            raise NotDHExpressible(f"the joints above link {tip!r} form a cycle", j.name)
+        seen.add(cur)
+    path.reverse()
+    own = set(robot.joint_order)
+    steps: list[Step] = []
+    T = np.eye(4)
+    snapped: list[str] = []
+    reach = 0.0
+    for j in path:
+        origin = j.origin
+        if snap is not None:
+            origin, changed = _snap_origin(origin, snap)
+            if changed:
+                snapped.append(j.name)
+        X = origin_matrix(origin.xyz, origin.rpy, origin.quat_xyzw)
+        reach += float(np.linalg.norm(X[:3, 3]))
+        T = T @ X
+        if j.type is JointType.FIXED:
+            continue
+        if j.type in (JointType.PLANAR, JointType.FLOATING):
+            raise NotDHExpressible(f"a {j.type.value} joint has more than one degree of "
+                                   "freedom", j.name)
+        if j.mimic is not None and j.name not in own:
+            raise NotDHExpressible(f"a mimic joint (it follows {j.mimic.joint!r}) is not an "
+                                   "independent variable", j.name)
+        raw = j.axis_or_default
+        norm = math.sqrt(sum(v * v for v in raw))
+        if not norm > 0.0 or not math.isfinite(norm):
+            raise NotDHExpressible("the joint axis is the zero vector", j.name)
+        axis_t = _snap_axis(raw, snap) if snap is not None else tuple(v / norm for v in raw)
+        if snap is not None and axis_t != tuple(v / norm for v in raw):
+            snapped.append(j.name)
+        axis = np.asarray(axis_t, dtype=np.float64)
+        axis = axis / np.linalg.norm(axis)
+        kind: Kind = "P" if j.type is JointType.PRISMATIC else "R"
+        qlim: tuple[float, float] | None = None
+        lim = j.limit
+        if j.type is not JointType.CONTINUOUS and lim is not None \
+                and lim.lower is not None and lim.upper is not None:
+            qlim = (float(lim.lower), float(lim.upper))
+        steps.append(Step(j.name, kind, T, axis, qlim))
+        T = np.eye(4)
+    if not steps:
+        raise NotDHExpressible(f"no movable joint between {base!r} and {tip!r}")
+    return Chain(base, tip, tuple(steps), T, tuple(dict.fromkeys(snapped)),
+                 scale=max(1.0, reach))
+
+
+# -- DH forward kinematics ---------------------------------------------------------------
+
+def dh_matrices(params: F64, kinds: tuple[Kind, ...], convention: Convention,
+                q: F64) -> F64:
+    """Link transforms (N, n, 4, 4) for DH ``params`` (n, 4) = [theta d a alpha]."""
+    N, n = q.shape
+    theta = np.broadcast_to(params[:, 0], (N, n)).copy()
+    d = np.broadcast_to(params[:, 1], (N, n)).copy()
+    for i, k in enumerate(kinds):
+        if k == "R":
+            theta[:, i] += q[:, i]
+        else:
+            d[:, i] += q[:, i]
+    a = np.broadcast_to(params[:, 2], (N, n))
+    alpha = params[:, 3]
+    ct, st = np.cos(theta), np.sin(theta)
+    ca, sa = np.broadcast_to(np.cos(alpha), (N, n)), np.broadcast_to(np.sin(alpha), (N, n))
+    A = np.zeros((N, n, 4, 4))
+    A[..., 3, 3] = 1.0
+    if convention == "standard":  # Rz(theta) Tz(d) Tx(a) Rx(alpha)
+        A[..., 0, 0], A[..., 0, 1], A[..., 0, 2], A[..., 0, 3] = ct, -st * ca, st * sa, a * ct
+        A[..., 1, 0], A[..., 1, 1], A[..., 1, 2], A[..., 1, 3] = st, ct * ca, -ct * sa, a * st
+        A[..., 2, 1], A[..., 2, 2], A[..., 2, 3] = sa, ca, d
+    else:  # Rx(alpha) Tx(a) Rz(theta) Tz(d)
+        A[..., 0, 0], A[..., 0, 1], A[..., 0, 3] = ct, -st, a
+        A[..., 1, 0], A[..., 1, 1], A[..., 1, 2], A[..., 1, 3] = st * ca, ct * ca, -sa, -sa * d
+        A[..., 2, 0], A[..., 2, 1], A[..., 2, 2], A[..., 2, 3] = st * sa, ct * sa, ca, ca * d
+    return A
+
+
+def dh_fk(params: F64, kinds: tuple[Kind, ...], convention: Convention, base: F64,
+          tool: F64, q: F64) -> F64:
+    """base · A_1(q_1) ... A_n(q_n) · tool, batched: ``q`` (N, n) -> (N, 4, 4)."""
+    A = dh_matrices(params, kinds, convention, q)
+    T = np.broadcast_to(base, (q.shape[0], 4, 4)).copy()
+    for i in range(len(kinds)):
+        T = T @ A[:, i]
+    out: F64 = T @ tool
+    return out
+
+
+def check_configurations(qlims: list[tuple[float, float] | None], kinds: tuple[Kind, ...],
+                        scale: float, n_random: int = 200, seed: int = 0) -> F64:
+    """q = 0, the lower and upper limits, both alternations, and ``n_random`` draws."""
+    n = len(kinds)
+    lo = np.empty(n)
+    hi = np.empty(n)
+    for i, (lim, k) in enumerate(zip(qlims, kinds, strict=True)):
+        if lim is not None and math.isfinite(lim[0]) and math.isfinite(lim[1]) \
+                and lim[0] < lim[1]:
+            lo[i], hi[i] = lim
+        else:
+            w = math.pi if k == "R" else scale
+            lo[i], hi[i] = -w, w
+    rng = np.random.default_rng(seed)
+    alt = np.arange(n) % 2 == 0
+    fixed = np.stack([np.zeros(n), lo, hi, np.where(alt, lo, hi), np.where(alt, hi, lo)])
+    rand = lo + (hi - lo) * rng.random((n_random, n))
+    out: F64 = np.concatenate([fixed, rand])
+    return out
+
+
+# -- geometry ----------------------------------------------------------------------------
+
+def _unit(v: F64) -> F64:
+    out: F64 = v / np.linalg.norm(v)
+    return out
+
+
+def _foot(p: F64, point: F64, u: F64) -> F64:
+    """The foot of ``p`` on the line through ``point`` along unit ``u``."""
+    out: F64 = point + float((p - point) @ u) * u
+    return out
+
+
+def _perp(v: F64, u: F64) -> F64 | None:
+    """The unit component of ``v`` orthogonal to unit ``u``, or None if negligible."""
+    w = v - float(v @ u) * u
+    nw = float(np.linalg.norm(w))
+    return w / nw if nw > _DEGENERATE * max(1.0, float(np.linalg.norm(v))) else None
+
+
+def _first_perp(u: F64, *candidates: F64) -> F64:
+    for c in candidates:
+        w = _perp(c, u)
+        if w is not None:
+            return w
+    # Any unit vector orthogonal to u (u cannot be parallel to both x and y).
+    w = _perp(np.array([1.0, 0.0, 0.0]), u)
+    return w if w is not None else _unit(np.cross(u, np.array([0.0, 1.0, 0.0])))
+
+
+def _frame(o: F64, x: F64, z: F64, keep: Literal["x", "z"] = "z") -> F64:
+    """The pose with origin ``o`` and axes ``x``, ``z``; the one not kept is made
+    orthogonal to the kept one."""
+    if keep == "z":
+        z = _unit(z)
+        x = _unit(x - float(x @ z) * z)
+    else:
+        x = _unit(x)
+        z = _unit(z - float(z @ x) * x)
+    T = np.eye(4)
+    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = x, np.cross(z, x), z, o
+    return T
+
+
+@dataclass(slots=True)
+class _Pair:
+    kind: Literal["skew", "intersect", "parallel", "coincident"]
+    f1: F64  # foot of the common normal on the first line (skew / intersect)
+    f2: F64  # ... on the second line
+    n: F64  # unit u1 x u2 (skew / intersect)
+    angle: float
+
+
+def _pair(p1: F64, u1: F64, p2: F64, u2: F64, tol: float, scale: float) -> _Pair:
+    c = np.cross(u1, u2)
+    s = float(np.linalg.norm(c))
+    angle = math.atan2(s, float(u1 @ u2))
+    if s < tol:
+        w = p2 - p1
+        off = float(np.linalg.norm(w - float(w @ u1) * u1))
+        kind: Literal["skew", "intersect", "parallel", "coincident"] = (
+            "coincident" if off < tol * scale else "parallel")
+        return _Pair(kind, p1, p2, np.zeros(3), angle)
+    n = c / s
+    w0 = p1 - p2
+    b, d, e = float(u1 @ u2), float(u1 @ w0), float(u2 @ w0)
+    den = 1.0 - b * b
+    t1 = (b * e - d) / den
+    t2 = (e - b * d) / den
+    f1, f2 = p1 + t1 * u1, p2 + t2 * u2
+    dist = abs(float((f2 - f1) @ n))
+    return _Pair("intersect" if dist < tol * scale else "skew", f1, f2, n, angle)
+
+
+def _normal_sign(pair: _Pair, ref_x: F64) -> tuple[F64, str]:
+    """x along the common normal: the URDF frame's own x when it already lies on it,
+    else pointing from the first axis to the second (a > 0) or along u1 x u2."""
+    dot = float(pair.n @ ref_x)
+    if abs(dot) >= _ALIGNED:
+        return (pair.n if dot > 0 else -pair.n), "as in the URDF frame"
+    if pair.kind == "skew":
+        sign = 1.0 if float((pair.f2 - pair.f1) @ pair.n) >= 0 else -1.0
+        return sign * pair.n, "from one axis to the next (a > 0)"
+    return pair.n, "along z(i-1) x z(i)"
+
+
+@dataclass(slots=True)
+class Construction:
+    """The DH frames of one chain and the notes on the choices made."""
+
+    frames: list[F64]  # F_0 .. F_n in the base frame
+    notes: list[str]
+
+
+def _axis_lines(chain: Chain) -> tuple[list[F64], list[F64], list[F64], F64]:
+    frames, tip = chain.frames()
+    points = [F[:3, 3].copy() for F in frames]
+    dirs = [_unit(F[:3, :3] @ s.axis) for F, s in zip(frames, chain.steps, strict=True)]
+    return points, dirs, frames, tip
+
+
+def _pair_note(pair: _Pair, a: str, b: str, what: str) -> str:
+    if pair.kind == "skew" and pair.angle < _NEAR_PARALLEL:
+        return (f"axes of {a!r} and {b!r} are nearly parallel ({pair.angle:.2g} rad): their "
+                f"common normal is far away; {what}. If they are meant to be parallel, "
+                "use snap to round the URDF angles")
+    return what
+
+
+def construct(chain: Chain, convention: Convention, tol: float) -> Construction:
+    """DH frames by the common-normal construction, in the base frame at q = 0."""
+    if convention == "standard":
+        return _construct_standard(chain, tol)
+    return _construct_modified(chain, tol)
+
+
+def _construct_standard(chain: Chain, tol: float) -> Construction:
+    p, u, C, tip = _axis_lines(chain)
+    names = [s.name for s in chain.steps]
+    kinds = [s.kind for s in chain.steps]
+    n, scale = chain.n, chain.scale
+    notes: list[str] = []
+    ex, ey = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+    if kinds[0] == "P":
+        p[0] = np.zeros(3)
+        notes.append(f"prismatic {names[0]!r}: axis line placed through the base origin "
+                     "(only its direction matters)")
+    o0 = _foot(np.zeros(3), p[0], u[0])
+    F = [_frame(o0, _first_perp(u[0], ex, ey), u[0])]
+    if float(np.linalg.norm(o0)) > tol * scale or float(u[0] @ np.array([0, 0, 1.0])) < 1 - tol:
+        notes.append(f"frame 0: z on the axis of {names[0]!r}, origin at the foot of the "
+                     "base origin, x from the base x axis (the base transform holds the rest)")
+    for i in range(1, n):  # frame i: z along joint i+1 (index i), x on the normal from L_i
+        o_prev, x_prev = F[i - 1][:3, 3], F[i - 1][:3, 0]
+        if kinds[i] == "P":
+            p[i] = o_prev.copy()
+            notes.append(f"prismatic {names[i]!r}: axis line placed through the origin of "
+                         f"frame {i - 1}")
+        pair = _pair(p[i - 1], u[i - 1], p[i], u[i], tol, scale)
+        a, b = names[i - 1], names[i]
+        if pair.kind in ("skew", "intersect"):
+            x, why = _normal_sign(pair, C[i - 1][:3, 0])
+            o = pair.f2
+            what = (f"frame {i}: axes of {a!r} and {b!r} "
+                    + ("intersect" if pair.kind == "intersect" else "are skew")
+                    + f"; x {why}")
+            notes.append(_pair_note(pair, a, b, what))
+        elif pair.kind == "parallel":
+            o = _foot(o_prev, p[i], u[i])
+            x = _unit(o - o_prev)
+            ref = float(x @ C[i - 1][:3, 0])
+            if ref <= -_ALIGNED:
+                x = -x
+            notes.append(f"frame {i}: axes of {a!r} and {b!r} are parallel; common normal "
+                         f"through the origin of frame {i - 1} (d = 0)"
+                         + ("; x as in the URDF frame (a < 0)" if ref <= -_ALIGNED else ""))
+        else:
+            o, x = o_prev, x_prev
+            notes.append(f"frame {i}: axes of {a!r} and {b!r} coincide; origin and x kept "
+                         f"from frame {i - 1} (a = 0, d = 0)")
+        F.append(_frame(o, x, u[i]))
+    # Last frame: on the tip when the tip frame is a valid DH frame, else near it.
+    o_prev = F[n - 1][:3, 3]
+    pt, xt, zt = tip[:3, 3], tip[:3, 0], tip[:3, 2]
+    foot = _foot(pt, p[n - 1], u[n - 1])
+    off = pt - foot
+    if float(np.linalg.norm(off)) > tol * scale:
+        x = _unit(off)
+        if abs(float(x @ xt)) >= _ALIGNED and float(x @ xt) < 0:
+            x = -x
+    else:
+        x = _first_perp(u[n - 1], xt, tip[:3, 1], F[n - 1][:3, 0])
+    zc = _perp(zt, x)
+    last = _frame(pt, x, zc if zc is not None else u[n - 1], keep="x")
+    F.append(last)
+    valid = np.allclose(last, tip, atol=max(tol, 1e-12) * scale)
+    notes.append(f"frame {n}: " + ("the tip frame itself (tool = identity)" if valid else
+                 "origin at the tip, x on the normal from the last axis, z as close as "
+                 "possible to the tip's z (the tool transform holds the rest)"))
+    return Construction(F, notes)
+
+
+def _construct_modified(chain: Chain, tol: float) -> Construction:
+    p, u, C, tip = _axis_lines(chain)
+    names = [s.name for s in chain.steps]
+    kinds = [s.kind for s in chain.steps]
+    n, scale = chain.n, chain.scale
+    notes: list[str] = []
+    ex, ey = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+    zero = np.zeros(3)
+    if kinds[0] == "P":
+        p[0] = zero.copy()
+        notes.append(f"prismatic {names[0]!r}: axis line placed through the base origin "
+                     "(only its direction matters)")
+    # Frame 0: the base frame itself when its x axis is a common normal with axis 1.
+    pair0 = _pair(zero, ex, p[0], u[0], tol, scale)
+    if abs(float(ex @ u[0])) < tol and pair0.kind == "intersect":
+        F = [np.eye(4)]
+        P = pair0.f2
+        notes.append("frame 0: the base frame (its x axis meets the first axis at a right "
+                     "angle)")
+    else:
+        P = _foot(zero, p[0], u[0])
+        F = [_frame(P, _first_perp(u[0], ex, ey), u[0])]
+        notes.append(f"frame 0: z on the axis of {names[0]!r}, origin at the foot of the base "
+                     "origin, x from the base x axis (the base transform holds the rest)")
+    for i in range(1, n):  # frame i (on axis i, index i-1); normal towards axis i+1 (index i)
+        if kinds[i] == "P":
+            p[i] = P.copy()
+            notes.append(f"prismatic {names[i]!r}: axis line placed through the origin of "
+                         f"frame {i}")
+        pair = _pair(p[i - 1], u[i - 1], p[i], u[i], tol, scale)
+        a, b = names[i - 1], names[i]
+        if pair.kind in ("skew", "intersect"):
+            x, why = _normal_sign(pair, C[i - 1][:3, 0])
+            o, P = pair.f1, pair.f2
+            what = (f"frame {i}: axes of {a!r} and {b!r} "
+                    + ("intersect" if pair.kind == "intersect" else "are skew")
+                    + f"; x {why}")
+            notes.append(_pair_note(pair, a, b, what))
+        elif pair.kind == "parallel":
+            o = P
+            f = _foot(P, p[i], u[i])
+            x = _unit(f - P)
+            ref = float(x @ C[i - 1][:3, 0])
+            if ref <= -_ALIGNED:
+                x = -x
+            P = f
+            notes.append(f"frame {i}: axes of {a!r} and {b!r} are parallel; common normal "
+                         f"through the foot of the previous one (d = 0)"
+                         + ("; x as in the URDF frame (a < 0)" if ref <= -_ALIGNED else ""))
+        else:
+            o = P
+            x = _first_perp(u[i - 1], F[i - 1][:3, 0])
+            notes.append(f"frame {i}: axes of {a!r} and {b!r} coincide; x kept from frame "
+                         f"{i - 1} (a = 0, d = 0)")
+        F.append(_frame(o, x, u[i - 1]))
+    pt = tip[:3, 3]
+    o = _foot(pt, p[n - 1], u[n - 1])
+    x = _first_perp(u[n - 1], tip[:3, 0], tip[:3, 1])
+    last = _frame(o, x, u[n - 1])
+    F.append(last)
+    valid = np.allclose(last, tip, atol=max(tol, 1e-12) * scale)
+    notes.append(f"frame {n}: " + ("the tip frame itself (tool = identity)" if valid else
+                 "z on the last axis, origin at the foot of the tip origin, x from the tip's "
+                 "x axis (the tool transform holds the rest)"))
+    return Construction(F, notes)
+
+
+# -- parameters ----------------------------------------------------------------------------
+
+def params_from_frames(frames: list[F64], convention: Convention) -> F64:
+    """[theta d a alpha] (n, 4) of consecutive frames (the constant parts, at q = 0)."""
+    out = np.empty((len(frames) - 1, 4))
+    for i in range(1, len(frames)):
+        T = inverse_transform(frames[i - 1]) @ frames[i]
+        R, t = T[:3, :3], T[:3, 3]
+        if convention == "standard":
+            theta = math.atan2(R[1, 0], R[0, 0])
+            alpha = math.atan2(R[2, 1], R[2, 2])
+            a = t[0] * math.cos(theta) + t[1] * math.sin(theta)
+            d = t[2]
+        else:
+            theta = math.atan2(-R[0, 1], R[0, 0])
+            alpha = math.atan2(-R[1, 2], R[2, 2])
+            a = t[0]
+            d = -math.sin(alpha) * t[1] + math.cos(alpha) * t[2]
+        out[i - 1] = theta, d, a, alpha
+    return out
+
+
+def clean_angle(x: float) -> float:
+    """Wrap to (-pi, pi] and round float noise at multiples of pi/2."""
+    x = math.remainder(x, 2 * math.pi)
+    k = round(x / _HALF_PI)
+    if abs(x - k * _HALF_PI) < 1e-12:
+        x = k * _HALF_PI
+    return math.pi if x <= -math.pi else x
+
+
+def clean_length(x: float, scale: float) -> float:
+    """Round float noise (below 1e-13 of the chain's scale) to 0."""
+    return 0.0 if abs(x) < 1e-13 * scale else float(x)
+
+
+def clean_transform(T: F64, scale: float) -> F64:
+    """Round float noise in a rigid transform: rotation entries at 0 and +-1, small
+    translations to 0."""
+    out: F64 = T.copy()
+    R = out[:3, :3]
+    for v in (0.0, 1.0, -1.0):
+        R[np.abs(R - v) < 1e-14] = v
+    t = out[:3, 3]
+    t[np.abs(t) < 1e-13 * scale] = 0.0
+    out[3] = (0.0, 0.0, 0.0, 1.0)
+    return out

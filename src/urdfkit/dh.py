@@ -1,0 +1,545 @@
+"""Denavit-Hartenberg tables of URDF serial chains, proven by forward kinematics.
+
+:func:`extract_dh` (also ``robot.dh(base, tip)``) turns the chain of revolute and
+prismatic joints from ``base`` to ``tip`` into a :class:`DHTable` in the standard
+(Spong/Hutchinson/Vidyasagar) or modified (Craig) convention, so that for every
+configuration ``q`` (URDF joint values, same sense)::
+
+    pose of tip in base  ==  base · A_1(q_1) ... A_n(q_n) · tool
+
+with, per row, ``A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`` (standard) or
+``A_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)`` (modified, where the row
+holds ``a_{i-1}`` and ``alpha_{i-1}`` in its ``a`` and ``alpha`` fields).  A revolute
+row's ``theta`` is ``q + offset`` and a prismatic row's ``d`` is ``q + offset``; the
+row stores the offset.  Every build checks this identity at q = 0, at the limits and
+at random configurations, and fails loudly if it is off by more than 1e-9.
+
+The frames come from the geometric common-normal construction on the joint axes at
+q = 0 (each z along the URDF axis direction), handling skew, intersecting, parallel
+and coincident axes; fixed joints fold into the constants, ``base`` or ``tool``.
+Every non-unique choice is listed in :attr:`DHTable.notes`.
+
+:func:`to_robot` goes back: a DH table to a URDF :class:`~urdfkit.model.Robot`.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _dh_build as _b
+from . import _dh_format as _f
+from ._so3 import inverse_transform, matrix_to_rpy
+from .errors import NotDHExpressible, URDFError
+from .model import (
+    Box,
+    Cylinder,
+    Joint,
+    JointType,
+    Limit,
+    Link,
+    Material,
+    Origin,
+    Robot,
+    Visual,
+)
+
+__all__ = ["MAX_ERROR", "DHRow", "DHTable", "NotDHExpressible", "extract_dh", "to_robot"]
+
+F64 = NDArray[np.float64]
+Convention = Literal["standard", "modified"]
+JointKind = Literal["R", "P"]
+
+#: A table whose FK differs from the URDF's by more than this (max abs entry of the
+#: 4x4 pose, m or dimensionless) is a bug: building it raises.
+MAX_ERROR = 1e-9
+
+
+@dataclass(frozen=True, slots=True)
+class DHRow:
+    """One joint of a DH table.
+
+    Attributes:
+        joint: The URDF joint's name.
+        type: ``"R"`` (revolute or continuous) or ``"P"`` (prismatic).
+        theta: Rotation about z (rad); for ``R`` the offset added to q.
+        d: Translation along z (m); for ``P`` the offset added to q.
+        a: Translation along x (m): ``a_i`` (standard) or ``a_{i-1}`` (modified).
+        alpha: Rotation about x (rad): ``alpha_i`` or ``alpha_{i-1}``.
+        qlim: (lower, upper) joint limits (rad or m), None when unbounded.
+    """
+
+    joint: str
+    type: JointKind
+    theta: float
+    d: float
+    a: float
+    alpha: float
+    qlim: tuple[float, float] | None = None
+
+    @property
+    def offset(self) -> float:
+        """The joint offset: ``theta`` for ``R``, ``d`` for ``P``."""
+        return self.theta if self.type == "R" else self.d
+
+
+def _frozen(T: ArrayLike) -> F64:
+    a = np.array(T, dtype=np.float64)
+    if a.shape != (4, 4):
+        raise ValueError(f"expected a 4x4 transform, got shape {a.shape}")
+    a.flags.writeable = False
+    return a
+
+
+def _se3(T: F64) -> Any:
+    try:
+        from . import se3 as own  # type: ignore[attr-defined]
+
+        cls = getattr(own, "SE3", None)
+    except ImportError:
+        cls = None
+    if cls is not None:
+        return cls(T)
+    from spatialmath import SE3
+
+    return SE3(np.array(T), check=False)
+
+
+def _is_identity(T: F64) -> bool:
+    return bool(np.allclose(T, np.eye(4), rtol=0.0, atol=1e-12))
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class DHTable:
+    """A DH table with its base and tool transforms and how it was checked.
+
+    FK(q) = ``base`` · A_1(q_1) ... A_n(q_n) · ``tool`` (see :mod:`urdfkit.dh`).
+
+    Attributes:
+        rows: One :class:`DHRow` per movable joint, base to tip.
+        convention: ``"standard"`` or ``"modified"``.
+        base: (4, 4) pose of DH frame 0 in the base link's frame.
+        tool: (4, 4) pose of the tip link in the last DH frame.
+        notes: Every non-unique choice made while building the table.
+        max_error: Max abs difference of FK(q) and the URDF pose over the checked
+            configurations (NaN when the table was not extracted from a URDF).
+        n_checked: Number of configurations checked.
+        robot: The robot's name, base_link and tip_link the chain's end links.
+        snap: The snapping epsilon used, or None.
+        snap_change: With ``snap``, the max FK difference from the unsnapped URDF.
+        snapped_joints: Joints whose origin or axis snapping changed.
+    """
+
+    rows: tuple[DHRow, ...]
+    convention: Convention = "standard"
+    base: F64 = field(default_factory=lambda: _frozen(np.eye(4)))
+    tool: F64 = field(default_factory=lambda: _frozen(np.eye(4)))
+    notes: tuple[str, ...] = ()
+    max_error: float = math.nan
+    n_checked: int = 0
+    robot: str | None = None
+    base_link: str | None = None
+    tip_link: str | None = None
+    snap: float | None = None
+    snap_change: float | None = None
+    snapped_joints: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.convention not in ("standard", "modified"):
+            raise ValueError(f"convention must be 'standard' or 'modified', not "
+                             f"{self.convention!r}")
+        object.__setattr__(self, "rows", tuple(self.rows))
+        object.__setattr__(self, "base", _frozen(self.base))
+        object.__setattr__(self, "tool", _frozen(self.tool))
+        for r in self.rows:
+            if r.type not in ("R", "P"):
+                raise ValueError(f"row {r.joint!r}: type must be 'R' or 'P', not {r.type!r}")
+
+    # -- container ------------------------------------------------------------------
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def __iter__(self) -> Iterator[DHRow]:
+        return iter(self.rows)
+
+    @property
+    def dof(self) -> int:
+        """Number of joints (rows)."""
+        return len(self.rows)
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """The joints, base to tip: the order of ``q``."""
+        return tuple(r.joint for r in self.rows)
+
+    @property
+    def types(self) -> tuple[JointKind, ...]:
+        """``"R"`` or ``"P"`` per row."""
+        return tuple(r.type for r in self.rows)
+
+    @property
+    def params(self) -> F64:
+        """(n, 4) array of [theta d a alpha] per row (offsets in theta or d)."""
+        return np.array([[r.theta, r.d, r.a, r.alpha] for r in self.rows],
+                        dtype=np.float64).reshape(-1, 4)
+
+    @property
+    def base_is_identity(self) -> bool:
+        """True when ``base`` is the identity (to 1e-12)."""
+        return _is_identity(self.base)
+
+    @property
+    def tool_is_identity(self) -> bool:
+        """True when ``tool`` is the identity (to 1e-12)."""
+        return _is_identity(self.tool)
+
+    @property
+    def base_se3(self) -> Any:
+        """``base`` as a spatialmath ``SE3``."""
+        return _se3(self.base)
+
+    @property
+    def tool_se3(self) -> Any:
+        """``tool`` as a spatialmath ``SE3``."""
+        return _se3(self.tool)
+
+    # -- kinematics -------------------------------------------------------------------
+    def fk(self, q: ArrayLike) -> F64:
+        """Pose of the tip in the base link frame, ``(..., 4, 4)`` for ``q`` ``(..., n)``."""
+        qa = np.asarray(q, dtype=np.float64)
+        if qa.shape[-1:] != (self.dof,):
+            raise ValueError(f"q must have {self.dof} values per configuration, got shape "
+                             f"{qa.shape}")
+        flat = qa.reshape(-1, self.dof)
+        T = _b.dh_fk(self.params, self.types, self.convention, self.base, self.tool, flat)
+        out: F64 = T.reshape(qa.shape[:-1] + (4, 4))
+        return out
+
+    def link_transforms(self, q: ArrayLike) -> F64:
+        """The row transforms A_i(q_i), ``(..., n, 4, 4)``."""
+        qa = np.asarray(q, dtype=np.float64)
+        flat = qa.reshape(-1, self.dof)
+        A = _b.dh_matrices(self.params, self.types, self.convention, flat)
+        out: F64 = A.reshape(qa.shape[:-1] + (self.dof, 4, 4))
+        return out
+
+    # -- renderings ---------------------------------------------------------------------
+    def to_ets(self, digits: int = 12) -> str:
+        """The chain as an elementary-transform string, Robotics Toolbox style, e.g.
+        ``Rz(q1) Tx(1) Rz(q2) Tx(1)``; angles that are simple multiples of pi are
+        written as such (``Rx(-pi/2)``), others in radians."""
+        return _f.ets(self, digits)
+
+    def __str__(self) -> str:
+        return self.to_ets()
+
+    def to_text(self) -> str:
+        """A plain-text report: table, base, tool, ETS, verification and notes."""
+        return _f.text(self)
+
+    def to_markdown(self) -> str:
+        """The table as Markdown."""
+        return _f.markdown(self)
+
+    def to_latex(self) -> str:
+        """The table as a LaTeX ``tabular``."""
+        return _f.latex(self)
+
+    def to_matlab(self) -> str:
+        """MATLAB code defining ``dh = [theta d a alpha]``, ``sigma``, ``base``, ``tool``."""
+        return _f.matlab(self)
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready dict: convention, rows (joint, type, theta, d, a, alpha, qlim),
+        base and tool (4x4 nested lists), ets, max_error, and provenance."""
+        err = None if math.isnan(self.max_error) else self.max_error
+        return {
+            "convention": self.convention,
+            "rows": [{"joint": r.joint, "type": r.type, "theta": r.theta, "d": r.d,
+                      "a": r.a, "alpha": r.alpha,
+                      "qlim": None if r.qlim is None else list(r.qlim)} for r in self.rows],
+            "base": self.base.tolist(),
+            "tool": self.tool.tolist(),
+            "ets": self.to_ets(),
+            "max_error": err,
+            "n_checked": self.n_checked,
+            "robot": self.robot,
+            "base_link": self.base_link,
+            "tip_link": self.tip_link,
+            "snap": self.snap,
+            "snap_change": self.snap_change,
+            "notes": list(self.notes),
+        }
+
+    def to_json(self, indent: int | None = 2) -> str:
+        """:meth:`to_dict` as JSON text."""
+        return json.dumps(self.to_dict(), indent=indent)
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> DHTable:
+        """A table from :meth:`to_dict`'s form (``rows`` required; ``convention``,
+        ``base`` and ``tool`` optional).
+
+        Raises:
+            URDFError: a key is missing or a value has the wrong type.
+        """
+        try:
+            rows = []
+            for i, r in enumerate(data["rows"], 1):
+                kind = str(r.get("type", "R")).upper()
+                if kind not in ("R", "P"):
+                    raise ValueError(f"row {i}: type must be 'R' or 'P', not {kind!r}")
+                lim = r.get("qlim")
+                qlim = None if lim is None else (float(lim[0]), float(lim[1]))
+                rows.append(DHRow(str(r.get("joint", f"joint{i}")), kind,  # type: ignore[arg-type]
+                                  float(r.get("theta", 0.0)), float(r.get("d", 0.0)),
+                                  float(r.get("a", 0.0)), float(r.get("alpha", 0.0)), qlim))
+            conv = data.get("convention", "standard")
+            base = np.array(data.get("base", np.eye(4)), dtype=np.float64)
+            tool = np.array(data.get("tool", np.eye(4)), dtype=np.float64)
+            return cls(tuple(rows), conv, base, tool, robot=data.get("robot"))
+        except (KeyError, TypeError, ValueError, IndexError) as err:
+            what = f"missing key {err}" if isinstance(err, KeyError) else str(err)
+            raise URDFError(f"not a DH table: {what}") from None
+
+    @classmethod
+    def from_json(cls, text: str) -> DHTable:
+        """A table from :meth:`to_json` text."""
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as err:
+            raise URDFError(f"not a DH table: invalid JSON ({err})") from None
+        if not isinstance(data, dict):
+            raise URDFError("not a DH table: expected a JSON object")
+        return cls.from_dict(data)
+
+    def to_rtb(self, name: str | None = None) -> Any:
+        """A robotics-toolbox-python ``DHRobot`` (``RevoluteDH``/``PrismaticDH`` or the
+        ``...MDH`` classes) with offsets, limits, base and tool.
+
+        Raises:
+            ImportError: roboticstoolbox-python is not installed.
+        """
+        try:
+            import roboticstoolbox as rtb
+        except ImportError as err:
+            raise ImportError("to_rtb() needs roboticstoolbox-python: pip install "
+                              "'urdfkit[rtb]'") from err
+        from spatialmath import SE3
+
+        mdh = self.convention == "modified"
+        links = []
+        cls: Any
+        for r in self.rows:
+            kw: dict[str, Any] = {"a": r.a, "alpha": r.alpha}
+            if r.qlim is not None:
+                kw["qlim"] = list(r.qlim)
+            if r.type == "R":
+                cls = rtb.RevoluteMDH if mdh else rtb.RevoluteDH
+                links.append(cls(d=r.d, offset=r.theta, **kw))
+            else:
+                cls = rtb.PrismaticMDH if mdh else rtb.PrismaticDH
+                links.append(cls(theta=r.theta, offset=r.d, **kw))
+        return rtb.DHRobot(links, name=name or self.robot or "dh",
+                           base=SE3(np.array(self.base), check=False),
+                           tool=SE3(np.array(self.tool), check=False))
+
+
+# -- extraction ----------------------------------------------------------------------------
+
+def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
+               convention: Convention = "standard", tol: float = 1e-9,
+               snap: float | None = None, n_check: int = 200, seed: int = 0) -> DHTable:
+    """The DH table of the chain from link ``base`` to link ``tip``.
+
+    Args:
+        robot: The robot.
+        base: The base link; default the root.
+        tip: The tip link; default the single leaf below ``base``.
+        convention: ``"standard"`` or ``"modified"`` (Craig).
+        tol: Relative tolerance of the parallel and intersection tests: axes whose
+            directions differ by less than ``tol`` (rad) are parallel, lines closer than
+            ``tol`` times the chain's length scale (m, at least 1) meet.
+        snap: If given, round the chain's URDF origin angles within ``snap`` of a
+            multiple of pi/2, and origin offsets and axis components within ``snap``
+            of 0, before extracting (real files write pi/2 as 1.5708); the FK change
+            this causes is reported as :attr:`DHTable.snap_change`.
+        n_check: Number of random configurations in the FK check (at least 200).
+        seed: Seed of those configurations.
+
+    Raises:
+        NotDHExpressible: planar or floating or mimic joint in the chain, a zero axis,
+            no movable joint, ``tip`` not below ``base``, or a branched robot without
+            ``tip`` (the message lists the tips).
+        UnknownNameError: ``base`` or ``tip`` is not a link.
+        URDFError: the FK check failed (max error above :data:`MAX_ERROR`).
+    """
+    if convention not in ("standard", "modified"):
+        raise ValueError(f"convention must be 'standard' or 'modified', not {convention!r}")
+    if not tol > 0:
+        raise ValueError(f"tol must be positive, got {tol!r}")
+    if snap is not None and not snap > 0:
+        raise ValueError(f"snap must be positive, got {snap!r}")
+    chain = _b.build_chain(robot, base, tip, snap)
+    cons = _b.construct(chain, convention, tol)
+    raw = _b.params_from_frames(cons.frames, convention)
+    scale = chain.scale
+    steps = chain.steps
+    rows = tuple(
+        DHRow(s.name, s.kind, _b.clean_angle(float(p[0])), _b.clean_length(float(p[1]), scale),
+              _b.clean_length(float(p[2]), scale), _b.clean_angle(float(p[3])), s.qlim)
+        for s, p in zip(steps, raw, strict=True))
+    kinds = tuple(s.kind for s in steps)
+    params = np.array([[r.theta, r.d, r.a, r.alpha] for r in rows])
+    base_T = _b.clean_transform(cons.frames[0], scale)
+    _, tip_T = chain.frames()
+    zero = np.zeros((1, chain.n))
+    reach = _b.dh_fk(params, kinds, convention, base_T, np.eye(4), zero)[0]
+    tool_T = _b.clean_transform(inverse_transform(reach) @ tip_T, scale)
+    Q = _b.check_configurations([s.qlim for s in steps], kinds, scale, max(200, n_check), seed)
+    got = _b.dh_fk(params, kinds, convention, base_T, tool_T, Q)
+    err = float(np.max(np.abs(got - chain.fk(Q))))
+    if not err <= MAX_ERROR:
+        hints = [n for n in cons.notes if "nearly parallel" in n]
+        raise URDFError(
+            f"DH extraction of {chain.base!r} -> {chain.tip!r} failed its FK check: max "
+            f"error {err:.3g} > {MAX_ERROR:g}" + ("; " + "; ".join(hints) if hints else
+                                                  " (this is a bug in urdfkit)"))
+    snap_change = None
+    if snap is not None:
+        plain = _b.build_chain(robot, chain.base, chain.tip, None)
+        snap_change = float(np.max(np.abs(got - plain.fk(Q))))
+        notes = [*cons.notes, f"snapped (eps {snap:g}) the origins or axes of: "
+                 + (", ".join(chain.snapped) or "nothing")]
+    else:
+        notes = cons.notes
+    return DHTable(rows, convention, base_T, tool_T, tuple(notes), err, Q.shape[0],
+                   robot.name, chain.base, chain.tip, snap, snap_change, chain.snapped)
+
+
+# -- and back --------------------------------------------------------------------------------
+
+def _origin(T: F64) -> Origin:
+    xyz = tuple(_b.clean_length(float(v), 1.0) for v in T[:3, 3])
+    rpy = tuple(_b.clean_angle(float(v)) if abs(float(v)) > 1e-15 else 0.0
+                for v in matrix_to_rpy(T[:3, :3]))
+    return Origin(xyz=(xyz[0], xyz[1], xyz[2]), rpy=(rpy[0], rpy[1], rpy[2]))
+
+
+def _elem(kind: str, v: float) -> F64:
+    T = np.eye(4)
+    c, s = math.cos(v), math.sin(v)
+    if kind == "Rz":
+        T[:2, :2] = [[c, -s], [s, c]]
+    elif kind == "Rx":
+        T[1:3, 1:3] = [[c, -s], [s, c]]
+    elif kind == "Tz":
+        T[2, 3] = v
+    else:
+        T[0, 3] = v
+    return T
+
+
+def _box_along(t: F64, width: float) -> Visual:
+    L = float(np.linalg.norm(t))
+    x = t / L
+    z = _b._first_perp(x, np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0]))
+    T = np.eye(4)
+    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = x, np.cross(z, x), z, t / 2
+    return Visual(origin=_origin(T), geometry=Box(size=(L, width, width)),
+                  material=Material(name="dh_link"))
+
+
+def _unique(name: str, taken: set[str]) -> str:
+    out, k = name, 1
+    while out in taken:
+        k += 1
+        out = f"{name}_{k}"
+    taken.add(out)
+    return out
+
+
+def to_robot(table: DHTable, name: str = "dh_robot", *, visuals: bool = True) -> Robot:
+    """A URDF robot whose chain ``base_link`` -> ``tool_link`` has the table's FK.
+
+    Links: ``base_link`` -(fixed ``base_joint``: base)-> ``link0`` -(row 1)-> ``link1``
+    ... ``link<n>`` -(fixed ``tool_joint``)-> ``tool_link``.  Each movable joint
+    moves about (or along) its link frame's z axis, so ``link<i>`` sits on the axis of
+    joint i: it is DH frame i in the modified convention; in the standard one it is
+    DH frame i-1 turned by theta_i and moved by d_i (the ``Tx(a_i) Rx(alpha_i)`` part
+    moves into the next joint's origin).  Revolute rows with limits become revolute
+    joints, without them continuous; prismatic rows without limits get +-(the table's
+    length scale) because URDF requires prismatic limits.  ``<limit>`` effort and
+    velocity are written as 0 (unknown).  With ``visuals``, each link gets a cylinder
+    along its joint axis and a box to the next joint.
+
+    Args:
+        table: The DH table (either convention).
+        name: The robot's name.
+        visuals: Add simple visual geometry.
+    """
+    std = table.convention == "standard"
+    rows = table.rows
+    n = len(rows)
+    scale = max(1.0, sum(abs(r.a) + abs(r.d) for r in rows))
+    taken = {"base_joint", "tool_joint"}
+    origins: list[F64] = []
+    for i, r in enumerate(rows):
+        T = np.eye(4)
+        if std:
+            if i > 0:
+                T = _elem("Tx", rows[i - 1].a) @ _elem("Rx", rows[i - 1].alpha)
+            T = T @ _elem("Rz", r.theta) @ _elem("Tz", r.d)
+        else:
+            T = _elem("Rx", r.alpha) @ _elem("Tx", r.a) @ _elem("Rz", r.theta) @ _elem("Tz", r.d)
+        origins.append(T)
+    last = np.eye(4)
+    if std and n:
+        last = _elem("Tx", rows[-1].a) @ _elem("Rx", rows[-1].alpha)
+    tool = last @ np.asarray(table.tool)
+    lengths = [float(np.linalg.norm(T[:3, 3])) for T in [*origins[1:], tool]]
+    nonzero = [v for v in lengths if v > 1e-9]
+    radius = 0.08 * (sum(nonzero) / len(nonzero)) if nonzero else 0.05
+    radius = min(max(radius, 0.005), 0.1 * scale)
+
+    link_names = ["base_link", *(f"link{i}" for i in range(n + 1)), "tool_link"]
+    nexts = [*origins[1:], tool]  # the next joint's origin in link<i>, i = 1..n
+    links: list[Link] = []
+    for k, lname in enumerate(link_names):
+        vis: list[Visual] = []
+        if visuals and 2 <= k <= n + 1:  # link1 .. link<n>
+            i = k - 1
+            vis.append(Visual(geometry=Cylinder(radius=radius, length=4 * radius),
+                              material=Material(name="dh_joint")))
+            t = nexts[i - 1][:3, 3]
+            if float(np.linalg.norm(t)) > 1e-9:
+                vis.append(_box_along(t, radius))
+        elif visuals and k == 1 and n and float(np.linalg.norm(origins[0][:3, 3])) > 1e-9:
+            vis.append(_box_along(origins[0][:3, 3], radius))
+        links.append(Link(name=lname, visuals=tuple(vis)))
+    joints = [Joint(name="base_joint", type=JointType.FIXED, parent="base_link",
+                    child="link0", origin=_origin(np.asarray(table.base)))]
+    for i, (r, T) in enumerate(zip(rows, origins, strict=True), 1):
+        jname = _unique(r.joint, taken)
+        limit: Limit | None = None
+        if r.type == "R":
+            jtype = JointType.CONTINUOUS if r.qlim is None else JointType.REVOLUTE
+            if r.qlim is not None:
+                limit = Limit(lower=r.qlim[0], upper=r.qlim[1], effort=0.0, velocity=0.0)
+        else:
+            jtype = JointType.PRISMATIC
+            lo, hi = r.qlim if r.qlim is not None else (-scale, scale)
+            limit = Limit(lower=lo, upper=hi, effort=0.0, velocity=0.0)
+        joints.append(Joint(name=jname, type=jtype, parent=f"link{i - 1}", child=f"link{i}",
+                            origin=_origin(T), axis=(0.0, 0.0, 1.0), limit=limit))
+    joints.append(Joint(name="tool_joint", type=JointType.FIXED, parent=f"link{n}",
+                        child="tool_link", origin=_origin(tool)))
+    materials = (Material(name="dh_joint", rgba=(0.9, 0.45, 0.1, 1.0)),
+                 Material(name="dh_link", rgba=(0.6, 0.6, 0.65, 1.0))) if visuals else ()
+    return Robot(name=name, materials=materials, links=tuple(links), joints=tuple(joints))
