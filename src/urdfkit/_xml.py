@@ -26,8 +26,20 @@ _DECL_ENC = re.compile(rb"^\s*<\?xml[^>]*?encoding\s*=\s*[\"']([A-Za-z0-9._-]+)[
 _ROOT_START = re.compile(r"<(?![?!])([A-Za-z_][\w.-]*:)?[A-Za-z_][\w.-]*")
 
 
+class _NoFetch(etree.Resolver):
+    """Answers every external DTD or entity with empty text: nothing is ever opened.
+
+    ``load_dtd=False`` and ``no_network=True`` alone still let libxml2 open local files
+    named by ``<!DOCTYPE r SYSTEM "...">`` or an external parameter entity.
+    """
+
+    def resolve(self, system_url: str, public_id: str,  # type: ignore[override]
+                context: object) -> object:
+        return self.resolve_string("", context, base_url=None)
+
+
 def _make_parser() -> etree.XMLParser:
-    return etree.XMLParser(
+    parser = etree.XMLParser(
         resolve_entities=False,
         no_network=True,
         load_dtd=False,
@@ -39,6 +51,8 @@ def _make_parser() -> etree.XMLParser:
         strip_cdata=True,
         collect_ids=False,
     )
+    parser.resolvers.add(_NoFetch())
+    return parser
 
 
 def _diag(code: str, message: str, source: str, line: int | None,
@@ -126,6 +140,8 @@ def _syntax_diag(err: etree.XMLSyntaxError, source: str) -> Diagnostic:
     lower = msg.lower()
     code = "xml-limit" if ("excessive depth" in lower or "huge" in lower
                            or "amplification" in lower) else "xml-syntax"
+    if "external entity" in lower:
+        code = "xml-entity"
     col = f" (column {err.position[1]})" if err.position and err.position[1] else ""
     line = err.lineno if err.lineno else None
     return _diag(code, f"malformed XML: {msg}{col}", source, line)

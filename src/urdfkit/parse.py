@@ -959,14 +959,21 @@ def _to_bytes(text: str | bytes) -> bytes:
     raise TypeError(f"expected str or bytes, got {type(text).__name__}")
 
 
-def _read_source(source: PathLike | IO[Any]) -> tuple[bytes, str]:
+def _read_source(source: PathLike | IO[Any], max_bytes: int = _xml.MAX_BYTES
+                 ) -> tuple[bytes, str]:
     if hasattr(source, "read"):
         data = source.read()
         name = str(getattr(source, "name", "<stream>"))
         return _to_bytes(data), name
     path = Path(os.fspath(source))
     try:
-        return path.read_bytes(), str(source)
+        size = path.stat().st_size
+        if size > max_bytes:  # refused unread
+            raise URDFError(diagnostics=(Diagnostic(
+                "xml-limit", Severity.ERROR, f"the file is {size} bytes, more than the limit "
+                f"of {max_bytes} bytes (raise it with max_bytes=)", str(source), None, ""),))
+        with path.open("rb") as f:  # bounded even for devices and pipes (st_size 0)
+            return f.read(max_bytes + 1), str(source)
     except OSError as err:
         raise URDFError(diagnostics=(Diagnostic(
             "xml-syntax", Severity.ERROR, f"cannot read the file: {err.strerror or err}",
@@ -1003,7 +1010,7 @@ def load(source: PathLike | IO[Any], *, strict: bool = False, xacro: bool | None
                              packages=packages)
         robot, diags = _parse_bytes(text.encode("utf-8"), shown, max_bytes)
     else:
-        data, name = _read_source(source)
+        data, name = _read_source(source, max_bytes)
         robot, diags = _parse_bytes(data, name, max_bytes)
     if robot is not None and is_path:
         robot.source = str(source)
