@@ -44,6 +44,7 @@ from .model import (
     Visual,
 )
 from .parse import check, load, loads
+from .plot import PlotResult, plot
 from .resolve import PackageResolver, find_package
 from .write import dump, dumps
 
@@ -71,6 +72,7 @@ __all__ = [
     "NotDHExpressible",
     "Origin",
     "PackageResolver",
+    "PlotResult",
     "RawElement",
     "ResolveError",
     "Robot",
@@ -91,4 +93,5 @@ __all__ = [
     "find_package",
     "load",
     "loads",
+    "plot",
 ]

@@ -234,7 +234,71 @@ def _cmd_xacro(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-_COMMANDS: list[Callable[[Any], None]] = [_add_check, _add_info, _add_xacro]
+# -- plot ----------------------------------------------------------------------------
+
+def _add_plot(sub: Any) -> None:
+    p = sub.add_parser("plot", help="draw the robot at a configuration to an image",
+                       description="Draw the robot in 3-D (link frames, joints, visual "
+                       "geometry) at a configuration and write an image (PNG, SVG, PDF by "
+                       "suffix). Needs matplotlib: pip install 'urdfkit[plot]'.")
+    p.add_argument("file", metavar="FILE")
+    _add_xacro_options(p)
+    p.add_argument("--q", metavar="V1,V2,...",
+                   help="configuration in joint order (rad, m); pi is understood, e.g. "
+                   "--q=0,pi/4 (use '=' when the first value is negative)")
+    p.add_argument("--q-name", action="append", default=[], metavar="JOINT=VALUE",
+                   help="value of one joint by name (repeatable; others stay neutral)")
+    p.add_argument("-o", "--output", metavar="OUT",
+                   help="image to write (default: FILE's name with .png, in the current "
+                   "folder)")
+    p.add_argument("--geometry", choices=("visual", "collision", "none"), default="visual",
+                   help="which geometry to draw (default: visual)")
+    p.add_argument("--no-frames", action="store_true", help="do not draw link frames")
+    p.add_argument("--elev", type=float, default=25.0, help="camera elevation, degrees")
+    p.add_argument("--azim", type=float, default=-60.0, help="camera azimuth, degrees")
+    p.add_argument("--dpi", type=int, default=150, help="image resolution (default 150)")
+    p.add_argument("--title", help="title (default: the robot's name)")
+    p.set_defaults(func=_cmd_plot)
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .plot import parse_q, plot
+
+    if args.q is not None and args.q_name:
+        raise _UsageError("give --q or --q-name, not both")
+    q: Any = None
+    try:
+        if args.q is not None:
+            q = parse_q(args.q)
+        elif args.q_name:
+            values = {k: parse_q(v) for k, v in _parse_assignments(args.q_name, "=").items()}
+            q = {k: v[0] if len(v) == 1 else v for k, v in values.items()}
+    except ValueError as err:
+        raise _UsageError(str(err)) from None
+    out = Path(args.output) if args.output else Path(Path(args.file).name.split(".")[0]
+                                                      + ".png")
+    robot = _load(args.file, args)
+    try:
+        result = plot(robot, q, geometry=args.geometry, frames=not args.no_frames,
+                      packages=_load_kwargs(args).get("packages"), elev=args.elev,
+                      azim=args.azim, title=args.title)
+    except ImportError as err:
+        print(f"urdfkit plot: error: {err}", file=sys.stderr)
+        return EXIT_INVALID
+    for note in result.skipped:
+        print(f"urdfkit plot: note: mesh drawn as a marker: {note}", file=sys.stderr)
+    try:
+        result.savefig(out, dpi=args.dpi)
+    except (OSError, ValueError) as err:
+        print(f"urdfkit plot: error: cannot write {str(out)!r}: {err}", file=sys.stderr)
+        return EXIT_INVALID
+    print(f"wrote {out}")
+    return EXIT_OK
+
+
+_COMMANDS: list[Callable[[Any], None]] = [_add_check, _add_info, _add_xacro, _add_plot]
 
 
 def _build_parser() -> argparse.ArgumentParser:
