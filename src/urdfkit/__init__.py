@@ -6,6 +6,7 @@ model, write it back with :func:`dumps`, and compute poses with ``robot.fk(q)``.
 
 from __future__ import annotations
 
+from ._xacro import XacroResult, expand_xacro
 from .errors import (
     CODES,
     Diagnostic,
@@ -86,10 +87,12 @@ __all__ = [
     "UnknownNameError",
     "Visual",
     "XacroError",
+    "XacroResult",
     "__version__",
     "check",
     "dump",
     "dumps",
+    "expand_xacro",
     "find_package",
     "load",
     "loads",
