@@ -65,43 +65,79 @@ def silenced() -> Iterator[None]:
 
 def measure(fn: Callable[[], object], *, repeats: int = 7, min_sample: float = 0.05,
             budget: float = 10.0) -> float:
-    """Median wall time of one call of ``fn``, in seconds.
+    """Median wall time of one call of ``fn``, in seconds (see :func:`measure_many`)."""
+    t = measure_many({"fn": fn}, repeats=repeats, min_sample=min_sample, budget=budget)["fn"]
+    if isinstance(t, str):
+        raise RuntimeError(t)
+    return t
 
-    One warm-up call, then calls are grouped into samples of at least
-    ``min_sample`` seconds (like :mod:`timeit`, with the garbage collector off
-    inside a sample); the result is the median over ``repeats`` samples of the
-    time per call.  Slow calls get fewer samples (at least 3) so that one
-    measurement stays near ``budget`` seconds.
-    """
+
+def _calibrate(fn: Callable[[], object], min_sample: float) -> tuple[int, float]:
+    """(calls per sample, seconds per call) after one warm-up call."""
     t0 = time.perf_counter()
     fn()
-    first = time.perf_counter() - t0
-    number = max(1, int(min_sample / max(first, 1e-9)))
-    if number > 1:  # calibrate on a second, warm run
+    per = time.perf_counter() - t0
+    number = max(1, int(min_sample / max(per, 1e-9)))
+    if number > 1:  # calibrate again on warm runs
+        k = min(number, 1000)
         t0 = time.perf_counter()
-        for _ in range(min(number, 1000)):
+        for _ in range(k):
             fn()
-        per = (time.perf_counter() - t0) / min(number, 1000)
+        per = (time.perf_counter() - t0) / k
         number = max(1, int(min_sample / max(per, 1e-9)))
-    else:
-        per = first
-    n_samples = max(3, min(repeats, int(budget / max(per * number, 1e-9))))
-    samples = []
+    return number, per
+
+
+def measure_many(fns: dict[str, Callable[[], object]], *, repeats: int = 7,
+                 min_sample: float = 0.05, budget: float = 10.0) -> dict[str, float | str]:
+    """Median wall time of one call of each function, in seconds, or its error text.
+
+    After a warm-up call, calls are grouped into samples of at least
+    ``min_sample`` seconds (like :mod:`timeit`, with the garbage collector off
+    inside a sample).  The samples of the different functions are interleaved,
+    one of each per round, so a change in the machine's load hits all of them
+    alike; the result is the median over the rounds of the time per call.
+    There are ``repeats`` rounds, fewer (at least 3) when the slowest sample
+    would make a function's share exceed ``budget`` seconds.
+    """
+    out: dict[str, float | str] = {}
+    plan: dict[str, tuple[Callable[[], object], int]] = {}
+    longest = 0.0
+    for key, fn in fns.items():
+        try:
+            number, per = _calibrate(fn, min_sample)
+        except Exception as err:
+            out[key] = short_error(err)
+            continue
+        plan[key] = (fn, number)
+        longest = max(longest, number * per)
+    rounds = max(3, min(repeats, int(budget / max(longest, 1e-9))))
+    samples: dict[str, list[float]] = {k: [] for k in plan}
     enabled = gc.isenabled()
     try:
-        for _ in range(n_samples):
-            gc.collect()
-            gc.disable()
-            t0 = time.perf_counter()
-            for _ in range(number):
-                fn()
-            samples.append((time.perf_counter() - t0) / number)
-            if enabled:
-                gc.enable()
+        for _ in range(rounds):
+            for key, (fn, number) in plan.items():
+                if key in out:
+                    continue
+                gc.collect()
+                gc.disable()
+                try:
+                    t0 = time.perf_counter()
+                    for _ in range(number):
+                        fn()
+                    samples[key].append((time.perf_counter() - t0) / number)
+                except Exception as err:
+                    out[key] = short_error(err)
+                finally:
+                    if enabled:
+                        gc.enable()
     finally:
         if enabled:
             gc.enable()
-    return statistics.median(samples)
+    for key, vals in samples.items():
+        if key not in out:
+            out[key] = statistics.median(vals)
+    return {k: out[k] for k in fns if k in out}
 
 
 def table(headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:

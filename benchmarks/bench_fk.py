@@ -407,26 +407,38 @@ TOOLS: list[tuple[str, str, Callable[[Case], Tool]]] = [
 REFERENCE = "pinocchio loop, fk"
 
 
-def loop_rate(fn: Callable[[Any], object], tool: Tool, n: int, budget: float) -> tuple[float, bool]:
-    """Configurations per second of a Python loop of ``fn`` over the first configurations.
+def _single_call(tool: Tool) -> Callable[[], object]:
+    """A call of all-links FK at the first configuration."""
+    x = tool.row(0)
+    return lambda: tool.one_all(x)
 
-    Returns (rate, extrapolated): the loop covers all ``n`` configurations when that
-    fits in ``budget`` seconds, otherwise as many as fit (at least 20).
+
+def _batch_call(tool: Tool, kind: str, n: int, budget: float) -> tuple[Callable[[], object], int]:
+    """A call that computes FK (``kind`` "ee" or "all") for the first ``n``
+    configurations, and how many it covers.
+
+    Tools with a batched API get the whole batch.  The others get the Python loop a
+    user would write, over all ``n`` configurations when that takes under ``budget``
+    seconds, otherwise over as many as fit (at least 20).
     """
+    if tool.native_batch and type(tool).__dict__.get(f"batch_{kind}"):
+        fn = getattr(tool, f"batch_{kind}")
+        X = _head(tool.X, n)
+        return (lambda: fn(X)), n
+    one = getattr(tool, f"one_{kind}")
     rows = [tool.row(i) for i in range(min(n, 20))]
     t0 = time.perf_counter()
     for x in rows:
-        fn(x)
+        one(x)
     per = (time.perf_counter() - t0) / len(rows)
-    m = n if per * n <= budget else max(20, int(budget / per))
-    rows = [tool.row(i) for i in range(min(m, n))]
+    m = n if per * n <= budget else min(n, max(20, int(budget / per)))
+    rows = [tool.row(i) for i in range(m)]
 
-    def run() -> None:
+    def loop() -> None:
         for x in rows:
-            fn(x)
+            one(x)
 
-    t = c.measure(run, repeats=5, min_sample=0.0, budget=3 * budget)
-    return len(rows) / t, len(rows) < n
+    return loop, m
 
 
 def bench_robot(key: str, sizes: list[int], quick: bool) -> tuple[str, list[str]]:
@@ -461,28 +473,39 @@ def bench_robot(key: str, sizes: list[int], quick: bool) -> tuple[str, list[str]
                 results[label]["error"] = c.short_error(err)
     for label, tool in tools.items():
         res = results[label]
+        if ref_poses is None:
+            continue
         try:
-            x0 = tool.row(0)
-            if ref_poses is not None:
-                poses = tool.poses(x0)
-                common = [k for k in poses if k in ref_poses]
-                err = max((float(np.max(np.abs(np.asarray(poses[k]) - ref_poses[k])))
-                           for k in common), default=float("nan"))
-                res["check"] = f"{err:.0e} ({len(common)} links)"
-            res["single"] = c.measure(lambda t=tool, x=x0: t.one_all(x), **single_opts)
-            for n in sizes:
-                for kind in ("ee", "all"):
-                    if tool.native_batch and type(tool).__dict__.get(f"batch_{kind}"):
-                        fn = getattr(tool, f"batch_{kind}")
-                        X = tool.X if n == case.n else _head(tool.X, n)
-                        t = c.measure(lambda f=fn, X=X: f(X), repeats=3 if quick else 5,
-                                      min_sample=0.0, budget=3 * budget)
-                        res[(kind, n)] = (n / t, False)
-                    else:
-                        fn = getattr(tool, f"one_{kind}")
-                        res[(kind, n)] = loop_rate(fn, tool, n, budget)
+            poses = tool.poses(tool.row(0))
+            common = [k for k in poses if k in ref_poses]
+            err = max((float(np.max(np.abs(np.asarray(poses[k]) - ref_poses[k])))
+                       for k in common), default=float("nan"))
+            res["check"] = f"{err:.0e} ({len(common)} links)"
         except Exception as err:
             res["error"] = c.short_error(err)
+    live = {k: t for k, t in tools.items() if "error" not in results[k]}
+    # Single configuration: every tool's samples interleaved.
+    single = c.measure_many({k: _single_call(t) for k, t in live.items()}, **single_opts)
+    for k, v in single.items():
+        results[k]["single" if isinstance(v, float) else "error"] = v
+    for n in sizes:
+        for kind in ("ee", "all"):
+            fns: dict[str, Callable[[], object]] = {}
+            counts: dict[str, int] = {}
+            for k, t in live.items():
+                if "error" in results[k]:
+                    continue
+                try:
+                    fns[k], counts[k] = _batch_call(t, kind, n, budget)
+                except Exception as err:
+                    results[k]["error"] = c.short_error(err)
+            times = c.measure_many(fns, repeats=3 if quick else 5,
+                                   min_sample=0.02 if quick else 0.2, budget=3 * budget)
+            for k, v in times.items():
+                if isinstance(v, float):
+                    results[k][(kind, n)] = (counts[k] / v, counts[k] < n)
+                else:
+                    results[k]["error"] = v
     return _table(results, sizes), notes
 
 

@@ -129,6 +129,7 @@ def run(files: list[tuple[str, Path]], quick: bool) -> str:
             warnings.simplefilter("ignore", urdfkit.URDFWarning)
             n_links = len(urdfkit.load(path).links)
         times: dict[str, float | str] = {}
+        ready: dict[str, Callable[[], object]] = {}
         for name, fn in tools.items():
             if isinstance(fn, str):
                 times[name] = fn
@@ -136,9 +137,11 @@ def run(files: list[tuple[str, Path]], quick: bool) -> str:
             try:
                 with c.silenced():
                     fn(path)  # fail here, not inside the timer
-                    times[name] = c.measure(lambda fn=fn, path=path: fn(path), **opts)
+                ready[name] = lambda fn=fn, path=path: fn(path)
             except Exception as err:
                 times[name] = c.short_error(err)
+        with c.silenced():
+            times.update(c.measure_many(ready, **opts))
         base = times["lxml"]
         row = [label, str(n_links)]
         for name in names:

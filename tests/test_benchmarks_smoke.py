@@ -1,0 +1,75 @@
+"""The benchmark scripts run (``--quick``) and print a table; no timing is asserted.
+
+Peers that this environment lacks must appear as "not installed", never as a crash.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import subprocess
+import sys
+from pathlib import Path
+
+BENCH = Path(__file__).resolve().parent.parent / "benchmarks"
+
+
+def _run(script: str, *args: str) -> str:
+    proc = subprocess.run([sys.executable, str(BENCH / script), "--quick", *args],
+                          capture_output=True, text=True, timeout=300, check=False)
+    assert proc.returncode == 0, proc.stderr
+    assert "Traceback" not in proc.stdout + proc.stderr
+    return proc.stdout
+
+
+def _row(out: str, label: str) -> list[str]:
+    for line in out.splitlines():
+        cells = [x.strip() for x in line.strip().strip("|").split("|")]
+        if cells and cells[0] == label:
+            return cells
+    raise AssertionError(f"no table row {label!r} in:\n{out}")
+
+
+def _installed(module: str) -> bool:
+    try:
+        return importlib.util.find_spec(module) is not None
+    except ModuleNotFoundError:
+        return False
+
+
+def test_bench_parse_quick_prints_table() -> None:
+    out = _run("bench_parse.py")
+    header = _row(out, "file")
+    assert header[2] == "lxml ms"
+    panda = _row(out, "panda.urdf")
+    assert len(panda) == len(header)
+    assert panda[1] == "13"  # links in example-robot-data's panda.urdf
+    for tool, module in [("urdfkit", "urdfkit"), ("pinocchio", "pinocchio"),
+                         ("yourdfpy", "yourdfpy"), ("urdf_parser_py", "urdf_parser_py"),
+                         ("urchin", "urchin")]:
+        cell = panda[header.index(f"{tool} ms (x lxml)")]
+        if _installed(module):
+            assert cell.endswith("x)") and float(cell.split()[0]) > 0, cell
+        else:
+            assert cell == "not installed", cell
+    assert _row(out, "generated 200 links")[1] == "200"
+
+
+def test_bench_fk_quick_prints_table() -> None:
+    out = _run("bench_fk.py", "--robot", "panda")
+    header = _row(out, "tool")
+    assert header[1] == "check"
+    for tool, module in [("urdfkit", "urdfkit"), ("pinocchio loop, fk", "pinocchio"),
+                         ("urchin", "urchin"), ("yourdfpy", "yourdfpy"),
+                         ("roboticstoolbox", "roboticstoolbox"), ("kinpy", "kinpy"),
+                         ("pytorch_kinematics (CPU)", "pytorch_kinematics")]:
+        row = _row(out, tool)
+        if not _installed(module):
+            assert row[1] == "not installed", row
+            continue
+        assert len(row) == len(header), row
+        # The poses agree with pinocchio at the checked configuration (pytorch_kinematics
+        # keeps float32 constants, hence its looser bound).
+        err = float(row[1].split()[0])
+        assert err < (1e-6 if module == "pytorch_kinematics" else 1e-9), row
+        assert "13 links" in row[1], row
+        assert float(row[2].split()[0]) > 0, row
