@@ -144,7 +144,7 @@ def test_network_dtd_is_never_fetched() -> None:
 
 def _billion_laughs(levels: int = 10) -> str:
     ents = ['<!ENTITY lol0 "lol">'] + [
-        f'<!ENTITY lol{i} "{("&lol%d;" % (i - 1)) * 10}">' for i in range(1, levels)]
+        f'<!ENTITY lol{i} "{f"&lol{i - 1};" * 10}">' for i in range(1, levels)]
     return ("<?xml version=\"1.0\"?>\n<!DOCTYPE robot [\n" + "\n".join(ents) + "\n]>\n"
             f'<robot name="r"><link name="a">&lol{levels - 1};</link></robot>')
 
