@@ -244,8 +244,17 @@ def test_printed_warnings_become_diagnostics(capfd: pytest.CaptureFixture[str]) 
            for w in rec.list if isinstance(w.message, URDFWarning)]
     assert got == [("xacro-warning", 3, "redefining global symbol: pi"),
                    ("xacro-warning", 5, "this robot is a test")]
+    assert [(d.code, d.line) for d in r.diagnostics] == [("xacro-warning", 3), ("xacro-warning", 5)]
+    assert all(d.file == str(ERR / "warns.urdf.xacro") for d in r.diagnostics)
     out, err = capfd.readouterr()
     assert out == "" and err == ""
+
+
+def test_strict_raises_on_xacro_warnings() -> None:
+    with pytest.raises(URDFError) as err:
+        urdfkit.load(ERR / "warns.urdf.xacro", strict=True)
+    assert [d.code for d in err.value.diagnostics] == ["xacro-warning", "xacro-warning"]
+    assert [d.code for d in urdfkit.check(ERR / "warns.urdf.xacro")] == ["xacro-warning"] * 2
 
 
 def test_failure_prints_nothing(capfd: pytest.CaptureFixture[str]) -> None:

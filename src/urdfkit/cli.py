@@ -107,10 +107,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
     args.xacro_arg = [f for f in args.files if ":=" in f]
     kwargs = _load_kwargs(args)
     for path in [f for f in args.files if ":=" not in f]:
-        if path.endswith(".xacro") or "xacro_args" in kwargs:
-            diags = _check_xacro(path, kwargs)
-        else:
-            diags = check(path, **kwargs)
+        diags = check(path, **kwargs)
         robot = None
         if not any(d.fatal for d in diags) and args.meshes:
             robot = _load(path, args)
@@ -126,21 +123,6 @@ def _cmd_check(args: argparse.Namespace) -> int:
             print(f"{path}: {verdict} ({errors} error{'s' * (errors != 1)}, "
                   f"{warns} warning{'s' * (warns != 1)})")
     return status
-
-
-def _check_xacro(path: str, kwargs: dict[str, Any]) -> list[Diagnostic]:
-    """xacro's own messages, then the diagnostics of the expanded document."""
-    from ._xacro import expand_xacro
-    from .parse import loads
-
-    try:
-        res = expand_xacro(path, kwargs.get("xacro_args"), packages=kwargs.get("packages"))
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", URDFWarning)
-            found = loads(res.text, source=res.source).diagnostics
-    except URDFError as err:
-        return list(err.diagnostics)
-    return list(res.diagnostics) + list(found)
 
 
 # -- info ----------------------------------------------------------------------------

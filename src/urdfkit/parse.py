@@ -1002,13 +1002,16 @@ def load(source: PathLike | IO[Any], *, strict: bool = False, xacro: bool | None
     if xacro is None:
         xacro = name.endswith(".xacro") or bool(xacro_args)
     if xacro:
-        from ._xacro import expand
+        from ._xacro import expand_xacro
 
         if not is_path:
             raise TypeError("xacro expansion needs a path, not an open file")
-        text, shown = expand(Path(os.fspath(source)), xacro_args or {},  # type: ignore[arg-type]
-                             packages=packages)
-        robot, diags = _parse_bytes(text.encode("utf-8"), shown, max_bytes)
+        expanded = expand_xacro(os.fspath(source), xacro_args,  # type: ignore[arg-type]
+                                packages=packages)
+        robot, diags = _parse_bytes(expanded.text.encode("utf-8"), expanded.source, max_bytes)
+        diags = [*expanded.diagnostics, *diags]  # what xacro printed, then the URDF's own
+        if robot is not None:
+            robot.diagnostics = tuple(diags)
     else:
         data, name = _read_source(source, max_bytes)
         robot, diags = _parse_bytes(data, name, max_bytes)
