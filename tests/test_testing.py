@@ -302,18 +302,22 @@ def test_joint_limits_continuous_without_limit_is_fine() -> None:
 
 # -- assert_meshes_resolve ------------------------------------------------------------------
 
-def test_meshes_resolve_real_ur5() -> None:
+def test_meshes_resolve_real_ur5(tmp_path: Path) -> None:
     path = erd_file("ur5_robot.urdf")
     share = path.parents[3]  # .../share/example-robot-data (robots/ur_description/urdf/..)
     assert share.name == "example-robot-data"
     assert_meshes_resolve(path, packages={"example-robot-data": share})
+    # A copy away from its package: nothing to find by walking up.
+    copy = tmp_path / "ur5.urdf"
+    copy.write_bytes(path.read_bytes())
     with pytest.raises(AssertionError) as info:
-        assert_meshes_resolve(path, packages={"example-robot-data": share / "nowhere"})
+        assert_meshes_resolve(copy, packages={"example-robot-data": tmp_path / "nowhere"})
     lines = str(info.value).splitlines()
     # 7 links, each with a visual .dae and a collision .stl
-    assert lines[0] == f"{path}: 14 files do not resolve:"
+    assert lines[0] == f"{copy}: 14 files do not resolve:"
     assert all("[unresolved-path]" in line for line in lines[1:])
     assert any("visual/base.dae" in line for line in lines[1:])
+    assert_meshes_resolve(copy, packages={"example-robot-data": share})
 
 
 def test_meshes_resolve_accepts_robot_and_no_meshes() -> None:

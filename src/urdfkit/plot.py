@@ -425,9 +425,11 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
                 else:
                     verts, faces = primitive_mesh(geom, resolution)
                 world = _transform(T, verts)
-                pending.append((GeometryArtist(
-                    link=lk.name, kind=kind, index=index, shape=_shape_name(geom),
-                    artist=None, vertices=world, color=color), faces))
+                drawn = GeometryArtist(link=lk.name, kind=kind, index=index,
+                                       shape=_shape_name(geom), artist=None, vertices=world,
+                                       color=color)
+                result.geometry.append(drawn)
+                pending.append((drawn, faces))
                 points.append(world)
         if pending:
             polys = [g.vertices[f] for g, faces in pending for f in faces]
@@ -438,7 +440,6 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
             result.artists.append(coll)
             for g, _ in pending:
                 g.artist = coll
-                result.geometry.append(g)
 
     cloud = np.vstack(points)
     extent = float(np.max(cloud.max(axis=0) - cloud.min(axis=0))) if len(cloud) else 0.0
