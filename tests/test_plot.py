@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import EXAMPLES, erd_file, load_quiet, loads_quiet
 
 import urdfkit
+from conftest import EXAMPLES, erd_file, load_quiet, loads_quiet
 from urdfkit.cli import main
 from urdfkit.plot import COLLISION_COLOR, DEFAULT_COLOR, parse_q, plot
 
