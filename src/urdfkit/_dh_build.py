@@ -392,6 +392,13 @@ def _pair_note(pair: _Pair, a: str, b: str, what: str) -> str:
     return what
 
 
+def _within(pair: _Pair) -> str:
+    """For axes parallel only to within tol: how far off (the table inherits it)."""
+    off = min(pair.angle, math.pi - pair.angle)
+    return f" to within {off:.2g} rad (not exactly: snap rounds the file's angles)" \
+        if off > 0 else ""
+
+
 def construct(chain: Chain, convention: Convention, tol: float) -> Construction:
     """DH frames by the common-normal construction, in the base frame at q = 0."""
     if convention == "standard":
@@ -436,12 +443,13 @@ def _construct_standard(chain: Chain, tol: float) -> Construction:
             ref = float(x @ C[i - 1][:3, 0])
             if ref <= -_ALIGNED:
                 x = -x
-            notes.append(f"frame {i}: axes of {a!r} and {b!r} are parallel; common normal "
-                         f"through the origin of frame {i - 1} (d = 0)"
+            notes.append(f"frame {i}: axes of {a!r} and {b!r} are parallel{_within(pair)}; "
+                         f"common normal through the origin of frame {i - 1} (d = 0)"
                          + ("; x as in the URDF frame (a < 0)" if ref <= -_ALIGNED else ""))
         else:
-            o, x = o_prev, x_prev
-            notes.append(f"frame {i}: axes of {a!r} and {b!r} coincide; origin and x kept "
+            o, x = _foot(o_prev, p[i], u[i]), x_prev
+            notes.append(f"frame {i}: axes of {a!r} and {b!r} coincide{_within(pair)}; "
+                         "origin and x kept "
                          f"from frame {i - 1} (a = 0, d = 0)")
         F.append(_frame(o, x, u[i]))
     # Last frame: on the tip when the tip frame is a valid DH frame, else near it.
@@ -453,10 +461,12 @@ def _construct_standard(chain: Chain, tol: float) -> Construction:
         x = _unit(off)
         if abs(float(x @ xt)) >= _ALIGNED and float(x @ xt) < 0:
             x = -x
+        o = pt
     else:
         x = _first_perp(u[n - 1], xt, tip[:3, 1], F[n - 1][:3, 0])
+        o = foot
     zc = _perp(zt, x)
-    last = _frame(pt, x, zc if zc is not None else u[n - 1], keep="x")
+    last = _frame(o, x, zc if zc is not None else u[n - 1], keep="x")
     F.append(last)
     valid = np.allclose(last, tip, atol=max(tol, 1e-12) * scale)
     notes.append(f"frame {n}: " + ("the tip frame itself (tool = identity)" if valid else
@@ -480,7 +490,11 @@ def _construct_modified(chain: Chain, tol: float) -> Construction:
     # Frame 0: the base frame itself when its x axis is a common normal with axis 1.
     pair0 = _pair(zero, ex, p[0], u[0], tol, scale)
     if abs(float(ex @ u[0])) < tol and pair0.kind == "intersect":
-        F = [np.eye(4)]
+        # Exactly on the common normal (the base frame to within tol): x along the
+        # normal, origin at its foot on the base x axis.
+        x0 = pair0.n if float(pair0.n @ ex) > 0 else -pair0.n
+        F = [_frame(pair0.f1, x0, _perp(np.array([0.0, 0.0, 1.0]), x0)
+                    if _perp(np.array([0.0, 0.0, 1.0]), x0) is not None else u[0], keep="x")]
         P = pair0.f2
         notes.append("frame 0: the base frame (its x axis meets the first axis at a right "
                      "angle)")
@@ -511,14 +525,14 @@ def _construct_modified(chain: Chain, tol: float) -> Construction:
             if ref <= -_ALIGNED:
                 x = -x
             P = f
-            notes.append(f"frame {i}: axes of {a!r} and {b!r} are parallel; common normal "
-                         f"through the foot of the previous one (d = 0)"
+            notes.append(f"frame {i}: axes of {a!r} and {b!r} are parallel{_within(pair)}; "
+                         "common normal through the foot of the previous one (d = 0)"
                          + ("; x as in the URDF frame (a < 0)" if ref <= -_ALIGNED else ""))
         else:
             o = P
             x = _first_perp(u[i - 1], F[i - 1][:3, 0])
-            notes.append(f"frame {i}: axes of {a!r} and {b!r} coincide; x kept from frame "
-                         f"{i - 1} (a = 0, d = 0)")
+            notes.append(f"frame {i}: axes of {a!r} and {b!r} coincide{_within(pair)}; x kept "
+                         f"from frame {i - 1} (a = 0, d = 0)")
         F.append(_frame(o, x, u[i - 1]))
     pt = tip[:3, 3]
     o = _foot(pt, p[n - 1], u[n - 1])

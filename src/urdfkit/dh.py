@@ -406,7 +406,7 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
     got = _b.dh_fk(params, kinds, convention, base_T, tool_T, Q)
     err = float(np.max(np.abs(got - chain.fk(Q))))
     if not err <= MAX_ERROR:
-        hints = [n for n in cons.notes if "nearly parallel" in n]
+        hints = [n for n in cons.notes if "nearly parallel" in n or "to within" in n]
         raise URDFError(
             f"DH extraction of {chain.base!r} -> {chain.tip!r} failed its FK check: max "
             f"error {err:.3g} > {MAX_ERROR:g}" + ("; " + "; ".join(hints) if hints else
@@ -506,7 +506,7 @@ def to_robot(table: DHTable, name: str = "dh_robot", *, visuals: bool = True) ->
     lengths = [float(np.linalg.norm(T[:3, 3])) for T in [*origins[1:], tool]]
     nonzero = [v for v in lengths if v > 1e-9]
     radius = 0.08 * (sum(nonzero) / len(nonzero)) if nonzero else 0.05
-    radius = min(max(radius, 0.005), 0.1 * scale)
+    radius = float(f"{min(max(radius, 0.005), 0.1 * scale):.2g}")
 
     link_names = ["base_link", *(f"link{i}" for i in range(n + 1)), "tool_link"]
     nexts = [*origins[1:], tool]  # the next joint's origin in link<i>, i = 1..n
