@@ -59,6 +59,23 @@ class _Out:
 
 
 @dataclass(frozen=True, slots=True)
+class _RawOp:
+    kind: int
+    src: int       # parent node, -1 for the identity
+    node: int
+    C: F64
+    row: int
+    trig: int
+
+
+@dataclass(frozen=True, slots=True)
+class _RawOut:
+    target: int
+    src: int       # node, -1 for a constant pose
+    K: F64
+
+
+@dataclass(frozen=True, slots=True)
 class Plan:
     """A compiled forward-kinematics program for a set of target links."""
 
@@ -125,7 +142,7 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
 
     # Walk the needed links parents-first: each link is (node, K) with X_WL = Y[node] @ K.
     rep: dict[int, tuple[int, F64]] = {int(tree.topo_order[0]): (-1, _EYE4)}
-    raw: list[tuple[str, tuple[object, ...]]] = []   # ops before slot allocation
+    raw: list[_RawOp | _RawOut] = []   # steps before buffer-slot allocation
     n_nodes = 0
     for link in tree.topo_order:
         link = int(link)
@@ -142,77 +159,60 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
             else:
                 kind = _KIND[code]
                 sign = 1.0
-                if kind == _FLO:
-                    A = _EYE4
-                else:
+                A = np.eye(4)
+                if kind != _FLO:
                     n = np.array(a)
                     if kind != _PLA and n[int(np.argmax(np.abs(n)))] < 0:
                         n, sign = -n, -1.0     # Rot(-n, q) = Rot(n, -q)
-                    A = np.eye(4)
                     A[:3, :3] = plane_basis(n)
                 C = K_p @ tree.X_PJ[j] @ A
+                t_row = -1
                 if kind in (_REV, _PRI):
                     row = value_row(j, 0, sign)
-                    t_row = len(trig) if kind == _REV else -1
                     if kind == _REV:
+                        t_row = len(trig)
                         trig.append(row)
                 else:
                     row = value_row(j, 0)
                     for k in range(1, 7 if kind == _FLO else 3):
                         value_row(j, k)
-                    t_row = -1
                     if kind == _PLA:
                         t_row = len(trig)
                         trig.append(row + 2)
-                raw.append(("op", (kind, node_p, n_nodes, C, row, t_row)))
+                raw.append(_RawOp(kind, node_p, n_nodes, C, row, t_row))
                 rep[link] = (n_nodes, A.T.copy())
                 n_nodes += 1
         for pos in want.get(link, ()):
             node, K = rep[link]
-            raw.append(("out", (pos, node, K)))
+            raw.append(_RawOut(pos, node, K))
 
     # Buffer slots: a node's slot is reused once its last reader has run.
     last: dict[int, int] = {}
-    for i, (what, args) in enumerate(raw):
-        src = args[1]
-        assert isinstance(src, int)
-        if src >= 0:
-            last[src] = i
-    slot_of: dict[int, int] = {}
+    for i, r in enumerate(raw):
+        if r.src >= 0:
+            last[r.src] = i
+    slot_of: dict[int, int] = {-1: -1}
     free: list[int] = []
     n_slots = 0
     steps: list[_Op | _Out] = []
-    for i, (what, args) in enumerate(raw):
-        if what == "op":
-            kind, node_p, node, C, row, t_row = args
-            assert isinstance(node_p, int) and isinstance(node, int)
-            assert isinstance(C, np.ndarray)
+    for i, r in enumerate(raw):
+        if isinstance(r, _RawOp):
             if free:
-                s = free.pop()
+                slot = free.pop()
             else:
-                s = n_slots
+                slot = n_slots
                 n_slots += 1
-            slot_of[node] = s
-            if node_p < 0:
-                CT = np.ascontiguousarray(C[:3, :].T[:, :, None])
-            else:
-                CT = np.ascontiguousarray(C.T)
-            steps.append(_Op(int(kind), slot_of.get(node_p, -1), s, CT, int(row),  # type: ignore[call-overload]
-                             int(t_row)))  # type: ignore[call-overload]
-            if node not in last:  # computed but never read (cannot happen for targets)
-                free.append(s)
+            slot_of[r.node] = slot
+            CT = np.ascontiguousarray(r.C[:3, :].T[:, :, None] if r.src < 0 else r.C.T)
+            steps.append(_Op(r.kind, slot_of[r.src], slot, CT, r.row, r.trig))
         else:
-            pos, node, K = args
-            assert isinstance(node, int) and isinstance(K, np.ndarray)
-            ident = bool(np.array_equal(K, _EYE4))
-            steps.append(_Out(int(pos), slot_of.get(node, -1) if node >= 0 else -1,  # type: ignore[call-overload]
-                              None if ident else np.ascontiguousarray(K.T), K.copy()))
-        if what == "op" or what == "out":
-            src = args[1]
-            if isinstance(src, int) and src >= 0 and last.get(src) == i:
-                free.append(slot_of[src])
+            ident = bool(np.array_equal(r.K, _EYE4))
+            steps.append(_Out(r.target, slot_of[r.src],
+                              None if ident else np.ascontiguousarray(r.K.T), r.K.copy()))
+        if r.src >= 0 and last[r.src] == i:
+            free.append(slot_of[r.src])
 
-    s = _single_tables(tree, needed, value_row)
+    single = _single_tables(tree, needed, value_row)
     return Plan(
         targets=targets,
         steps=tuple(steps),
@@ -223,7 +223,7 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
         affine=any(m != 1.0 for m in mult) or any(o != 0.0 for o in off),
         trig_rows=np.array(trig, dtype=np.int64),
         s_out=np.array(targets, dtype=np.int64),
-        **s,
+        **single,  # type: ignore[arg-type]
     )
 
 
@@ -251,7 +251,7 @@ def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], value_row: ob
     K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -axes[:, 2], axes[:, 1], -axes[:, 0]
     K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = axes[:, 2], -axes[:, 1], axes[:, 0]
     basis = np.array([plane_basis(a) if k == _PLA else np.eye(3)
-                      for a, k in zip(axes, kinds)]).reshape(-1, 3, 3)
+                      for a, k in zip(axes, kinds, strict=True)]).reshape(-1, 3, 3)
     # Levels: joints grouped by depth; each level is (joints, parent links, child links).
     depth = np.zeros(tree.n_links, dtype=np.int64)
     by_depth: dict[int, list[int]] = {}

@@ -278,8 +278,18 @@ class DHTable:
         }
 
     def to_json(self, indent: int | None = 2) -> str:
-        """:meth:`to_dict` as JSON text."""
-        return json.dumps(self.to_dict(), indent=indent)
+        """:meth:`to_dict` as JSON text (one line per row and per matrix row)."""
+        data = self.to_dict()
+        if indent is None:
+            return json.dumps(data)
+        pad = " " * indent
+        parts = {"rows": data.pop("rows"), "base": data.pop("base"), "tool": data.pop("tool")}
+        head = {"convention": data.pop("convention")}
+        text = json.dumps({**head, **{k: f"@@{k}@@" for k in parts}, **data}, indent=indent)
+        for key, items in parts.items():
+            inner = f",\n{pad * 2}".join(json.dumps(x) for x in items)
+            text = text.replace(f'"@@{key}@@"', f"[\n{pad * 2}{inner}\n{pad}]")
+        return text
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> DHTable:

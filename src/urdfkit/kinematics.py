@@ -77,7 +77,8 @@ def neutral(tree: TreeLike) -> F64:
                 q[int(t.q_index[j]) + 6] = 1.0
         q.flags.writeable = False
         t._cache[key] = q
-    return np.array(q)
+    out: F64 = np.array(q)
+    return out
 
 
 def _names_hint(names: Sequence[str], limit: int = 12) -> str:
@@ -151,7 +152,7 @@ def _from_mapping(t: KinematicTree, q: Mapping[str, Any]) -> F64:
                             f"broadcast with {batch}") from None
         start = int(t.q_index[j])
         parts.append((slice(start, start + nq), v, nq))
-    out = np.broadcast_to(neutral(t), batch + (t.dof,)).copy()
+    out: F64 = np.broadcast_to(neutral(t), batch + (t.dof,)).copy()
     for sl, v, nq in parts:
         out[..., sl] = v if nq > 1 else v[..., None]
     return out
