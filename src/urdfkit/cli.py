@@ -357,7 +357,71 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-_COMMANDS: list[Callable[[Any], None]] = [_add_check, _add_info, _add_xacro, _add_plot, _add_dh, _add_dh2urdf]
+# -- tree, fk ------------------------------------------------------------------------
+
+def _add_tree(sub: Any) -> None:
+    p = sub.add_parser("tree", help="print the kinematic tree (like check_urdf)",
+                       description="Print the link tree as indented text, or with --dot as "
+                       "Graphviz (links are nodes, joints edges labelled type/xyz/rpy).")
+    p.add_argument("file", metavar="FILE")
+    p.add_argument("--dot", nargs="?", const="-", metavar="OUT",
+                   help="write Graphviz text to OUT (default: standard output)")
+    p.add_argument("--strict", action="store_true", help="fail on topology warnings too")
+    p.set_defaults(func=_cmd_tree)
+
+
+def _cmd_tree(args: argparse.Namespace) -> int:
+    from ._fk_cli import tree_dot, tree_text
+
+    tree = _load(args.file, args).tree(strict=args.strict)
+    if args.dot is None:
+        sys.stdout.write(tree_text(tree))
+        return EXIT_OK
+    text = tree_dot(tree)
+    if args.dot == "-":
+        sys.stdout.write(text)
+        return EXIT_OK
+    try:
+        with open(args.dot, "w", encoding="utf-8") as f:
+            f.write(text)
+    except OSError as err:
+        print(f"urdfkit tree: error: cannot write {args.dot!r}: {err}", file=sys.stderr)
+        return EXIT_INVALID
+    print(f"wrote {args.dot}")
+    return EXIT_OK
+
+
+def _add_fk(sub: Any) -> None:
+    p = sub.add_parser("fk", help="forward kinematics: link poses for a configuration",
+                       description="Print the 4x4 pose of every link (or --link) in the root "
+                       "frame.  The configuration is neutral unless --q or --q-name is given.")
+    p.add_argument("file", metavar="FILE")
+    p.add_argument("--q", metavar="V1,V2,...",
+                   help="values in joint order (rad or m; pi/4 style values accepted)")
+    p.add_argument("--q-name", action="append", default=[], metavar="NAME=VALUE",
+                   help="set one joint's value (repeatable; planar/floating: comma list)")
+    p.add_argument("--link", metavar="L", help="only this link")
+    p.add_argument("--json", action="store_true",
+                   help="print a JSON object mapping link names to 4x4 nested lists")
+    p.set_defaults(func=_cmd_fk)
+
+
+def _cmd_fk(args: argparse.Namespace) -> int:
+    from ._fk_cli import fk_report, parse_q
+
+    tree = _load(args.file, args).tree()
+    try:
+        q = parse_q(tree, args.q, args.q_name)
+    except ValueError as err:
+        if isinstance(err, URDFError):
+            raise
+        raise _UsageError(str(err)) from None
+    sys.stdout.write(fk_report(tree, q, args.link, args.json))
+    return EXIT_OK
+
+
+_COMMANDS: list[Callable[[Any], None]] = [_add_check, _add_info, _add_tree, _add_fk,
+                                          _add_xacro, _add_plot, _add_dh, _add_dh2urdf]
 
 
 def _build_parser() -> argparse.ArgumentParser:
