@@ -170,6 +170,8 @@ def test_package_not_found(monkeypatch: pytest.MonkeyPatch) -> None:
     ("bad_xml", "bad_xml.urdf.xacro", 5, ["XML syntax error", "mismatched tag"]),
     ("unknown_macro", "unknown_macro.urdf.xacro", 4, ["unknown macro name: xacro:leg"]),
     ("fatal", "fatal.urdf.xacro", 5, ["only 6 joints are supported"]),
+    ("bad_param", "bad_param.urdf.xacro", 5, ['Invalid parameter "link"', "in macro wheel"]),
+    ("missing_param", "missing_param.urdf.xacro", 6, ["Undefined parameters [parent]"]),
 ])
 def test_errors_are_located(name: str, file: str, line: int, words: list[str]) -> None:
     with pytest.raises(XacroError) as err:

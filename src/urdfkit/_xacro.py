@@ -252,6 +252,8 @@ def _detach_shared_node(xacro: Any) -> None:
 
 # -- errors and printed messages ----------------------------------------------------------
 
+_CALL_ERROR = re.compile(r"Invalid parameter|Undefined parameters|Not enough blocks|"
+                         r"Unused block")
 _EXPR_SUFFIX = re.compile(r"when evaluating expression '(.*)'\s*\Z", re.S)
 _PRINTED_PREFIX = re.compile(r"\A(warning|error): ", re.I)
 _LOCATION = re.compile(r"\A(when processing file|in file|included from): (.+)\Z")
@@ -271,13 +273,17 @@ def _to_error(exc: BaseException, xacro: Any, top: str, shown: str, printed: str
         msg = f"XML syntax error: {code}" + (f" (column {col + 1})" if col is not None else "")
     else:
         msg = _message(exc)
-        candidates = []
-        if macros:
-            last = macros[-1].history[-1]
-            if last and last[-1]:
-                candidates.append(str(last[-1]))
-        candidates += list(reversed(filestack)) or [top]
-        file, line = _find_line(exc, candidates)
+        callers = list(reversed(filestack)) or [top]
+        needles = _needles(exc)
+        if macros and _CALL_ERROR.search(str(exc)):
+            # A bad call: look for the call, in the files being processed.
+            candidates = callers
+            needles = [f"<xacro:{macros[-1].body.getAttribute('name')}"]
+        else:
+            # The macro body (in the file that defines it) first, then the callers.
+            last = macros[-1].history[-1] if macros else None
+            candidates = ([str(last[-1])] if last and last[-1] else []) + callers
+        file, line = _find_line(needles, candidates)
         if macros:
             names = " <- ".join(str(m.body.getAttribute("name")) for m in reversed(macros))
             msg += f" (in macro {names})"
@@ -328,21 +334,14 @@ def _needles(exc: BaseException) -> list[str]:
     m = re.search(r"unknown macro name: (\S+)", text)
     if m:
         out.append(f"<{m.group(1)}")
-    m = re.search(r"Invalid parameter \"(\w+)\"", text)
-    if m:
-        out.append(f"{m.group(1)}=")
     m = re.search(r"Undefined block \"(\w+)\"", text)
     if m:
         out.append(f'name="{m.group(1)}"')
-    m = re.search(r"[Ff]ailed|fatal", text)
-    if m and not out:
-        out.append("xacro.fatal")
     return out
 
 
-def _find_line(exc: BaseException, files: list[str]) -> tuple[str, int | None]:
-    """The first of ``files`` holding a needle of ``exc``, and the needle's first line."""
-    needles = _needles(exc)
+def _find_line(needles: list[str], files: list[str]) -> tuple[str, int | None]:
+    """The first of ``files`` holding one of ``needles``, and the needle's first line."""
     for f in files:
         line = _line_of(f, needles) if needles else None
         if line is not None:

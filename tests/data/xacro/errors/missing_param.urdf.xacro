@@ -1,0 +1,7 @@
+<?xml version="1.0"?>
+<robot name="bad" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:include filename="broken_macro.xacro"/>
+  <link name="a"/>
+
+  <xacro:wheel/>
+</robot>
