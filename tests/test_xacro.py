@@ -358,6 +358,18 @@ def test_cli_bad_assignment_is_usage_error(capsys: pytest.CaptureFixture[str]) -
     assert "name:=value" in capsys.readouterr().err
 
 
+def test_cli_fk_takes_xacro_args(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    assert main(["fk", str(X / "arm.urdf.xacro"), "prefix:=f_", "length:=1", "--json",
+                 "--link", "f_tool"]) == 0
+    T = json.loads(capsys.readouterr().out)["f_tool"]
+    # Joints along z: 0.1 (link1) + 2 * length (link2) + length + 0.05 (tool) = 3.15.
+    assert T[2][3] == pytest.approx(3.15, abs=1e-12)
+    assert main(["tree", str(X / "arm.urdf.xacro"), "with_tool:=false"]) == 0
+    assert "flange" in capsys.readouterr().out
+
+
 def test_cli_info_and_check_take_xacro_args(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["info", "--json", str(X / "arm.urdf.xacro"), "prefix:=i_"]) == 0
     out = capsys.readouterr().out

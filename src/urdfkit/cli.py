@@ -364,6 +364,7 @@ def _add_tree(sub: Any) -> None:
                        description="Print the link tree as indented text, or with --dot as "
                        "Graphviz (links are nodes, joints edges labelled type/xyz/rpy).")
     p.add_argument("file", metavar="FILE")
+    _add_xacro_options(p)
     p.add_argument("--dot", nargs="?", const="-", metavar="OUT",
                    help="write Graphviz text to OUT (default: standard output)")
     p.add_argument("--strict", action="store_true", help="fail on topology warnings too")
@@ -396,6 +397,7 @@ def _add_fk(sub: Any) -> None:
                        description="Print the 4x4 pose of every link (or --link) in the root "
                        "frame.  The configuration is neutral unless --q or --q-name is given.")
     p.add_argument("file", metavar="FILE")
+    _add_xacro_options(p)
     p.add_argument("--q", metavar="V1,V2,...",
                    help="values in joint order (rad or m; pi/4 style values accepted)")
     p.add_argument("--q-name", action="append", default=[], metavar="NAME=VALUE",
