@@ -315,8 +315,10 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
         stop = min(start + chunk, N)
         n = stop - start
         if n != n0:  # the last, shorter chunk
-            bufs, tmp, t1, t2 = bufs[..., :n], tmp[..., :n], t1[:, :n], t2[:, :n]
-            qT = qT[:, :n]
+            # fresh contiguous buffers: reshape() of a sliced view copies, and matmul's
+            # out= would then write into that copy
+            bufs, tmp = np.empty(bufs.shape[:-1] + (n,)), np.empty((4, 3, n))
+            t1, t2, qT = np.empty((3, n)), np.empty((3, n)), np.zeros((dof + 1, n))
             n0 = n
         qT[:dof] = q[start:stop].T
         V = _values(plan, qT)
