@@ -146,7 +146,11 @@ class _Writer:
         self.line(depth, f"<{tag}{name}{_extra(v.extra_attrib)}>")
         d = depth + 1
         self.origin(d, v.origin)
-        self.geometry(d, v.geometry, v.geometry_extras)
+        if v.geometry is None and not v.geometry_extras and any(x.tag == "geometry"
+                                                                 for x in v.extras):
+            self.line(d, "<geometry/>")  # the first <geometry> was empty; the extra one stays second
+        else:
+            self.geometry(d, v.geometry, v.geometry_extras)
         if isinstance(v, Visual) and v.material is not None:
             self.material(d, v.material)
         self.raws(d, v.extras)
