@@ -290,6 +290,9 @@ def test_xacro_globals_are_restored(name: str) -> None:
     with contextlib.suppress(XacroError):
         expand_xacro(X / name, {"unused": "1"})
     assert _xacro_globals() == before
+    import xacro
+
+    assert xacro._empty_text_node.parentNode is None  # no document kept alive
 
 
 def test_yaml_safe_loader_is_left_alone() -> None:
