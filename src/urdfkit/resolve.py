@@ -106,6 +106,10 @@ class PackageResolver:
         """
         if name in self.packages and cand == Path(self.packages[name]):
             return cand.is_dir()
+        if self.hook is not None:
+            hooked = self.hook(name)
+            if hooked is not None and Path(hooked) == cand:
+                return cand.is_dir()  # the hook's answer is trusted like a mapping
         if not cand.is_dir():
             return False
         return cand.name == name or _package_xml_name(cand) == name
@@ -199,7 +203,7 @@ def missing_files(robot: Robot, *, packages: Mapping[str, str | os.PathLike[str]
     from .model import Mesh
 
     resolver, base_dir = _robot_resolver(robot, packages, hook)
-    src = robot.source or "<robot>"
+    src = robot._index.get("display") or robot.source or "<robot>"
     out: list[Diagnostic] = []
     seen: set[str] = set()
     entries: list[tuple[str, int | None, str]] = []
