@@ -20,7 +20,7 @@ import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal
+from typing import IO, TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -96,11 +96,13 @@ class PlotResult:
     geometry: list[GeometryArtist] = field(default_factory=list)
     skipped: list[str] = field(default_factory=list)
 
-    def savefig(self, path: str | os.PathLike[str], **kwargs: Any) -> None:
-        """Write the figure to ``path`` (format from the suffix; kwargs to ``savefig``)."""
+    def savefig(self, path: str | os.PathLike[str] | IO[bytes], **kwargs: Any) -> None:
+        """Write the figure to a path (format from the suffix) or a binary file object
+        (give ``format=``); keyword arguments go to matplotlib's ``savefig``."""
         kwargs.setdefault("dpi", 150)
         kwargs.setdefault("bbox_inches", "tight")
-        self.fig.savefig(os.fspath(path), **kwargs)
+        target = os.fspath(path) if isinstance(path, (str, os.PathLike)) else path
+        self.fig.savefig(target, **kwargs)
 
 
 # -- configurations -------------------------------------------------------------------

@@ -1,0 +1,96 @@
+"""mkdocs hooks: generated images and the diagnostic-code table.
+
+* ``on_files`` draws the figures the pages show (the planar arm at q = [0, pi/4] and
+  UR5 from example-robot-data) with :func:`urdfkit.plot` and adds them to the site as
+  ``images/generated/*.png``; nothing is written into ``docs/``.
+* ``on_page_markdown`` fills the code table of errors.md from
+  ``urdfkit.errors.CODES`` and warns (so ``mkdocs build --strict`` fails) when the
+  committed table is stale.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+import importlib.util
+import io
+import logging
+import math
+import warnings
+from pathlib import Path
+from typing import Any
+
+log = logging.getLogger("mkdocs.hooks.urdfkit")
+
+DOCS = Path(__file__).resolve().parent
+ROOT = DOCS.parent
+
+
+def _gen_codes() -> Any:
+    spec = importlib.util.spec_from_file_location("_gen_codes", DOCS / "_gen_codes.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _erd_file(name: str) -> Path:
+    files = importlib.metadata.distribution("example-robot-data").files or []
+    for f in files:
+        if str(f).endswith("/" + name):
+            return Path(str(f.locate()))
+    raise FileNotFoundError(f"example-robot-data does not ship {name}")
+
+
+def _png(result: Any) -> bytes:
+    buf = io.BytesIO()
+    result.savefig(buf, format="png", dpi=110)
+    return buf.getvalue()
+
+
+def _planar2() -> bytes:
+    import urdfkit
+
+    robot = urdfkit.load(ROOT / "examples" / "planar2_visual.urdf")
+    result = urdfkit.plot(robot, [0.0, math.pi / 4], elev=35, azim=-70,
+                          title="planar2 at q = [0, pi/4]")
+    return _png(result)
+
+
+def _ur5() -> bytes:
+    import urdfkit
+
+    path = _erd_file("ur5_robot.urdf")
+    share = path.parents[3]  # .../share/example-robot-data
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", urdfkit.URDFWarning)
+        robot = urdfkit.load(path, packages={"example-robot-data": share})
+    q = [0.0, -math.pi / 3, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0]
+    result = urdfkit.plot(robot, q, geometry="collision", elev=20, azim=-50,
+                          title="UR5 (collision meshes)")
+    return _png(result)
+
+
+#: site path -> function drawing it
+IMAGES = {
+    "images/generated/planar2.png": _planar2,
+    "images/generated/ur5.png": _ur5,
+}
+
+
+def on_files(files: Any, config: Any) -> Any:
+    from mkdocs.structure.files import File
+
+    for uri, draw in IMAGES.items():
+        files.append(File.generated(config, uri, content=draw()))
+    return files
+
+
+def on_page_markdown(markdown: str, page: Any, config: Any, files: Any) -> str:
+    if page.file.src_uri != "errors.md":
+        return markdown
+    gen = _gen_codes()
+    fresh: str = gen.render(markdown)
+    if fresh != markdown:
+        log.warning("docs/errors.md: the diagnostic-code table differs from "
+                    "urdfkit.errors.CODES; run python docs/_gen_codes.py")
+    return fresh
