@@ -90,7 +90,7 @@ def matrix_to_rpy(R: ArrayLike) -> F64:
     """
     m = np.asarray(R, dtype=np.float64)
     sp = np.clip(-m[..., 2, 0], -1.0, 1.0)
-    pitch = np.arcsin(sp)
+    pitch = np.arctan2(sp, np.hypot(m[..., 0, 0], m[..., 1, 0]))  # exact near +-pi/2
     cp = np.hypot(m[..., 0, 0], m[..., 1, 0])
     lock = cp < 1e-12
     roll = np.where(lock, 0.0, np.arctan2(m[..., 2, 1], m[..., 2, 2]))
