@@ -1012,6 +1012,7 @@ def load(source: PathLike | IO[Any], *, strict: bool = False, xacro: bool | None
         diags = [*expanded.diagnostics, *diags]  # what xacro printed, then the URDF's own
         if robot is not None:
             robot.diagnostics = tuple(diags)
+            robot._index["display"] = expanded.source  # lines refer to the expanded text
     else:
         data, name = _read_source(source, max_bytes)
         robot, diags = _parse_bytes(data, name, max_bytes)
