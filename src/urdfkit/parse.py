@@ -206,7 +206,7 @@ class _Parser:
             xyz_c = _ZERO3 if xs is None else vc.get(xs)
             rpy_c = _ZERO3 if rs is None else vc.get(rs)
             if xyz_c is not None and rpy_c is not None and len(xyz_c) == 3 and len(rpy_c) == 3:
-                return Origin(xyz=xyz_c, rpy=rpy_c, line=el.sourceline)  # type: ignore[arg-type]
+                return Origin(xyz=xyz_c, rpy=rpy_c, line=el.sourceline)
         xyz = self.vec(el, "xyz", 3, "3 numbers x y z, metres")
         rpy = self.vec(el, "rpy", 3, "3 numbers roll pitch yaw, radians")
         quat = el.get("quat_xyzw")
