@@ -490,11 +490,14 @@ def _construct_modified(chain: Chain, tol: float) -> Construction:
     # Frame 0: the base frame itself when its x axis is a common normal with axis 1.
     pair0 = _pair(zero, ex, p[0], u[0], tol, scale)
     if abs(float(ex @ u[0])) < tol and pair0.kind == "intersect":
-        # Exactly on the common normal (the base frame to within tol): x along the
-        # normal, origin at its foot on the base x axis.
-        x0 = pair0.n if float(pair0.n @ ex) > 0 else -pair0.n
-        F = [_frame(pair0.f1, x0, _perp(np.array([0.0, 0.0, 1.0]), x0)
-                    if _perp(np.array([0.0, 0.0, 1.0]), x0) is not None else u[0], keep="x")]
+        # The base frame, made exact: x orthogonal to axis 1, through the point P of
+        # axis 1 nearest the base x axis, origin nearest the base origin.
+        P = pair0.f2
+        x0 = _perp(ex, u[0])
+        assert x0 is not None
+        ez = np.array([0.0, 0.0, 1.0])
+        z0 = _perp(ez, x0)
+        F = [_frame(P - float(P @ x0) * x0, x0, z0 if z0 is not None else u[0], keep="x")]
         P = pair0.f2
         notes.append("frame 0: the base frame (its x axis meets the first axis at a right "
                      "angle)")

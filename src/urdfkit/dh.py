@@ -99,16 +99,12 @@ def _frozen(T: ArrayLike) -> F64:
 
 def _se3(T: F64) -> Any:
     try:
-        from . import se3 as own  # type: ignore[attr-defined]
+        from .se3 import to_se3
+    except ImportError:  # pragma: no cover - se3 ships with urdfkit
+        from spatialmath import SE3
 
-        cls = getattr(own, "SE3", None)
-    except ImportError:
-        cls = None
-    if cls is not None:
-        return cls(T)
-    from spatialmath import SE3
-
-    return SE3(np.array(T), check=False)
+        return SE3(np.array(T), check=False)
+    return to_se3(np.array(T))
 
 
 def _is_identity(T: F64) -> bool:
