@@ -1,0 +1,112 @@
+"""The documentation: the code table matches CODES, every page is in the nav, and
+``mkdocs build --strict`` passes (it generates the images and fails on any warning)."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from conftest import ROOT
+from urdfkit.errors import CODES
+
+DOCS = ROOT / "docs"
+BEGIN = "<!-- codes-table:begin"
+END = "<!-- codes-table:end -->"
+
+
+def _cells(row: str) -> list[str]:
+    """The cells of a Markdown table row; ``\\|`` is a literal pipe."""
+    parts = re.split(r"(?<!\\)\|", row.strip())[1:-1]
+    return [p.strip().replace("\\|", "|") for p in parts]
+
+
+def _unquote(cell: str) -> str:
+    m = re.fullmatch(r"(`+) ?(.*?) ?\1", cell)
+    return m.group(2) if m else cell
+
+
+def table_rows() -> list[list[str]]:
+    text = (DOCS / "errors.md").read_text(encoding="utf-8")
+    start = text.index(BEGIN)
+    block = text[text.index("\n", start) + 1:text.index(END)]
+    lines = [ln for ln in block.splitlines() if ln.startswith("|")]
+    assert _cells(lines[0])[0] == "Code" and set(lines[1]) <= set("|-")
+    return [_cells(ln) for ln in lines[2:]]
+
+
+def test_code_table_equals_codes() -> None:
+    rows = table_rows()
+    assert [_unquote(r[0]) for r in rows] == list(CODES), "run python docs/_gen_codes.py"
+    for code, severity, lenient, strict, summary, example in rows:
+        entry = CODES[_unquote(code)]
+        assert severity == entry.severity.value
+        assert lenient == ("raises" if entry.fatal else "loads, warns")
+        assert strict == "raises"
+        assert summary == entry.summary
+        assert _unquote(example) == entry.example
+
+
+def test_gen_codes_check_passes() -> None:
+    res = subprocess.run([sys.executable, str(DOCS / "_gen_codes.py"), "--check"],
+                         capture_output=True, text=True, check=False)
+    assert res.returncode == 0, res.stderr
+
+
+class _Loader(yaml.SafeLoader):
+    pass
+
+
+_Loader.add_multi_constructor("!", lambda loader, suffix, node: None)
+
+
+def nav_pages() -> list[str]:
+    config = yaml.load((ROOT / "mkdocs.yml").read_text(encoding="utf-8"), Loader=_Loader)
+    pages: list[str] = []
+
+    def walk(items: list[object]) -> None:
+        for item in items:
+            value = next(iter(item.values())) if isinstance(item, dict) else item
+            if isinstance(value, list):
+                walk(value)
+            else:
+                pages.append(str(value))
+
+    walk(config["nav"])
+    return pages
+
+
+def test_every_page_is_in_the_nav() -> None:
+    pages = nav_pages()
+    assert len(pages) == len(set(pages))
+    on_disk = {p.relative_to(DOCS).as_posix() for p in DOCS.rglob("*.md")}
+    assert set(pages) == on_disk
+
+
+@pytest.mark.slow
+def test_mkdocs_build_strict(tmp_path: Path) -> None:
+    site = tmp_path / "site"
+    env = {**os.environ, "NO_MKDOCS_2_WARNING": "1", "MPLBACKEND": "Agg"}
+    res = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict",
+                          "-f", str(ROOT / "mkdocs.yml"), "-d", str(site)],
+                         cwd=ROOT, env=env, capture_output=True, text=True, timeout=300,
+                         check=False)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "WARNING" not in res.stderr, res.stderr
+    for name in ("planar2.png", "ur5.png"):
+        png = site / "images" / "generated" / name
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert png.stat().st_size > 10_000
+    errors_html = (site / "errors" / "index.html").read_text(encoding="utf-8")
+    assert all(f"<code>{code}</code>" in errors_html for code in CODES)
+    api_html = (site / "api" / "index.html").read_text(encoding="utf-8")
+    for name in ("urdfkit.parse.load", "urdfkit.plot.plot", "urdfkit.testing.assert_valid",
+                 "urdfkit.kinematics.fk"):
+        assert f'id="{name}"' in api_html
+    # nothing generated into the source tree
+    assert not (DOCS / "images" / "generated").exists()
