@@ -165,7 +165,7 @@ def random_configuration(tree: TreeLike, n: int | tuple[int, ...] | None = None,
     Unlimited angles (continuous joints, revolute joints without ``<limit>``, planar
     angles) are drawn in [-pi, pi]; unlimited translations (planar x, y, floating
     x, y, z, prismatic without ``<limit>``) in [-1, 1] m; floating rotations as uniform
-    random unit quaternions.
+    random unit quaternions.  A limit of magnitude 1e9 or more counts as unlimited.
 
     Args:
         tree: The kinematic tree (or a robot).
@@ -189,6 +189,11 @@ def random_configuration(tree: TreeLike, n: int | tuple[int, ...] | None = None,
     return q
 
 
+#: Limits at least this large (some exporters write 1e16 for "unlimited") are sampled
+#: as if unlimited.
+_HUGE = 1e9
+
+
 def _sampling_bounds(t: KinematicTree) -> tuple[F64, F64]:
     lo = np.array(t.lower)
     hi = np.array(t.upper)
@@ -202,8 +207,8 @@ def _sampling_bounds(t: KinematicTree) -> tuple[F64, F64]:
         elif jt is JointType.PLANAR:
             angular[s + 2] = True
     bound = np.where(angular, np.pi, 1.0)
-    lo = np.where(np.isfinite(lo), lo, -bound)
-    hi = np.where(np.isfinite(hi), hi, bound)
+    lo = np.where(np.abs(lo) < _HUGE, lo, -bound)
+    hi = np.where(np.abs(hi) < _HUGE, hi, bound)
     return lo, hi
 
 
