@@ -47,6 +47,7 @@ from .model import (
 from .parse import check, load, loads
 from .plot import PlotResult, plot
 from .resolve import PackageResolver, find_package
+from .tree import KinematicTree
 from .write import dump, dumps
 
 __version__ = "0.1.0"
@@ -65,6 +66,7 @@ __all__ = [
     "Inertial",
     "Joint",
     "JointType",
+    "KinematicTree",
     "Limit",
     "Link",
     "Material",
