@@ -34,10 +34,9 @@ from hypothesis import strategies as st
 from lxml import etree
 
 import urdfkit
+from conftest import erd_urdfs
 from urdfkit import URDFError, URDFWarning
 from urdfkit.cli import main as cli_main
-
-from conftest import erd_urdfs
 
 EXAMPLES = int(os.environ.get("URDFKIT_FUZZ_EXAMPLES", "0")) or None
 FUZZ = settings(

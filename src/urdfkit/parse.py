@@ -507,7 +507,7 @@ class _Parser:
                 origin = self.origin(c)
             elif tag == "parent" and parent is None:
                 parent = c.get("link")
-                if parent is None:
+                if not parent:  # absent or empty
                     self.report("missing-parent", c, f"joint {name!r}: <parent> has no link "
                                 "(expected link=\"...\")", "link")
                     parent = ""
@@ -515,7 +515,7 @@ class _Parser:
                     extras.append(self.raw(c))
             elif tag == "child" and child is None:
                 child = c.get("link")
-                if child is None:
+                if not child:  # absent or empty
                     self.report("missing-child", c, f"joint {name!r}: <child> has no link "
                                 "(expected link=\"...\")", "link")
                     child = ""

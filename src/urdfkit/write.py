@@ -177,10 +177,11 @@ class _Writer:
                          f"{_extra(j.extra_attrib)}>")
         d = depth + 1
         self.origin(d, j.origin)
-        if j.parent:
-            self.line(d, f"<parent{_attr('link', j.parent)}/>")
-        if j.child:
-            self.line(d, f"<child{_attr('link', j.child)}/>")
+        for role, link in (("parent", j.parent), ("child", j.child)):
+            if link:
+                self.line(d, f"<{role}{_attr('link', link)}/>")
+            elif any(x.tag == role for x in j.extras):  # keep the unusable first one first
+                self.line(d, f"<{role}/>")
         if j.axis is not None or j.axis_extra_attrib:
             xyz = _attr("xyz", _nums(j.axis)) if j.axis is not None else ""
             self.line(d, f"<axis{xyz}{_extra(j.axis_extra_attrib)}/>")
