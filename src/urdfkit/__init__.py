@@ -7,6 +7,7 @@ model, write it back with :func:`dumps`, and compute poses with ``robot.fk(q)``.
 from __future__ import annotations
 
 from ._xacro import XacroResult, expand_xacro
+from .dh import DHRow, DHTable, extract_dh
 from .errors import (
     CODES,
     Diagnostic,
@@ -60,6 +61,8 @@ __all__ = [
     "Capsule",
     "Collision",
     "Cylinder",
+    "DHRow",
+    "DHTable",
     "Diagnostic",
     "Dynamics",
     "Inertia",
@@ -95,6 +98,7 @@ __all__ = [
     "dump",
     "dumps",
     "expand_xacro",
+    "extract_dh",
     "find_package",
     "load",
     "loads",
