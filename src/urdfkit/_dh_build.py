@@ -469,9 +469,11 @@ def _construct_standard(chain: Chain, tol: float) -> Construction:
     last = _frame(o, x, zc if zc is not None else u[n - 1], keep="x")
     F.append(last)
     valid = np.allclose(last, tip, atol=max(tol, 1e-12) * scale)
+    where = ("origin at the tip, x on the normal from the last axis" if o is pt else
+             "origin on the last axis at the tip, x from the tip's axes made normal to it")
     notes.append(f"frame {n}: " + ("the tip frame itself (tool = identity)" if valid else
-                 "origin at the tip, x on the normal from the last axis, z as close as "
-                 "possible to the tip's z (the tool transform holds the rest)"))
+                 f"{where}, z as close as possible to the tip's z (the tool transform holds "
+                 "the rest)"))
     return Construction(F, notes)
 
 
