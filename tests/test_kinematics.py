@@ -296,7 +296,7 @@ def test_mapping_configurations(planar2: urdfkit.Robot) -> None:
     assert np.array_equal(K.fk(tree, {"q2": 0.5}), K.fk(tree, [0.0, 0.5]))
     Xb = K.fk(tree, {"q1": np.array([0.1, 0.2]), "q2": 0.5}, "end")
     assert Xb.shape == (2, 4, 4)
-    assert np.array_equal(Xb[1], K.fk(tree, [0.2, 0.5], "end"))
+    assert np.abs(Xb[1] - K.fk(tree, [0.2, 0.5], "end")).max() < 1e-15
     with pytest.raises(urdfkit.UnknownNameError, match="did you mean 'q1'"):
         K.fk(tree, {"q_1": 0.0})
     with pytest.raises(urdfkit.URDFError, match="'tool' is fixed"):

@@ -58,6 +58,53 @@ class _Out:
     const: F64     # (4, 4) the pose when src == -1
 
 
+class _Rows:
+    """A table of scalar joint values, each ``mult * q[qcol] + off`` (q[dof] is 0)."""
+
+    __slots__ = ("mult", "off", "qcol", "tree")
+
+    def __init__(self, tree: KinematicTree) -> None:
+        self.tree = tree
+        self.qcol: list[int] = []
+        self.mult: list[float] = []
+        self.off: list[float] = []
+
+    def add(self, j: int, k: int = 0, scale: float = 1.0) -> int:
+        """Append coordinate ``k`` of joint ``j`` (times ``scale``); returns its row."""
+        t = self.tree
+        if t.q_index[j] >= 0:
+            self.qcol.append(int(t.q_index[j]) + k)
+            self.mult.append(scale)
+            self.off.append(0.0)
+        else:  # a mimic joint: follow its (folded) source
+            src = int(t.mimic_src[j])
+            self.qcol.append(int(t.q_index[src]) if src >= 0 else t.dof)
+            self.mult.append(scale * float(t.mimic_mult[j]))
+            self.off.append(scale * float(t.mimic_off[j]))
+        return len(self.qcol) - 1
+
+    def table(self) -> _Table:
+        return _Table(np.array(self.qcol, dtype=np.int64), np.array(self.mult)[:, None],
+                      np.array(self.off)[:, None],
+                      any(m != 1.0 for m in self.mult) or any(o != 0.0 for o in self.off))
+
+
+@dataclass(frozen=True, slots=True)
+class _Table:
+    qcol: NDArray[np.int64]
+    mult: F64      # (rows, 1)
+    off: F64       # (rows, 1)
+    affine: bool
+
+    def gather(self, qT: F64) -> F64:
+        """The values (rows, n) from transposed configurations qT (dof + 1, n)."""
+        V = qT[self.qcol]
+        if self.affine:
+            V *= self.mult
+            V += self.off
+        return V
+
+
 @dataclass(frozen=True, slots=True)
 class _RawOp:
     kind: int
@@ -82,11 +129,9 @@ class Plan:
     targets: tuple[int, ...]
     steps: tuple[_Op | _Out, ...]
     n_slots: int
-    qcol: NDArray[np.int64]   # value-table rows: column of q (dof = a zero column)
-    mult: F64
-    off: F64
-    affine: bool              # some value row has mult != 1 or off != 0
-    trig_rows: NDArray[np.int64]
+    lin: _Table               # values used linearly (prismatic, planar x y, floating)
+    half: _Table              # half angles (revolute, planar angle)
+    single: _Table            # every value, for the single-configuration engine
     # single-configuration engine
     s_moving: NDArray[np.int64]     # joints whose local transform depends on q
     s_row: NDArray[np.int64]        # their first value row
@@ -122,23 +167,9 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
     for pos, t in enumerate(targets):
         want.setdefault(t, []).append(pos)
 
-    # Value table rows, one per scalar coordinate a moving joint uses.
-    qcol: list[int] = []
-    mult: list[float] = []
-    off: list[float] = []
-    trig: list[int] = []
-
-    def value_row(j: int, k: int = 0, sign: float = 1.0) -> int:
-        src = int(tree.mimic_src[j])
-        if tree.q_index[j] >= 0:
-            qcol.append(int(tree.q_index[j]) + k)
-            mult.append(sign)
-            off.append(0.0)
-        else:
-            qcol.append(int(tree.q_index[src]) if src >= 0 else tree.dof)
-            mult.append(sign * float(tree.mimic_mult[j]))
-            off.append(sign * float(tree.mimic_off[j]))
-        return len(qcol) - 1
+    # Value tables: linear values, half angles (for the tangent half-angle formulas).
+    lin = _Rows(tree)
+    half = _Rows(tree)
 
     # Walk the needed links parents-first: each link is (node, K) with X_WL = Y[node] @ K.
     rep: dict[int, tuple[int, F64]] = {int(tree.topo_order[0]): (-1, _EYE4)}
@@ -166,19 +197,19 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
                         n, sign = -n, -1.0     # Rot(-n, q) = Rot(n, -q)
                     A[:3, :3] = plane_basis(n)
                 C = K_p @ tree.X_PJ[j] @ A
-                t_row = -1
-                if kind in (_REV, _PRI):
-                    row = value_row(j, 0, sign)
-                    if kind == _REV:
-                        t_row = len(trig)
-                        trig.append(row)
+                t_row = row = -1
+                if kind == _REV:
+                    t_row = half.add(j, 0, 0.5 * sign)
+                elif kind == _PRI:
+                    row = lin.add(j, 0, sign)
+                elif kind == _PLA:
+                    row = lin.add(j, 0)
+                    lin.add(j, 1)
+                    t_row = half.add(j, 2, 0.5)
                 else:
-                    row = value_row(j, 0)
-                    for k in range(1, 7 if kind == _FLO else 3):
-                        value_row(j, k)
-                    if kind == _PLA:
-                        t_row = len(trig)
-                        trig.append(row + 2)
+                    row = lin.add(j, 0)
+                    for k in range(1, 7):
+                        lin.add(j, k)
                 raw.append(_RawOp(kind, node_p, n_nodes, C, row, t_row))
                 rep[link] = (n_nodes, A.T.copy())
                 n_nodes += 1
@@ -212,25 +243,23 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
         if r.src >= 0 and last[r.src] == i:
             free.append(slot_of[r.src])
 
-    single = _single_tables(tree, needed, value_row)
+    srows = _Rows(tree)
+    single = _single_tables(tree, needed, srows)
     return Plan(
         targets=targets,
         steps=tuple(steps),
         n_slots=n_slots,
-        qcol=np.array(qcol, dtype=np.int64),
-        mult=np.array(mult),
-        off=np.array(off),
-        affine=any(m != 1.0 for m in mult) or any(o != 0.0 for o in off),
-        trig_rows=np.array(trig, dtype=np.int64),
+        lin=lin.table(),
+        half=half.table(),
+        single=srows.table(),
         s_out=np.array(targets, dtype=np.int64),
         **single,  # type: ignore[arg-type]
     )
 
 
-def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], value_row: object
+def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], rows_: _Rows
                    ) -> dict[str, object]:
-    """Tables of the single-configuration engine (value rows appended to the plan's)."""
-    assert callable(value_row)
+    """Tables of the single-configuration engine (its values are added to ``rows_``)."""
     joints = [int(tree.parent_joint_index[i]) for i in tree.topo_order
               if needed[i] and tree.parent_joint_index[i] >= 0]
     moving: list[int] = []
@@ -242,9 +271,9 @@ def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], value_row: ob
             moving.append(j)
             kinds.append(_KIND[code])
             nq = 7 if code == 5 else 3 if code == 4 else 1
-            r = value_row(j, 0)
+            r = rows_.add(j, 0)
             for k in range(1, nq):
-                value_row(j, k)
+                rows_.add(j, k)
             rows.append(r)
     axes = tree.axis[moving] if moving else np.zeros((0, 3))
     K = np.zeros((len(moving), 3, 3))
@@ -274,15 +303,6 @@ def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], value_row: ob
     }
 
 
-def _values(plan: Plan, qT: F64) -> F64:
-    """The value table (rows, n) from the transposed configurations (dof + 1, n)."""
-    V = qT[plan.qcol]
-    if plan.affine:
-        V *= plan.mult[:, None]
-        V += plan.off[:, None]
-    return V
-
-
 def _quat_rows(V: F64, row: int) -> tuple[F64, ...]:
     """Rotation-matrix entries (row-major, each (n,)) of the unit quaternions at rows 3..6."""
     x, y, z, w = V[row + 3], V[row + 4], V[row + 5], V[row + 6]
@@ -297,7 +317,11 @@ def _quat_rows(V: F64, row: int) -> tuple[F64, ...]:
 
 
 def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
-    """Fill ``out`` (N, n_targets, 4, 4) with the poses for configurations ``q`` (N, dof)."""
+    """Fill ``out`` (n_targets, N, 4, 4) with the poses for configurations ``q`` (N, dof).
+
+    The output is link-major so that each link's poses for a chunk are written to one
+    contiguous block.
+    """
     N = q.shape[0]
     out[..., 3, :3] = 0.0
     out[..., 3, 3] = 1.0
@@ -321,11 +345,16 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
             t1, t2, qT = np.empty((3, n)), np.empty((3, n)), np.zeros((dof + 1, n))
             n0 = n
         qT[:dof] = q[start:stop].T
-        V = _values(plan, qT)
-        if len(plan.trig_rows):
-            ang = V[plan.trig_rows]
-            COS, SIN = np.cos(ang), np.sin(ang)
-        oc = out[start:stop]
+        V = plan.lin.gather(qT)
+        if len(plan.half.qcol):
+            # cos and sin from one vectorized tangent: t = tan(q/2),
+            # sin q = 2t / (1 + t^2), cos q = 2 / (1 + t^2) - 1.
+            TAN = np.tan(plan.half.gather(qT))
+            COS = TAN * TAN
+            COS += 1.0
+            np.divide(2.0, COS, out=COS)
+            SIN = TAN * COS
+            COS -= 1.0
         for st in plan.steps:
             if isinstance(st, _Op):
                 Y = bufs[st.dst]
@@ -373,7 +402,7 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
                             T += t1
                     Y[:3] = tmp[:3]
             else:
-                dst = oc[:, st.target, :3, :]
+                dst = out[st.target, start:stop, :3, :]
                 if st.src < 0:
                     dst[...] = st.const[:3, :]
                 elif st.KT is None:
@@ -388,9 +417,10 @@ def run_single(tree: KinematicTree, plan: Plan, q: F64) -> F64:
     qe = np.empty(tree.dof + 1)
     qe[:-1] = q
     qe[-1] = 0.0
-    V = qe[plan.qcol]
-    if plan.affine:
-        V = V * plan.mult + plan.off
+    st = plan.single
+    V = qe[st.qcol]
+    if st.affine:
+        V = V * st.mult[:, 0] + st.off[:, 0]
     L = np.array(tree.X_PJ)  # local transforms X_PJ @ M(q); fixed joints keep X_PJ
     m = plan.s_moving
     if len(m):

@@ -247,9 +247,11 @@ def _poses(t: KinematicTree, q: F64, targets: tuple[int, ...]) -> F64:
         return run_single(t, plan, q)
     batch = q.shape[:-1]
     flat = np.ascontiguousarray(q.reshape(int(np.prod(batch)), t.dof))
-    out = np.empty((flat.shape[0], len(targets), 4, 4))
+    out = np.empty((len(targets), flat.shape[0], 4, 4))
     run_batch(plan, flat, out)
-    return out.reshape(batch + (len(targets), 4, 4))
+    # Link-major storage, seen as (..., n_targets, 4, 4): a view, not a copy.
+    X: F64 = np.moveaxis(out.reshape((len(targets),) + batch + (4, 4)), 0, -3)
+    return X
 
 
 def _rebase(t: KinematicTree, q: F64, X: F64, base: str | None) -> F64:
