@@ -271,6 +271,23 @@ def test_10000_link_chain_loads() -> None:
     assert urdfkit.loads(urdfkit.dumps(robot)) == robot
 
 
+def test_10000_link_chain_compiles_and_moves() -> None:
+    import numpy as np
+
+    from urdfkit.tree import KinematicTree
+
+    robot = urdfkit.loads(_chain(10_000), strict=True)
+    tree = KinematicTree.from_robot(robot)
+    assert tree.dof == 9_999
+    # Hand calculation: every joint turns about z at the same point, so the tip is
+    # Rz(sum(q)) at the origin.
+    q = np.full(9_999, 1e-4)
+    T = robot.fk(q, link="l9999")
+    c, s = np.cos(q.sum()), np.sin(q.sum())
+    np.testing.assert_allclose(T[:3, :3], [[c, -s, 0], [s, c, 0], [0, 0, 1]], atol=1e-9)
+    np.testing.assert_allclose(T[:3, 3], 0.0, atol=1e-12)
+
+
 def test_xinclude_is_not_processed(secret_file: Path) -> None:
     doc = ('<robot name="r" xmlns:xi="http://www.w3.org/2001/XInclude">'
            f'<xi:include href="{secret_file}" parse="text"/><link name="a"/></robot>')
