@@ -54,7 +54,7 @@ class _Op:
 class _Out:
     target: int    # position in the output
     src: int       # buffer slot, -1 for a constant pose
-    KT: F64 | None  # (4, 4) K^T to apply, None when K is the identity
+    K: F64 | None   # (4, 4) constant to apply, None when it is the identity
     const: F64     # (4, 4) the pose when src == -1
 
 
@@ -133,15 +133,15 @@ class Plan:
     half: _Table              # half angles (revolute, planar angle)
     single: _Table            # every value, for the single-configuration engine
     # single-configuration engine
-    s_moving: NDArray[np.int64]     # joints whose local transform depends on q
-    s_row: NDArray[np.int64]        # their first value row
-    s_kind: NDArray[np.int64]
-    s_K: F64                        # (m, 3, 3) cross-product matrices of the axes
-    s_K2: F64
-    s_axis: F64                     # (m, 3)
-    s_basis: F64                    # (m, 3, 3) planar bases
+    s_P: F64                        # (nc, 3, 16) local transform = c0 P0 + c1 P1 + c2 P2
+    s_coef: F64                     # (nc, 3) coefficient template [1, 0, 0]
+    s_rev: NDArray[np.int64]        # positions of revolute joints in the composition
+    s_rev_row: NDArray[np.int64]    # their value rows
+    s_pri: NDArray[np.int64]        # positions of prismatic joints
+    s_pri_row: NDArray[np.int64]
+    s_gen: tuple[tuple[int, int, int, int], ...]  # (position, joint, kind, row): planar, floating
     s_levels: tuple[tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]], ...]
-    s_joints: NDArray[np.int64]     # joints in the composition (tree edges to needed links)
+    s_all: bool                     # the targets are every link in order
     s_out: NDArray[np.int64]        # link index of each target
 
 
@@ -239,7 +239,7 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
         else:
             ident = bool(np.array_equal(r.K, _EYE4))
             steps.append(_Out(r.target, slot_of[r.src],
-                              None if ident else np.ascontiguousarray(r.K.T), r.K.copy()))
+                              None if ident else np.ascontiguousarray(r.K), r.K.copy()))
         if r.src >= 0 and last[r.src] == i:
             free.append(slot_of[r.src])
 
@@ -253,53 +253,77 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
         half=half.table(),
         single=srows.table(),
         s_out=np.array(targets, dtype=np.int64),
+        s_all=targets == tuple(range(tree.n_links)),
         **single,  # type: ignore[arg-type]
     )
 
 
 def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], rows_: _Rows
                    ) -> dict[str, object]:
-    """Tables of the single-configuration engine (its values are added to ``rows_``)."""
+    """Tables of the single-configuration engine (its values are added to ``rows_``).
+
+    Each joint's local transform X_PJ @ M(q) is linear in (1, sin q, cos q) for a
+    revolute joint (Rodrigues) and in (1, q) for a prismatic one, so all of them come
+    from one batched product of coefficients with constant bases.
+    """
     joints = [int(tree.parent_joint_index[i]) for i in tree.topo_order
               if needed[i] and tree.parent_joint_index[i] >= 0]
-    moving: list[int] = []
-    rows: list[int] = []
-    kinds: list[int] = []
-    for j in joints:
+    nc = len(joints)
+    P = np.zeros((nc, 3, 4, 4))
+    coef = np.zeros((nc, 3))
+    coef[:, 0] = 1.0
+    rev: list[int] = []
+    rev_row: list[int] = []
+    pri: list[int] = []
+    pri_row: list[int] = []
+    gen: list[tuple[int, int, int, int]] = []
+    for pos, j in enumerate(joints):
+        X = tree.X_PJ[j]
+        P[pos, 0] = X
         code = int(tree.jtype[j])
-        if code == 5 or (code != 0 and bool(tree.axis[j].any())):
-            moving.append(j)
-            kinds.append(_KIND[code])
-            nq = 7 if code == 5 else 3 if code == 4 else 1
-            r = rows_.add(j, 0)
-            for k in range(1, nq):
+        a = tree.axis[j]
+        if code == 0 or (code != 5 and not a.any()):
+            continue
+        kind = _KIND[code]
+        if kind == _REV:
+            K = np.zeros((4, 4))
+            K[:3, :3] = [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]]
+            K2 = K @ K
+            P[pos, 0] = X @ (np.eye(4) + K2)
+            P[pos, 1] = X @ K
+            P[pos, 2] = -(X @ K2)
+            rev.append(pos)
+            rev_row.append(rows_.add(j))
+        elif kind == _PRI:
+            T = np.zeros((4, 4))
+            T[:3, 3] = a
+            P[pos, 1] = X @ T
+            pri.append(pos)
+            pri_row.append(rows_.add(j))
+        else:
+            row = rows_.add(j)
+            for k in range(1, 7 if kind == _FLO else 3):
                 rows_.add(j, k)
-            rows.append(r)
-    axes = tree.axis[moving] if moving else np.zeros((0, 3))
-    K = np.zeros((len(moving), 3, 3))
-    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -axes[:, 2], axes[:, 1], -axes[:, 0]
-    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = axes[:, 2], -axes[:, 1], axes[:, 0]
-    basis = np.array([plane_basis(a) if k == _PLA else np.eye(3)
-                      for a, k in zip(axes, kinds, strict=True)]).reshape(-1, 3, 3)
-    # Levels: joints grouped by depth; each level is (joints, parent links, child links).
+            gen.append((pos, j, kind, row))
+    # Levels: joints grouped by depth; each is (positions, parent links, child links).
     depth = np.zeros(tree.n_links, dtype=np.int64)
     by_depth: dict[int, list[int]] = {}
-    for j in joints:
+    for pos, j in enumerate(joints):
         c = int(tree.joint_child[j])
         depth[c] = depth[int(tree.joint_parent[j])] + 1
-        by_depth.setdefault(int(depth[c]), []).append(j)
-    levels = tuple((np.array(js, dtype=np.int64), tree.joint_parent[js].copy(),
-                    tree.joint_child[js].copy()) for _, js in sorted(by_depth.items()))
+        by_depth.setdefault(int(depth[c]), []).append(pos)
+    ja = np.array(joints, dtype=np.int64)
+    levels = tuple((np.array(ps, dtype=np.int64), tree.joint_parent[ja[ps]].copy(),
+                    tree.joint_child[ja[ps]].copy()) for _, ps in sorted(by_depth.items()))
     return {
-        "s_moving": np.array(moving, dtype=np.int64),
-        "s_row": np.array(rows, dtype=np.int64),
-        "s_kind": np.array(kinds, dtype=np.int64),
-        "s_K": K,
-        "s_K2": K @ K,
-        "s_axis": axes,
-        "s_basis": basis,
+        "s_P": np.ascontiguousarray(P.reshape(nc, 3, 16)),
+        "s_coef": coef,
+        "s_rev": np.array(rev, dtype=np.int64),
+        "s_rev_row": np.array(rev_row, dtype=np.int64),
+        "s_pri": np.array(pri, dtype=np.int64),
+        "s_pri_row": np.array(pri_row, dtype=np.int64),
+        "s_gen": tuple(gen),
         "s_levels": levels,
-        "s_joints": np.array(joints, dtype=np.int64),
     }
 
 
@@ -405,11 +429,12 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
                 dst = out[st.target, start:stop, :3, :]
                 if st.src < 0:
                     dst[...] = st.const[:3, :]
-                elif st.KT is None:
+                elif st.K is None:
                     copyto(dst, bufs[st.src].transpose(2, 1, 0))
-                else:
-                    matmul(st.KT, bufs[st.src].reshape(4, -1), out=tmp.reshape(4, -1))
-                    copyto(dst, tmp.transpose(2, 1, 0))
+                else:  # row r of Y @ K, written straight into the output by BLAS
+                    Ysrc = bufs[st.src]
+                    for r in range(3):
+                        matmul(Ysrc[:, r, :].T, st.K, out=dst[:, r, :])
 
 
 def run_single(tree: KinematicTree, plan: Plan, q: F64) -> F64:
@@ -417,45 +442,39 @@ def run_single(tree: KinematicTree, plan: Plan, q: F64) -> F64:
     qe = np.empty(tree.dof + 1)
     qe[:-1] = q
     qe[-1] = 0.0
-    st = plan.single
-    V = qe[st.qcol]
-    if st.affine:
-        V = V * st.mult[:, 0] + st.off[:, 0]
-    L = np.array(tree.X_PJ)  # local transforms X_PJ @ M(q); fixed joints keep X_PJ
-    m = plan.s_moving
-    if len(m):
-        kinds = plan.s_kind
-        rows = plan.s_row
-        M = np.zeros((len(m), 4, 4))
-        M[:, 3, 3] = 1.0
-        rev = kinds == _REV
-        if rev.any():
-            t = V[rows[rev]][:, None, None]
-            M[rev, :3, :3] = (np.eye(3) + np.sin(t) * plan.s_K[rev]
-                              + (1.0 - np.cos(t)) * plan.s_K2[rev])
-        pri = kinds == _PRI
-        if pri.any():
-            M[pri, :3, :3] = np.eye(3)
-            M[pri, :3, 3] = V[rows[pri]][:, None] * plan.s_axis[pri]
-        for i in np.flatnonzero(kinds >= _PLA):
-            r = int(rows[i])
-            if kinds[i] == _PLA:
-                B = plan.s_basis[i]
-                th = V[r + 2]
-                c, s = np.cos(th), np.sin(th)
-                Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-                M[i, :3, :3] = B @ Rz @ B.T
-                M[i, :3, 3] = B[:, 0] * V[r] + B[:, 1] * V[r + 1]
-            else:
-                M[i, :3, :3] = np.array(_quat_rows(V[:, None], r))[:, 0].reshape(3, 3)
-                M[i, :3, 3] = V[r:r + 3]
-        L[m] = np.matmul(tree.X_PJ[m], M)
+    tab = plan.single
+    V = qe[tab.qcol]
+    if tab.affine:
+        V = V * tab.mult[:, 0] + tab.off[:, 0]
+    coef = plan.s_coef.copy()
+    if len(plan.s_rev):
+        t = V[plan.s_rev_row]
+        coef[plan.s_rev, 1] = np.sin(t)
+        coef[plan.s_rev, 2] = np.cos(t)
+    if len(plan.s_pri):
+        coef[plan.s_pri, 1] = V[plan.s_pri_row]
+    L = np.matmul(coef[:, None, :], plan.s_P).reshape(-1, 4, 4)
+    for pos, j, kind, r in plan.s_gen:
+        M = np.eye(4)
+        if kind == _PLA:
+            B = plane_basis(tree.axis[j])
+            th = V[r + 2]
+            c, s = np.cos(th), np.sin(th)
+            Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            M[:3, :3] = B @ Rz @ B.T
+            M[:3, 3] = B[:, 0] * V[r] + B[:, 1] * V[r + 1]
+        else:
+            M[:3, :3] = np.array(_quat_rows(V[:, None], r))[:, 0].reshape(3, 3)
+            M[:3, 3] = V[r:r + 3]
+        L[pos] = tree.X_PJ[j] @ M
     X = np.empty((tree.n_links, 4, 4))
     X[int(tree.topo_order[0])] = _EYE4
     matmul = np.matmul
-    for js, ps, cs in plan.s_levels:
-        if len(js) == 1:
-            matmul(X[ps[0]], L[js[0]], out=X[cs[0]])
+    for ps, par, chi in plan.s_levels:
+        if len(ps) == 1:
+            matmul(X[par[0]], L[ps[0]], out=X[chi[0]])
         else:
-            X[cs] = matmul(X[ps], L[js])
+            X[chi] = matmul(X[par], L[ps])
+    if plan.s_all:
+        return X
     return X[plan.s_out]
