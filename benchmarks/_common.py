@@ -183,6 +183,10 @@ def environment(dists: Sequence[str]) -> str:
         f"python {platform.python_version()} on {platform.machine()}, "
         f"{os.cpu_count()} cores; " + ", ".join(f"{d} {version(d)}" for d in dists),
     ]
+    if hasattr(os, "getloadavg"):
+        load = os.getloadavg()
+        lines.append(f"load average at start: {load[0]:.2f} (1 min), {load[1]:.2f} (5 min); "
+                     "other work on the cores inflates the times")
     forced = {k: os.environ[k] for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE")
               if k in os.environ}
     if forced:
@@ -193,7 +197,8 @@ def environment(dists: Sequence[str]) -> str:
     tp = peer("threadpoolctl")
     if tp is not None:
         info = [f"{d.get('internal_api')} {d.get('version')} {d.get('architecture')} "
-                f"threads={d.get('num_threads')}" for d in tp.threadpool_info()]
+                f"threads={d.get('num_threads')}" for d in tp.threadpool_info()
+                if d.get("user_api") == "blas"]
         if info:
             lines.append("BLAS: " + "; ".join(info))
     return "\n".join(lines)
