@@ -564,6 +564,9 @@ def main(argv: list[str] | None = None) -> int:
           "for a batch of N (end effector only / every link); (x pin) = speed relative to "
           f"'{REFERENCE}'; ~ = Python loop timed on the first configurations only; "
           "check = max |pose - pinocchio| over common links at one configuration")
+    torch = c.peer("torch")
+    if torch is not None:
+        print(f"torch intra-op threads: {torch.get_num_threads()}")
     for key in args.robot or list(ROBOTS):
         print()
         try:
