@@ -532,6 +532,12 @@ def test_cli_options(capsys: pytest.CaptureFixture[str]) -> None:
     assert "\\begin{tabular}" in capsys.readouterr().out
     assert main(["dh", path, "--tip", "panda_link8", "--format", "text"]) == 0
     assert "standard DH table of panda" in capsys.readouterr().out
+    assert main(["dh", path, "--tip", "panda_link8", "--format", "ets"]) == 0
+    assert capsys.readouterr().out.startswith("Rz(q1) Tz(0.333) Rx(-pi/2) Rz(q2)")
+    assert main(["dh", path, "--tip", "panda_link8", "--format", "matlab"]) == 0
+    assert "sigma = [0 0 0 0 0 0 0];" in capsys.readouterr().out
+    assert main(["dh", path, "--tip", "panda_link8", "--snap", "-1"]) == 2
+    assert "--snap must be positive" in capsys.readouterr().err
 
 
 def test_cli_not_expressible_is_one_line(capsys: pytest.CaptureFixture[str],
