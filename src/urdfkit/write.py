@@ -182,7 +182,7 @@ class _Writer:
                 self.line(d, f"<{role}{_attr('link', link)}/>")
             elif any(x.tag == role for x in j.extras):  # keep the unusable first one first
                 self.line(d, f"<{role}/>")
-        if j.axis is not None or j.axis_extra_attrib:
+        if j.axis is not None or j.axis_extra_attrib or any(x.tag == "axis" for x in j.extras):
             xyz = _attr("xyz", _nums(j.axis)) if j.axis is not None else ""
             self.line(d, f"<axis{xyz}{_extra(j.axis_extra_attrib)}/>")
         if j.calibration is not None:
