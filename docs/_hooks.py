@@ -6,6 +6,10 @@
 * ``on_page_markdown`` fills the code table of errors.md from
   ``urdfkit.errors.CODES`` and warns (so ``mkdocs build --strict`` fails) when the
   committed table is stale.
+* Links from a page to files of the repository outside ``docs/`` (such as
+  ``../tests/data/quirks/case.urdf``) are served as copies under ``repo/`` in the site,
+  so they work there as in a repository browser; a link to a file that does not exist
+  is left alone, and the strict build reports it.
 """
 
 from __future__ import annotations
@@ -15,6 +19,8 @@ import importlib.util
 import io
 import logging
 import math
+import posixpath
+import re
 import warnings
 from pathlib import Path
 from typing import Any
@@ -77,15 +83,54 @@ IMAGES = {
 }
 
 
+_LINK = re.compile(r"(\]\()([^)\s#]+)([^)]*\))")
+
+
+def _repo_target(page_uri: str, target: str) -> str | None:
+    """``target`` as a repository path when a page link leaves ``docs/`` to a real file."""
+    if "://" in target or target.startswith(("/", "#", "mailto:")):
+        return None
+    joined = posixpath.normpath(posixpath.join(posixpath.dirname(page_uri), target))
+    if not joined.startswith("../"):
+        return None
+    rel = joined[3:]
+    path = ROOT / rel
+    if rel.startswith("..") or not path.is_file():
+        return None
+    return rel
+
+
+def _repo_links(markdown: str, page_uri: str) -> tuple[str, set[str]]:
+    found: set[str] = set()
+
+    def sub(m: re.Match[str]) -> str:
+        rel = _repo_target(page_uri, m.group(2))
+        if rel is None:
+            return m.group(0)
+        found.add(rel)
+        up = "../" * page_uri.count("/")
+        return f"{m.group(1)}{up}repo/{rel}{m.group(3)}"
+
+    return _LINK.sub(sub, markdown), found
+
+
 def on_files(files: Any, config: Any) -> Any:
     from mkdocs.structure.files import File
 
     for uri, draw in IMAGES.items():
         files.append(File.generated(config, uri, content=draw()))
+    repo_files: set[str] = set()
+    for f in list(files):
+        if f.src_uri.endswith(".md") and f.abs_src_path:
+            text = Path(f.abs_src_path).read_text(encoding="utf-8")
+            repo_files |= _repo_links(text, f.src_uri)[1]
+    for rel in sorted(repo_files):
+        files.append(File.generated(config, f"repo/{rel}", abs_src_path=str(ROOT / rel)))
     return files
 
 
 def on_page_markdown(markdown: str, page: Any, config: Any, files: Any) -> str:
+    markdown = _repo_links(markdown, page.file.src_uri)[0]
     if page.file.src_uri != "errors.md":
         return markdown
     gen = _gen_codes()
