@@ -506,7 +506,45 @@ def bench_robot(key: str, sizes: list[int], quick: bool) -> tuple[str, list[str]
                     results[k][(kind, n)] = (counts[k] / v, counts[k] < n)
                 else:
                     results[k]["error"] = v
-    return _table(results, sizes), notes
+    return _table(results, sizes) + "\n\ntargets:\n" + _targets(results, max(sizes)), notes
+
+
+#: Peers written in Python (no compiled FK kernel): the single-configuration target.
+PURE_PYTHON = ("urchin", "yourdfpy", "kinpy")
+
+
+def _targets(results: dict[str, dict[str, Any]], n: int) -> str:
+    """urdfkit's standing against the project's speed targets, one line each."""
+    u, ref = results.get("urdfkit", {}), results.get(REFERENCE, {})
+    lines = []
+
+    def rate(res: dict[str, Any], kind: str) -> float | None:
+        v = res.get((kind, n))
+        return None if v is None else float(v[0])
+
+    def line(what: str, value: float | None, goal: float) -> None:
+        if value is None:
+            lines.append(f"- {what}: not measured (target >= {goal:g}x)")
+        else:
+            ok = "met" if value >= goal else "NOT met"
+            lines.append(f"- {what}: {value:.2f}x (target >= {goal:g}x: {ok})")
+
+    ue, ua, re_, ra = rate(u, "ee"), rate(u, "all"), rate(ref, "ee"), rate(ref, "all")
+    line(f"urdfkit end-effector batch N={n:,} vs {REFERENCE}",
+         ue / re_ if ue and re_ else None, 3)
+    line(f"urdfkit all-links batch N={n:,} vs {REFERENCE}",
+         ua / ra if ua and ra else None, 1)
+    pk = rate(results.get("pytorch_kinematics (CPU)", {}), "all")
+    line(f"urdfkit all-links batch N={n:,} vs pytorch_kinematics (CPU)",
+         ua / pk if ua and pk else None, 5)
+    peers = {k: results[k]["single"] for k in PURE_PYTHON if "single" in results.get(k, {})}
+    if peers and "single" in u:
+        best = min(peers, key=peers.__getitem__)
+        line(f"urdfkit single-configuration all links vs the fastest pure-Python peer ({best})",
+             peers[best] / u["single"], 4)
+    else:
+        line("urdfkit single-configuration all links vs the fastest pure-Python peer", None, 4)
+    return "\n".join(lines)
 
 
 def _head(X: Any, n: int) -> Any:

@@ -24,6 +24,9 @@ import urdfkit
 
 Loader = Callable[[Path], object]
 
+#: urdfkit.load should stay within this factor of a raw lxml parse.
+TARGET = 3.0
+
 
 def generate_robot(n_links: int, path: Path, branch: int = 100) -> Path:
     """Write a URDF of ``n_links`` links to ``path``: branches of ``branch`` links
@@ -122,6 +125,7 @@ def run(files: list[tuple[str, Path]], quick: bool) -> str:
     headers = ["file", "links"] + [f"{n} ms (x lxml)" if n != "lxml" else "lxml ms"
                                    for n in names]
     rows = []
+    verdicts: list[str] = []
     opts = {"repeats": 3, "min_sample": 0.005, "budget": 1.0} if quick else \
         {"repeats": 11, "min_sample": 0.1, "budget": 15.0}
     for label, path in files:
@@ -154,7 +158,12 @@ def run(files: list[tuple[str, Path]], quick: bool) -> str:
                 ratio = f"{t / base:.2f}x" if isinstance(base, float) else "?"
                 row.append(f"{c.fmt_ms(t)} ({ratio})")
         rows.append(row)
-    return c.table(headers, rows)
+        u = times["urdfkit"]
+        if isinstance(u, float) and isinstance(base, float):
+            ok = "met" if u / base <= TARGET else "NOT met"
+            verdicts.append(f"- {label}: urdfkit {u / base:.2f}x lxml "
+                            f"(target <= {TARGET:g}x: {ok})")
+    return c.table(headers, rows) + "\n\ntarget:\n" + "\n".join(verdicts)
 
 
 def main(argv: list[str] | None = None) -> int:
