@@ -381,7 +381,7 @@ class _Parser:
                 if len(c.attrib) > 1:
                     extras.append(self.raw(c))
             elif tag == "inertia" and inertia is None:
-                terms = []
+                terms: list[float] = []
                 for k in _INERTIA_TERMS:
                     v = self.num(c, k, "an inertia term, kg m^2")
                     if v is None:
@@ -820,17 +820,23 @@ def _check_inertia(p: _Parser, el: Any, t: list[float]) -> None:
     if ixy == 0.0 and ixz == 0.0 and iyz == 0.0 and ixx >= 0.0 and iyy >= 0.0 and izz >= 0.0 \
             and ixx + iyy >= izz and ixx + izz >= iyy and iyy + izz >= ixx:
         return  # diagonal and physical: the common case
-    scale = max(map(abs, t))
+    scale = max(abs(ixx), abs(ixy), abs(ixz), abs(iyy), abs(iyz), abs(izz))
     if scale < 1e-15 or not math.isfinite(scale):
         return  # all terms are zero (or round-off noise): nothing physical to check
     # Work on the matrix scaled to unit size, with a tolerance for values written to
     # about six significant digits.
-    ixx, ixy, ixz, iyy, iyz, izz = (x / scale for x in t)
+    k = 1.0 / scale
+    ixx *= k
+    ixy *= k
+    ixz *= k
+    iyy *= k
+    iyz *= k
+    izz *= k
     eps = 1e-6
-    minors = (ixx, iyy, izz, ixx * iyy - ixy * ixy, ixx * izz - ixz * ixz, iyy * izz - iyz * iyz,
-              ixx * (iyy * izz - iyz * iyz) - ixy * (ixy * izz - iyz * ixz)
-              + ixz * (ixy * iyz - iyy * ixz))
-    bad = min(minors) < -eps
+    bad = (ixx < -eps or iyy < -eps or izz < -eps or ixx * iyy - ixy * ixy < -eps
+           or ixx * izz - ixz * ixz < -eps or iyy * izz - iyz * iyz < -eps
+           or ixx * (iyy * izz - iyz * iyz) - ixy * (ixy * izz - iyz * ixz)
+           + ixz * (ixy * iyz - iyy * ixz) < -eps)
     tri = (ixx + iyy < izz - eps) or (ixx + izz < iyy - eps) or (iyy + izz < ixx - eps)
     if bad or tri:
         what = "is not positive semi-definite" if bad else "breaks the triangle inequality"
