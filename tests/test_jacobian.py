@@ -144,3 +144,16 @@ def test_shapes_and_inputs() -> None:
     assert jacobian(tree, [0.3], "b")[:, 0].tolist() == [0, 0, 0, 1, 0, 0]
     with pytest.raises(urdfkit.URDFError, match="frame must be"):
         jacobian(tree, None, "b", frame="body")  # type: ignore[arg-type]
+
+
+def test_zero_axis_joints_have_zero_columns() -> None:
+    text = """<robot name="z"><link name="a"/><link name="b"/><link name="c"/>
+      <joint name="r" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="p" type="planar"><parent link="b"/><child link="c"/><axis xyz="0 0 0"/>
+        <origin xyz="1 0 0"/></joint></robot>"""
+    with pytest.warns(urdfkit.URDFWarning, match="zero-axis"):
+        tree = urdfkit.loads(text).tree()
+    q = np.array([0.5, 1.0, 2.0, 3.0])
+    assert np.array_equal(jacobian(tree, q, "c"), np.zeros((6, 4)))
+    assert np.abs(finite_difference(tree, q, "c")).max() == 0.0

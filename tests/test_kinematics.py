@@ -409,3 +409,10 @@ def test_cli_fk_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str])
     code = main(["fk", str(tmp_path / "none.urdf")])
     assert code == 1
     assert "Traceback" not in capsys.readouterr().err
+
+
+def test_empty_batch(planar2: urdfkit.Robot) -> None:
+    tree = planar2.tree()
+    assert K.fk(tree, np.zeros((0, 2))).shape == (0, 4, 4, 4)
+    assert K.fk(tree, np.zeros((3, 0, 2)), "end").shape == (3, 0, 4, 4)
+    assert K.jacobian(tree, np.zeros((0, 2)), "end").shape == (0, 6, 2)

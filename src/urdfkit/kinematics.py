@@ -385,8 +385,8 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
     p_tip = X[..., -1, :3, 3]
     for k, j in enumerate(path):
         code = int(t.jtype[j])
-        if code == 0:
-            continue
+        if code == 0 or (code != 5 and not t.axis[j].any()):
+            continue  # fixed, or a zero axis: the joint does not move
         if t.q_index[j] >= 0:
             col, scale = int(t.v_index[j]), 1.0
         else:
@@ -409,7 +409,7 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
         if code == 4:  # planar: R_WF = R_WJ @ Rot(n, -theta)
             from .tree import plane_basis
 
-            B = plane_basis(t.axis[j]) if t.axis[j].any() else np.eye(3)
+            B = plane_basis(t.axis[j])
             th = qs[..., 2]
             c, s = np.cos(th)[..., None], np.sin(th)[..., None]
             # In the joint frame, e1 and e2 rotated back by -theta about n.
@@ -417,12 +417,9 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
             e2 = s * B[:, 0] + c * B[:, 1]
             J[..., :3, col] = np.einsum("...ij,...j->...i", R, e1)
             J[..., :3, col + 1] = np.einsum("...ij,...j->...i", R, e2)
-            if t.axis[j].any():
-                w = R @ t.axis[j]
-                J[..., :3, col + 2] = np.cross(w, p_tip - p)
-                J[..., 3:, col + 2] = w
-            else:
-                J[..., :3, col:col + 2] = 0.0
+            w = R @ t.axis[j]
+            J[..., :3, col + 2] = np.cross(w, p_tip - p)
+            J[..., 3:, col + 2] = w
         else:  # floating: R_WF = R_WJ @ R(quat)^T
             from ._so3 import quat_to_matrix
 
