@@ -340,22 +340,28 @@ def _quat_rows(V: F64, row: int) -> tuple[F64, ...]:
             x * zs - y * w * s, y * zs + x * w * s, 1 - (x * xs + y * ys))
 
 
+def _buffers(n_slots: int, n: int) -> tuple[F64, F64, F64, F64]:
+    """Pose buffers (slots, 4, 4n): per column, rows 0..3 of ``n`` configurations.
+
+    Row 3 is the constant bottom row (0, 0, 0, 1) of a homogeneous matrix, so a whole
+    4x4 block is copied out at once.
+    """
+    bufs = np.zeros((max(n_slots, 1) + 1, 4, 4 * n))
+    bufs[:, 3, 3 * n:] = 1.0
+    return bufs[:-1], bufs[-1], np.empty((3, n)), np.empty((3, n))
+
+
 def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
     """Fill ``out`` (n_targets, N, 4, 4) with the poses for configurations ``q`` (N, dof).
 
-    The output is link-major so that each link's poses for a chunk are written to one
+    The output is link-major so that each link's poses for a chunk are written as one
     contiguous block.
     """
     N = q.shape[0]
-    out[..., 3, :3] = 0.0
-    out[..., 3, 3] = 1.0
-    n0 = min(chunk, N)
-    if n0 == 0:
+    if N == 0:
         return
-    bufs = np.empty((max(plan.n_slots, 1), 4, 3, n0))
-    tmp = np.empty((4, 3, n0))
-    t1 = np.empty((3, n0))
-    t2 = np.empty((3, n0))
+    n0 = min(chunk, N)
+    bufs, tmp, t1, t2 = _buffers(plan.n_slots, n0)
     dof = q.shape[1]
     qT = np.zeros((dof + 1, n0))
     matmul, multiply, copyto = np.matmul, np.multiply, np.copyto
@@ -363,11 +369,10 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
         stop = min(start + chunk, N)
         n = stop - start
         if n != n0:  # the last, shorter chunk
-            # fresh contiguous buffers: reshape() of a sliced view copies, and matmul's
-            # out= would then write into that copy
-            bufs, tmp = np.empty(bufs.shape[:-1] + (n,)), np.empty((4, 3, n))
-            t1, t2, qT = np.empty((3, n)), np.empty((3, n)), np.zeros((dof + 1, n))
             n0 = n
+            bufs, tmp, t1, t2 = _buffers(plan.n_slots, n)
+            qT = np.zeros((dof + 1, n))
+        m3 = 3 * n
         qT[:dof] = q[start:stop].T
         V = plan.lin.gather(qT)
         if len(plan.half.qcol):
@@ -381,15 +386,22 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
             COS -= 1.0
         for st in plan.steps:
             if isinstance(st, _Op):
-                Y = bufs[st.dst]
+                B = bufs[st.dst]
+                Y = B[:, :m3]                       # rows 0..2 of the four columns
                 if st.src < 0:
-                    copyto(Y, st.CT)
+                    copyto(Y.reshape(4, 3, n), st.CT)
                 else:
-                    matmul(st.CT, bufs[st.src].reshape(4, -1), out=Y.reshape(4, -1))
+                    matmul(st.CT, bufs[st.src][:, :m3], out=Y)
                 kind = st.kind
-                if kind == _REV:
+                Y0, Y1 = Y[0].reshape(3, n), Y[1].reshape(3, n)
+                if kind == _REV or kind == _PLA:
+                    if kind == _PLA:
+                        Y3 = Y[3].reshape(3, n)
+                        multiply(Y0, V[st.row], out=t1)
+                        Y3 += t1
+                        multiply(Y1, V[st.row + 1], out=t1)
+                        Y3 += t1
                     c, s = COS[st.trig], SIN[st.trig]
-                    Y0, Y1 = Y[0], Y[1]
                     multiply(Y1, s, out=t1)
                     multiply(Y0, s, out=t2)
                     Y0 *= c
@@ -397,43 +409,31 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
                     Y1 *= c
                     Y1 -= t2
                 elif kind == _PRI:
-                    multiply(Y[2], V[st.row], out=t1)
-                    Y[3] += t1
-                elif kind == _PLA:
-                    multiply(Y[0], V[st.row], out=t1)
-                    Y[3] += t1
-                    multiply(Y[1], V[st.row + 1], out=t1)
-                    Y[3] += t1
-                    c, s = COS[st.trig], SIN[st.trig]
-                    Y0, Y1 = Y[0], Y[1]
-                    multiply(Y1, s, out=t1)
-                    multiply(Y0, s, out=t2)
-                    Y0 *= c
-                    Y0 += t1
-                    Y1 *= c
-                    Y1 -= t2
+                    multiply(Y[2].reshape(3, n), V[st.row], out=t1)
+                    Y[3].reshape(3, n).__iadd__(t1)
                 else:
                     r = st.row
+                    Yc = [Y[k].reshape(3, n) for k in range(4)]
                     for k in range(3):
-                        multiply(Y[k], V[r + k], out=t1)
-                        Y[3] += t1
+                        multiply(Yc[k], V[r + k], out=t1)
+                        Yc[3] += t1
                     R = _quat_rows(V, r)
+                    T = tmp[:, :m3].reshape(4, 3, n)
                     for col in range(3):
-                        T = tmp[col]
-                        multiply(Y[0], R[col], out=T)
+                        multiply(Yc[0], R[col], out=T[col])
                         for k in (1, 2):
-                            multiply(Y[k], R[3 * k + col], out=t1)
-                            T += t1
-                    Y[:3] = tmp[:3]
+                            multiply(Yc[k], R[3 * k + col], out=t1)
+                            T[col] += t1
+                    Y[:3] = tmp[:3, :m3]
             else:
-                dst = out[st.target, start:stop, :3, :]
+                dst = out[st.target, start:stop]
                 if st.src < 0:
-                    dst[...] = st.const[:3, :]
+                    dst[...] = st.const
                 elif st.K is None:
-                    copyto(dst, bufs[st.src].transpose(2, 1, 0))
+                    copyto(dst, bufs[st.src].reshape(4, 4, n).transpose(2, 1, 0))
                 else:  # row r of Y @ K, written straight into the output by BLAS
-                    Ysrc = bufs[st.src]
-                    for r in range(3):
+                    Ysrc = bufs[st.src].reshape(4, 4, n)
+                    for r in range(4):
                         matmul(Ysrc[:, r, :].T, st.K, out=dst[:, r, :])
 
 
