@@ -289,7 +289,7 @@ def test_byte_mutations(data: bytes) -> None:
 
 
 @FUZZ
-@given(text=st.text(max_size=200))
+@given(text=st.text(st.characters(exclude_categories=()), max_size=200))  # surrogates too
 def test_arbitrary_text(text: str) -> None:
     _counts["bytes"] += 1
     check_contract(text.encode("utf-8", "surrogatepass"))
@@ -355,3 +355,11 @@ def test_cli_exit_codes(tmp_path: Path) -> None:
     assert _run_cli(["check"])[0] == 2
     assert _run_cli(["no-such-command"])[0] == 2
     assert _run_cli(["check", "--no-such-flag", str(good)])[0] == 2
+
+
+def test_str_with_lone_surrogate_is_a_located_error() -> None:
+    # Found by the fuzzer: str input holding a lone surrogate escaped as UnicodeEncodeError.
+    with pytest.raises(URDFError) as err:
+        urdfkit.loads('<robot name="\ud800"><link name="a"/></robot>', source="s.urdf")
+    d = err.value.diagnostic
+    assert d is not None and (d.code, d.file, d.line) == ("xml-syntax", "s.urdf", 1)

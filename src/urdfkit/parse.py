@@ -961,7 +961,8 @@ def _to_bytes(text: str | bytes) -> bytes:
                 decl = re.sub(r"encoding\s*=\s*[\"'][^\"']*[\"']", 'encoding="utf-8"',
                               stripped[:end])
                 stripped = decl + stripped[end:]
-        return stripped.encode("utf-8")
+        # A lone surrogate cannot be UTF-8: pass it through so libxml2 reports it, located.
+        return stripped.encode("utf-8", "surrogatepass")
     raise TypeError(f"expected str or bytes, got {type(text).__name__}")
 
 
