@@ -15,7 +15,9 @@ configurations of the batch and the rate is marked ``~`` (extrapolated).
 
 Every tool is first checked against pinocchio at one configuration: the
 ``check`` column is the largest absolute difference of any link pose (all
-4x4 entries, metres and unitless), over the links both report.
+4x4 entries, metres and unitless), over the links both report, and of the
+end-effector pose its end-effector calls return (single, and the first row of
+a batched call).
 
 Run:  python benchmarks/bench_fk.py [--quick] [--robot panda|talos]
 """
@@ -137,6 +139,20 @@ class Tool:
         """Link name -> 4x4 pose in the root frame, for the agreement check."""
         raise NotImplementedError
 
+    def ee_matrix(self, out: Any) -> NDArray | None:
+        """The 4x4 end-effector pose in what ``one_ee`` or ``batch_ee`` returned
+        (the first configuration of a batch)."""
+        if callable(getattr(out, "matrix", None)):  # kinpy Transform
+            out = out.matrix()
+        if hasattr(out, "A"):  # spatialmath SE3: an array, or a list for many poses
+            out = out.A
+        if isinstance(out, list):
+            out = out[0]
+        if hasattr(out, "numpy"):  # torch tensor
+            out = out.numpy()
+        a = np.asarray(out, dtype=np.float64)
+        return a[0] if a.ndim == 3 else a
+
 
 class Urdfkit(Tool):
     name = "urdfkit"
@@ -216,6 +232,10 @@ class PinLoop(Tool):
         if self.frames:
             self.pin.updateFramePlacement(self.model, self.data, self.ee_id)
         return self.data
+
+    def ee_matrix(self, out: Any) -> NDArray | None:
+        # The plain loop computes joint placements only, not the end-effector frame.
+        return self.data.oMf[self.ee_id].homogeneous.copy() if self.frames else None
 
     def poses(self, x: Any) -> dict[str, NDArray]:
         self.pin.forwardKinematics(self.model, self.data, x)
@@ -476,11 +496,17 @@ def bench_robot(key: str, sizes: list[int], quick: bool) -> tuple[str, list[str]
         if ref_poses is None:
             continue
         try:
-            poses = tool.poses(tool.row(0))
+            x0 = tool.row(0)
+            poses = tool.poses(x0)
             common = [k for k in poses if k in ref_poses]
-            err = max((float(np.max(np.abs(np.asarray(poses[k]) - ref_poses[k])))
-                       for k in common), default=float("nan"))
-            res["check"] = f"{err:.0e} ({len(common)} links)"
+            diffs = [float(np.max(np.abs(np.asarray(poses[k]) - ref_poses[k]))) for k in common]
+            # The end-effector calls too: single, and the first row of a batched call.
+            ee_ref = ref_poses[case.ee]
+            ee = [tool.ee_matrix(tool.one_ee(x0))]
+            if tool.native_batch and type(tool).__dict__.get("batch_ee"):
+                ee.append(tool.ee_matrix(tool.batch_ee(_head(tool.X, 2))))
+            diffs += [float(np.max(np.abs(m - ee_ref))) for m in ee if m is not None]
+            res["check"] = f"{max(diffs, default=float('nan')):.0e} ({len(common)} links)"
         except Exception as err:
             res["error"] = c.short_error(err)
     live = {k: t for k, t in tools.items() if "error" not in results[k]}
@@ -591,6 +617,10 @@ def main(argv: list[str] | None = None) -> int:
                     help="small batches, few repeats (a smoke run; numbers are rough)")
     ap.add_argument("--robot", choices=sorted(ROBOTS), action="append",
                     help="robot(s) to run (default: all)")
+    ap.add_argument("--torch-threads", type=int, default=1,
+                    help="torch intra-op threads for pytorch_kinematics (default 1: on a "
+                         "small or shared machine torch's one-per-core default was up to "
+                         "50x slower on small batches; 0 keeps torch's default)")
     args = ap.parse_args(argv)
     sizes = [100] if args.quick else [1_000, 100_000]
     dists = ["urdfkit", "numpy", *dict.fromkeys(d for _, d, _ in TOOLS if d != "urdfkit"),
@@ -604,7 +634,11 @@ def main(argv: list[str] | None = None) -> int:
           "check = max |pose - pinocchio| over common links at one configuration")
     torch = c.peer("torch")
     if torch is not None:
-        print(f"torch intra-op threads: {torch.get_num_threads()}")
+        default = torch.get_num_threads()
+        if args.torch_threads > 0:
+            torch.set_num_threads(args.torch_threads)
+        print(f"torch intra-op threads: {torch.get_num_threads()} (torch's default here: "
+              f"{default}; --torch-threads 0 keeps it)")
     for key in args.robot or list(ROBOTS):
         print()
         try:
