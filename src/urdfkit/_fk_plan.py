@@ -48,6 +48,7 @@ class _Op:
     CT: F64        # (4, 4) C^T for the GEMM, or (4, 3, 1) initial value when src == -1
     row: int       # first row in the value table (revolute/prismatic: 1; planar: 3; floating: 7)
     trig: int      # row in the cos/sin tables (revolute, planar), else -1
+    cols: tuple[int, int, int]  # (i, j, k): the motion is about/along column k, mixing i, j
 
 
 @dataclass(frozen=True, slots=True)
@@ -113,6 +114,7 @@ class _RawOp:
     C: F64
     row: int
     trig: int
+    cols: tuple[int, int, int]
 
 
 @dataclass(frozen=True, slots=True)
@@ -191,11 +193,18 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
                 kind = _KIND[code]
                 sign = 1.0
                 A = np.eye(4)
+                cols = (0, 1, 2)
                 if kind != _FLO:
                     n = np.array(a)
-                    if kind != _PLA and n[int(np.argmax(np.abs(n)))] < 0:
+                    k = int(np.argmax(np.abs(n)))
+                    if kind != _PLA and n[k] < 0:
                         n, sign = -n, -1.0     # Rot(-n, q) = Rot(n, -q)
-                    A[:3, :3] = plane_basis(n)
+                    if n[k] == 1.0:
+                        # A coordinate axis e_k: the motion mixes the other two columns
+                        # directly (for a plane, e_(k+1), e_(k+2) is plane_basis's pair).
+                        cols = ((k + 1) % 3, (k + 2) % 3, k)
+                    else:
+                        A[:3, :3] = plane_basis(n)
                 C = K_p @ tree.X_PJ[j] @ A
                 t_row = row = -1
                 if kind == _REV:
@@ -210,7 +219,7 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
                     row = lin.add(j, 0)
                     for k in range(1, 7):
                         lin.add(j, k)
-                raw.append(_RawOp(kind, node_p, n_nodes, C, row, t_row))
+                raw.append(_RawOp(kind, node_p, n_nodes, C, row, t_row, cols))
                 rep[link] = (n_nodes, A.T.copy())
                 n_nodes += 1
         for pos in want.get(link, ()):
@@ -235,7 +244,7 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
                 n_slots += 1
             slot_of[r.node] = slot
             CT = np.ascontiguousarray(r.C[:3, :].T[:, :, None] if r.src < 0 else r.C.T)
-            steps.append(_Op(r.kind, slot_of[r.src], slot, CT, r.row, r.trig))
+            steps.append(_Op(r.kind, slot_of[r.src], slot, CT, r.row, r.trig, r.cols))
         else:
             ident = bool(np.array_equal(r.K, _EYE4))
             steps.append(_Out(r.target, slot_of[r.src],
@@ -393,8 +402,9 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
                 else:
                     matmul(st.CT, bufs[st.src][:, :m3], out=Y)
                 kind = st.kind
-                Y0, Y1 = Y[0].reshape(3, n), Y[1].reshape(3, n)
-                if kind == _REV or kind == _PLA:
+                ci, cj, ck = st.cols
+                Y0, Y1 = Y[ci].reshape(3, n), Y[cj].reshape(3, n)
+                if kind in (_REV, _PLA):
                     if kind == _PLA:
                         Y3 = Y[3].reshape(3, n)
                         multiply(Y0, V[st.row], out=t1)
@@ -409,7 +419,7 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
                     Y1 *= c
                     Y1 -= t2
                 elif kind == _PRI:
-                    multiply(Y[2].reshape(3, n), V[st.row], out=t1)
+                    multiply(Y[ck].reshape(3, n), V[st.row], out=t1)
                     Y[3].reshape(3, n).__iadd__(t1)
                 else:
                     r = st.row
