@@ -506,7 +506,9 @@ def bench_robot(key: str, sizes: list[int], quick: bool) -> tuple[str, list[str]
             if tool.native_batch and type(tool).__dict__.get("batch_ee"):
                 ee.append(tool.ee_matrix(tool.batch_ee(_head(tool.X, 2))))
             diffs += [float(np.max(np.abs(m - ee_ref))) for m in ee if m is not None]
-            res["check"] = f"{max(diffs, default=float('nan')):.0e} ({len(common)} links)"
+            worst = max(diffs, default=float("nan"))
+            flag = " MISMATCH" if not worst <= 1e-6 else ""
+            res["check"] = f"{worst:.0e} ({len(common)} links){flag}"
         except Exception as err:
             res["error"] = c.short_error(err)
     live = {k: t for k, t in tools.items() if "error" not in results[k]}
