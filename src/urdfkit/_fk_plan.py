@@ -3,22 +3,25 @@
 A :class:`Plan` is compiled once per (tree, requested links) and cached on the tree.
 It lists only the joints that the requested links depend on.
 
-Batched engine.  Poses are kept as structure-of-arrays buffers ``Y[col, row, config]``
-of shape (4, 3, n): the top three rows of a 4x4 pose, stored column by column, each
-entry a contiguous vector over a chunk of ``n`` configurations.  For a joint whose
-axis is ``a``, a constant rotation A (columns e1, e2, a; see
-:func:`urdfkit.tree.plane_basis`) turns the motion into one about or along z:
+Batched engine.  Poses are kept as structure-of-arrays buffers of shape (4, 4n): for
+each of the four columns of a 4x4 pose, its rows 0..3 over a chunk of ``n``
+configurations, each entry a contiguous vector (row 3 is the constant bottom row).
+A revolute or prismatic joint about a coordinate axis e_k moves two columns (or
+one): Rot(e_k, q) mixes columns k+1 and k+2, Trans(q e_k) adds q times column k to
+column 3.  Any other axis ``a`` is first turned onto z by a constant rotation A
+(columns e1, e2, a; see :func:`urdfkit.tree.plane_basis`):
 
     X_WC = X_WP @ X_PJ @ Rot(a, q) = (X_WP @ X_PJ @ A) @ Rz(q) @ A^T
 
 so a link is held as a buffer ``Y`` and a constant ``K`` with X_WC = Y @ K.  Each
 moving joint costs one small GEMM with a constant (``K_parent @ X_PJ @ A``, which
-also absorbs chains of fixed joints) and then a few vector operations: Rz mixes two
-columns, Tz adds a multiple of one column to another.  Large batches run in chunks
-that fit in cache.
+also absorbs chains of fixed joints) and then a few vector operations.  Batches run
+in chunks of :data:`CHUNK` configurations so the working set stays in cache, and
+each requested link's poses are copied out as one block per chunk.
 
-Single-configuration engine.  The local transforms of all moving joints are built at
-once (Rodrigues, vectorized across joints) and composed level by level down the tree.
+Single-configuration engine.  Each joint's local transform is linear in
+(1, sin q, cos q) or (1, q), so all of them come from one batched product with
+constant bases; they are then composed level by level down the tree.
 """
 
 from __future__ import annotations
@@ -45,7 +48,7 @@ class _Op:
     kind: int      # _REV, _PRI, _PLA, _FLO
     src: int       # parent buffer slot, -1 for the identity (root)
     dst: int       # buffer slot written
-    CT: F64        # (4, 4) C^T for the GEMM, or (4, 3, 1) initial value when src == -1
+    CT: F64        # (4, 4) C^T for the GEMM, or the (4, 3, 1) initial rows when src == -1
     row: int       # first row in the value table (revolute/prismatic: 1; planar: 3; floating: 7)
     trig: int      # row in the cos/sin tables (revolute, planar), else -1
     cols: tuple[int, int, int]  # (i, j, k): the motion is about/along column k, mixing i, j
