@@ -40,7 +40,7 @@ from urdfkit.cli import main as cli_main
 
 EXAMPLES = int(os.environ.get("URDFKIT_FUZZ_EXAMPLES", "0")) or None
 FUZZ = settings(
-    max_examples=EXAMPLES or 600,
+    max_examples=EXAMPLES or 3000,
     deadline=timedelta(seconds=5),  # a hang guard, not a speed test
     database=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
@@ -314,7 +314,7 @@ def _run_cli(argv: list[str]) -> tuple[int, str]:
     return code, err.getvalue() + out.getvalue()
 
 
-@settings(FUZZ, max_examples=(EXAMPLES or 600) // 6)
+@settings(FUZZ, max_examples=(EXAMPLES or 3000) // 6)
 @given(data=byte_mutants())
 def test_cli_check_never_tracebacks(tmp_path_factory: pytest.TempPathFactory,
                                     data: bytes) -> None:
