@@ -138,14 +138,14 @@ class Plan:
     half: _Table              # half angles (revolute, planar angle)
     single: _Table            # every value, for the single-configuration engine
     # single-configuration engine
-    s_P: F64                        # (nc, 3, 16) local transform = c0 P0 + c1 P1 + c2 P2
-    s_coef: F64                     # (nc, 3) coefficient template [1, 0, 0]
-    s_rev: NDArray[np.int64]        # positions of revolute joints in the composition
+    s_P: F64                        # (n, 3, 16) local transform = c0 P0 + c1 P1 + c2 P2
+    s_coef: F64                     # (n, 3) coefficient template [1, 0, 0]
+    s_rev: NDArray[np.int64]        # local indices of links with a revolute parent joint
     s_rev_row: NDArray[np.int64]    # their value rows
     s_pri: NDArray[np.int64]        # positions of prismatic joints
     s_pri_row: NDArray[np.int64]
     s_gen: tuple[tuple[int, int, int, int], ...]  # (position, joint, kind, row): planar, floating
-    s_levels: tuple[tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]], ...]
+    s_steps: tuple[NDArray[np.int64], ...]   # ancestor index of each pointer-jumping step
     s_all: bool                     # the targets are every link in order
     s_out: NDArray[np.int64]        # link index of each target
 
@@ -256,7 +256,7 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
             free.append(slot_of[r.src])
 
     srows = _Rows(tree)
-    single = _single_tables(tree, needed, srows)
+    single = _single_tables(tree, needed, srows, targets)
     return Plan(
         targets=targets,
         steps=tuple(steps),
@@ -264,34 +264,44 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
         lin=lin.table(),
         half=half.table(),
         single=srows.table(),
-        s_out=np.array(targets, dtype=np.int64),
         s_all=targets == tuple(range(tree.n_links)),
         **single,  # type: ignore[arg-type]
     )
 
 
-def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], rows_: _Rows
-                   ) -> dict[str, object]:
+def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], rows_: _Rows,
+                   targets: tuple[int, ...]) -> dict[str, object]:
     """Tables of the single-configuration engine (its values are added to ``rows_``).
 
-    Each joint's local transform X_PJ @ M(q) is linear in (1, sin q, cos q) for a
-    revolute joint (Rodrigues) and in (1, q) for a prismatic one, so all of them come
-    from one batched product of coefficients with constant bases.
+    The needed links are numbered in link order.  Each link's local transform (its
+    parent joint's X_PJ @ M(q); the identity for the root) is linear in
+    (1, sin q, cos q) for a revolute joint (Rodrigues) and in (1, q) for a prismatic
+    one, so all of them come from one batched product of coefficients with constant
+    bases.  The poses are then composed by pointer jumping: X_i <- X_anc(i) @ X_i,
+    anc(i) <- anc(anc(i)), about log2(depth) batched products in all.
     """
-    joints = [int(tree.parent_joint_index[i]) for i in tree.topo_order
-              if needed[i] and tree.parent_joint_index[i] >= 0]
-    nc = len(joints)
-    P = np.zeros((nc, 3, 4, 4))
-    coef = np.zeros((nc, 3))
+    links = [int(i) for i in np.flatnonzero(needed)]
+    local = {lk: i for i, lk in enumerate(links)}
+    n = len(links)
+    P = np.zeros((n, 3, 4, 4))
+    coef = np.zeros((n, 3))
     coef[:, 0] = 1.0
     rev: list[int] = []
     rev_row: list[int] = []
     pri: list[int] = []
     pri_row: list[int] = []
     gen: list[tuple[int, int, int, int]] = []
-    for pos, j in enumerate(joints):
+    root = int(tree.topo_order[0])
+    anc = np.empty(n, dtype=np.int64)
+    for i, lk in enumerate(links):
+        j = int(tree.parent_joint_index[lk])
+        if j < 0:
+            P[i, 0] = _EYE4
+            anc[i] = i
+            continue
+        anc[i] = local[int(tree.parent[lk])]
         X = tree.X_PJ[j]
-        P[pos, 0] = X
+        P[i, 0] = X
         code = int(tree.jtype[j])
         a = tree.axis[j]
         if code == 0 or (code != 5 and not a.any()):
@@ -301,41 +311,37 @@ def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], rows_: _Rows
             K = np.zeros((4, 4))
             K[:3, :3] = [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]]
             K2 = K @ K
-            P[pos, 0] = X @ (np.eye(4) + K2)
-            P[pos, 1] = X @ K
-            P[pos, 2] = -(X @ K2)
-            rev.append(pos)
+            P[i, 0] = X @ (np.eye(4) + K2)
+            P[i, 1] = X @ K
+            P[i, 2] = -(X @ K2)
+            rev.append(i)
             rev_row.append(rows_.add(j))
         elif kind == _PRI:
             T = np.zeros((4, 4))
             T[:3, 3] = a
-            P[pos, 1] = X @ T
-            pri.append(pos)
+            P[i, 1] = X @ T
+            pri.append(i)
             pri_row.append(rows_.add(j))
         else:
             row = rows_.add(j)
             for k in range(1, 7 if kind == _FLO else 3):
                 rows_.add(j, k)
-            gen.append((pos, j, kind, row))
-    # Levels: joints grouped by depth; each is (positions, parent links, child links).
-    depth = np.zeros(tree.n_links, dtype=np.int64)
-    by_depth: dict[int, list[int]] = {}
-    for pos, j in enumerate(joints):
-        c = int(tree.joint_child[j])
-        depth[c] = depth[int(tree.joint_parent[j])] + 1
-        by_depth.setdefault(int(depth[c]), []).append(pos)
-    ja = np.array(joints, dtype=np.int64)
-    levels = tuple((np.array(ps, dtype=np.int64), tree.joint_parent[ja[ps]].copy(),
-                    tree.joint_child[ja[ps]].copy()) for _, ps in sorted(by_depth.items()))
+            gen.append((i, j, kind, row))
+    steps: list[NDArray[np.int64]] = []
+    r = local[root]
+    while (anc != r).any():
+        steps.append(anc.copy())
+        anc = anc[anc]
     return {
-        "s_P": np.ascontiguousarray(P.reshape(nc, 3, 16)),
+        "s_P": np.ascontiguousarray(P.reshape(n, 3, 16)),
         "s_coef": coef,
         "s_rev": np.array(rev, dtype=np.int64),
         "s_rev_row": np.array(rev_row, dtype=np.int64),
         "s_pri": np.array(pri, dtype=np.int64),
         "s_pri_row": np.array(pri_row, dtype=np.int64),
         "s_gen": tuple(gen),
-        "s_levels": levels,
+        "s_steps": tuple(steps),
+        "s_out": np.array([local[t] for t in targets], dtype=np.int64),
     }
 
 
@@ -466,7 +472,7 @@ def run_single(tree: KinematicTree, plan: Plan, q: F64) -> F64:
         coef[plan.s_rev, 2] = np.cos(t)
     if len(plan.s_pri):
         coef[plan.s_pri, 1] = V[plan.s_pri_row]
-    L = np.matmul(coef[:, None, :], plan.s_P).reshape(-1, 4, 4)
+    X: F64 = np.matmul(coef[:, None, :], plan.s_P).reshape(-1, 4, 4)
     for pos, j, kind, r in plan.s_gen:
         M = np.eye(4)
         if kind == _PLA:
@@ -479,15 +485,10 @@ def run_single(tree: KinematicTree, plan: Plan, q: F64) -> F64:
         else:
             M[:3, :3] = np.array(_quat_rows(V[:, None], r))[:, 0].reshape(3, 3)
             M[:3, 3] = V[r:r + 3]
-        L[pos] = tree.X_PJ[j] @ M
-    X = np.empty((tree.n_links, 4, 4))
-    X[int(tree.topo_order[0])] = _EYE4
-    matmul = np.matmul
-    for ps, par, chi in plan.s_levels:
-        if len(ps) == 1:
-            matmul(X[par[0]], L[ps[0]], out=X[chi[0]])
-        else:
-            X[chi] = matmul(X[par], L[ps])
+        X[pos] = tree.X_PJ[j] @ M
+    for anc in plan.s_steps:
+        X = np.matmul(X[anc], X)
     if plan.s_all:
         return X
-    return X[plan.s_out]
+    out: F64 = X[plan.s_out]
+    return out
