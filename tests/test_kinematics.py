@@ -416,3 +416,15 @@ def test_empty_batch(planar2: urdfkit.Robot) -> None:
     assert K.fk(tree, np.zeros((0, 2))).shape == (0, 4, 4, 4)
     assert K.fk(tree, np.zeros((3, 0, 2)), "end").shape == (3, 0, 4, 4)
     assert K.jacobian(tree, np.zeros((0, 2)), "end").shape == (0, 6, 2)
+
+
+def test_mimic_of_fixed_joint_sits_at_offset() -> None:
+    # A fixed joint's value is 0, so the mimic's value is multiplier * 0 + offset = 0.5:
+    # the child of the continuous joint about z is turned by 0.5 rad.
+    text = chain_robot([("fixed", ""), ("continuous", '<axis xyz="0 0 1"/>'
+                                      '<mimic joint="j0" multiplier="3" offset="0.5"/>')])
+    with pytest.warns(urdfkit.URDFWarning, match="mimic-fixed"):
+        tree = urdfkit.loads(text).tree()
+    assert tree.dof == 0
+    assert np.abs(K.fk(tree, [], "l2")[:3, :3] - Rz(0.5)).max() < 1e-15
+    assert np.abs(K.fk(tree, np.zeros((2, 0)), "l2")[1, :3, :3] - Rz(0.5)).max() < 1e-15
