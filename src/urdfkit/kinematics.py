@@ -25,10 +25,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._fk_plan import get_plan, run_batch, run_single
-from ._so3 import inverse_transform
+from ._so3 import inverse_transform, quat_to_matrix
 from .errors import UnknownNameError, URDFError
 from .model import Collision, JointType, Robot, Visual
-from .tree import KinematicTree
+from .tree import KinematicTree, plane_basis
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
@@ -373,7 +373,18 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
     to its parent, expressed in the parent (joint origin) frame, so the quaternion
     rate is qdot_xyzw = 0.5 * (omega, 0) * q_xyzw (quaternion product).  A mimic
     joint's motion is credited to the joint it follows, times its multiplier.
+
+    Args:
+        tree: The kinematic tree (or a robot).
+        q: Configuration(s), see :func:`as_configuration`.
+        link: The link whose origin's velocity is mapped.
+        frame: ``"world"`` (root frame) or ``"local"`` (the link's frame).
+
+    Returns:
+        ``(..., 6, nv)``: linear velocity (m/s per unit rate) over angular velocity.
     """
+    if frame not in ("world", "local"):
+        raise URDFError(f"frame must be 'world' or 'local', got {frame!r}")
     t = _tree(tree)
     a = as_configuration(t, q)
     tip = t.link_index(link)
@@ -407,8 +418,6 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
             continue
         qs = a[..., int(t.q_index[j]):int(t.q_index[j]) + t.joint_types[j].nq]
         if code == 4:  # planar: R_WF = R_WJ @ Rot(n, -theta)
-            from .tree import plane_basis
-
             B = plane_basis(t.axis[j])
             th = qs[..., 2]
             c, s = np.cos(th)[..., None], np.sin(th)[..., None]
@@ -421,8 +430,6 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
             J[..., :3, col + 2] = np.cross(w, p_tip - p)
             J[..., 3:, col + 2] = w
         else:  # floating: R_WF = R_WJ @ R(quat)^T
-            from ._so3 import quat_to_matrix
-
             R_WF = R @ np.swapaxes(quat_to_matrix(qs[..., 3:7]), -1, -2)
             J[..., :3, col:col + 3] = R_WF
             J[..., 3:, col + 3:col + 6] = R_WF
@@ -434,6 +441,4 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
         Rt = np.swapaxes(X[..., -1, :3, :3], -1, -2)
         J[..., :3, :] = Rt @ J[..., :3, :]
         J[..., 3:, :] = Rt @ J[..., 3:, :]
-    elif frame != "world":
-        raise URDFError(f"frame must be 'world' or 'local', got {frame!r}")
     return J
