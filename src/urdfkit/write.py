@@ -9,6 +9,7 @@ top-level document order recorded at load time is kept.  Reading what
 
 from __future__ import annotations
 
+import math
 import os
 import re
 from collections.abc import Iterable
@@ -87,7 +88,8 @@ class _Writer:
 
     def origin(self, depth: int, o: Origin, tag: str = "origin") -> None:
         # An identity origin the file did not write (no line) is the default: omit it.
-        if o.line is None and not o.extra_attrib and o.is_identity:
+        if o.line is None and not o.extra_attrib and o.quat_xyzw is None \
+                and all(v == 0.0 and math.copysign(1.0, v) > 0 for v in (*o.xyz, *o.rpy)):
             return
         rot = _attr("rpy", _nums(o.rpy)) if o.rpy != (0.0, 0.0, 0.0) else ""
         if o.quat_xyzw is not None:  # both when the file gave both (rpy-and-quat)
