@@ -102,8 +102,8 @@ def test_random_robots_round_trip(robot: urdfkit.Robot) -> None:
     assert back == robot
     # And floats are bit-identical, including signed zeros.
     for a, b in zip(robot.joints, back.joints, strict=True):
-        assert [math.copysign(1, x) for x in a.origin.xyz] == \
-            [math.copysign(1, x) for x in b.origin.xyz]
+        signs = [math.copysign(1, x) for x in (*a.origin.xyz, *a.origin.rpy)]
+        assert signs == [math.copysign(1, x) for x in (*b.origin.xyz, *b.origin.rpy)]
 
 
 @settings(max_examples=200, deadline=None)

@@ -91,7 +91,8 @@ class _Writer:
         if o.line is None and not o.extra_attrib and o.quat_xyzw is None \
                 and all(v == 0.0 and math.copysign(1.0, v) > 0 for v in (*o.xyz, *o.rpy)):
             return
-        rot = _attr("rpy", _nums(o.rpy)) if o.rpy != (0.0, 0.0, 0.0) else ""
+        nonzero = any(v != 0.0 or math.copysign(1.0, v) < 0 for v in o.rpy)  # -0.0 counts
+        rot = _attr("rpy", _nums(o.rpy)) if nonzero else ""
         if o.quat_xyzw is not None:  # both when the file gave both (rpy-and-quat)
             rot += _attr("quat_xyzw", _nums(o.quat_xyzw))
         self.line(depth, f"<{tag}{_attr('xyz', _nums(o.xyz))}{rot}{_extra(o.extra_attrib)}/>")
