@@ -7,13 +7,15 @@ Anything else is a crash that libFuzzer saves as ``crash-<sha1>`` for replay.
 Run (see fuzz/README.md)::
 
     python fuzz/fuzz_load.py fuzz/corpus -max_total_time=3600
-    python fuzz/fuzz_load.py crash-<sha1>          # replay one input
+    python fuzz/fuzz_load.py --replay crash-<sha1> fuzz/corpus   # check inputs once
 
-Without atheris installed, the script replays the files given on the command line.
+libFuzzer treats a directory argument as a corpus to grow: use ``--replay`` to check
+files without fuzzing (and without writing anything).
 """
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import warnings
 from pathlib import Path
@@ -38,10 +40,8 @@ def check(data: bytes) -> None:
         except URDFError as err:
             assert err.diagnostics, "URDFError without diagnostics"
             robot = None
-        try:
+        with contextlib.suppress(URDFError):
             urdfkit.loads(data, source="fuzz.urdf", strict=True)
-        except URDFError:
-            pass
         if robot is None:
             return
         again = urdfkit.loads(urdfkit.dumps(robot), source="fuzz-written.urdf")
@@ -49,21 +49,27 @@ def check(data: bytes) -> None:
         raise AssertionError("loads(dumps(robot)) != robot")
 
 
+def replay(paths: list[Path]) -> int:
+    """Check every file (directories recursively) once, without fuzzing."""
+    n = 0
+    for f in paths:
+        for p in sorted(f.rglob("*")) if f.is_dir() else [f]:
+            if p.is_file():
+                check(p.read_bytes())
+                n += 1
+    print(f"replayed {n} file(s): the contract holds")
+    return 0
+
+
 def main(argv: list[str]) -> int:
+    if "--replay" in argv:  # never write into the given directories
+        return replay([Path(a) for a in argv[1:] if not a.startswith("-")])
     try:
         import atheris
     except ImportError:
-        files = [Path(a) for a in argv[1:] if not a.startswith("-")]
-        if not files:
-            print("atheris is not installed: pip install atheris (or give files to replay)",
-                  file=sys.stderr)
-            return 2
-        for f in files:
-            for p in sorted(f.rglob("*")) if f.is_dir() else [f]:
-                if p.is_file():
-                    check(p.read_bytes())
-        print(f"replayed {len(files)} path(s): contract holds")
-        return 0
+        print("atheris is not installed: pip install atheris (or use --replay FILE...)",
+              file=sys.stderr)
+        return 2
     atheris.instrument_all()
     atheris.Setup(argv, check)
     atheris.Fuzz()
