@@ -102,7 +102,12 @@ class PlotResult:
         kwargs.setdefault("dpi", 150)
         kwargs.setdefault("bbox_inches", "tight")
         target = os.fspath(path) if isinstance(path, (str, os.PathLike)) else path
-        self.fig.savefig(target, **kwargs)
+        import numpy as np
+
+        # matplotlib's 3-D projection multiplies small matrices; some OpenBLAS kernels set a
+        # spurious floating-point overflow flag there, which numpy turns into a warning.
+        with np.errstate(over="ignore", invalid="ignore"):
+            self.fig.savefig(target, **kwargs)
 
 
 # -- configurations -------------------------------------------------------------------
