@@ -226,7 +226,7 @@ class _Parser:
     def geometry(self, el: Any, owner: Any) -> tuple[Geometry | None, list[RawElement]]:
         shape: Geometry | None = None
         extras: list[RawElement] = []
-        for c in el:
+        for c in el.getchildren():
             tag = c.tag
             if not isinstance(tag, str) or tag[0] == "{":  # comment, PI, vendor tag
                 extras.append(self.raw(c))
@@ -301,7 +301,7 @@ class _Parser:
     def color_texture(self, el: Any, extras: list[RawElement]) -> tuple[Any, str | None]:
         rgba: tuple[float, ...] | None = None
         texture: str | None = None
-        for c in el:
+        for c in el.getchildren():
             tag = c.tag
             if tag == "color" and rgba is None:
                 s = c.get("rgba")
@@ -365,7 +365,7 @@ class _Parser:
         mass: float | None = None
         inertia: Inertia | None = None
         extras: list[RawElement] = []
-        for c in el:
+        for c in el.getchildren():
             tag = c.tag
             if tag == "origin" and origin is None:
                 origin = self.origin(c)
@@ -414,7 +414,7 @@ class _Parser:
         geometry_extras: tuple[RawElement, ...] = ()
         material: Material | None = None
         extras: list[RawElement] = []
-        for c in el:
+        for c in el.getchildren():
             tag = c.tag
             if tag == "origin" and origin is None:
                 origin = self.origin(c)
@@ -453,7 +453,7 @@ class _Parser:
         visuals: list[Visual] = []
         collisions: list[Collision] = []
         extras: list[RawElement] = []
-        for c in el:
+        for c in el.getchildren():
             tag = c.tag
             if tag == "visual":
                 visuals.append(self.visual(c, False))  # type: ignore[arg-type]
@@ -501,7 +501,7 @@ class _Parser:
         axis_extra: Attrib = ()
         limit = dynamics = calibration = mimic = safety = None
         extras: list[RawElement] = []
-        for c in el:
+        for c in el.getchildren():
             tag = c.tag
             if tag == "origin" and origin is None:
                 origin = self.origin(c)
@@ -651,7 +651,7 @@ class _Parser:
         actuators: list[Actuator] = []
         reduction: float | None = None
         extras: list[RawElement] = []
-        for c in el:
+        for c in el.getchildren():
             tag = c.tag
             if tag == "type" and legacy_type is None and ttype is None and not len(c) \
                     and not c.attrib:
@@ -689,7 +689,7 @@ class _Parser:
                     ) -> tuple[tuple[str, ...], tuple[RawElement, ...]]:
         ifaces: list[str] = []
         extras: list[RawElement] = []
-        for c in el:
+        for c in el.getchildren():
             if c.tag == "hardwareInterface" and not len(c) and not c.attrib:
                 ifaces.append((c.text or "").strip())
             else:
@@ -721,7 +721,7 @@ class _Parser:
         joint_names: set[str] = set()
         material_names: set[str] = set()
         failed = False
-        for c in root:
+        for c in root.getchildren():
             tag = c.tag
             try:
                 if tag == "link":
