@@ -89,7 +89,8 @@ def _calibrate(fn: Callable[[], object], min_sample: float) -> tuple[int, float]
 
 
 def measure_many(fns: dict[str, Callable[[], object]], *, repeats: int = 7,
-                 min_sample: float = 0.05, budget: float = 10.0) -> dict[str, float | str]:
+                 min_sample: float = 0.05, budget: float = 10.0,
+                 warm_each: bool = False) -> dict[str, float | str]:
     """Median wall time of one call of each function, in seconds, or its error text.
 
     After a warm-up call, calls are grouped into samples of at least
@@ -99,6 +100,11 @@ def measure_many(fns: dict[str, Callable[[], object]], *, repeats: int = 7,
     alike; the result is the median over the rounds of the time per call.
     There are ``repeats`` rounds, fewer (at least 3) when the slowest sample
     would make a function's share exceed ``budget`` seconds.
+
+    With ``warm_each``, every sample is preceded by one untimed call of the same
+    function, so that a sample measures the steady state even when the other
+    functions ran in between (large outputs: the allocator's memory is mapped
+    again, which on a virtual machine can cost more than the call itself).
     """
     out: dict[str, float | str] = {}
     plan: dict[str, tuple[Callable[[], object], int]] = {}
@@ -119,9 +125,11 @@ def measure_many(fns: dict[str, Callable[[], object]], *, repeats: int = 7,
             for key, (fn, number) in plan.items():
                 if key in out:
                     continue
-                gc.collect()
-                gc.disable()
                 try:
+                    if warm_each:
+                        fn()
+                    gc.collect()
+                    gc.disable()
                     t0 = time.perf_counter()
                     for _ in range(number):
                         fn()

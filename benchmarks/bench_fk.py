@@ -528,7 +528,8 @@ def bench_robot(key: str, sizes: list[int], quick: bool) -> tuple[str, list[str]
                 except Exception as err:
                     results[k]["error"] = c.short_error(err)
             times = c.measure_many(fns, repeats=3 if quick else 5,
-                                   min_sample=0.02 if quick else 0.2, budget=3 * budget)
+                                   min_sample=0.02 if quick else 0.2, budget=3 * budget,
+                                   warm_each=True)
             for k, v in times.items():
                 if isinstance(v, float):
                     results[k][(kind, n)] = (counts[k] / v, counts[k] < n)
