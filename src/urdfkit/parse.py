@@ -139,6 +139,10 @@ class _Parser:
         s: str | None = el.get(attr)
         if s is None:
             return None
+        return self.vec_s(s, el, attr, n, what)
+
+    def vec_s(self, s: str, el: Any, attr: str, n: int, what: str) -> tuple[float, ...]:
+        """Parse the text ``s`` of attribute ``attr`` as ``n`` numbers."""
         cached = self.vcache.get(s)
         if cached is not None and len(cached) == n:
             return cached
@@ -197,18 +201,15 @@ class _Parser:
 
     # -- elements --------------------------------------------------------------
     def origin(self, el: Any) -> Origin:
-        # Fast path: only xyz and/or rpy, both already seen and clean.
-        a = el.attrib
-        xs = a.get("xyz")
-        rs = a.get("rpy")
-        if len(a) == (xs is not None) + (rs is not None):
-            vc = self.vcache
-            xyz_c = _ZERO3 if xs is None else vc.get(xs)
-            rpy_c = _ZERO3 if rs is None else vc.get(rs)
-            if xyz_c is not None and rpy_c is not None and len(xyz_c) == 3 and len(rpy_c) == 3:
-                return Origin(xyz=xyz_c, rpy=rpy_c, line=el.sourceline)
-        xyz = self.vec(el, "xyz", 3, "3 numbers x y z, metres")
-        rpy = self.vec(el, "rpy", 3, "3 numbers roll pitch yaw, radians")
+        xs = el.get("xyz")
+        rs = el.get("rpy")
+        xyz = None if xs is None else self.vec_s(xs, el, "xyz", 3, "3 numbers x y z, metres")
+        rpy = None if rs is None else self.vec_s(rs, el, "rpy", 3,
+                                                 "3 numbers roll pitch yaw, radians")
+        n_attr = len(el.attrib)
+        if n_attr == (xs is not None) + (rs is not None):  # the common case: xyz and/or rpy
+            return Origin(xyz=xyz or _ZERO3, rpy=rpy or _ZERO3,  # type: ignore[arg-type]
+                          line=el.sourceline)
         quat = el.get("quat_xyzw")
         q4: tuple[float, ...] | None = None
         n = (xyz is not None) + (rpy is not None)
@@ -219,7 +220,7 @@ class _Parser:
             if rpy is not None:
                 self.report("rpy-and-quat", el, "both rpy and quat_xyzw are given; urdfdom "
                             "rejects this, urdfkit uses quat_xyzw (expected one of them)")
-        extra = self.extra_attrib(el, _ORIGIN_ATTRS) if len(el.attrib) != n else ()
+        extra = self.extra_attrib(el, _ORIGIN_ATTRS) if n_attr != n else ()
         return Origin(xyz=xyz or _ZERO3, rpy=rpy or _ZERO3, quat_xyzw=q4,  # type: ignore[arg-type]
                       extra_attrib=extra, line=el.sourceline)
 
@@ -576,9 +577,11 @@ class _Parser:
                     self.report("safety-k-velocity", c, "<safety_controller> has no k_velocity "
                                 "(expected k_velocity=\"...\"; urdfdom rejects the file)",
                                 "k_velocity")
+                known = 4 - vals.count(None)
                 safety = SafetyController(soft_lower_limit=vals[0], soft_upper_limit=vals[1],
                                           k_position=vals[2], k_velocity=vals[3],
-                                          extra_attrib=self.extra_attrib(c, _SAFETY_ATTRS),
+                                          extra_attrib=self.extra_attrib(c, _SAFETY_ATTRS)
+                                          if len(c.attrib) > known else (),
                                           line=c.sourceline)
             else:
                 if isinstance(tag, str) and tag in _JOINT_CHILDREN:
@@ -631,11 +634,13 @@ class _Parser:
         if lower is not None and upper is not None and lower > upper:
             self.report("limit-order", c, f"joint {jname!r}: lower {lower!r} > upper {upper!r} "
                         "(expected lower <= upper)")
-        for k, v in (("effort", effort), ("velocity", velocity), ("acceleration", acc),
-                     ("deceleration", dec), ("jerk", jerk)):
-            if v is not None and v < 0:
-                self.report("bad-limit", c, f"joint {jname!r}: {k} {v!r} is negative (expected "
-                            ">= 0)", k)
+        if (effort is not None and effort < 0) or (velocity is not None and velocity < 0) \
+                or acc is not None or dec is not None or jerk is not None:
+            for k, v in (("effort", effort), ("velocity", velocity), ("acceleration", acc),
+                         ("deceleration", dec), ("jerk", jerk)):
+                if v is not None and v < 0:
+                    self.report("bad-limit", c, f"joint {jname!r}: {k} {v!r} is negative "
+                                "(expected >= 0)", k)
         return Limit(lower=lower, upper=upper, effort=effort, velocity=velocity,
                      acceleration=acc, deceleration=dec, jerk=jerk, extra_attrib=extra,
                      line=c.sourceline)
