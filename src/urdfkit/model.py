@@ -499,7 +499,7 @@ class Transmission:
 TopLevel = Union[Material, Link, Joint, Transmission, RawElement]
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, kw_only=True, repr=False)
 class Robot:
     """A URDF robot: the document model.
 
@@ -532,6 +532,14 @@ class Robot:
             value = getattr(self, attr)
             if not isinstance(value, tuple):
                 setattr(self, attr, tuple(value))
+
+    def __repr__(self) -> str:
+        # A summary: the full dataclass repr of a real robot runs to hundreds of kilobytes.
+        version = f", version={self.version!r}" if self.version is not None else ""
+        src = f", source={self.source!r}" if self.source else ""
+        return (f"Robot(name={self.name!r}{version}, links={len(self.links)}, "
+                f"joints={len(self.joints)}, dof={self.dof}, materials={len(self.materials)}, "
+                f"transmissions={len(self.transmissions)}, extras={len(self.extras)}{src})")
 
     # -- lookups -------------------------------------------------------------
     def _lookup(self, kind: str, items: tuple[Any, ...]) -> dict[str, Any]:
