@@ -388,6 +388,6 @@ def test_lookup_errors_suggest_names() -> None:
 def test_robot_repr_is_a_summary() -> None:
     r = urdfkit.loads(wrap('<link name="a"/><link name="b"/><joint name="j" type="continuous">'
                            '<parent link="a"/><child link="b"/></joint>'), source="s.urdf")
-    # 2 links, 1 continuous joint (1 DoF), nothing else; loads() does not set a source path.
+    # 2 links, 1 continuous joint (1 DoF), nothing else; the source name given to loads().
     assert repr(r) == ("Robot(name='r', links=2, joints=1, dof=1, materials=0, "
-                       "transmissions=0, extras=0)")
+                       "transmissions=0, extras=0, source='s.urdf')")
