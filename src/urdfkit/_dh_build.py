@@ -377,11 +377,19 @@ class Construction:
     notes: list[str]
 
 
-def _axis_lines(chain: Chain) -> tuple[list[F64], list[F64], list[F64], F64]:
+def _axis_lines(chain: Chain) -> tuple[list[F64], list[F64], list[F64], F64, list[str]]:
+    """Joint axes as lines (points, unit directions) at q = 0, the joint frames, the tip
+    frame, and the notes on choices made: a first prismatic axis is moved through the base
+    origin, since only its direction matters."""
     frames, tip = chain.frames()
     points = [F[:3, 3].copy() for F in frames]
     dirs = [_unit(F[:3, :3] @ s.axis) for F, s in zip(frames, chain.steps, strict=True)]
-    return points, dirs, frames, tip
+    notes: list[str] = []
+    if chain.steps[0].kind == "P":
+        points[0] = np.zeros(3)
+        notes.append(f"prismatic {chain.steps[0].name!r}: axis line placed through the base "
+                     "origin (only its direction matters)")
+    return points, dirs, frames, tip, notes
 
 
 def _pair_note(pair: _Pair, a: str, b: str, what: str) -> str:
@@ -407,16 +415,11 @@ def construct(chain: Chain, convention: Convention, tol: float) -> Construction:
 
 
 def _construct_standard(chain: Chain, tol: float) -> Construction:
-    p, u, C, tip = _axis_lines(chain)
+    p, u, C, tip, notes = _axis_lines(chain)
     names = [s.name for s in chain.steps]
     kinds = [s.kind for s in chain.steps]
     n, scale = chain.n, chain.scale
-    notes: list[str] = []
     ex, ey = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
-    if kinds[0] == "P":
-        p[0] = np.zeros(3)
-        notes.append(f"prismatic {names[0]!r}: axis line placed through the base origin "
-                     "(only its direction matters)")
     o0 = _foot(np.zeros(3), p[0], u[0])
     F = [_frame(o0, _first_perp(u[0], ex, ey), u[0])]
     if float(np.linalg.norm(o0)) > tol * scale or float(u[0] @ np.array([0, 0, 1.0])) < 1 - tol:
@@ -478,17 +481,12 @@ def _construct_standard(chain: Chain, tol: float) -> Construction:
 
 
 def _construct_modified(chain: Chain, tol: float) -> Construction:
-    p, u, C, tip = _axis_lines(chain)
+    p, u, C, tip, notes = _axis_lines(chain)
     names = [s.name for s in chain.steps]
     kinds = [s.kind for s in chain.steps]
     n, scale = chain.n, chain.scale
-    notes: list[str] = []
     ex, ey = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
     zero = np.zeros(3)
-    if kinds[0] == "P":
-        p[0] = zero.copy()
-        notes.append(f"prismatic {names[0]!r}: axis line placed through the base origin "
-                     "(only its direction matters)")
     # Frame 0: the base frame itself when its x axis is a common normal with axis 1.
     pair0 = _pair(zero, ex, p[0], u[0], tol, scale)
     if abs(float(ex @ u[0])) < tol and pair0.kind == "intersect":
