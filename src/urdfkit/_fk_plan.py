@@ -19,6 +19,12 @@ also absorbs chains of fixed joints) and then a few vector operations.  Batches 
 in chunks of :data:`CHUNK` configurations so the working set stays in cache, and
 each requested link's poses are copied out as one block per chunk.
 
+A requested link whose joint is revolute about e_z or e_x, or prismatic, and that
+needs no constant after it (K = I) is instead computed in place in the output, as
+(n, 4, 4) matrices: one GEMM with the constant, then the rotation as one complex
+multiply per row (columns (0, 1) or (1, 2) seen as a complex number, times e^{-iq}).
+That avoids the strided copy out of the buffers, which costs more than the joint.
+
 Single-configuration engine.  Each joint's local transform is linear in
 (1, sin q, cos q) or (1, q), so all of them come from one batched product with
 constant bases; they are then composed level by level down the tree.
@@ -52,6 +58,9 @@ class _Op:
     row: int       # first row in the value table (revolute/prismatic: 1; planar: 3; floating: 7)
     trig: int      # row in the cos/sin tables (revolute, planar), else -1
     cols: tuple[int, int, int]  # (i, j, k): the motion is about/along column k, mixing i, j
+    C: F64         # (4, 4) the constant itself (for poses held in the output)
+    out_src: int   # the parent pose is held in the output at this position, else -1
+    out_dst: int   # the pose is written in the output at this position (dst unused), else -1
 
 
 @dataclass(frozen=True, slots=True)
@@ -60,6 +69,7 @@ class _Out:
     src: int       # buffer slot, -1 for a constant pose
     K: F64 | None   # (4, 4) constant to apply, None when it is the identity
     const: F64     # (4, 4) the pose when src == -1
+    out_src: int   # the pose is held in the output at this position (src unused), else -1
 
 
 class _Rows:
@@ -134,6 +144,7 @@ class Plan:
     targets: tuple[int, ...]
     steps: tuple[_Op | _Out, ...]
     n_slots: int
+    n_cplx: int               # revolute joints turned as complex pairs in the output
     lin: _Table               # values used linearly (prismatic, planar x y, floating)
     half: _Table              # half angles (revolute, planar angle)
     single: _Table            # every value, for the single-configuration engine
@@ -229,6 +240,17 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
             node, K = rep[link]
             raw.append(_RawOut(pos, node, K))
 
+    # Poses held in the output: a revolute joint about e_z or e_x (its columns pair up
+    # as complex numbers) or a prismatic joint whose link is requested as is (K = I).
+    kinds = {r.node: r for r in raw if isinstance(r, _RawOp)}
+    in_out: dict[int, int] = {}
+    for r in raw:
+        if isinstance(r, _RawOut) and r.src >= 0 and r.src not in in_out:
+            op = kinds[r.src]
+            if (np.array_equal(r.K, _EYE4)
+                    and (op.kind == _PRI or (op.kind == _REV and op.cols[0] < 2))):
+                in_out[r.src] = r.target
+
     # Buffer slots: a node's slot is reused once its last reader has run.
     last: dict[int, int] = {}
     for i, r in enumerate(raw):
@@ -239,20 +261,26 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
     n_slots = 0
     steps: list[_Op | _Out] = []
     for i, r in enumerate(raw):
+        o_src = in_out.get(r.src, -1)
         if isinstance(r, _RawOp):
-            if free:
+            o_dst = in_out.get(r.node, -1)
+            if o_dst >= 0:
+                slot = -1
+            elif free:
                 slot = free.pop()
             else:
                 slot = n_slots
                 n_slots += 1
             slot_of[r.node] = slot
             CT = np.ascontiguousarray(r.C[:3, :].T[:, :, None] if r.src < 0 else r.C.T)
-            steps.append(_Op(r.kind, slot_of[r.src], slot, CT, r.row, r.trig, r.cols))
-        else:
+            steps.append(_Op(r.kind, slot_of[r.src], slot, CT, r.row, r.trig, r.cols,
+                             r.C.copy(), o_src, o_dst))
+        elif o_src != r.target:
             ident = bool(np.array_equal(r.K, _EYE4))
             steps.append(_Out(r.target, slot_of[r.src],
-                              None if ident else np.ascontiguousarray(r.K), r.K.copy()))
-        if r.src >= 0 and last[r.src] == i:
+                              None if ident else np.ascontiguousarray(r.K), r.K.copy(),
+                              o_src))
+        if r.src >= 0 and last[r.src] == i and slot_of[r.src] >= 0:
             free.append(slot_of[r.src])
 
     srows = _Rows(tree)
@@ -261,6 +289,8 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
         targets=targets,
         steps=tuple(steps),
         n_slots=n_slots,
+        n_cplx=sum(1 for st in steps if isinstance(st, _Op) and st.out_dst >= 0
+                   and st.kind == _REV),
         lin=lin.table(),
         half=half.table(),
         single=srows.table(),
@@ -372,8 +402,10 @@ def _buffers(n_slots: int, n: int) -> tuple[F64, F64, F64, F64]:
 def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
     """Fill ``out`` (n_targets, N, 4, 4) with the poses for configurations ``q`` (N, dof).
 
-    The output is link-major so that each link's poses for a chunk are written as one
-    contiguous block.
+    The output is link-major so that each link's poses for a chunk are one contiguous
+    (n, 4, 4) block.  Requested links whose pose needs no constant after the joint
+    are computed in place there, as 4x4 matrices (array-of-structures); the others
+    live in structure-of-arrays buffers and are written out by BLAS.
     """
     N = q.shape[0]
     if N == 0:
@@ -383,6 +415,7 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
     dof = q.shape[1]
     qT = np.zeros((dof + 1, n0))
     matmul, multiply, copyto = np.matmul, np.multiply, np.copyto
+    cplx = np.complex128
     for start in range(0, N, chunk):
         stop = min(start + chunk, N)
         n = stop - start
@@ -402,16 +435,51 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
             np.divide(2.0, COS, out=COS)
             SIN = TAN * COS
             COS -= 1.0
+            if plan.n_cplx:
+                # e^{-iq}: multiplying the complex pair (Y_i + i Y_j) by it turns the
+                # two columns about the third.
+                EXP = np.empty(COS.shape, dtype=cplx)
+                copyto(EXP.real, COS)
+                np.negative(SIN, out=EXP.imag)
         for st in plan.steps:
             if isinstance(st, _Op):
+                kind = st.kind
+                ci, cj, ck = st.cols
+                if st.out_dst >= 0:  # the pose is computed in the output, (n, 4, 4)
+                    D = out[st.out_dst, start:stop]
+                    if st.out_src >= 0:
+                        S = out[st.out_src, start:stop]
+                        matmul(S.reshape(4 * n, 4), st.C, out=D.reshape(4 * n, 4))
+                    elif st.src < 0:
+                        copyto(D, st.C)
+                    else:
+                        Ysrc = bufs[st.src].reshape(4, 4, n)
+                        for r in range(4):
+                            matmul(Ysrc[:, r, :].T, st.C, out=D[:, r, :])
+                    if kind == _REV:
+                        # Columns (0, 1) or (1, 2) seen as complex numbers, per row.
+                        Z = D.reshape(n, 16)[:, ci:ci + 14].view(cplx)
+                        e = EXP[st.trig]
+                        for r in range(3):
+                            z = Z[:, 2 * r]
+                            multiply(z, e, out=z)
+                    else:  # prismatic
+                        v = V[st.row]
+                        for r in range(3):
+                            multiply(D[:, r, ck], v, out=t1[0])
+                            D[:, r, 3] += t1[0]
+                    continue
                 B = bufs[st.dst]
                 Y = B[:, :m3]                       # rows 0..2 of the four columns
-                if st.src < 0:
+                if st.out_src >= 0:
+                    S = out[st.out_src, start:stop]
+                    Y3 = Y.reshape(4, 3, n)
+                    for r in range(3):
+                        matmul(st.CT, S[:, r, :].T, out=Y3[:, r, :])
+                elif st.src < 0:
                     copyto(Y.reshape(4, 3, n), st.CT)
                 else:
                     matmul(st.CT, bufs[st.src][:, :m3], out=Y)
-                kind = st.kind
-                ci, cj, ck = st.cols
                 Y0, Y1 = Y[ci].reshape(3, n), Y[cj].reshape(3, n)
                 if kind in (_REV, _PLA):
                     if kind == _PLA:
@@ -446,8 +514,14 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
                     Y[:3] = tmp[:3, :m3]
             else:
                 dst = out[st.target, start:stop]
-                if st.src < 0:
+                if st.src < 0 and st.out_src < 0:
                     dst[...] = st.const
+                elif st.out_src >= 0:
+                    S = out[st.out_src, start:stop]
+                    if st.K is None:
+                        copyto(dst, S)
+                    else:
+                        matmul(S.reshape(4 * n, 4), st.K, out=dst.reshape(4 * n, 4))
                 elif st.K is None:
                     copyto(dst, bufs[st.src].reshape(4, 4, n).transpose(2, 1, 0))
                 else:  # row r of Y @ K, written straight into the output by BLAS
