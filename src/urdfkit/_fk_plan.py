@@ -15,7 +15,13 @@ column 3.  Any other axis ``a`` is first turned onto z by a constant rotation A
 
 so a link is held as a buffer ``Y`` and a constant ``K`` with X_WC = Y @ K.  Each
 moving joint costs one small GEMM with a constant (``K_parent @ X_PJ @ A``, which
-also absorbs chains of fixed joints) and then a few vector operations.  Batches run
+also absorbs chains of fixed joints) and then a few vector operations.  When that
+constant's rotation only permutes and negates axes (common: rpy multiples of pi/2),
+and the joint is the parent's last reader, there is no GEMM: the joint works in
+place in the parent's buffer, whose columns are then held permuted and negated
+(L = P @ Pi, Pi folded into later constants), and the translation adds one column
+multiple per nonzero entry.  Entries within 1e-15 of 0 or +-1 count as exact there,
+which moves a pose by about 1e-16.  Batches run
 in chunks of :data:`CHUNK` configurations so the working set stays in cache, and
 each requested link's poses are copied out as one block per chunk.
 
@@ -61,6 +67,9 @@ class _Op:
     C: F64         # (4, 4) the constant itself (for poses held in the output)
     out_src: int   # the parent pose is held in the output at this position, else -1
     out_dst: int   # the pose is written in the output at this position (dst unused), else -1
+    inplace: bool  # no GEMM: dst is the parent's slot, whose columns CT only permutes
+    flip: bool     # in place: the turn (or the slide) has the opposite sign
+    fma: tuple[tuple[int, float], ...]  # in place: column 3 += value * column c
 
 
 @dataclass(frozen=True, slots=True)
@@ -161,6 +170,22 @@ class Plan:
     s_out: NDArray[np.int64]        # link index of each target
 
 
+#: Constant entries this close to 0 or 1 count as exact (cos(pi/2) is 6e-17).
+_SNAP = 1e-15
+
+
+def _signed_permutation(R: F64) -> tuple[list[int], list[float]] | None:
+    """``(order, sign)`` with R[order[c], c] = sign[c] = +-1 and zeros elsewhere, or None."""
+    A = np.abs(R)
+    order = [int(k) for k in np.argmax(A, axis=0)]
+    if sorted(order) != [0, 1, 2]:
+        return None
+    for c, k in enumerate(order):
+        if abs(A[k, c] - 1.0) > _SNAP or A[:, c].sum() - A[k, c] > _SNAP:
+            return None
+    return order, [float(np.sign(R[k, c])) for c, k in enumerate(order)]
+
+
 def get_plan(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
     """The cached plan computing the poses of link indices ``targets``."""
     key = ("plan", targets)
@@ -251,34 +276,65 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
                     and (op.kind == _PRI or (op.kind == _REV and op.cols[0] < 2))):
                 in_out[r.src] = r.target
 
-    # Buffer slots: a node's slot is reused once its last reader has run.
+    # Buffer slots: a node's slot is reused once its last reader has run.  A buffer
+    # holds its pose's columns in some order and with some signs, L = P @ Pi: when a
+    # joint's constant only permutes (and negates) the parent's columns and the joint
+    # is the parent's last reader, it works in place in the parent's buffer, with no
+    # GEMM (the translation adds one column multiple per nonzero entry).
     last: dict[int, int] = {}
     for i, r in enumerate(raw):
         if r.src >= 0:
             last[r.src] = i
     slot_of: dict[int, int] = {-1: -1}
+    pi_of: dict[int, F64] = {-1: _EYE4}
     free: list[int] = []
     n_slots = 0
     steps: list[_Op | _Out] = []
     for i, r in enumerate(raw):
         o_src = in_out.get(r.src, -1)
+        soa_src = r.src >= 0 and o_src < 0
+        G = pi_of[r.src] @ r.C if isinstance(r, _RawOp) and soa_src else None
         if isinstance(r, _RawOp):
             o_dst = in_out.get(r.node, -1)
-            if o_dst >= 0:
+            perm = None
+            if (G is not None and o_dst < 0 and r.kind in (_REV, _PRI)
+                    and last[r.src] == i):
+                perm = _signed_permutation(G[:3, :3])
+            cols = r.cols
+            flip = False
+            fma: tuple[tuple[int, float], ...] = ()
+            if perm is not None and G is not None:
+                order, sgn = perm
+                slot = slot_of[r.src]
+                Pi = np.zeros((4, 4))
+                Pi[order, range(3)] = sgn
+                Pi[3, 3] = 1.0
+                pi_of[r.node] = Pi
+                ci, cj, ck = r.cols
+                cols = (order[ci], order[cj], order[ck])
+                flip = sgn[ci] * sgn[cj] < 0 if r.kind == _REV else sgn[ck] < 0
+                fma = tuple((c, float(G[c, 3])) for c in range(3) if G[c, 3] != 0.0)
+            elif o_dst >= 0:
                 slot = -1
             elif free:
                 slot = free.pop()
             else:
                 slot = n_slots
                 n_slots += 1
+            if perm is None:
+                pi_of[r.node] = _EYE4
             slot_of[r.node] = slot
-            CT = np.ascontiguousarray(r.C[:3, :].T[:, :, None] if r.src < 0 else r.C.T)
-            steps.append(_Op(r.kind, slot_of[r.src], slot, CT, r.row, r.trig, r.cols,
-                             r.C.copy(), o_src, o_dst))
+            C = r.C if G is None else G
+            CT = np.ascontiguousarray(C[:3, :].T[:, :, None] if r.src < 0 else C.T)
+            steps.append(_Op(r.kind, slot_of[r.src], slot, CT, r.row, r.trig, cols,
+                             C.copy(), o_src, o_dst, perm is not None, flip, fma))
+            if perm is not None:
+                continue          # the parent's slot now belongs to this node
         elif o_src != r.target:
-            ident = bool(np.array_equal(r.K, _EYE4))
+            K = pi_of[r.src] @ r.K if soa_src else r.K
+            ident = bool(np.array_equal(K, _EYE4))
             steps.append(_Out(r.target, slot_of[r.src],
-                              None if ident else np.ascontiguousarray(r.K), r.K.copy(),
+                              None if ident else np.ascontiguousarray(K), r.K.copy(),
                               o_src))
         if r.src >= 0 and last[r.src] == i and slot_of[r.src] >= 0:
             free.append(slot_of[r.src])
@@ -471,7 +527,12 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
                     continue
                 B = bufs[st.dst]
                 Y = B[:, :m3]                       # rows 0..2 of the four columns
-                if st.out_src >= 0:
+                if st.inplace:
+                    Y3 = Y[3].reshape(3, n)
+                    for c, v in st.fma:
+                        multiply(Y[c].reshape(3, n), v, out=t1)
+                        Y3 += t1
+                elif st.out_src >= 0:
                     S = out[st.out_src, start:stop]
                     Y3 = Y.reshape(4, 3, n)
                     for r in range(3):
@@ -492,12 +553,19 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
                     multiply(Y1, s, out=t1)
                     multiply(Y0, s, out=t2)
                     Y0 *= c
-                    Y0 += t1
                     Y1 *= c
-                    Y1 -= t2
+                    if st.flip:
+                        Y0 -= t1
+                        Y1 += t2
+                    else:
+                        Y0 += t1
+                        Y1 -= t2
                 elif kind == _PRI:
                     multiply(Y[ck].reshape(3, n), V[st.row], out=t1)
-                    Y[3].reshape(3, n).__iadd__(t1)
+                    if st.flip:
+                        Y[3].reshape(3, n).__isub__(t1)
+                    else:
+                        Y[3].reshape(3, n).__iadd__(t1)
                 else:
                     r = st.row
                     Yc = [Y[k].reshape(3, n) for k in range(4)]
