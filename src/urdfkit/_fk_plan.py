@@ -47,8 +47,12 @@ from .tree import KinematicTree, plane_basis
 
 F64 = NDArray[np.float64]
 
-#: Configurations per chunk in the batched engine.
-CHUNK = 2048
+#: Configurations per chunk in the batched engine, at most; a plan picks fewer when
+#: its buffers would not fit in :data:`_CACHE_BYTES`.
+CHUNK = 6144
+
+#: The working set a chunk aims at (about half of a 2 MB L2 cache).
+_CACHE_BYTES = 5 << 18
 
 _REV, _PRI, _PLA, _FLO = 0, 1, 2, 3
 _KIND = {1: _REV, 2: _REV, 3: _PRI, 4: _PLA, 5: _FLO}
@@ -153,6 +157,7 @@ class Plan:
     targets: tuple[int, ...]
     steps: tuple[_Op | _Out, ...]
     n_slots: int
+    chunk: int                # configurations per chunk
     n_cplx: int               # revolute joints turned as complex pairs in the output
     lin: _Table               # values used linearly (prismatic, planar x y, floating)
     half: _Table              # half angles (revolute, planar angle)
@@ -184,6 +189,13 @@ def _signed_permutation(R: F64) -> tuple[list[int], list[float]] | None:
         if abs(A[k, c] - 1.0) > _SNAP or A[:, c].sum() - A[k, c] > _SNAP:
             return None
     return order, [float(np.sign(R[k, c])) for c, k in enumerate(order)]
+
+
+def _chunk(n_slots: int, in_out: bool) -> int:
+    """Configurations per chunk: the buffers and temporaries (and, when poses are
+    computed in the output, about three output blocks) fit in :data:`_CACHE_BYTES`."""
+    per_config = 8 * (16 * n_slots + 6) + (384 if in_out else 0)
+    return max(1024, min(CHUNK, _CACHE_BYTES // per_config // 1024 * 1024))
 
 
 def get_plan(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
@@ -345,6 +357,7 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
         targets=targets,
         steps=tuple(steps),
         n_slots=n_slots,
+        chunk=_chunk(n_slots, bool(in_out)),
         n_cplx=sum(1 for st in steps if isinstance(st, _Op) and st.out_dst >= 0
                    and st.kind == _REV),
         lin=lin.table(),
@@ -455,7 +468,7 @@ def _buffers(n_slots: int, n: int) -> tuple[F64, F64, F64, F64]:
     return bufs[:-1], bufs[-1], np.empty((3, n)), np.empty((3, n))
 
 
-def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
+def run_batch(plan: Plan, q: F64, out: F64, chunk: int | None = None) -> None:
     """Fill ``out`` (n_targets, N, 4, 4) with the poses for configurations ``q`` (N, dof).
 
     The output is link-major so that each link's poses for a chunk are one contiguous
@@ -466,6 +479,8 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int = CHUNK) -> None:
     N = q.shape[0]
     if N == 0:
         return
+    if chunk is None:
+        chunk = plan.chunk
     n0 = min(chunk, N)
     bufs, tmp, t1, t2 = _buffers(plan.n_slots, n0)
     dof = q.shape[1]
