@@ -114,12 +114,16 @@ class _Parser:
         v = self.fcache.get(s)
         if v is not None:
             return v
-        return self.to_float(s, el, attr, what)
+        return self._parse_float(s, el, attr, what)
 
     def to_float(self, s: str, el: Any, attr: str | None, what: str) -> float:
         cached = self.fcache.get(s)
         if cached is not None:
             return cached
+        return self._parse_float(s, el, attr, what)
+
+    def _parse_float(self, s: str, el: Any, attr: str | None, what: str) -> float:
+        """Parse text that missed the cache; cache it when it is clean."""
         try:
             if not s.isascii() or "_" in s:
                 raise ValueError
