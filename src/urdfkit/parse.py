@@ -20,6 +20,7 @@ from typing import IO, Any
 
 from lxml import etree
 
+from . import _parse_fast as fast
 from . import _xml
 from .errors import CODES, Diagnostic, Severity, URDFError, URDFWarning
 from .model import (
@@ -72,7 +73,8 @@ class _Fatal(Exception):
 class _Parser:
     """Walks one lxml tree and builds the model, collecting diagnostics."""
 
-    __slots__ = ("diags", "fcache", "namespaces", "seen", "source", "vcache", "version")
+    __slots__ = ("diags", "fcache", "namespaces", "rgba_cache", "seen", "source", "v3cache",
+                 "vcache", "version")
 
     def __init__(self, source: str) -> None:
         self.source = source
@@ -83,7 +85,9 @@ class _Parser:
         # Attribute text -> parsed value, for text that parsed cleanly.  Real files repeat
         # "0 0 0" and "1" thousands of times; a dict hit is ten times cheaper than a parse.
         self.fcache: dict[str, float] = {}
-        self.vcache: dict[str, tuple[float, ...]] = {}
+        self.v3cache: dict[str, tuple[float, ...]] = {}  # 3-vectors
+        self.vcache: dict[str, tuple[float, ...]] = {}  # other lengths
+        self.rgba_cache: dict[str, tuple[float, ...]] = {}  # in-range colours
 
     # -- reporting -------------------------------------------------------------
     def report(self, code: str, el: Any, message: str, attr: str | None = None) -> None:
@@ -146,9 +150,43 @@ class _Parser:
             return None
         return self.vec_s(s, el, attr, n, what)
 
+    def float_miss(self, s: str, el: Any, attr: str, what: str) -> float | None:
+        """The value of number text that missed the cache, or None when it is not clean
+        (then it has been reported, as :meth:`num` would)."""
+        # Clean text (ASCII, no control characters such as tabs, no '_') is parsed here;
+        # the rest goes through _parse_float, which says what is wrong with it.
+        if s.isascii() and s.isprintable() and "_" not in s:
+            try:
+                v = float(s)
+            except ValueError:
+                pass
+            else:
+                if v - v == 0.0:  # finite: inf - inf and nan - nan are nan
+                    self.fcache[s] = v
+                    return v
+        self._parse_float(s, el, attr, what)
+        return self.fcache.get(s)
+
+    def vec3_miss(self, s: str, el: Any, attr: str, what: str) -> tuple[float, ...] | None:
+        """Like :meth:`float_miss`, for three numbers."""
+        if s.isascii() and s.isprintable() and "_" not in s:
+            try:
+                x, y, z = s.split()
+                v = (float(x), float(y), float(z))
+            except ValueError:
+                pass
+            else:
+                t = v[0] + v[1] + v[2]
+                if t - t == 0.0:  # all finite (a sum that overflows goes the long way)
+                    self.v3cache[s] = v
+                    return v
+        self.vec_s(s, el, attr, 3, what)
+        return self.v3cache.get(s)
+
     def vec_s(self, s: str, el: Any, attr: str, n: int, what: str) -> tuple[float, ...]:
         """Parse the text ``s`` of attribute ``attr`` as ``n`` numbers."""
-        cached = self.vcache.get(s)
+        cache = self.v3cache if n == 3 else self.vcache
+        cached = cache.get(s)
         if cached is not None and len(cached) == n:
             return cached
         try:
@@ -170,7 +208,7 @@ class _Parser:
             self.report("non-finite", el, f"{s!r} holds a value that is not finite (expected "
                         f"{what})", attr)
             return vals
-        self.vcache[s] = vals  # only clean values: a cached hit reports nothing
+        cache[s] = vals  # only clean values: a cached hit reports nothing
         return vals
 
     def extra_attrib(self, el: Any, known: frozenset[str]) -> Attrib:
@@ -204,16 +242,19 @@ class _Parser:
                         f"declares version {self.version[0]}.{self.version[1]}; urdfdom ignores "
                         f"it, urdfkit keeps it (declare version=\"1.{minor}\")", attr)
 
+    def check_inertia(self, el: Any, t: list[float]) -> None:
+        _check_inertia(self, el, t)
+
     # -- elements --------------------------------------------------------------
     def origin(self, el: Any) -> Origin:
         xs = el.get("xyz")
         rs = el.get("rpy")
-        vc = self.vcache  # inlined cache hits: origins are the most common element
+        vc = self.v3cache
         xyz = None if xs is None else vc.get(xs)
-        if xs is not None and (xyz is None or len(xyz) != 3):
+        if xs is not None and xyz is None:
             xyz = self.vec_s(xs, el, "xyz", 3, "3 numbers x y z, metres")
         rpy = None if rs is None else vc.get(rs)
-        if rs is not None and (rpy is None or len(rpy) != 3):
+        if rs is not None and rpy is None:
             rpy = self.vec_s(rs, el, "rpy", 3, "3 numbers roll pitch yaw, radians")
         n_attr = len(el.attrib)
         if n_attr == (xs is not None) + (rs is not None):  # the common case: xyz and/or rpy
@@ -466,11 +507,13 @@ class _Parser:
         for c in el.getchildren():
             tag = c.tag
             if tag == "visual":
-                visuals.append(self.visual(c, False))  # type: ignore[arg-type]
+                visuals.append(fast.visual(self, c, False)  # type: ignore[arg-type]
+                               or self.visual(c, False))
             elif tag == "collision":
-                collisions.append(self.visual(c, True))  # type: ignore[arg-type]
+                collisions.append(fast.visual(self, c, True)  # type: ignore[arg-type]
+                                  or self.visual(c, True))
             elif tag == "inertial" and inertial is None:
-                inertial = self.inertial(c)
+                inertial = fast.inertial(self, c) or self.inertial(c)
             else:
                 if tag == "inertial":
                     self.first_only(c, "inertial")
@@ -748,7 +791,7 @@ class _Parser:
                     links.append(lk)
                     layout.append("l")
                 elif tag == "joint":
-                    jt = self.joint(c)
+                    jt = fast.joint(self, c) or self.joint(c)
                     if jt.name in joint_names:
                         self.report("duplicate-joint", c, f"joint {jt.name!r} is defined twice "
                                     "(expected unique joint names)", "name")
@@ -830,13 +873,21 @@ def _local(tag: str) -> str:
 
 
 def _check_inertia(p: _Parser, el: Any, t: list[float]) -> None:
+    what = _inertia_problem(t)
+    if what is not None:
+        p.report("bad-inertia", el, f"inertia (ixx ixy ixz iyy iyz izz) = {_fmt(t)} {what} "
+                 "(expected a physical inertia matrix)")
+
+
+def _inertia_problem(t: list[float]) -> str | None:
+    """What is unphysical about the inertia terms ``t`` (ixx ixy ixz iyy iyz izz), or None."""
     ixx, ixy, ixz, iyy, iyz, izz = t
     if ixy == 0.0 and ixz == 0.0 and iyz == 0.0 and ixx >= 0.0 and iyy >= 0.0 and izz >= 0.0 \
             and ixx + iyy >= izz and ixx + izz >= iyy and iyy + izz >= ixx:
-        return  # diagonal and physical: the common case
+        return None  # diagonal and physical: the common case
     scale = max(abs(ixx), abs(ixy), abs(ixz), abs(iyy), abs(iyz), abs(izz))
     if scale < 1e-15 or not math.isfinite(scale):
-        return  # all terms are zero (or round-off noise): nothing physical to check
+        return None  # all terms are zero (or round-off noise): nothing physical to check
     # Work on the matrix scaled to unit size, with a tolerance for values written to
     # about six significant digits.
     k = 1.0 / scale
@@ -852,10 +903,9 @@ def _check_inertia(p: _Parser, el: Any, t: list[float]) -> None:
            or ixx * (iyy * izz - iyz * iyz) - ixy * (ixy * izz - iyz * ixz)
            + ixz * (ixy * iyz - iyy * ixz) < -eps)
     tri = (ixx + iyy < izz - eps) or (ixx + izz < iyy - eps) or (iyy + izz < ixx - eps)
-    if bad or tri:
-        what = "is not positive semi-definite" if bad else "breaks the triangle inequality"
-        p.report("bad-inertia", el, f"inertia (ixx ixy ixz iyy iyz izz) = {_fmt(t)} {what} "
-                 "(expected a physical inertia matrix)")
+    if bad:
+        return "is not positive semi-definite"
+    return "breaks the triangle inequality" if tri else None
 
 
 def element_path(el: Any, attr: str | None = None) -> str:

@@ -1,0 +1,539 @@
+"""Fast builders for the everyday shapes of URDF elements.
+
+Real files are mostly made of a few element shapes: ``<origin xyz rpy/>``, a
+``<visual>`` with an origin, one shape and a material, a joint with parent, child,
+origin, axis and limit.  The builders here read such an element with one
+``items()`` call and return its model object; for anything else (an unknown
+attribute or child, a duplicate, a value that would need a diagnostic) they return
+None and the caller uses the general builder in :mod:`urdfkit.parse`, which then
+reads the element from scratch.
+
+What keeps both paths equal: a builder here never reports anything itself.  The
+only calls it makes that can report are the parser's number readers, made on the
+same attributes in the same order as the general builder makes them, so whatever
+they report is what the general builder reports first (the parser drops repeats),
+and a value they could not cache cleanly sends the element to the general builder.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any, TypeVar
+
+from lxml import etree
+
+from . import model
+from .model import JointType
+
+if TYPE_CHECKING:
+    from .parse import _Parser
+
+__all__ = ["inertial", "joint", "origin", "positional", "visual"]
+
+_T = TypeVar("_T")
+
+
+def positional(cls: type[_T]) -> Callable[..., _T]:
+    """A constructor of the model dataclass ``cls`` taking every field positionally.
+
+    The fields come in declaration order, with no defaults.  A keyword call of a class
+    costs about twice as much (CPython packs the keywords into a dict first), and a
+    parse builds one object per element.
+    """
+    fields = dataclasses.fields(cls)  # type: ignore[arg-type]
+    if any(not f.init for f in fields) or hasattr(cls, "__post_init__"):
+        raise TypeError(f"{cls.__name__} needs its __init__")
+    names = [f.name for f in fields]
+    body = "".join(f"    o.{n} = {n}\n" for n in names)
+    src = f"def new_{cls.__name__}({', '.join(names)}):\n    o = new(cls)\n{body}    return o\n"
+    scope: dict[str, Any] = {"new": object.__new__, "cls": cls}
+    exec(src, scope)  # the source is built from the dataclass's own field names
+    made: Callable[..., _T] = scope[f"new_{cls.__name__}"]
+    return made
+
+
+# (field order: see each class in model.py; the calls below name the fields in comments)
+_Origin = positional(model.Origin)  # xyz rpy quat_xyzw extra_attrib line
+_Box = positional(model.Box)  # size extra_attrib line
+_Cylinder = positional(model.Cylinder)  # radius length extra_attrib line
+_Sphere = positional(model.Sphere)  # radius extra_attrib line
+_Mesh = positional(model.Mesh)  # filename scale extra_attrib line
+_Material = positional(model.Material)  # name rgba texture extras extra_attrib line
+_Inertia = positional(model.Inertia)  # ixx ixy ixz iyy iyz izz extra_attrib line
+_Inertial = positional(model.Inertial)  # origin mass inertia extras extra_attrib line
+# name origin geometry material geometry_extras extras extra_attrib line
+_Visual = positional(model.Visual)
+# name origin geometry geometry_extras extras extra_attrib line
+_Collision = positional(model.Collision)
+# lower upper effort velocity acceleration deceleration jerk extra_attrib line
+_Limit = positional(model.Limit)
+_Dynamics = positional(model.Dynamics)  # damping friction extra_attrib line
+_Calibration = positional(model.Calibration)  # rising falling reference_position extra line
+_Mimic = positional(model.Mimic)  # joint multiplier offset extra_attrib line
+# soft_lower_limit soft_upper_limit k_position k_velocity extra_attrib line
+_SafetyController = positional(model.SafetyController)
+# name type parent child origin axis limit dynamics calibration mimic safety_controller
+# extras extra_attrib axis_extra_attrib line
+_Joint = positional(model.Joint)
+
+_ZERO3 = (0.0, 0.0, 0.0)
+_COMMENT = etree.Comment  # the .tag of a comment node
+_Raw = model.RawElement
+_FIXED = JointType.FIXED
+_FLOATING = JointType.FLOATING
+_NEEDS_LIMIT = (JointType.REVOLUTE, JointType.PRISMATIC)
+_JOINT_TYPES = {t.value: t for t in JointType}
+# What the general builders say a value should be; a miss is parsed with the same words.
+_XYZ = "3 numbers x y z, metres"
+_RPY = "3 numbers roll pitch yaw, radians"
+_AXIS = "3 numbers x y z"
+_INERTIA = "an inertia term, kg m^2"
+
+
+def origin(p: _Parser, el: Any) -> model.Origin | None:
+    """``<origin/>`` with xyz and/or rpy only."""
+    it = el.items()
+    n = len(it)
+    v3 = p.v3cache
+    if n == 2:
+        (k0, s0), (k1, s1) = it
+        if k0 == "xyz" and k1 == "rpy":
+            xs, rs = s0, s1
+        elif k0 == "rpy" and k1 == "xyz":
+            xs, rs = s1, s0
+        else:
+            return None
+        xyz = v3.get(xs) or p.vec3_miss(xs, el, "xyz", _XYZ)  # xyz first, as in general
+        rpy = v3.get(rs) or p.vec3_miss(rs, el, "rpy", _RPY)
+        if xyz is None or rpy is None:
+            return None
+        return _Origin(xyz, rpy, None, (), el.sourceline)
+    if n == 1:
+        k0, s0 = it[0]
+        v = v3.get(s0)
+        if k0 == "xyz":
+            v = v or p.vec3_miss(s0, el, "xyz", _XYZ)
+            return None if v is None else _Origin(v, _ZERO3, None, (), el.sourceline)
+        if k0 == "rpy":
+            v = v or p.vec3_miss(s0, el, "rpy", _RPY)
+            return None if v is None else _Origin(_ZERO3, v, None, (), el.sourceline)
+        return None
+    if n:
+        return None
+    return _Origin(_ZERO3, _ZERO3, None, (), el.sourceline)
+
+
+def _geometry(p: _Parser, el: Any) -> tuple[Any, tuple[model.RawElement, ...]] | None:
+    """``<geometry>`` holding one box, cylinder, sphere or mesh, and maybe comments:
+    (shape, comments)."""
+    if el.items():
+        return None
+    shape_el = None
+    extras: tuple[model.RawElement, ...] = ()
+    for c in el.getchildren():
+        if c.tag is _COMMENT:
+            extras += (_Raw(element=c),)
+        elif shape_el is None:
+            shape_el = c
+        else:
+            return None
+    if shape_el is None:
+        return None
+    shape = _shape(p, shape_el)
+    return None if shape is None else (shape, extras)
+
+
+def _shape(p: _Parser, c: Any) -> Any:
+    """A box, cylinder, sphere or mesh with its usual attributes, clean and positive."""
+    tag = c.tag
+    it = c.items()
+    n = len(it)
+    fc = p.fcache
+    if tag == "box":
+        if n != 1 or it[0][0] != "size":
+            return None
+        s = it[0][1]
+        size = p.v3cache.get(s) or p.vec3_miss(s, c, "size", _XYZ)
+        if size is None or min(size) <= 0:
+            return None
+        return _Box(size, (), c.sourceline)
+    if tag == "mesh":
+        if n == 1:
+            k0, filename = it[0]
+            if k0 != "filename" or not filename:
+                return None
+            return _Mesh(filename, None, (), c.sourceline)
+        if n != 2:
+            return None
+        (k0, s0), (k1, s1) = it
+        if k0 == "filename" and k1 == "scale":
+            filename, s = s0, s1
+        elif k0 == "scale" and k1 == "filename":
+            filename, s = s1, s0
+        else:
+            return None
+        if not filename:
+            return None
+        scale = p.v3cache.get(s) or p.vec3_miss(s, c, "scale", "3 numbers sx sy sz")
+        if scale is None or min(scale) <= 0:
+            return None
+        return _Mesh(filename, scale, (), c.sourceline)
+    if tag == "cylinder":
+        if n != 2:
+            return None
+        (k0, s0), (k1, s1) = it
+        if k0 == "radius" and k1 == "length":
+            rs, ls = s0, s1
+        elif k0 == "length" and k1 == "radius":
+            rs, ls = s1, s0
+        else:
+            return None
+        r = fc.get(rs)
+        if r is None:
+            r = p.float_miss(rs, c, "radius", "radius, metres")
+        ln = fc.get(ls)
+        if ln is None:
+            ln = p.float_miss(ls, c, "length", "length, metres")
+        if r is None or ln is None or r <= 0 or ln <= 0:
+            return None
+        return _Cylinder(r, ln, (), c.sourceline)
+    if tag == "sphere":
+        if n != 1 or it[0][0] != "radius":
+            return None
+        s = it[0][1]
+        r = fc.get(s)
+        if r is None:
+            r = p.float_miss(s, c, "radius", "radius, metres")
+        if r is None or r <= 0:
+            return None
+        return _Sphere(r, (), c.sourceline)
+    return None
+
+
+def _rgba(p: _Parser, s: str) -> tuple[float, ...] | None:
+    """Four numbers in [0, 1], else None (the general builder reports)."""
+    cache = p.rgba_cache
+    v = cache.get(s)
+    if v is None:
+        if not s.isascii() or "_" in s:
+            return None
+        try:
+            v = tuple(map(float, s.split()))
+        except ValueError:
+            return None
+        if len(v) != 4 or not all(0.0 <= x <= 1.0 for x in v):
+            return None
+        cache[s] = v
+    return v
+
+
+def _material(p: _Parser, el: Any) -> model.Material | None:
+    """A visual's ``<material name>``, empty or with one ``<color rgba>`` in range."""
+    it = el.items()
+    if len(it) != 1 or it[0][0] != "name":
+        return None
+    kids = el.getchildren()
+    if not kids:
+        return _Material(it[0][1], None, None, (), (), el.sourceline)
+    if len(kids) != 1:
+        return None
+    c = kids[0]
+    ci = c.items()
+    if c.tag != "color" or len(ci) != 1 or ci[0][0] != "rgba" or len(c):
+        return None
+    rgba = _rgba(p, ci[0][1])
+    if rgba is None:
+        return None
+    return _Material(it[0][1], rgba, None, (), (), el.sourceline)
+
+
+def visual(p: _Parser, el: Any, collision: bool) -> model.Visual | model.Collision | None:
+    """A ``<visual>``/``<collision>`` with an optional name, origin and material."""
+    it = el.items()
+    if not it:
+        name = None
+    elif len(it) == 1 and it[0][0] == "name":
+        name = it[0][1]
+    else:
+        return None
+    org = geometry = material = None
+    extras: tuple[model.RawElement, ...] = ()
+    for c in el.getchildren():
+        tag = c.tag
+        if tag == "origin" and org is None:
+            org = origin(p, c)
+            if org is None:
+                return None
+        elif tag == "geometry" and geometry is None:
+            geometry = _geometry(p, c)
+            if geometry is None:
+                return None
+        elif tag == "material" and material is None and not collision:
+            material = _material(p, c)
+            if material is None:
+                return None
+        elif tag is _COMMENT or (tag == "material" and collision):  # kept as unknown
+            extras += (_Raw(element=c),)
+        else:
+            return None
+    if geometry is None:
+        return None
+    if collision:
+        return _Collision(name, org or model.Origin(), geometry[0], geometry[1], extras, (),
+                          el.sourceline)
+    return _Visual(name, org or model.Origin(), geometry[0], material, geometry[1], extras, (),
+                   el.sourceline)
+
+
+def inertial(p: _Parser, el: Any) -> model.Inertial | None:
+    """``<inertial>`` with an optional origin, a mass and a physical inertia."""
+    if el.items():
+        return None
+    org = mass = inertia = None
+    extras: tuple[model.RawElement, ...] = ()
+    fc = p.fcache
+    for c in el.getchildren():
+        tag = c.tag
+        if tag is _COMMENT:
+            extras += (_Raw(element=c),)
+        elif tag == "origin" and org is None:
+            org = origin(p, c)
+            if org is None:
+                return None
+        elif tag == "mass" and mass is None:
+            it = c.items()
+            if len(it) != 1 or it[0][0] != "value":
+                return None
+            s = it[0][1]
+            mass = fc.get(s)
+            if mass is None:
+                mass = p.float_miss(s, c, "value", "a mass, kg")
+            if mass is None or mass < 0:
+                return None
+        elif tag == "inertia" and inertia is None:
+            it = c.items()
+            if len(it) != 6:
+                return None
+            d = dict(it)
+            t: list[float] = []
+            for k in _INERTIA_TERMS:  # the general builder's order
+                s = d.get(k)
+                if s is None:
+                    return None
+                v = fc.get(s)
+                if v is None:
+                    v = p.float_miss(s, c, k, _INERTIA)
+                    if v is None:
+                        return None
+                t.append(v)
+            ixx, ixy, ixz, iyy, iyz, izz = t
+            inertia = _Inertia(ixx, ixy, ixz, iyy, iyz, izz, (), c.sourceline)
+            if not (ixy == 0.0 and ixz == 0.0 and iyz == 0.0 and ixx >= 0.0 and iyy >= 0.0
+                    and izz >= 0.0 and ixx + iyy >= izz and ixx + izz >= iyy
+                    and iyy + izz >= ixx):
+                p.check_inertia(c, t)  # reports here, as the general builder does
+        else:
+            return None
+    if mass is None or inertia is None:
+        return None
+    return _Inertial(org or model.Origin(), mass or 0.0, inertia, extras, (), el.sourceline)
+
+
+_INERTIA_TERMS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+_LIMIT_ORDER = (("lower", "a position"), ("upper", "a position"), ("effort", "an effort"),
+                ("velocity", "a velocity"))
+
+
+def _limit(p: _Parser, el: Any) -> model.Limit | None:
+    """``<limit>`` with effort, velocity and optional lower/upper, all clean."""
+    it = el.items()
+    if not 2 <= len(it) <= 4:
+        return None
+    d = dict(it)
+    fc = p.fcache
+    vals: list[float | None] = []
+    for k, what in _LIMIT_ORDER:  # the general builder's order
+        s = d.pop(k, None)
+        if s is None:
+            vals.append(None)
+            continue
+        v = fc.get(s)
+        if v is None:
+            v = p.float_miss(s, el, k, what)
+            if v is None:
+                return None
+        vals.append(v)
+    lower, upper, effort, velocity = vals
+    if d or effort is None or velocity is None or effort < 0 or velocity < 0:
+        return None  # URDF 1.2's acceleration, deceleration and jerk go the general way
+    if lower is not None and upper is not None and lower > upper:
+        return None
+    return _Limit(lower, upper, effort, velocity, None, None, None, (), el.sourceline)
+
+
+def _extra(d: dict[str, str]) -> tuple[tuple[str, str], ...] | None:
+    """Attributes left over, in file order; None for a namespaced one (the general
+    builder names its prefix)."""
+    for k in d:
+        if k[0] == "{":
+            return None
+    return tuple(d.items())
+
+
+def _dynamics(p: _Parser, el: Any) -> model.Dynamics | None:
+    """``<dynamics>`` with damping and/or friction, clean."""
+    if len(el):
+        return None
+    d = dict(el.items())
+    ds = d.pop("damping", None)
+    fs = d.pop("friction", None)
+    if ds is None and fs is None:
+        return None
+    extra = _extra(d) if d else ()
+    if extra is None:
+        return None
+    fc = p.fcache
+    damping = friction = None
+    if ds is not None:
+        damping = fc.get(ds)
+        if damping is None:
+            damping = p.float_miss(ds, el, "damping", "damping")
+            if damping is None:
+                return None
+    if fs is not None:
+        friction = fc.get(fs)
+        if friction is None:
+            friction = p.float_miss(fs, el, "friction", "friction")
+            if friction is None:
+                return None
+    return _Dynamics(damping, friction, extra, el.sourceline)
+
+
+def _link_ref(c: Any) -> str | None:
+    """The link of a ``<parent link/>`` or ``<child link/>`` with nothing else."""
+    ci = c.items()
+    if len(ci) != 1 or ci[0][0] != "link" or len(c):
+        return None
+    return ci[0][1] or None
+
+
+def joint(p: _Parser, el: Any) -> model.Joint | None:
+    """A joint with name and type, and parent, child, origin, axis, limit, dynamics."""
+    it = el.items()
+    if len(it) != 2:
+        return None
+    (k0, s0), (k1, s1) = it
+    if k0 == "name" and k1 == "type":
+        name, tname = s0, s1
+    elif k0 == "type" and k1 == "name":
+        name, tname = s1, s0
+    else:
+        return None
+    jtype = _JOINT_TYPES.get(tname)
+    if jtype is None or not name:
+        return None
+    org = parent = child = axis = limit = dynamics = calibration = mimic = safety = None
+    extras: tuple[model.RawElement, ...] = ()
+    for c in el.getchildren():
+        tag = c.tag
+        if tag is _COMMENT:
+            extras += (_Raw(element=c),)
+        elif tag == "origin" and org is None:
+            org = origin(p, c)
+            if org is None:
+                return None
+        elif tag == "parent" and parent is None:
+            parent = _link_ref(c)
+            if parent is None:
+                return None
+        elif tag == "child" and child is None:
+            child = _link_ref(c)
+            if child is None:
+                return None
+        elif tag == "axis" and axis is None:
+            ci = c.items()
+            if len(ci) != 1 or ci[0][0] != "xyz" or len(c):
+                return None
+            s = ci[0][1]
+            axis = p.v3cache.get(s) or p.vec3_miss(s, c, "xyz", _AXIS)
+            if axis is None:
+                return None
+            if jtype is not _FIXED and jtype is not _FLOATING:
+                n2 = axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]
+                if not 0.99999 < n2 < 1.00001:  # inside the general builder's 1e-5 band
+                    return None
+        elif tag == "limit" and limit is None:
+            limit = _limit(p, c)
+            if limit is None:
+                return None
+        elif tag == "dynamics" and dynamics is None:
+            dynamics = _dynamics(p, c)
+            if dynamics is None:
+                return None
+        elif tag == "calibration" and calibration is None:
+            d = dict(c.items())
+            vals = _floats(p, c, d, _CALIBRATION)
+            extra = _extra(d) if d else ()
+            if vals is None or extra is None or len(c):
+                return None
+            calibration = _Calibration(*vals, extra, c.sourceline)
+        elif tag == "safety_controller" and safety is None:
+            d = dict(c.items())
+            vals = _floats(p, c, d, _SAFETY)
+            extra = _extra(d) if d else ()
+            if vals is None or vals[3] is None or extra is None or len(c):
+                return None
+            safety = _SafetyController(*vals, extra, c.sourceline)
+        elif tag == "mimic" and mimic is None:
+            mimic = _mimic(p, c)
+            if mimic is None:
+                return None
+        else:
+            return None
+    if parent is None or child is None or (limit is None and jtype in _NEEDS_LIMIT):
+        return None
+    return _Joint(name, jtype, parent, child, org or model.Origin(), axis, limit, dynamics,
+                  calibration, mimic, safety, extras, (), (), el.sourceline)
+
+
+_CALIBRATION = tuple((k, "a joint position") for k in ("rising", "falling",
+                                                      "reference_position"))
+_SAFETY = tuple((k, "a number") for k in ("soft_lower_limit", "soft_upper_limit",
+                                          "k_position", "k_velocity"))
+_MIMIC = (("multiplier", "a multiplier"), ("offset", "an offset, rad or m"))
+
+
+def _floats(p: _Parser, el: Any, d: dict[str, str], names: tuple[tuple[str, str], ...]
+            ) -> list[float | None] | None:
+    """Take the optional numbers ``names`` ((name, what) pairs) out of ``el``'s attributes
+    ``d``, in that order, None where absent; None when a value is not clean."""
+    fc = p.fcache
+    out: list[float | None] = []
+    for k, what in names:
+        s = d.pop(k, None)
+        if s is None:
+            out.append(None)
+            continue
+        v = fc.get(s)
+        if v is None:
+            v = p.float_miss(s, el, k, what)
+            if v is None:
+                return None
+        out.append(v)
+    return out
+
+
+def _mimic(p: _Parser, el: Any) -> model.Mimic | None:
+    """``<mimic joint multiplier offset/>``, clean."""
+    if len(el):
+        return None
+    d = dict(el.items())
+    target = d.pop("joint", None)
+    if target is None:
+        return None
+    vals = _floats(p, el, d, _MIMIC)
+    extra = _extra(d) if d else ()
+    if vals is None or extra is None:
+        return None
+    return _Mimic(target, vals[0], vals[1], extra, el.sourceline)

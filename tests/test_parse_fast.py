@@ -1,0 +1,230 @@
+"""The parser's fast builders give exactly what the general builders give.
+
+``urdfkit._parse_fast`` reads the everyday shapes of elements and hands everything
+else to the general builders in ``urdfkit.parse``.  Every test here loads the same
+input twice, once as shipped and once with the fast builders switched off, and
+compares the two results field by field: every value (floats by their bits, so
+-0.0 is not 0.0), every line number, every kept unknown element, and every
+diagnostic with its order, or the same error.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from lxml import etree
+
+import urdfkit
+from conftest import EXAMPLES, erd_urdfs
+from test_fuzz import _PLAIN, FUZZ, SEED_NAMES, SEEDS, TREE_OPS, byte_mutants
+from urdfkit import URDFError, URDFWarning, _parse_fast
+from urdfkit.model import RawElement
+
+QUIRKS = Path(__file__).parent / "data" / "quirks"
+PARSE_SRC = Path(urdfkit.__file__).parent / "parse.py"
+BUILDERS = ("inertial", "joint", "visual")
+
+
+def test_builders_cover_what_the_parser_calls() -> None:
+    """Switching off BUILDERS switches off every fast builder the parser uses."""
+    called = set(re.findall(r"\bfast\.(\w+)\(", PARSE_SRC.read_text(encoding="utf-8")))
+    assert called == set(BUILDERS)
+
+
+@contextmanager
+def general_only() -> Iterator[None]:
+    saved = {name: getattr(_parse_fast, name) for name in BUILDERS}
+    try:
+        for name in BUILDERS:
+            setattr(_parse_fast, name, lambda *args: None)
+        yield
+    finally:
+        for name, fn in saved.items():
+            setattr(_parse_fast, name, fn)
+
+
+def _state(x: Any) -> Any:
+    """Everything about a model value, lines and kept XML included."""
+    if isinstance(x, RawElement):
+        return ("raw", x.xml, x.line)
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        return (type(x).__name__, *((f.name, _state(getattr(x, f.name)))
+                                    for f in dataclasses.fields(x)
+                                    if f.name not in ("diagnostics", "_index")))
+    if isinstance(x, tuple):
+        return tuple(_state(v) for v in x)
+    if isinstance(x, float):
+        return ("float", x.hex()) if x == x else ("float", "nan")
+    return x
+
+
+def _outcome(data: bytes, strict: bool = False) -> Any:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", URDFWarning)
+        try:
+            robot = urdfkit.loads(data, source="in.urdf", strict=strict)
+        except URDFError as err:
+            return ("error", [dataclasses.astuple(d) for d in err.diagnostics])
+    return ("robot", _state(robot), [dataclasses.astuple(d) for d in robot.diagnostics])
+
+
+def assert_same(data: bytes) -> None:
+    fast = _outcome(data)
+    with general_only():
+        general = _outcome(data)
+    assert fast == general
+
+
+def _real_files() -> list[Path]:
+    return [*erd_urdfs(), *sorted(QUIRKS.glob("*.urdf")), *sorted(EXAMPLES.glob("*.urdf"))]
+
+
+@pytest.mark.parametrize("path", _real_files(), ids=lambda p: p.name)
+def test_real_files(path: Path) -> None:
+    assert_same(path.read_bytes())
+
+
+def test_the_fast_builders_do_the_work() -> None:
+    """On a real robot nearly every element goes the fast way (else this is all moot)."""
+    root = etree.parse(str(next(p for p in erd_urdfs() if p.name == "panda.urdf"))).getroot()
+    from urdfkit.parse import _Parser
+
+    p = _Parser("panda.urdf")
+    joints = [c for c in root if c.tag == "joint"]
+    visuals = [v for lk in root if lk.tag == "link" for v in lk
+               if v.tag in ("visual", "collision")]
+    inertials = [v for lk in root if lk.tag == "link" for v in lk if v.tag == "inertial"]
+    assert all(_parse_fast.joint(p, j) is not None for j in joints)
+    assert all(_parse_fast.visual(p, v, v.tag == "collision") is not None for v in visuals)
+    assert all(_parse_fast.inertial(p, i) is not None for i in inertials)
+    assert not p.diags
+
+
+# Hand-made variants of each fast shape, each a step off the everyday form.
+_LINK = """<robot name="r"><link name="a">{}</link><link name="b"/>
+<joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+<limit effort="1" velocity="1"/></joint></robot>"""
+_JOINT = """<robot name="r"><link name="a"/><link name="b"/>{}</robot>"""
+VARIANTS = [
+    _LINK.format(body) for body in [
+        '<visual><geometry><box size="1 2 3"/></geometry></visual>',
+        '<visual name="v"><origin xyz="1 2 3"/><geometry><box size="1 2 3"/></geometry>'
+        '<material name="m"><color rgba="1 0 0 1"/></material></visual>',
+        '<visual><origin rpy="0 0 1" xyz="1 2 3"/><geometry><sphere radius="-1"/></geometry>'
+        '</visual>',
+        '<visual><origin xyz="1 2\t3"/><geometry><box size="1 2 3"/></geometry></visual>',
+        '<visual><origin xyz="1 2"/><geometry><box size="1 2 3"/></geometry></visual>',
+        '<visual><origin xyz="1 2 3" foo="x"/><geometry><box size="1 2 3"/></geometry></visual>',
+        '<visual><geometry><!-- c --><mesh filename="m.stl" scale="1 1 1"/></geometry></visual>',
+        '<visual><geometry><mesh filename="" scale="1 1 1"/></geometry></visual>',
+        '<visual><geometry><mesh scale="1 0 1" filename="a.stl"/></geometry></visual>',
+        '<visual><geometry><cylinder length="1" radius="0.1"/></geometry>'
+        '<material name="m"><color rgba="2 0 0 1"/></material></visual>',
+        '<visual><geometry><cylinder radius="1e400" length="1"/></geometry></visual>',
+        '<visual><geometry><box size="1 2 3"/><box size="1 2 3"/></geometry></visual>',
+        '<visual><geometry/></visual>',
+        '<visual><origin/><origin xyz="1 1 1"/><geometry><box size="1 1 1"/></geometry></visual>',
+        '<collision><geometry><box size="1 1 1"/></geometry><material name="m"/></collision>',
+        '<collision name="c"><!-- x --><geometry><sphere radius="0.5"/></geometry></collision>',
+        '<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" '
+        'izz="1"/></inertial>',
+        '<inertial><origin xyz="0 0 1"/><mass value="-0.0"/><inertia ixx="1" ixy="0.5" ixz="0" '
+        'iyy="1" iyz="0" izz="5"/></inertial>',
+        '<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0"/>'
+        '</inertial>',
+        '<inertial><mass value="1,5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" '
+        'izz="1"/></inertial>',
+        '<inertial><mass value="1" extra="y"/></inertial>',
+        '<inertial><!-- c --><mass value="1"/><inertia izz="1" ixx="1" ixy="0" ixz="0" iyy="1" '
+        'iyz="0"/><mass value="2"/></inertial>',
+    ]
+] + [
+    _JOINT.format(body) for body in [
+        '<joint type="fixed" name="j"><parent link="a"/><child link="b"/></joint>',
+        '<joint name="j" type="revolute"><origin xyz="0 0 1" rpy="0 0 0"/><parent link="a"/>'
+        '<child link="b"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" '
+        'velocity="2"/><dynamics damping="0.1" friction="0" D="1"/>'
+        '<calibration rising="0.1"/><safety_controller k_velocity="1" k_position="2" '
+        'soft_lower_limit="-1" soft_upper_limit="1"/><!-- c --></joint>',
+        '<joint name="j" type="revolute"><parent link="a"/><child link="b"/>'
+        '<limit lower="1" upper="-1" effort="1" velocity="1"/></joint>',
+        '<joint name="j" type="revolute"><parent link="a"/><child link="b"/>'
+        '<limit effort="1" velocity="1" acceleration="2"/></joint>',
+        '<joint name="j" type="prismatic"><parent link="a"/><child link="b"/></joint>',
+        '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
+        '<axis xyz="0 0 0.5"/></joint>',
+        '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
+        '<axis xyz="0 0 0.999995"/></joint>',
+        '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
+        '<axis xyz="0 0 0.99"/></joint>',
+        '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
+        '<axis xyz="0 0.6 0.80001"/></joint>',
+        '<joint name="j" type="fixed"><parent link="a"/><child link=""/></joint>',
+        '<joint name="j" type="Fixed"><parent link="a"/><child link="b"/></joint>',
+        '<joint name="" type="fixed"><parent link="a"/><child link="b"/></joint>',
+        '<joint name="j" type="fixed" x="1"><parent link="a"/><child link="b"/></joint>',
+        '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
+        '<mimic joint="k" multiplier="2" offset="0.5"/><dynamics/></joint>'
+        '<joint name="k" type="continuous"><parent link="b"/><child link="c"/></joint>'
+        '<link name="c"/>',
+        '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
+        '<mimic multiplier="2"/></joint>',
+        '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
+        '<safety_controller k_position="1"/></joint>',
+        '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
+        '<dynamics damping="x"/></joint>',
+        '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
+        '<dynamics damping="1\t"/><limit effort="1" velocity="nan"/></joint>',
+    ]
+]
+
+
+@pytest.mark.parametrize("text", VARIANTS)
+def test_variants(text: str) -> None:
+    assert_same(text.encode())
+    assert_same(text.replace('name="r"', 'name="r" version="1.2"').encode())
+
+
+@FUZZ
+@given(data=st.data())
+def test_structural_mutations(data: st.DataObject) -> None:
+    seed = SEEDS[data.draw(st.sampled_from(SEED_NAMES), label="seed")]
+    try:
+        root = etree.fromstring(seed, _PLAIN)
+    except etree.XMLSyntaxError:
+        root = etree.fromstring(b'<robot name="r"><link name="a"/></robot>', _PLAIN)
+    for _ in range(data.draw(st.integers(1, 5), label="n_mutations")):
+        data.draw(st.sampled_from(TREE_OPS), label="op")(root, data)
+    assert_same(etree.tostring(root, encoding="utf-8", xml_declaration=True))
+
+
+@FUZZ
+@given(data=byte_mutants())
+def test_byte_mutations(data: bytes) -> None:
+    assert_same(data)
+
+
+@pytest.mark.parametrize("cls", [c for c in vars(urdfkit.model).values()
+                                 if dataclasses.is_dataclass(c) and isinstance(c, type)
+                                 and c is not urdfkit.model.Robot], ids=lambda c: c.__name__)
+def test_positional_constructor_sets_every_field(cls: type) -> None:
+    fields = dataclasses.fields(cls)
+    values = [object() for _ in fields]
+    made = _parse_fast.positional(cls)(*values)
+    assert type(made) is cls
+    assert [getattr(made, f.name) for f in fields] == values
+    assert not hasattr(made, "__dict__")
+
+
+def test_positional_constructor_refuses_robot() -> None:
+    with pytest.raises(TypeError, match="needs its __init__"):
+        _parse_fast.positional(urdfkit.model.Robot)
