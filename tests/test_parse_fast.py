@@ -31,7 +31,7 @@ from urdfkit.model import RawElement
 
 QUIRKS = Path(__file__).parent / "data" / "quirks"
 PARSE_SRC = Path(urdfkit.__file__).parent / "parse.py"
-BUILDERS = ("inertial", "joint", "visual")
+BUILDERS = ("inertial", "joint", "transmission", "visual")
 
 
 def test_builders_cover_what_the_parser_calls() -> None:
@@ -184,6 +184,37 @@ VARIANTS = [
         '<dynamics damping="x"/></joint>',
         '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
         '<dynamics damping="1\t"/><limit effort="1" velocity="nan"/></joint>',
+    ]
+]
+
+_TRANS = """<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="continuous">
+<parent link="a"/><child link="b"/></joint>{}</robot>"""
+VARIANTS += [
+    _TRANS.format(body) for body in [
+        '<transmission name="t"><type>transmission_interface/SimpleTransmission</type>'
+        '<actuator name="m"><mechanicalReduction>1.0</mechanicalReduction></actuator>'
+        '<joint name="j"><hardwareInterface>hw/Effort</hardwareInterface>'
+        '<hardwareInterface> hw/State </hardwareInterface></joint></transmission>',
+        '<transmission name="t"><!-- c --><type>x</type><joint name="j"><!-- d -->'
+        '<hardwareInterface>hw</hardwareInterface></joint><actuator name="m">'
+        '<hardwareInterface>hw</hardwareInterface><mechanicalReduction>50</mechanicalReduction>'
+        '<!-- e --></actuator><mechanicalReduction>2</mechanicalReduction></transmission>',
+        '<transmission name="t" type="pr2_mechanism_model/SimpleTransmission">'
+        '<joint name="j"/><actuator name="m"/><mechanicalReduction>1</mechanicalReduction>'
+        '</transmission>',
+        '<transmission name="t"><type>x</type><type>y</type></transmission>',
+        '<transmission name="t"><type a="1">x</type></transmission>',
+        '<transmission><type>x</type></transmission>',
+        '<transmission name="t"><actuator name="m"><mechanicalReduction>1</mechanicalReduction>'
+        '<mechanicalReduction>2</mechanicalReduction></actuator></transmission>',
+        '<transmission name="t"><actuator name="m"><mechanicalReduction>1,5'
+        '</mechanicalReduction></actuator></transmission>',
+        '<transmission name="t"><actuator name="m"><mechanicalReduction>	1'
+        '</mechanicalReduction></actuator></transmission>',
+        '<transmission name="t"><joint name="j"><mechanicalReduction>1</mechanicalReduction>'
+        '</joint><leftActuator name="l"/><rightActuator name="r"/></transmission>',
+        '<transmission name="t"><joint><hardwareInterface>hw</hardwareInterface></joint>'
+        '</transmission>',
     ]
 ]
 

@@ -537,3 +537,74 @@ def _mimic(p: _Parser, el: Any) -> model.Mimic | None:
     if vals is None or extra is None:
         return None
     return _Mimic(target, vals[0], vals[1], extra, el.sourceline)
+
+
+_TransmissionJoint = positional(model.TransmissionJoint)  # name interfaces extras extra line
+# name mechanical_reduction hardware_interfaces tag extras extra_attrib line
+_Actuator = positional(model.Actuator)
+# name type legacy joints actuators mechanical_reduction extras extra_attrib line
+_Transmission = positional(model.Transmission)
+_ACTUATORS = ("actuator", "leftActuator", "rightActuator")
+
+
+def _text_only(c: Any) -> bool:
+    """True for an element with text but no attributes or children."""
+    return not len(c) and not c.items()
+
+
+def transmission(p: _Parser, el: Any) -> model.Transmission | None:
+    """A ROS-style transmission: ``<type>``, joints and actuators with hardware
+    interfaces and mechanical reductions, and comments."""
+    it = el.items()
+    if len(it) != 1 or it[0][0] != "name":
+        return None
+    ttype = reduction = None
+    joints: list[model.TransmissionJoint] = []
+    actuators: list[model.Actuator] = []
+    extras: tuple[model.RawElement, ...] = ()
+    for c in el.getchildren():
+        tag = c.tag
+        if tag is _COMMENT:
+            extras += (_Raw(element=c),)
+        elif tag == "type" and ttype is None and _text_only(c):
+            ttype = (c.text or "").strip()
+        elif tag == "joint" or tag in _ACTUATORS:
+            ci = c.items()
+            if len(ci) != 1 or ci[0][0] != "name":
+                return None
+            ifaces: list[str] = []
+            red = None
+            rest: tuple[model.RawElement, ...] = ()
+            for x in c.getchildren():
+                xt = x.tag
+                if xt == "hardwareInterface" and _text_only(x):
+                    ifaces.append((x.text or "").strip())
+                elif xt == "mechanicalReduction" and red is None and tag != "joint" \
+                        and _text_only(x):
+                    red = _text_float(p, x)
+                    if red is None:
+                        return None
+                elif xt is _COMMENT:
+                    rest += (_Raw(element=x),)
+                else:
+                    return None
+            if tag == "joint":
+                joints.append(_TransmissionJoint(ci[0][1], tuple(ifaces), rest, (),
+                                                 c.sourceline))
+            else:
+                actuators.append(_Actuator(ci[0][1], red, tuple(ifaces), tag, rest, (),
+                                           c.sourceline))
+        elif tag == "mechanicalReduction" and reduction is None and _text_only(c):
+            reduction = _text_float(p, c)
+            if reduction is None:
+                return None
+        else:
+            return None
+    return _Transmission(it[0][1], ttype, False, tuple(joints), tuple(actuators), reduction,
+                         extras, (), el.sourceline)
+
+
+def _text_float(p: _Parser, c: Any) -> float | None:
+    s = (c.text or "").strip()
+    v = p.fcache.get(s)
+    return p.float_miss(s, c, None, "a mechanical reduction") if v is None else v

@@ -124,6 +124,10 @@ class RawElement:
 
     def get(self, key: str, default: str | None = None) -> str | None:
         """One attribute of the element, like ``lxml``'s ``get``."""
+        el = self._el
+        if el is not None and isinstance(el.tag, str):
+            value: str | None = el.get(key, default)
+            return value
         return self.attrib.get(key, default)
 
     def __eq__(self, other: object) -> bool:

@@ -150,7 +150,7 @@ class _Parser:
             return None
         return self.vec_s(s, el, attr, n, what)
 
-    def float_miss(self, s: str, el: Any, attr: str, what: str) -> float | None:
+    def float_miss(self, s: str, el: Any, attr: str | None, what: str) -> float | None:
         """The value of number text that missed the cache, or None when it is not clean
         (then it has been reported, as :meth:`num` would)."""
         # Clean text (ASCII, no control characters such as tabs, no '_') is parsed here;
@@ -809,7 +809,7 @@ class _Parser:
                     materials.append(m)
                     layout.append("m")
                 elif tag == "transmission":
-                    transmissions.append(self.transmission(c))
+                    transmissions.append(fast.transmission(self, c) or self.transmission(c))
                     layout.append("t")
                 else:
                     if tag == "robot":
