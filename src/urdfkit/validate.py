@@ -38,18 +38,24 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
     # Joint references and parents.
     parents_of: dict[str, list[Joint]] = {}
     for j in robot.joints:
-        for role, target in (("parent", j.parent), ("child", j.child)):
-            if target and target not in link_names:
-                add("unknown-link", j.line, _path("joint", j.name, f"/{role}/@link"),
-                    f"joint {j.name!r} names {role} link {target!r}, which this document does "
-                    "not define (expected a <link> of that name; a fragment of a larger "
-                    "robot?)")
-        if j.parent and j.parent == j.child:
+        parent, child = j.parent, j.child
+        if (parent and parent not in link_names) or (child and child not in link_names):
+            for role, target in (("parent", parent), ("child", child)):
+                if target and target not in link_names:
+                    add("unknown-link", j.line, _path("joint", j.name, f"/{role}/@link"),
+                        f"joint {j.name!r} names {role} link {target!r}, which this document "
+                        "does not define (expected a <link> of that name; a fragment of a "
+                        "larger robot?)")
+        if parent and parent == child:
             add("self-loop", j.line, _path("joint", j.name),
-                f"joint {j.name!r} connects link {j.parent!r} to itself (expected two "
+                f"joint {j.name!r} connects link {parent!r} to itself (expected two "
                 "different links)")
-        if j.child:
-            parents_of.setdefault(j.child, []).append(j)
+        if child:
+            known = parents_of.get(child)
+            if known is None:
+                parents_of[child] = [j]
+            else:
+                known.append(j)
     for child, js in parents_of.items():
         if len(js) > 1 and child in link_names:
             names = ", ".join(repr(j.name) for j in js)
@@ -79,6 +85,8 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
     reported: set[str] = set()
     state: dict[str, int] = {}
     for lk in robot.links:
+        if lk.name in state:
+            continue  # reached from a link below it
         path: list[str] = []
         cur: str | None = lk.name
         while cur is not None and state.get(cur, 0) == 0:
@@ -113,6 +121,8 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
                 f"{m.joint!r}, whose value is always 0 (expected a moving joint)")
     seen_cycle: set[str] = set()
     for j in robot.joints:
+        if j.mimic is None:
+            continue
         chain: list[str] = []
         cur_j: Joint | None = j
         while cur_j is not None and cur_j.mimic is not None and cur_j.name not in chain:
@@ -157,7 +167,8 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
                     f"transmission {t.name!r} drives joint {tj.name!r}, which this document "
                     "does not define (expected a joint of that name)")
     for extra in robot.extras:
-        if extra.tag == "gazebo":
+        el = extra._el
+        if (el.tag if el is not None else extra.tag) == "gazebo":
             ref = extra.get("reference")
             if ref is not None and ref not in link_names and ref not in joints_by_name:
                 add("gazebo-reference", extra.line,
