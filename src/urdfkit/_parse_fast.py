@@ -315,18 +315,17 @@ def inertial(p: _Parser, el: Any) -> model.Inertial | None:
             it = c.items()
             if len(it) != 6:
                 return None
-            d = dict(it)
-            t: list[float] = []
-            for k in _INERTIA_TERMS:  # the general builder's order
-                s = d.get(k)
-                if s is None:
-                    return None
-                v = fc.get(s)
-                if v is None:
-                    v = p.float_miss(s, c, k, _INERTIA)
-                    if v is None:
-                        return None
-                t.append(v)
+            (k0, s0), (k1, s1), (k2, s2), (k3, s3), (k4, s4), (k5, s5) = it
+            if k0 == "ixx" and k1 == "ixy" and k2 == "ixz" and k3 == "iyy" and k4 == "iyz" \
+                    and k5 == "izz":  # the usual order
+                t: list[Any] | None = [fc.get(s0), fc.get(s1), fc.get(s2), fc.get(s3),
+                                       fc.get(s4), fc.get(s5)]
+                if None in t:  # type: ignore[operator]
+                    t = _inertia_terms(p, c, dict(it))
+            else:
+                t = _inertia_terms(p, c, dict(it))
+            if t is None:
+                return None
             ixx, ixy, ixz, iyy, iyz, izz = t
             inertia = _Inertia(ixx, ixy, ixz, iyy, iyz, izz, (), c.sourceline)
             if not (ixy == 0.0 and ixz == 0.0 and iyz == 0.0 and ixx >= 0.0 and iyy >= 0.0
@@ -341,33 +340,65 @@ def inertial(p: _Parser, el: Any) -> model.Inertial | None:
 
 
 _INERTIA_TERMS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+
+
+def _inertia_terms(p: _Parser, c: Any, d: dict[str, str]) -> list[float] | None:
+    """The six terms in the general builder's order, or None if one is absent or not clean."""
+    fc = p.fcache
+    t: list[float] = []
+    for k in _INERTIA_TERMS:
+        s = d.get(k)
+        if s is None:
+            return None
+        v = fc.get(s)
+        if v is None:
+            v = p.float_miss(s, c, k, _INERTIA)
+            if v is None:
+                return None
+        t.append(v)
+    return t
 _LIMIT_ORDER = (("lower", "a position"), ("upper", "a position"), ("effort", "an effort"),
                 ("velocity", "a velocity"))
 
 
 def _limit(p: _Parser, el: Any) -> model.Limit | None:
     """``<limit>`` with effort, velocity and optional lower/upper, all clean."""
-    it = el.items()
-    if not 2 <= len(it) <= 4:
+    ls = us = es = vs = None
+    for k, s in el.items():
+        if k == "lower":
+            ls = s
+        elif k == "upper":
+            us = s
+        elif k == "effort":
+            es = s
+        elif k == "velocity":
+            vs = s
+        else:
+            return None  # URDF 1.2's acceleration, deceleration, jerk go the general way
+    if es is None or vs is None or len(el):
         return None
-    d = dict(it)
     fc = p.fcache
-    vals: list[float | None] = []
-    for k, what in _LIMIT_ORDER:  # the general builder's order
-        s = d.pop(k, None)
-        if s is None:
-            vals.append(None)
-            continue
-        v = fc.get(s)
-        if v is None:
-            v = p.float_miss(s, el, k, what)
-            if v is None:
-                return None
-        vals.append(v)
-    lower, upper, effort, velocity = vals
-    if d or effort is None or velocity is None or effort < 0 or velocity < 0:
-        return None  # URDF 1.2's acceleration, deceleration and jerk go the general way
-    if lower is not None and upper is not None and lower > upper:
+    lower = None if ls is None else fc.get(ls)
+    upper = None if us is None else fc.get(us)
+    effort = fc.get(es)
+    velocity = fc.get(vs)
+    if (lower is None and ls is not None) or (upper is None and us is not None) \
+            or effort is None or velocity is None:
+        # A miss: parse in the general builder's order.
+        vals: list[float | None] = []
+        for s, (k, what) in zip((ls, us, es, vs), _LIMIT_ORDER, strict=True):
+            v = None
+            if s is not None:
+                v = fc.get(s)
+                if v is None:
+                    v = p.float_miss(s, el, k, what)
+                    if v is None:
+                        return None
+            vals.append(v)
+        lower, upper, effort, velocity = vals
+        assert effort is not None and velocity is not None
+    if effort < 0 or velocity < 0 or (lower is not None and upper is not None
+                                      and lower > upper):
         return None
     return _Limit(lower, upper, effort, velocity, None, None, None, (), el.sourceline)
 
@@ -410,14 +441,6 @@ def _dynamics(p: _Parser, el: Any) -> model.Dynamics | None:
     return _Dynamics(damping, friction, extra, el.sourceline)
 
 
-def _link_ref(c: Any) -> str | None:
-    """The link of a ``<parent link/>`` or ``<child link/>`` with nothing else."""
-    ci = c.items()
-    if len(ci) != 1 or ci[0][0] != "link" or len(c):
-        return None
-    return ci[0][1] or None
-
-
 def joint(p: _Parser, el: Any) -> model.Joint | None:
     """A joint with name and type, and parent, child, origin, axis, limit, dynamics."""
     it = el.items()
@@ -444,13 +467,15 @@ def joint(p: _Parser, el: Any) -> model.Joint | None:
             if org is None:
                 return None
         elif tag == "parent" and parent is None:
-            parent = _link_ref(c)
-            if parent is None:
+            ci = c.items()
+            if len(ci) != 1 or ci[0][0] != "link" or not ci[0][1] or len(c):
                 return None
+            parent = ci[0][1]
         elif tag == "child" and child is None:
-            child = _link_ref(c)
-            if child is None:
+            ci = c.items()
+            if len(ci) != 1 or ci[0][0] != "link" or not ci[0][1] or len(c):
                 return None
+            child = ci[0][1]
         elif tag == "axis" and axis is None:
             ci = c.items()
             if len(ci) != 1 or ci[0][0] != "xyz" or len(c):

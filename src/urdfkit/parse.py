@@ -22,6 +22,7 @@ from lxml import etree
 
 from . import _parse_fast as fast
 from . import _xml
+from ._parse_fast import positional
 from .errors import CODES, Diagnostic, Severity, URDFError, URDFWarning
 from .model import (
     Actuator,
@@ -64,6 +65,9 @@ _JOINT_TYPES = {t.value: t for t in JointType}
 _ZERO3 = (0.0, 0.0, 0.0)
 
 PathLike = str | os.PathLike[str]
+
+
+_new_link = positional(Link)  # name inertial visuals collisions extras extra_attrib line
 
 
 class _Fatal(Exception):
@@ -493,13 +497,17 @@ class _Parser:
                       line=el.sourceline)
 
     def link(self, el: Any) -> Link:
-        name = el.get("name")
-        if name is None:
-            raise self.fatal("missing-name", el, "<link> has no name (expected name=\"...\")",
-                             "name")
-        if name == "":
-            self.report("empty-name", el, "link name is empty (expected a non-empty name)",
-                        "name")
+        it = el.items()
+        if len(it) == 1 and it[0][0] == "name" and it[0][1]:
+            name = it[0][1]  # the usual case
+        else:
+            name = el.get("name")
+            if name is None:
+                raise self.fatal("missing-name", el, "<link> has no name (expected "
+                                 "name=\"...\")", "name")
+            if name == "":
+                self.report("empty-name", el, "link name is empty (expected a non-empty "
+                            "name)", "name")
         inertial: Inertial | None = None
         visuals: list[Visual] = []
         collisions: list[Collision] = []
@@ -518,10 +526,9 @@ class _Parser:
                 if tag == "inertial":
                     self.first_only(c, "inertial")
                 extras.append(self.raw(c))
-        return Link(name=name, inertial=inertial, visuals=tuple(visuals),
-                    collisions=tuple(collisions), extras=tuple(extras),
-                    extra_attrib=self.extra_attrib(el, _NAME_ATTRS) if len(el.attrib) > 1 else (),
-                    line=el.sourceline)
+        return _new_link(name, inertial, tuple(visuals), tuple(collisions), tuple(extras),
+                         self.extra_attrib(el, _NAME_ATTRS) if len(it) > 1 else (),
+                         el.sourceline)
 
     def joint(self, el: Any) -> Joint:
         name = el.get("name")
