@@ -1058,8 +1058,13 @@ def _read_source(source: PathLike | IO[Any], max_bytes: int = _xml.MAX_BYTES
             raise URDFError(diagnostics=(Diagnostic(
                 "xml-limit", Severity.ERROR, f"the file is {size} bytes, more than the limit "
                 f"of {max_bytes} bytes (raise it with max_bytes=)", str(source), None, ""),))
-        with path.open("rb") as f:  # bounded even for devices and pipes (st_size 0)
-            return f.read(max_bytes + 1), str(source)
+        with path.open("rb", buffering=0) as f:
+            # Ask for the size the file has (a 64 MiB request costs a large allocation);
+            # read on, bounded, when it has grown or is a device or pipe (st_size 0).
+            data = f.read(size + 1) if size else b""
+            if len(data) > size or not size:
+                data += f.read(max_bytes + 1 - len(data)) or b""
+            return data, str(source)
     except OSError as err:
         raise URDFError(diagnostics=(Diagnostic(
             "xml-syntax", Severity.ERROR, f"cannot read the file: {err.strerror or err}",
