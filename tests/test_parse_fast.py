@@ -215,6 +215,10 @@ VARIANTS += [
         '</joint><leftActuator name="l"/><rightActuator name="r"/></transmission>',
         '<transmission name="t"><joint><hardwareInterface>hw</hardwareInterface></joint>'
         '</transmission>',
+        '<transmission name="t"><joint name="j"><offset>0.0</offset><hardwareInterface a="1">'
+        'hw</hardwareInterface></joint><actuator name="m" x="1"/><joint name="j2" y="2"/>'
+        '<vendor/><actuator name="m2"><mechanicalReduction a="b">3</mechanicalReduction>'
+        '<mechanicalReduction>4</mechanicalReduction></actuator></transmission>',
     ]
 ]
 

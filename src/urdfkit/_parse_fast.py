@@ -593,10 +593,7 @@ def transmission(p: _Parser, el: Any) -> model.Transmission | None:
             extras += (_Raw(element=c),)
         elif tag == "type" and ttype is None and _text_only(c):
             ttype = (c.text or "").strip()
-        elif tag == "joint" or tag in _ACTUATORS:
-            ci = c.items()
-            if len(ci) != 1 or ci[0][0] != "name":
-                return None
+        elif (tag == "joint" or tag in _ACTUATORS) and _only_name(ci := c.items()):
             ifaces: list[str] = []
             red = None
             rest: tuple[model.RawElement, ...] = ()
@@ -609,24 +606,26 @@ def transmission(p: _Parser, el: Any) -> model.Transmission | None:
                     red = _text_float(p, x)
                     if red is None:
                         return None
-                elif xt is _COMMENT:
+                else:  # kept as unknown, like <offset>
                     rest += (_Raw(element=x),)
-                else:
-                    return None
+            name = ci[0][1] if ci else ""
             if tag == "joint":
-                joints.append(_TransmissionJoint(ci[0][1], tuple(ifaces), rest, (),
-                                                 c.sourceline))
+                joints.append(_TransmissionJoint(name, tuple(ifaces), rest, (), c.sourceline))
             else:
-                actuators.append(_Actuator(ci[0][1], red, tuple(ifaces), tag, rest, (),
+                actuators.append(_Actuator(name, red, tuple(ifaces), tag, rest, (),
                                            c.sourceline))
         elif tag == "mechanicalReduction" and reduction is None and _text_only(c):
             reduction = _text_float(p, c)
             if reduction is None:
                 return None
-        else:
-            return None
+        else:  # kept as unknown
+            extras += (_Raw(element=c),)
     return _Transmission(it[0][1], ttype, False, tuple(joints), tuple(actuators), reduction,
                          extras, (), el.sourceline)
+
+
+def _only_name(items: list[tuple[str, str]]) -> bool:
+    return not items or (len(items) == 1 and items[0][0] == "name")
 
 
 def _text_float(p: _Parser, c: Any) -> float | None:
