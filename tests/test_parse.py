@@ -391,3 +391,26 @@ def test_robot_repr_is_a_summary() -> None:
     # 2 links, 1 continuous joint (1 DoF), nothing else; the source name given to loads().
     assert repr(r) == ("Robot(name='r', links=2, joints=1, dof=1, materials=0, "
                        "transmissions=0, extras=0, source='s.urdf')")
+
+
+def test_threads_parse_independently() -> None:
+    """Each thread has its own XML parser: concurrent loads give what serial loads give,
+    errors included."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from conftest import erd_urdfs
+
+    files = [p for p in erd_urdfs() if p.stat().st_size < 200_000][:12]
+    texts = [p.read_bytes() for p in files] + [b"<robot name='r'><link name='a'></robot>"]
+
+    def outcome(data: bytes) -> object:
+        try:
+            return urdfkit.dumps(loads_quiet(data))
+        except URDFError as err:
+            return str(err)
+
+    serial = [outcome(t) for t in texts]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        for _ in range(3):
+            assert list(pool.map(outcome, texts * 2)) == serial * 2
+    assert serial[-1].startswith("<string>:1: error: [xml-syntax]")

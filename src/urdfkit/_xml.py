@@ -10,6 +10,7 @@ and the document parsed again, with a warning.
 from __future__ import annotations
 
 import re
+import threading
 from typing import Any
 
 from lxml import etree
@@ -36,6 +37,19 @@ class _NoFetch(etree.Resolver):
     def resolve(self, system_url: str, public_id: str,  # type: ignore[override]
                 context: object) -> object:
         return self.resolve_string("", context, base_url=None)
+
+
+_local = threading.local()
+
+
+def _parser() -> etree.XMLParser:
+    """This thread's parser.  A parser is reused, as lxml's default one is: a new one
+    starts a new libxml2 context and name dictionary, which costs about 8 % of a
+    parse.  lxml parsers are not thread-safe, hence one per thread."""
+    parser: etree.XMLParser | None = getattr(_local, "parser", None)
+    if parser is None:
+        parser = _local.parser = _make_parser()
+    return parser
 
 
 def _make_parser() -> etree.XMLParser:
@@ -76,7 +90,7 @@ def parse_xml(data: bytes, source: str, *, max_bytes: int = MAX_BYTES
         diags.append(_diag("xml-syntax", "the document is empty; expected a <robot> element",
                            source, 1))
         return None, diags
-    parser = _make_parser()
+    parser = _parser()
     try:
         root = etree.fromstring(data, parser)
     except etree.XMLSyntaxError as err:
@@ -92,7 +106,7 @@ def parse_xml(data: bytes, source: str, *, max_bytes: int = MAX_BYTES
             diags.append(_syntax_diag(err, source))
             return None, diags
         try:
-            root = etree.fromstring(fixed, _make_parser())
+            root = etree.fromstring(fixed, parser)
         except etree.XMLSyntaxError as err2:
             diags.append(_syntax_diag(err2, source))
             return None, diags
