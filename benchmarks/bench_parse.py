@@ -118,8 +118,12 @@ def _loaders() -> tuple[dict[str, Loader | str], list[str]]:
     return tools, dists
 
 
-def run(files: list[tuple[str, Path]], quick: bool) -> str:
-    """Time every tool on every file; return the table text."""
+def run(files: list[tuple[str, Path]], quick: bool, warm: bool = False) -> str:
+    """Time every tool on every file; return the table text.
+
+    ``warm``: precede every sample with an untimed load by the same tool, so each tool
+    is timed in its own steady state rather than right after another tool's run.
+    """
     tools, _ = _loaders()
     names = list(tools)
     headers = ["file", "links"] + [f"{n} ms (x lxml)" if n != "lxml" else "lxml ms"
@@ -145,7 +149,7 @@ def run(files: list[tuple[str, Path]], quick: bool) -> str:
             except Exception as err:
                 times[name] = c.short_error(err)
         with c.silenced():
-            times.update(c.measure_many(ready, **opts))
+            times.update(c.measure_many(ready, warm_each=warm, **opts))
         base = times["lxml"]
         row = [label, str(n_links)]
         for name in names:
@@ -171,6 +175,10 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true",
                     help="small files, few repeats (a smoke run; numbers are rough)")
+    ap.add_argument("--warm", action="store_true",
+                    help="time each tool in its steady state: one untimed load before "
+                         "every sample (on a virtual machine the large files' times then "
+                         "depend less on what ran before)")
     ap.add_argument("--links", type=int, default=None,
                     help="links of the generated robot (default 5000; 200 with --quick)")
     args = ap.parse_args(argv)
@@ -178,7 +186,9 @@ def main(argv: list[str] | None = None) -> int:
     _, dists = _loaders()
     print("# urdfkit parse benchmark" + (" (--quick: rough numbers)" if args.quick else ""))
     print(c.environment(dists))
-    print("median time per load; (x lxml) = that time / raw lxml.etree.parse of the same file")
+    print("median time per load; (x lxml) = that time / raw lxml.etree.parse of the same file"
+          + ("; --warm: an untimed load by the same tool before every sample" if args.warm
+             else ""))
     print()
     with tempfile.TemporaryDirectory() as tmp:
         files: list[tuple[str, Path]] = []
@@ -190,7 +200,7 @@ def main(argv: list[str] | None = None) -> int:
                 files.append((name, p))
         files.append((f"generated {n_gen} links",
                       generate_robot(n_gen, Path(tmp) / f"generated_{n_gen}.urdf")))
-        print(run(files, args.quick))
+        print(run(files, args.quick, args.warm))
     return 0
 
 

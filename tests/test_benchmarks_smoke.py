@@ -54,6 +54,12 @@ def test_bench_parse_quick_prints_table() -> None:
     assert _row(out, "generated 200 links")[1] == "200"
 
 
+def test_bench_parse_warm_option() -> None:
+    out = _run("bench_parse.py", "--warm", "--links", "50")
+    assert "--warm: an untimed load" in out
+    assert _row(out, "generated 50 links")[1] == "50"
+
+
 def test_bench_fk_quick_prints_table() -> None:
     out = _run("bench_fk.py", "--robot", "panda")
     header = _row(out, "tool")
