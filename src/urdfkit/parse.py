@@ -246,6 +246,10 @@ class _Parser:
                         f"declares version {self.version[0]}.{self.version[1]}; urdfdom ignores "
                         f"it, urdfkit keeps it (declare version=\"1.{minor}\")", attr)
 
+    def bad_scale(self, el: Any, scale: tuple[float, ...]) -> None:
+        self.report("bad-scale", el, f"scale {_fmt(scale)} has a zero or negative factor "
+                    "(expected positive factors)", "scale")
+
     def check_inertia(self, el: Any, t: list[float]) -> None:
         _check_inertia(self, el, t)
 
@@ -299,8 +303,7 @@ class _Parser:
                     filename = filename or ""
                 scale = self.vec(c, "scale", 3, "3 numbers sx sy sz")
                 if scale is not None and min(scale) <= 0:
-                    self.report("bad-scale", c, f"scale {_fmt(scale)} has a zero or negative "
-                                "factor (expected positive factors)", "scale")
+                    self.bad_scale(c, scale)
                 k = 1 + (scale is not None)
                 shape = Mesh(filename=filename, scale=scale,  # type: ignore[arg-type]
                              extra_attrib=self.extra_attrib(c, _MESH_ATTRS) if n_attr > k else (),
