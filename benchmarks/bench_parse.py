@@ -2,7 +2,9 @@
 
 Times, in one run, the median of repeated loads of the same file by each tool
 and prints each median (ms) with its ratio to a raw ``lxml.etree.parse`` of
-that file (the floor any lxml-based parser pays).  Files: the largest URDF that
+that file (the floor any lxml-based parser pays).  The ``lxml+walk`` column
+parses and then reads every node's tag, attributes and line once: what any
+model builder on lxml's Python API pays before it builds anything.  Files: the largest URDF that
 example-robot-data ships (tiago_dual.urdf), panda.urdf, and a generated robot
 of 5,000 links with inertials, visuals, collisions and joint limits.
 
@@ -81,6 +83,16 @@ def _loaders() -> tuple[dict[str, Loader | str], list[str]]:
     tools: dict[str, Loader | str] = {}
 
     tools["lxml"] = lambda p: etree.parse(str(p))
+
+    def lxml_walk(p: Path) -> object:
+        # The least an lxml-based model builder does: parse, then read every node's tag,
+        # attributes and line once (a floor for the parsers below, not a parser).
+        tree = etree.parse(str(p))
+        for el in tree.getroot().iter():
+            el.tag, el.items(), el.sourceline
+        return tree
+
+    tools["lxml+walk"] = lxml_walk
 
     def load_urdfkit(p: Path) -> object:
         with warnings.catch_warnings():
