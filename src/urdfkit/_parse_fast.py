@@ -178,7 +178,7 @@ def _shape(p: _Parser, c: Any) -> Any:
         scale = p.v3cache.get(s) or p.vec3_miss(s, c, "scale", "3 numbers sx sy sz")
         if scale is None:
             return None
-        if min(scale) <= 0:  # mirrored meshes: common, and reported here as in general
+        if 0.0 in scale:  # reported here, as in general
             p.bad_scale(c, scale)
         return _Mesh(filename, scale, (), c.sourceline)
     if tag == "cylinder":

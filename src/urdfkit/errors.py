@@ -147,7 +147,8 @@ CODES: dict[str, Code] = {
              "<geometry><cone/></geometry>"),
         Code("bad-size", _W, False,
              "A geometry size is zero or negative.", '<sphere radius="-1"/>'),
-        Code("bad-scale", _W, False, "A mesh scale is zero or negative.", 'scale="-1 1 1"'),
+        Code("bad-scale", _W, False, "A mesh scale has a zero factor (a negative one mirrors "
+             "the mesh and is fine).", 'scale="0 1 1"'),
         Code("missing-filename", _E, False, "A mesh has no filename.", "<mesh/>"),
         Code("empty-texture", _W, False,
              "A <texture> has no filename; urdfdom ignores it.", "<texture/>"),

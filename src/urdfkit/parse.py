@@ -247,8 +247,9 @@ class _Parser:
                         f"it, urdfkit keeps it (declare version=\"1.{minor}\")", attr)
 
     def bad_scale(self, el: Any, scale: tuple[float, ...]) -> None:
-        self.report("bad-scale", el, f"scale {_fmt(scale)} has a zero or negative factor "
-                    "(expected positive factors)", "scale")
+        self.report("bad-scale", el, f"scale {_fmt(scale)} has a zero factor, which flattens "
+                    "the mesh (expected non-zero factors; a negative one mirrors the mesh)",
+                    "scale")
 
     def check_inertia(self, el: Any, t: list[float]) -> None:
         _check_inertia(self, el, t)
@@ -302,7 +303,7 @@ class _Parser:
                                 "filename=\"package://... | file://... | path\")", "filename")
                     filename = filename or ""
                 scale = self.vec(c, "scale", 3, "3 numbers sx sy sz")
-                if scale is not None and min(scale) <= 0:
+                if scale is not None and 0.0 in scale:  # (a negative factor mirrors: fine)
                     self.bad_scale(c, scale)
                 k = 1 + (scale is not None)
                 shape = Mesh(filename=filename, scale=scale,  # type: ignore[arg-type]
