@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -405,12 +406,16 @@ def test_threads_parse_independently() -> None:
 
     def outcome(data: bytes) -> object:
         try:
-            return urdfkit.dumps(loads_quiet(data))
+            return urdfkit.dumps(urdfkit.loads(data))
         except URDFError as err:
             return str(err)
 
-    serial = [outcome(t) for t in texts]
-    with ThreadPoolExecutor(max_workers=4) as pool:
-        for _ in range(3):
-            assert list(pool.map(outcome, texts * 2)) == serial * 2
+    # The warnings filters are process-wide (and catch_warnings is not thread-safe): set
+    # them once, around the threads.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", URDFWarning)
+        serial = [outcome(t) for t in texts]
+        with ThreadPoolExecutor(max_workers=4) as pool:
+            for _ in range(3):
+                assert list(pool.map(outcome, texts * 2)) == serial * 2
     assert serial[-1].startswith("<string>:1: error: [xml-syntax]")
