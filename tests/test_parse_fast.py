@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from lxml import etree
 
@@ -30,6 +30,8 @@ from urdfkit import URDFError, URDFWarning, _parse_fast
 from urdfkit.model import RawElement
 
 QUIRKS = Path(__file__).parent / "data" / "quirks"
+# test_fuzz.py fuzzes the loader's contract at length; here each input is parsed twice.
+EQUAL_FUZZ = settings(FUZZ, max_examples=FUZZ.max_examples // 3)
 PARSE_SRC = Path(urdfkit.__file__).parent / "parse.py"
 BUILDERS = ("inertial", "joint", "transmission", "visual")
 
@@ -229,7 +231,7 @@ def test_variants(text: str) -> None:
     assert_same(text.replace('name="r"', 'name="r" version="1.2"').encode())
 
 
-@FUZZ
+@EQUAL_FUZZ
 @given(data=st.data())
 def test_structural_mutations(data: st.DataObject) -> None:
     seed = SEEDS[data.draw(st.sampled_from(SEED_NAMES), label="seed")]
@@ -242,7 +244,7 @@ def test_structural_mutations(data: st.DataObject) -> None:
     assert_same(etree.tostring(root, encoding="utf-8", xml_declaration=True))
 
 
-@FUZZ
+@EQUAL_FUZZ
 @given(data=byte_mutants())
 def test_byte_mutations(data: bytes) -> None:
     assert_same(data)
