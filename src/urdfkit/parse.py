@@ -896,6 +896,12 @@ def _inertia_problem(t: list[float]) -> str | None:
     if ixy == 0.0 and ixz == 0.0 and iyz == 0.0 and ixx >= 0.0 and iyy >= 0.0 and izz >= 0.0 \
             and ixx + iyy >= izz and ixx + izz >= iyy and iyy + izz >= ixx:
         return None  # diagonal and physical: the common case
+    if ixx >= 0.0 and iyy >= 0.0 and izz >= 0.0 and ixx * iyy >= ixy * ixy \
+            and ixx * izz >= ixz * ixz and iyy * izz >= iyz * iyz \
+            and ixx * (iyy * izz - iyz * iyz) - ixy * (ixy * izz - iyz * ixz) \
+            + ixz * (ixy * iyz - iyy * ixz) >= 0.0 \
+            and ixx + iyy >= izz and ixx + izz >= iyy and iyy + izz >= ixx:
+        return None  # physical with no tolerance needed (NaN fails these and goes on)
     scale = max(abs(ixx), abs(ixy), abs(ixz), abs(iyy), abs(iyz), abs(izz))
     if scale < 1e-15 or not math.isfinite(scale):
         return None  # all terms are zero (or round-off noise): nothing physical to check
