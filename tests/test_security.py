@@ -218,6 +218,21 @@ def test_size_limit_is_adjustable() -> None:
     assert urdfkit.loads(doc, max_bytes=len(doc)).links[0].name == "a"
 
 
+@pytest.mark.skipif(not Path("/dev/zero").exists(), reason="needs /dev/zero")
+def test_endless_device_is_read_only_up_to_the_limit() -> None:
+    # st_size is 0: the reader goes on, bounded by max_bytes, and the document is refused.
+    with pytest.raises(URDFError) as err:
+        urdfkit.load("/dev/zero", max_bytes=100_000)
+    assert _first(err).code == "xml-limit"
+    assert "100001 bytes" in _first(err).message
+
+
+def test_file_larger_than_a_read_is_read_whole(tmp_path: Path) -> None:
+    doc = tmp_path / "r.urdf"
+    doc.write_text('<robot name="r">' + "<link name='a'/>" + " " * 70_000 + "</robot>")
+    assert len(urdfkit.load(doc).links) == 1
+
+
 def test_huge_text_node_is_refused() -> None:
     # libxml2's own limit (10 MB per text node without huge_tree) stays on.
     data = b'<robot name="r"><link name="a">' + b"x" * (20 * 2**20) + b"</link></robot>"

@@ -15,7 +15,6 @@ import os
 import re
 import warnings
 from collections.abc import Iterable
-from pathlib import Path
 from typing import IO, Any
 
 from lxml import etree
@@ -1061,20 +1060,31 @@ def _read_source(source: PathLike | IO[Any], max_bytes: int = _xml.MAX_BYTES
         data = source.read()
         name = str(getattr(source, "name", "<stream>"))
         return _to_bytes(data), name
-    path = Path(os.fspath(source))
     try:
-        size = path.stat().st_size
-        if size > max_bytes:  # refused unread
-            raise URDFError(diagnostics=(Diagnostic(
-                "xml-limit", Severity.ERROR, f"the file is {size} bytes, more than the limit "
-                f"of {max_bytes} bytes (raise it with max_bytes=)", str(source), None, ""),))
-        with path.open("rb", buffering=0) as f:
+        fd = os.open(os.fspath(source), os.O_RDONLY)
+        try:
+            size = os.fstat(fd).st_size
+            if size > max_bytes:  # refused unread
+                raise URDFError(diagnostics=(Diagnostic(
+                    "xml-limit", Severity.ERROR, f"the file is {size} bytes, more than the "
+                    f"limit of {max_bytes} bytes (raise it with max_bytes=)", str(source), None,
+                    ""),))
             # Ask for the size the file has (a 64 MiB request costs a large allocation);
             # read on, bounded, when it has grown or is a device or pipe (st_size 0).
-            data = f.read(size + 1) if size else b""
-            if len(data) > size or not size:
-                data += f.read(max_bytes + 1 - len(data)) or b""
+            data = os.read(fd, size + 1) if size else b""
+            if len(data) != size or not size:  # grown, short read, device or pipe
+                chunks = [data]
+                total = len(data)
+                while total <= max_bytes:
+                    chunk = os.read(fd, min(1 << 20, max_bytes + 1 - total))
+                    if not chunk:
+                        break
+                    chunks.append(chunk)
+                    total += len(chunk)
+                data = b"".join(chunks)
             return data, str(source)
+        finally:
+            os.close(fd)
     except OSError as err:
         raise URDFError(diagnostics=(Diagnostic(
             "xml-syntax", Severity.ERROR, f"cannot read the file: {err.strerror or err}",
