@@ -51,6 +51,8 @@ def test_bench_parse_quick_prints_table() -> None:
             assert cell.endswith("x)") and float(cell.split()[0]) > 0, cell
         else:
             assert cell == "not installed", cell
+    walk = panda[header.index("lxml+walk ms (x lxml)")]
+    assert walk.endswith("x)") and float(walk.split("(")[1].rstrip("x)")) > 1.0, walk
     assert _row(out, "generated 200 links")[1] == "200"
 
 
