@@ -5,6 +5,10 @@ becomes a located :class:`~urdfkit.errors.Diagnostic`.  Only what the model cann
 represent (malformed XML, a root that is not ``<robot>``, a bad number, an unknown
 joint type, duplicate link or joint names, an unsupported version) raises
 :class:`~urdfkit.errors.URDFError`.  ``strict=True`` raises on any diagnostic.
+
+The builders here handle every case.  Most elements of real files have one of a few
+everyday shapes, and :mod:`urdfkit._parse_fast` builds those first, falling back to
+the builders here for anything else; both give the same model and diagnostics.
 """
 
 from __future__ import annotations
