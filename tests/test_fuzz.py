@@ -228,9 +228,8 @@ TREE_OPS: list[Callable[[etree._Element, st.DataObject], None]] = [
 ]
 
 
-@FUZZ
-@given(data=st.data())
-def test_structural_mutations(data: st.DataObject) -> None:
+def tree_mutant(data: st.DataObject) -> bytes:
+    """A seed document after one to five structural mutations."""
     seed = SEEDS[data.draw(st.sampled_from(SEED_NAMES), label="seed")]
     try:
         root = etree.fromstring(seed, _PLAIN)
@@ -238,8 +237,15 @@ def test_structural_mutations(data: st.DataObject) -> None:
         root = etree.fromstring(b'<robot name="r"><link name="a"/></robot>', _PLAIN)
     for _ in range(data.draw(st.integers(1, 5), label="n_mutations")):
         data.draw(st.sampled_from(TREE_OPS), label="op")(root, data)
+    return etree.tostring(root, encoding="utf-8", xml_declaration=True)
+
+
+@FUZZ
+@given(data=st.data())
+def test_structural_mutations(data: st.DataObject) -> None:
+    mutant = tree_mutant(data)
     _counts["tree"] += 1
-    check_contract(etree.tostring(root, encoding="utf-8", xml_declaration=True))
+    check_contract(mutant)
 
 
 # -- byte-level mutations -----------------------------------------------------------------

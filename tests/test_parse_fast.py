@@ -25,7 +25,7 @@ from lxml import etree
 
 import urdfkit
 from conftest import EXAMPLES, erd_urdfs
-from test_fuzz import _PLAIN, FUZZ, SEED_NAMES, SEEDS, TREE_OPS, byte_mutants
+from test_fuzz import FUZZ, byte_mutants, tree_mutant
 from urdfkit import URDFError, URDFWarning, _parse_fast
 from urdfkit.model import RawElement
 
@@ -234,14 +234,7 @@ def test_variants(text: str) -> None:
 @EQUAL_FUZZ
 @given(data=st.data())
 def test_structural_mutations(data: st.DataObject) -> None:
-    seed = SEEDS[data.draw(st.sampled_from(SEED_NAMES), label="seed")]
-    try:
-        root = etree.fromstring(seed, _PLAIN)
-    except etree.XMLSyntaxError:
-        root = etree.fromstring(b'<robot name="r"><link name="a"/></robot>', _PLAIN)
-    for _ in range(data.draw(st.integers(1, 5), label="n_mutations")):
-        data.draw(st.sampled_from(TREE_OPS), label="op")(root, data)
-    assert_same(etree.tostring(root, encoding="utf-8", xml_declaration=True))
+    assert_same(tree_mutant(data))
 
 
 @EQUAL_FUZZ
