@@ -419,3 +419,27 @@ def test_threads_parse_independently() -> None:
             for _ in range(3):
                 assert list(pool.map(outcome, texts * 2)) == serial * 2
     assert serial[-1].startswith("<string>:1: error: [xml-syntax]")
+
+
+@pytest.mark.parametrize("tag, attrs", [
+    ("limit", 'effort="1" velocity="1"'), ("dynamics", 'damping="1"'),
+    ("calibration", 'rising="0"'), ("mimic", 'joint="k"'),
+    ("safety_controller", 'k_velocity="1"'),
+])
+def test_children_of_joint_elements_are_kept(tag: str, attrs: str) -> None:
+    doc = (f'<robot name="r"><link name="a"/><link name="b"/><link name="c"/>'
+           f'<joint name="k" type="continuous"><parent link="a"/><child link="c"/></joint>'
+           f'<joint name="j" type="revolute"><parent link="a"/><child link="b"/>'
+           f'<limit effort="1" velocity="1" lower="0" upper="1"/>'
+           f'<{tag} {attrs}><!-- note --><vendor:x xmlns:vendor="urn:v" v="1"/></{tag}>'
+           f'</joint></robot>')
+    if tag == "limit":
+        doc = doc.replace('<limit effort="1" velocity="1" lower="0" upper="1"/>', "")
+    robot = loads_quiet(doc)
+    j = robot.joint("j")
+    assert getattr(j, tag if tag != "safety_controller" else "safety_controller") is not None
+    kept = [x.xml for x in j.extras]
+    assert any("urn:v" in x and "<!-- note -->" in x for x in kept), kept
+    text = urdfkit.dumps(robot)
+    assert "urn:v" in text and "<!-- note -->" in text
+    assert loads_quiet(text) == robot

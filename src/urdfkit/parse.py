@@ -610,6 +610,8 @@ class _Parser:
                     extras.append(self.raw(c))
             elif tag == "limit" and limit is None:
                 limit = self.limit(c, name)
+                if len(c):  # children (comments, vendor tags): kept whole, as for <axis>
+                    extras.append(self.raw(c))
             elif tag == "dynamics" and dynamics is None:
                 d = self.num(c, "damping", "damping")
                 f = self.num(c, "friction", "friction")
@@ -620,12 +622,16 @@ class _Parser:
                                     extra_attrib=self.extra_attrib(c, _DYN_ATTRS)
                                     if len(c.attrib) > (d is not None) + (f is not None) else (),
                                     line=c.sourceline)
+                if len(c):
+                    extras.append(self.raw(c))
             elif tag == "calibration" and calibration is None:
                 vals = [self.num(c, k, "a joint position") for k in _CALIB_ATTRS_T]
                 calibration = Calibration(rising=vals[0], falling=vals[1],
                                           reference_position=vals[2],
                                           extra_attrib=self.extra_attrib(c, _CALIB_ATTRS),
                                           line=c.sourceline)
+                if len(c):
+                    extras.append(self.raw(c))
             elif tag == "mimic" and mimic is None:
                 target = c.get("joint")
                 if target is None:
@@ -637,6 +643,8 @@ class _Parser:
                               extra_attrib=self.extra_attrib(c, _MIMIC_ATTRS)
                               if len(c.attrib) > 1 + (mult is not None) + (off is not None)
                               else (), line=c.sourceline)
+                if len(c):
+                    extras.append(self.raw(c))
             elif tag == "safety_controller" and safety is None:
                 vals = [self.num(c, k, "a number") for k in _SAFETY_ATTRS_T]
                 if vals[3] is None:
@@ -649,6 +657,8 @@ class _Parser:
                                           extra_attrib=self.extra_attrib(c, _SAFETY_ATTRS)
                                           if len(c.attrib) > known else (),
                                           line=c.sourceline)
+                if len(c):
+                    extras.append(self.raw(c))
             else:
                 if isinstance(tag, str) and tag in _JOINT_CHILDREN:
                     self.first_only(c, tag)
