@@ -29,7 +29,7 @@ from .model import JointType
 if TYPE_CHECKING:
     from .parse import _Parser
 
-__all__ = ["inertial", "joint", "origin", "positional", "visual"]
+__all__ = ["inertial", "joint", "origin", "positional", "transmission", "visual"]
 
 _T = TypeVar("_T")
 
