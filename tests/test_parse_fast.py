@@ -1,7 +1,7 @@
 """The parser's fast builders give exactly what the general builders give.
 
 ``urdfkit._parse_fast`` reads the everyday shapes of elements and hands everything
-else to the general builders in ``urdfkit.parse``.  Every test here loads the same
+else to the general builders in ``urdfkit._build``.  Every test here loads the same
 input twice, once as shipped and once with the fast builders switched off, and
 compares the two results field by field: every value (floats by their bits, so
 -0.0 is not 0.0), every line number, every kept unknown element, and every
@@ -32,13 +32,13 @@ from urdfkit.model import RawElement
 QUIRKS = Path(__file__).parent / "data" / "quirks"
 # test_fuzz.py fuzzes the loader's contract at length; here each input is parsed twice.
 EQUAL_FUZZ = settings(FUZZ, max_examples=FUZZ.max_examples // 3)
-PARSE_SRC = Path(urdfkit.__file__).parent / "parse.py"
+BUILD_SRC = Path(urdfkit.__file__).parent / "_build.py"
 BUILDERS = ("inertial", "joint", "transmission", "visual")
 
 
 def test_builders_cover_what_the_parser_calls() -> None:
     """Switching off BUILDERS switches off every fast builder the parser uses."""
-    called = set(re.findall(r"\bfast\.(\w+)\(", PARSE_SRC.read_text(encoding="utf-8")))
+    called = set(re.findall(r"\bfast\.(\w+)\(", BUILD_SRC.read_text(encoding="utf-8")))
     assert called == set(BUILDERS)
 
 
@@ -98,7 +98,7 @@ def test_real_files(path: Path) -> None:
 def test_the_fast_builders_do_the_work() -> None:
     """On a real robot nearly every element goes the fast way (else this is all moot)."""
     root = etree.parse(str(next(p for p in erd_urdfs() if p.name == "panda.urdf"))).getroot()
-    from urdfkit.parse import _Parser
+    from urdfkit._build import _Parser
 
     p = _Parser("panda.urdf")
     joints = [c for c in root if c.tag == "joint"]
