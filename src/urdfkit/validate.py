@@ -35,11 +35,18 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
     for j in robot.joints:
         joints_by_name.setdefault(j.name, j)
 
-    # Joint references and parents.
+    # Joint references and parents (one pass also collects what the later checks need).
     parents_of: dict[str, list[Joint]] = {}
+    parent_link: dict[str, str] = {}  # child link -> its first parent link, both defined
+    mimics: list[Joint] = []
     for j in robot.joints:
         parent, child = j.parent, j.child
-        if (parent and parent not in link_names) or (child and child not in link_names):
+        if j.mimic is not None:
+            mimics.append(j)
+        if parent in link_names and child in link_names:
+            if child != parent and child not in parent_link:
+                parent_link[child] = parent
+        elif (parent and parent not in link_names) or (child and child not in link_names):
             for role, target in (("parent", parent), ("child", child)):
                 if target and target not in link_names:
                     add("unknown-link", j.line, _path("joint", j.name, f"/{role}/@link"),
@@ -78,10 +85,6 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
                 "link)")
 
     # Cycles not connected to the root: walk up from each link.
-    parent_link: dict[str, str] = {}
-    for j in robot.joints:
-        if j.child in link_names and j.parent in link_names and j.child != j.parent:
-            parent_link.setdefault(j.child, j.parent)
     reported: set[str] = set()
     state: dict[str, int] = {}
     for lk in robot.links:
@@ -105,7 +108,7 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
             state[x] = 2
 
     # Mimic references.
-    for j in robot.joints:
+    for j in mimics:
         m = j.mimic
         if m is None:
             continue
@@ -120,9 +123,7 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
             add("mimic-fixed", m.line, where, f"joint {j.name!r} mimics fixed joint "
                 f"{m.joint!r}, whose value is always 0 (expected a moving joint)")
     seen_cycle: set[str] = set()
-    for j in robot.joints:
-        if j.mimic is None:
-            continue
+    for j in mimics:
         chain: list[str] = []
         cur_j: Joint | None = j
         while cur_j is not None and cur_j.mimic is not None and cur_j.name not in chain:
