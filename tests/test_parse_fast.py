@@ -123,7 +123,7 @@ VARIANTS = [
         '<material name="m"><color rgba="1 0 0 1"/></material></visual>',
         '<visual><origin rpy="0 0 1" xyz="1 2 3"/><geometry><sphere radius="-1"/></geometry>'
         '</visual>',
-        '<visual><origin xyz="1 2\t3"/><geometry><box size="1 2 3"/></geometry></visual>',
+        '<visual><origin xyz="1 2&#9;3"/><geometry><box size="1 2 3"/></geometry></visual>',
         '<visual><origin xyz="1 2"/><geometry><box size="1 2 3"/></geometry></visual>',
         '<visual><origin xyz="1 2 3" foo="x"/><geometry><box size="1 2 3"/></geometry></visual>',
         '<visual><geometry><!-- c --><mesh filename="m.stl" scale="1 1 1"/></geometry></visual>',
@@ -146,6 +146,10 @@ VARIANTS = [
         '<inertial><mass value="1,5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" '
         'izz="1"/></inertial>',
         '<inertial><mass value="1" extra="y"/></inertial>',
+        '<inertial><mass value="1"/><inertia ixx="1&#9;" ixy="0" ixz="0" iyy="2&#10;" '
+        'iyz="0" izz="1"/></inertial>',
+        '<inertial><mass value="1"/><inertia ixx="1&#9;" ixy="0" ixz="x" iyy="1" iyz="0" '
+        'izz="1"/></inertial>',
         '<inertial><!-- c --><mass value="1"/><inertia izz="1" ixx="1" ixy="0" ixz="0" iyy="1" '
         'iyz="0"/><mass value="2"/></inertial>',
     ]
@@ -185,7 +189,7 @@ VARIANTS = [
         '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
         '<dynamics damping="x"/></joint>',
         '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
-        '<dynamics damping="1\t"/><limit effort="1" velocity="nan"/></joint>',
+        '<dynamics damping="1&#9;"/><limit effort="1" velocity="nan"/></joint>',
     ]
 ]
 

@@ -320,14 +320,19 @@ def inertial(p: _Parser, el: Any) -> model.Inertial | None:
             (k0, s0), (k1, s1), (k2, s2), (k3, s3), (k4, s4), (k5, s5) = it
             if k0 == "ixx" and k1 == "ixy" and k2 == "ixz" and k3 == "iyy" and k4 == "iyz" \
                     and k5 == "izz":  # the usual order
-                t: list[Any] | None = [fc.get(s0), fc.get(s1), fc.get(s2), fc.get(s3),
-                                       fc.get(s4), fc.get(s5)]
-                if None in t:  # type: ignore[operator]
-                    t = _inertia_terms(p, c, dict(it))
+                t: list[Any] = [fc.get(s0), fc.get(s1), fc.get(s2), fc.get(s3), fc.get(s4),
+                                fc.get(s5)]
+                if None in t:
+                    for i, (k, s) in enumerate(it):  # misses in the general builder's order
+                        if t[i] is None:
+                            t[i] = p.float_miss(s, c, k, _INERTIA)
+                            if t[i] is None:
+                                return None
             else:
-                t = _inertia_terms(p, c, dict(it))
-            if t is None:
-                return None
+                got = _inertia_terms(p, c, dict(it))
+                if got is None:
+                    return None
+                t = got
             ixx, ixy, ixz, iyy, iyz, izz = t
             inertia = _Inertia(ixx, ixy, ixz, iyy, iyz, izz, (), c.sourceline)
             if not (ixy == 0.0 and ixz == 0.0 and iyz == 0.0 and ixx >= 0.0 and iyy >= 0.0
