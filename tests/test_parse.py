@@ -443,3 +443,17 @@ def test_children_of_joint_elements_are_kept(tag: str, attrs: str) -> None:
     text = urdfkit.dumps(robot)
     assert "urn:v" in text and "<!-- note -->" in text
     assert loads_quiet(text) == robot
+
+
+def test_attributes_of_geometry_are_kept() -> None:
+    doc = ('<robot name="r" xmlns:v="urn:v"><link name="a"><visual>'
+           '<geometry v:quality="high" lod="2"><box size="1 1 1"/></geometry></visual>'
+           '<collision><geometry lod="0"><sphere radius="1"/></geometry></collision>'
+           '</link></robot>')
+    robot = loads_quiet(doc)
+    lk = robot.link("a")
+    assert lk.visuals[0].geometry_attrib == (("v:quality", "high"), ("lod", "2"))
+    assert lk.collisions[0].geometry_attrib == (("lod", "0"),)
+    text = urdfkit.dumps(robot)
+    assert 'v:quality="high"' in text and 'lod="0"' in text
+    assert loads_quiet(text) == robot

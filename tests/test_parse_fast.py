@@ -134,6 +134,9 @@ VARIANTS = [
         '<visual><geometry><cylinder radius="1e400" length="1"/></geometry></visual>',
         '<visual><geometry><box size="1 2 3"/><box size="1 2 3"/></geometry></visual>',
         '<visual><geometry/></visual>',
+        '<visual><geometry vendor="x" xmlns:v="urn:v" v:y="1"><box size="1 1 1"/></geometry>'
+        '</visual>',
+        '<collision><geometry a="1"/></collision>',
         '<visual><origin/><origin xyz="1 1 1"/><geometry><box size="1 1 1"/></geometry></visual>',
         '<collision><geometry><box size="1 1 1"/></geometry><material name="m"/></collision>',
         '<collision name="c"><!-- x --><geometry><sphere radius="0.5"/></geometry></collision>',

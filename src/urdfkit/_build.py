@@ -461,6 +461,7 @@ class _Parser:
         geometry: Geometry | None = None
         seen_geometry = False
         geometry_extras: tuple[RawElement, ...] = ()
+        geometry_attrib: Attrib = ()
         material: Material | None = None
         extras: list[RawElement] = []
         for c in el.getchildren():
@@ -471,6 +472,8 @@ class _Parser:
                 seen_geometry = True
                 geometry, gx = self.geometry(c, el)
                 geometry_extras = tuple(gx)
+                if len(c.attrib):
+                    geometry_attrib = self.extra_attrib(c, _NONE)
             elif tag == "material" and not collision and material is None:
                 material = self.material(c, top=False)
             else:
@@ -484,10 +487,12 @@ class _Parser:
         extra = self.extra_attrib(el, _NAME_ATTRS) if len(el.attrib) > (name is not None) else ()
         if collision:
             return Collision(name=name, origin=origin or Origin(), geometry=geometry,
-                             geometry_extras=geometry_extras, extras=tuple(extras),
+                             geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
+                             extras=tuple(extras),
                              extra_attrib=extra, line=el.sourceline)
         return Visual(name=name, origin=origin or Origin(), geometry=geometry, material=material,
-                      geometry_extras=geometry_extras, extras=tuple(extras), extra_attrib=extra,
+                      geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
+                      extras=tuple(extras), extra_attrib=extra,
                       line=el.sourceline)
 
     def link(self, el: Any) -> Link:

@@ -62,9 +62,9 @@ _Mesh = positional(model.Mesh)  # filename scale extra_attrib line
 _Material = positional(model.Material)  # name rgba texture extras extra_attrib line
 _Inertia = positional(model.Inertia)  # ixx ixy ixz iyy iyz izz extra_attrib line
 _Inertial = positional(model.Inertial)  # origin mass inertia extras extra_attrib line
-# name origin geometry material geometry_extras extras extra_attrib line
+# name origin geometry material geometry_extras geometry_attrib extras extra_attrib line
 _Visual = positional(model.Visual)
-# name origin geometry geometry_extras extras extra_attrib line
+# name origin geometry geometry_extras geometry_attrib extras extra_attrib line
 _Collision = positional(model.Collision)
 # lower upper effort velocity acceleration deceleration jerk extra_attrib line
 _Limit = positional(model.Limit)
@@ -282,10 +282,10 @@ def visual(p: _Parser, el: Any, collision: bool) -> model.Visual | model.Collisi
     if geometry is None:
         return None
     if collision:
-        return _Collision(name, org or model.Origin(), geometry[0], geometry[1], extras, (),
-                          el.sourceline)
-    return _Visual(name, org or model.Origin(), geometry[0], material, geometry[1], extras, (),
-                   el.sourceline)
+        return _Collision(name, org or model.Origin(), geometry[0], geometry[1], (), extras,
+                          (), el.sourceline)
+    return _Visual(name, org or model.Origin(), geometry[0], material, geometry[1], (), extras,
+                   (), el.sourceline)
 
 
 def inertial(p: _Parser, el: Any) -> model.Inertial | None:

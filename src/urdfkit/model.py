@@ -280,13 +280,18 @@ class Inertial:
 
 @dataclass(slots=True, kw_only=True)
 class Visual:
-    """Visual geometry of a link, placed by ``origin`` in the link frame."""
+    """Visual geometry of a link, placed by ``origin`` in the link frame.
+
+    ``geometry_extras`` and ``geometry_attrib`` keep what the ``<geometry>`` element
+    holds besides its shape (comments, vendor tags, attributes).
+    """
 
     name: str | None = None
     origin: Origin = field(default_factory=Origin)
     geometry: Geometry | None = None
     material: Material | None = None
     geometry_extras: tuple[RawElement, ...] = ()
+    geometry_attrib: Attrib = ()
     extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
@@ -294,12 +299,14 @@ class Visual:
 
 @dataclass(slots=True, kw_only=True)
 class Collision:
-    """Collision geometry of a link, placed by ``origin`` in the link frame."""
+    """Collision geometry of a link, placed by ``origin`` in the link frame (``geometry_*``
+    as for :class:`Visual`)."""
 
     name: str | None = None
     origin: Origin = field(default_factory=Origin)
     geometry: Geometry | None = None
     geometry_extras: tuple[RawElement, ...] = ()
+    geometry_attrib: Attrib = ()
     extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE

@@ -97,10 +97,11 @@ class _Writer:
             rot += _attr("quat_xyzw", _nums(o.quat_xyzw))
         self.line(depth, f"<{tag}{_attr('xyz', _nums(o.xyz))}{rot}{_extra(o.extra_attrib)}/>")
 
-    def geometry(self, depth: int, g: Geometry | None, extras: tuple[RawElement, ...]) -> None:
-        if g is None and not extras:
+    def geometry(self, depth: int, g: Geometry | None, extras: tuple[RawElement, ...],
+                 attrib: Attrib = ()) -> None:
+        if g is None and not extras and not attrib:
             return
-        self.line(depth, "<geometry>")
+        self.line(depth, f"<geometry{_extra(attrib)}>")
         d = depth + 1
         if isinstance(g, Box):
             self.line(d, f"<box{_attr('size', _nums(g.size))}{_extra(g.extra_attrib)}/>")
@@ -151,9 +152,10 @@ class _Writer:
         self.origin(d, v.origin)
         if v.geometry is None and not v.geometry_extras and any(x.tag == "geometry"
                                                                  for x in v.extras):
-            self.line(d, "<geometry/>")  # the first <geometry> was empty; the extra one stays second
+            # the first <geometry> was empty; the extra one stays second
+            self.line(d, f"<geometry{_extra(v.geometry_attrib)}/>")
         else:
-            self.geometry(d, v.geometry, v.geometry_extras)
+            self.geometry(d, v.geometry, v.geometry_extras, v.geometry_attrib)
         if isinstance(v, Visual) and v.material is not None:
             self.material(d, v.material)
         self.raws(d, v.extras)
