@@ -15,7 +15,20 @@ from collections.abc import Iterable
 from typing import Any
 
 from . import _parse_fast as fast
-from ._parse_fast import positional
+from ._parse_fast import (
+    _ACTUATORS,
+    _AXIS,
+    _CALIB_ATTRS_T,
+    _INERTIA,
+    _INERTIA_TERMS,
+    _JOINT_TYPES,
+    _RPY,
+    _SAFETY_ATTRS_T,
+    _XYZ,
+    _ZERO3,
+    _only_name,
+    positional,
+)
 from .errors import CODES, Diagnostic
 from .model import (
     Actuator,
@@ -53,8 +66,6 @@ SUPPORTED_VERSIONS = ((1, 0), (1, 1), (1, 2))
 
 _VERSION_EXACT = re.compile(r"\A(\d+)\.(\d+)\Z")
 _VERSION_LOOSE = re.compile(r"\A\s*(\d+)(?:\.(\d+))?(?:\.\d+)*\s*\Z")
-_JOINT_TYPES = {t.value: t for t in JointType}
-_ZERO3 = (0.0, 0.0, 0.0)
 
 
 _new_link = positional(Link)  # name inertial visuals collisions extras extra_attrib line
@@ -122,6 +133,17 @@ class _Parser:
 
     def _parse_float(self, s: str, el: Any, attr: str | None, what: str) -> float:
         """Parse text that missed the cache; cache it when it is clean."""
+        # Clean text (ASCII, no control characters such as tabs, no '_', finite) is parsed
+        # and cached here; the rest goes on below, which says what is wrong with it.
+        if s.isascii() and s.isprintable() and "_" not in s:
+            try:
+                v = float(s)
+            except ValueError:
+                pass
+            else:
+                if v - v == 0.0:  # finite: inf - inf and nan - nan are nan
+                    self.fcache[s] = v
+                    return v
         try:
             if not s.isascii() or "_" in s:
                 raise ValueError
@@ -147,33 +169,11 @@ class _Parser:
     def float_miss(self, s: str, el: Any, attr: str | None, what: str) -> float | None:
         """The value of number text that missed the cache, or None when it is not clean
         (then it has been reported, as :meth:`num` would)."""
-        # Clean text (ASCII, no control characters such as tabs, no '_') is parsed here;
-        # the rest goes through _parse_float, which says what is wrong with it.
-        if s.isascii() and s.isprintable() and "_" not in s:
-            try:
-                v = float(s)
-            except ValueError:
-                pass
-            else:
-                if v - v == 0.0:  # finite: inf - inf and nan - nan are nan
-                    self.fcache[s] = v
-                    return v
         self._parse_float(s, el, attr, what)
         return self.fcache.get(s)
 
     def vec3_miss(self, s: str, el: Any, attr: str, what: str) -> tuple[float, ...] | None:
         """Like :meth:`float_miss`, for three numbers."""
-        if s.isascii() and s.isprintable() and "_" not in s:
-            try:
-                x, y, z = s.split()
-                v = (float(x), float(y), float(z))
-            except ValueError:
-                pass
-            else:
-                t = v[0] + v[1] + v[2]
-                if t - t == 0.0:  # all finite (a sum that overflows goes the long way)
-                    self.v3cache[s] = v
-                    return v
         self.vec_s(s, el, attr, 3, what)
         return self.v3cache.get(s)
 
@@ -183,6 +183,22 @@ class _Parser:
         cached = cache.get(s)
         if cached is not None and len(cached) == n:
             return cached
+        # Clean text is parsed and cached here, as in _parse_float; the rest goes on below.
+        vals: tuple[float, ...]
+        if s.isascii() and s.isprintable() and "_" not in s:
+            try:
+                if n == 3:  # the usual case, unpacked: faster than map()
+                    x, y, z = s.split()
+                    vals = (float(x), float(y), float(z))
+                else:
+                    vals = tuple(map(float, s.split()))
+            except ValueError:
+                pass
+            else:
+                t = sum(vals)
+                if len(vals) == n and t - t == 0.0:  # all finite (a sum that overflows
+                    cache[s] = vals  # goes the long way)
+                    return vals
         try:
             if not s.isascii() or "_" in s:
                 raise ValueError
@@ -251,10 +267,10 @@ class _Parser:
         vc = self.v3cache
         xyz = None if xs is None else vc.get(xs)
         if xs is not None and xyz is None:
-            xyz = self.vec_s(xs, el, "xyz", 3, "3 numbers x y z, metres")
+            xyz = self.vec_s(xs, el, "xyz", 3, _XYZ)
         rpy = None if rs is None else vc.get(rs)
         if rs is not None and rpy is None:
-            rpy = self.vec_s(rs, el, "rpy", 3, "3 numbers roll pitch yaw, radians")
+            rpy = self.vec_s(rs, el, "rpy", 3, _RPY)
         n_attr = len(el.attrib)
         if n_attr == (xs is not None) + (rs is not None):  # the common case: xyz and/or rpy
             return Origin(xyz=xyz or _ZERO3, rpy=rpy or _ZERO3,  # type: ignore[arg-type]
@@ -300,7 +316,7 @@ class _Parser:
                              extra_attrib=self.extra_attrib(c, _MESH_ATTRS) if n_attr > k else (),
                              line=c.sourceline)
             elif tag == "box":
-                size = self.vec(c, "size", 3, "3 numbers x y z, metres")
+                size = self.vec(c, "size", 3, _XYZ)
                 if size is None:
                     raise self.fatal("missing-attribute", c, "<box> has no size (expected "
                                      "size=\"x y z\", metres)", "size")
@@ -432,7 +448,7 @@ class _Parser:
             elif tag == "inertia" and inertia is None:
                 terms: list[float] = []
                 for k in _INERTIA_TERMS:
-                    v = self.num(c, k, "an inertia term, kg m^2")
+                    v = self.num(c, k, _INERTIA)
                     if v is None:
                         self.report("incomplete-inertial", c, f"<inertia> has no {k} (expected "
                                     "all of ixx ixy ixz iyy iyz izz; urdfdom rejects the link)", k)
@@ -582,7 +598,7 @@ class _Parser:
                     extras.append(self.raw(c))
             elif tag == "axis" and not axis_seen:
                 axis_seen = True
-                axis = self.vec(c, "xyz", 3, "3 numbers x y z")
+                axis = self.vec(c, "xyz", 3, _AXIS)
                 if axis is None:
                     self.report("axis-missing-xyz", c, "<axis> has no xyz; urdfkit uses the "
                                 "spec default (1, 0, 0), urdfdom uses (0, 0, 0) (expected "
@@ -729,11 +745,11 @@ class _Parser:
             if tag == "type" and legacy_type is None and ttype is None and not len(c) \
                     and not c.attrib:
                 ttype = (c.text or "").strip()
-            elif tag == "joint" and _only_name(c):
+            elif tag == "joint" and _only_name(c.items()):
                 ifaces, ex = self._interfaces(c)
                 joints.append(TransmissionJoint(name=c.get("name") or "", hardware_interfaces=ifaces,
                                                 extras=ex, line=c.sourceline))
-            elif tag in _ACTUATOR_TAGS and _only_name(c):
+            elif tag in _ACTUATORS and _only_name(c.items()):
                 ifaces, ex = self._interfaces(c, reduction=True)
                 red = None
                 rest = []
@@ -956,24 +972,15 @@ _SPHERE_ATTRS = frozenset({"radius"})
 _NAME_ATTRS = frozenset({"name"})
 _NONE: frozenset[str] = frozenset()
 _XYZ_ATTRS = frozenset({"xyz"})
-_INERTIA_TERMS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 _INERTIA_ATTRS = frozenset(_INERTIA_TERMS)
 _LIMIT_ATTRS = frozenset({"lower", "upper", "effort", "velocity", "acceleration",
                           "deceleration", "jerk"})
 _DYN_ATTRS = frozenset({"damping", "friction"})
-_CALIB_ATTRS_T = ("rising", "falling", "reference_position")
 _CALIB_ATTRS = frozenset(_CALIB_ATTRS_T)
 _MIMIC_ATTRS = frozenset({"joint", "multiplier", "offset"})
-_SAFETY_ATTRS_T = ("soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity")
 _SAFETY_ATTRS = frozenset(_SAFETY_ATTRS_T)
 _JOINT_ATTRS = frozenset({"name", "type"})
 _JOINT_CHILDREN = frozenset({"origin", "parent", "child", "axis", "limit", "dynamics",
                              "calibration", "mimic", "safety_controller"})
 _TRANS_ATTRS = frozenset({"name", "type"})
-_ACTUATOR_TAGS = frozenset({"actuator", "leftActuator", "rightActuator"})
 _ROBOT_ATTRS = frozenset({"name", "version"})
-
-
-def _only_name(el: Any) -> bool:
-    n = len(el.attrib)
-    return n == 0 or (n == 1 and el.get("name") is not None)

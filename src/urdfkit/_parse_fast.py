@@ -84,7 +84,7 @@ _FIXED = JointType.FIXED
 _FLOATING = JointType.FLOATING
 _NEEDS_LIMIT = (JointType.REVOLUTE, JointType.PRISMATIC)
 _JOINT_TYPES = {t.value: t for t in JointType}
-# What the general builders say a value should be; a miss is parsed with the same words.
+# What a value should be, in the words of both builders' messages.
 _XYZ = "3 numbers x y z, metres"
 _RPY = "3 numbers roll pitch yaw, radians"
 _AXIS = "3 numbers x y z"
@@ -529,10 +529,10 @@ def joint(p: _Parser, el: Any) -> model.Joint | None:
                   calibration, mimic, safety, extras, (), (), el.sourceline)
 
 
-_CALIBRATION = tuple((k, "a joint position") for k in ("rising", "falling",
-                                                      "reference_position"))
-_SAFETY = tuple((k, "a number") for k in ("soft_lower_limit", "soft_upper_limit",
-                                          "k_position", "k_velocity"))
+_CALIB_ATTRS_T = ("rising", "falling", "reference_position")
+_SAFETY_ATTRS_T = ("soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity")
+_CALIBRATION = tuple((k, "a joint position") for k in _CALIB_ATTRS_T)
+_SAFETY = tuple((k, "a number") for k in _SAFETY_ATTRS_T)
 _MIMIC = (("multiplier", "a multiplier"), ("offset", "an offset, rad or m"))
 
 
