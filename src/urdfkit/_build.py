@@ -580,22 +580,18 @@ class _Parser:
             tag = c.tag
             if tag == "origin" and origin is None:
                 origin = self.origin(c)
-            elif tag == "parent" and parent is None:
-                parent = c.get("link")
-                if not parent:  # absent or empty
-                    self.report("missing-parent", c, f"joint {name!r}: <parent> has no link "
+            elif (tag == "parent" and parent is None) or (tag == "child" and child is None):
+                ref = c.get("link")
+                if not ref:  # absent or empty
+                    self.report(f"missing-{tag}", c, f"joint {name!r}: <{tag}> has no link "
                                 "(expected link=\"...\")", "link")
-                    parent = ""
+                    ref = ""
                 if len(c.attrib) > 1 or len(c):
                     extras.append(self.raw(c))
-            elif tag == "child" and child is None:
-                child = c.get("link")
-                if not child:  # absent or empty
-                    self.report("missing-child", c, f"joint {name!r}: <child> has no link "
-                                "(expected link=\"...\")", "link")
-                    child = ""
-                if len(c.attrib) > 1 or len(c):
-                    extras.append(self.raw(c))
+                if tag == "parent":
+                    parent = ref
+                else:
+                    child = ref
             elif tag == "axis" and not axis_seen:
                 axis_seen = True
                 axis = self.vec(c, "xyz", 3, _AXIS)
