@@ -285,3 +285,24 @@ def test_cli_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str], args: li
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
     assert not out.exists()
+
+
+def test_ragged_faces_reach_matplotlib_padded_with_their_own_corners() -> None:
+    # Cylinder caps have more corners than the side quads; padding them ourselves keeps
+    # matplotlib from padding with uninitialized memory (which it then autoscales on).
+    from urdfkit.plot import _padded
+
+    quad = np.arange(12, dtype=float).reshape(4, 3)
+    tri = np.array([[9.0, 9.0, 9.0], [1.0, 2.0, 3.0], [-1.0, -2.0, -3.0]])
+    out = _padded([quad, tri])
+    assert out.shape == (2, 4, 3)
+    assert np.array_equal(out[0], quad)
+    assert np.array_equal(out[1], np.vstack([tri, tri[-1:]]))
+
+
+def test_cylinder_plot_data_limits_are_the_geometry() -> None:
+    result = plot(load_quiet(EXAMPLES / "myfirst.urdf"), frames=False)
+    cloud = np.vstack([g.vertices for g in result.geometry])
+    lim = result.ax.xy_dataLim
+    assert np.all(np.isfinite(lim.get_points()))
+    assert lim.x0 >= cloud[:, 0].min() - 1e-12 and lim.x1 <= cloud[:, 0].max() + 1e-12

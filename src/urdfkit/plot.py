@@ -286,6 +286,23 @@ def _shade(polys: Sequence[F64], colors: Sequence[RGBA]) -> F64:
     return rgba
 
 
+def _padded(polys: Sequence[F64]) -> F64:
+    """Polygons as one ``(n, k, 3)`` array, each padded to ``k`` corners by repeating its
+    last corner (a zero-length edge draws nothing).
+
+    Given polygons of different sizes (quads and cylinder caps), matplotlib pads them
+    itself with uninitialized memory, and ``add_collection3d`` then reads that memory
+    when it computes the data limits: garbage limits and, now and then, an overflow
+    warning.
+    """
+    k = max(len(p) for p in polys)
+    out = np.empty((len(polys), k, 3))
+    for i, p in enumerate(polys):
+        out[i, :len(p)] = p
+        out[i, len(p):] = p[-1]
+    return out
+
+
 def _transform(T: F64, verts: F64) -> F64:
     out: F64 = verts @ T[:3, :3].T + T[:3, 3]
     return out
@@ -441,7 +458,7 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
         if pending:
             polys = [g.vertices[f] for g, faces in pending for f in faces]
             colors = _shade(polys, [g.color for g, faces in pending for _ in faces])
-            coll = Poly3DCollection(polys, facecolors=colors, edgecolors="none",
+            coll = Poly3DCollection(_padded(polys), facecolors=colors, edgecolors="none",
                                     linewidths=0.0, zorder=1)
             ax.add_collection3d(coll)
             result.artists.append(coll)
