@@ -4,7 +4,10 @@ Times, in one run, the median of repeated loads of the same file by each tool
 and prints each median (ms) with its ratio to a raw ``lxml.etree.parse`` of
 that file (the floor any lxml-based parser pays).  The ``lxml+walk`` column
 parses and then reads every node's tag, attributes and line once: what any
-model builder on lxml's Python API pays before it builds anything.  Files: the largest URDF that
+model builder on lxml's Python API pays before it builds anything.  The
+``lxml+objects`` column also builds urdfkit's model objects for the links,
+joints and materials, checking nothing (``_floor.py``): what the objects cost
+without the checks.  Files: the largest URDF that
 example-robot-data ships (tiago_dual.urdf), panda.urdf, and a generated robot
 of 5,000 links with inertials, visuals, collisions and joint limits.
 
@@ -20,6 +23,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import _common as c
+import _floor
 from lxml import etree
 
 import urdfkit
@@ -93,6 +97,7 @@ def _loaders() -> tuple[dict[str, Loader | str], list[str]]:
         return tree
 
     tools["lxml+walk"] = lxml_walk
+    tools["lxml+objects"] = _floor.build
 
     def load_urdfkit(p: Path) -> object:
         with warnings.catch_warnings():
