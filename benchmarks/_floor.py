@@ -19,23 +19,25 @@ from lxml import etree
 from urdfkit import model
 from urdfkit._parse_fast import positional
 
-_Origin = positional(model.Origin)
-_Box = positional(model.Box)
-_Cylinder = positional(model.Cylinder)
-_Sphere = positional(model.Sphere)
-_Mesh = positional(model.Mesh)
-_Material = positional(model.Material)
-_Inertia = positional(model.Inertia)
-_Inertial = positional(model.Inertial)
-_Visual = positional(model.Visual)
-_Collision = positional(model.Collision)
-_Link = positional(model.Link)
-_Limit = positional(model.Limit)
-_Dynamics = positional(model.Dynamics)
-_Calibration = positional(model.Calibration)
-_Mimic = positional(model.Mimic)
-_Safety = positional(model.SafetyController)
-_Joint = positional(model.Joint)
+_Origin = positional(model.Origin, "xyz", "rpy", "line")
+_Box = positional(model.Box, "size", "line")
+_Cylinder = positional(model.Cylinder, "radius", "length", "line")
+_Sphere = positional(model.Sphere, "radius", "line")
+_Mesh = positional(model.Mesh, "filename", "scale", "line")
+_Material = positional(model.Material, "name", "rgba", "line")
+_Inertia = positional(model.Inertia, "ixx", "ixy", "ixz", "iyy", "iyz", "izz", "line")
+_Inertial = positional(model.Inertial, "origin", "mass", "inertia", "line")
+_Visual = positional(model.Visual, "name", "origin", "geometry", "material", "line")
+_Collision = positional(model.Collision, "name", "origin", "geometry", "line")
+_Link = positional(model.Link, "name", "inertial", "visuals", "collisions", "line")
+_Limit = positional(model.Limit, "lower", "upper", "effort", "velocity", "line")
+_Dynamics = positional(model.Dynamics, "damping", "friction", "line")
+_Calibration = positional(model.Calibration, "rising", "falling", "reference_position", "line")
+_Mimic = positional(model.Mimic, "joint", "multiplier", "offset", "line")
+_Safety = positional(model.SafetyController, "soft_lower_limit", "soft_upper_limit",
+                     "k_position", "k_velocity", "line")
+_Joint = positional(model.Joint, "name", "type", "parent", "child", "origin", "axis", "limit",
+                    "dynamics", "calibration", "mimic", "safety_controller", "line")
 _TYPES = {t.value: t for t in model.JointType}
 _ZERO = (0.0, 0.0, 0.0)
 
@@ -64,27 +66,27 @@ def build(path: Path) -> tuple[list[Any], list[Any], list[Any]]:
 
     def origin(el: Any) -> Any:
         d = dict(el.items())
-        return _Origin(vec(d.get("xyz")), vec(d.get("rpy")), None, (), el.sourceline)
+        return _Origin(vec(d.get("xyz")), vec(d.get("rpy")), el.sourceline)
 
     def material(el: Any) -> Any:
         rgba = None
         for c in el.getchildren():
             if c.tag == "color":
                 rgba = vec(c.get("rgba"))
-        return _Material(el.get("name"), rgba, None, (), (), el.sourceline)
+        return _Material(el.get("name"), rgba, el.sourceline)
 
     def shape(g: Any) -> Any:
         for s in g.getchildren():
             tag, d, line = s.tag, dict(s.items()), s.sourceline
             if tag == "mesh":
                 sc = d.get("scale")
-                return _Mesh(d["filename"], None if sc is None else vec(sc), (), line)
+                return _Mesh(d["filename"], None if sc is None else vec(sc), line)
             if tag == "box":
-                return _Box(vec(d["size"]), (), line)
+                return _Box(vec(d["size"]), line)
             if tag == "cylinder":
-                return _Cylinder(num(d["radius"]), num(d["length"]), (), line)
+                return _Cylinder(num(d["radius"]), num(d["length"]), line)
             if tag == "sphere":
-                return _Sphere(num(d["radius"]), (), line)
+                return _Sphere(num(d["radius"]), line)
         return None
 
     def link(el: Any) -> Any:
@@ -102,11 +104,9 @@ def build(path: Path) -> tuple[list[Any], list[Any], list[Any]]:
                     elif t == "material":
                         mat = material(cc)
                 if tag == "visual":
-                    visuals.append(_Visual(c.get("name"), org, geo, mat, (), (), (), (),
-                                           c.sourceline))
+                    visuals.append(_Visual(c.get("name"), org, geo, mat, c.sourceline))
                 else:
-                    collisions.append(_Collision(c.get("name"), org, geo, (), (), (), (),
-                                                 c.sourceline))
+                    collisions.append(_Collision(c.get("name"), org, geo, c.sourceline))
             elif tag == "inertial":
                 org = mass = inertia = None
                 for cc in c.getchildren():
@@ -118,11 +118,10 @@ def build(path: Path) -> tuple[list[Any], list[Any], list[Any]]:
                     elif t == "inertia":
                         d = dict(cc.items())
                         inertia = _Inertia(num(d["ixx"]), num(d["ixy"]), num(d["ixz"]),
-                                           num(d["iyy"]), num(d["iyz"]), num(d["izz"]), (),
+                                           num(d["iyy"]), num(d["iyz"]), num(d["izz"]),
                                            cc.sourceline)
-                inertial = _Inertial(org, mass, inertia, (), (), c.sourceline)
-        return _Link(el.get("name"), inertial, tuple(visuals), tuple(collisions), (), (),
-                     el.sourceline)
+                inertial = _Inertial(org, mass, inertia, c.sourceline)
+        return _Link(el.get("name"), inertial, tuple(visuals), tuple(collisions), el.sourceline)
 
     def joint(el: Any) -> Any:
         org = parent = child = axis = limit = dyn = cal = mimic = safety = None
@@ -141,21 +140,19 @@ def build(path: Path) -> tuple[list[Any], list[Any], list[Any]]:
                 g = d.get
                 if tag == "limit":
                     limit = _Limit(num(g("lower")), num(g("upper")), num(g("effort")),
-                                   num(g("velocity")), None, None, None, (), c.sourceline)
+                                   num(g("velocity")), c.sourceline)
                 elif tag == "dynamics":
-                    dyn = _Dynamics(num(g("damping")), num(g("friction")), (), c.sourceline)
+                    dyn = _Dynamics(num(g("damping")), num(g("friction")), c.sourceline)
                 elif tag == "calibration":
                     cal = _Calibration(num(g("rising")), num(g("falling")),
-                                       num(g("reference_position")), (), c.sourceline)
+                                       num(g("reference_position")), c.sourceline)
                 elif tag == "mimic":
-                    mimic = _Mimic(d["joint"], num(g("multiplier")), num(g("offset")), (),
-                                   c.sourceline)
+                    mimic = _Mimic(d["joint"], num(g("multiplier")), num(g("offset")), c.sourceline)
                 elif tag == "safety_controller":
                     safety = _Safety(num(g("soft_lower_limit")), num(g("soft_upper_limit")),
-                                     num(g("k_position")), num(g("k_velocity")), (),
-                                     c.sourceline)
+                                     num(g("k_position")), num(g("k_velocity")), c.sourceline)
         return _Joint(el.get("name"), _TYPES[el.get("type")], parent, child, org, axis, limit,
-                      dyn, cal, mimic, safety, (), (), (), el.sourceline)
+                      dyn, cal, mimic, safety, el.sourceline)
 
     links, joints, materials = [], [], []
     for el in root.getchildren():

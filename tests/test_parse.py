@@ -437,12 +437,14 @@ def test_children_of_joint_elements_are_kept(tag: str, attrs: str) -> None:
         doc = doc.replace('<limit effort="1" velocity="1" lower="0" upper="1"/>', "")
     robot = loads_quiet(doc)
     j = robot.joint("j")
-    assert getattr(j, tag if tag != "safety_controller" else "safety_controller") is not None
-    kept = [x.xml for x in j.extras]
-    assert any("urn:v" in x and "<!-- note -->" in x for x in kept), kept
+    element = getattr(j, tag)
+    assert element is not None and not j.extras  # kept in the element, not beside it
+    kept = [x.xml for x in element.extras]
+    assert kept[0] == "<!-- note -->" and "urn:v" in kept[1] and len(kept) == 2, kept
     text = urdfkit.dumps(robot)
     assert "urn:v" in text and "<!-- note -->" in text
-    assert loads_quiet(text) == robot
+    again = loads_quiet(text)
+    assert again == robot and again.diagnostics == ()
 
 
 def test_attributes_of_geometry_are_kept() -> None:

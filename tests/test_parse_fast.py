@@ -266,3 +266,22 @@ def test_positional_constructor_sets_every_field(cls: type) -> None:
 def test_positional_constructor_refuses_robot() -> None:
     with pytest.raises(TypeError, match="needs its __init__"):
         _parse_fast.positional(urdfkit.model.Robot)
+
+
+def test_positional_constructor_of_some_fields_defaults_the_rest() -> None:
+    new = _parse_fast.positional(urdfkit.model.Limit, "effort", "velocity", "line")
+    made = new(3.0, 4.0, 17)
+    assert made == urdfkit.model.Limit(effort=3.0, velocity=4.0)
+    assert (made.line, made.lower, made.extras, made.extra_attrib) == (17, None, (), ())
+
+
+@pytest.mark.parametrize(("names", "message"), [
+    (("nonsense",), "has no field 'nonsense'"),
+    (("name", "name"), "named twice"),
+    (("name",), "Joint.type has no plain default"),
+    (("name", "type"), "Joint.origin has no plain default"),  # a default_factory field
+])
+def test_positional_constructor_refuses_bad_field_lists(names: tuple[str, ...],
+                                                        message: str) -> None:
+    with pytest.raises(TypeError, match=message):
+        _parse_fast.positional(urdfkit.model.Joint, *names)

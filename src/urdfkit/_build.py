@@ -68,7 +68,8 @@ _VERSION_EXACT = re.compile(r"\A(\d+)\.(\d+)\Z")
 _VERSION_LOOSE = re.compile(r"\A\s*(\d+)(?:\.(\d+))?(?:\.\d+)*\s*\Z")
 
 
-_new_link = positional(Link)  # name inertial visuals collisions extras extra_attrib line
+_new_link = positional(Link, "name", "inertial", "visuals", "collisions", "extras",
+                       "extra_attrib", "line")
 
 
 class _Fatal(Exception):
@@ -242,6 +243,11 @@ class _Parser:
     def raw(self, el: Any) -> RawElement:
         return RawElement(element=el)
 
+    def kids(self, el: Any) -> tuple[RawElement, ...]:
+        """The child nodes (comments, vendor tags) of an element the spec gives none,
+        kept whole in its typed object."""
+        return tuple(RawElement(element=c) for c in el.getchildren()) if len(el) else ()
+
     def first_only(self, el: Any, kind: str) -> None:
         self.report("duplicate-element", el, f"a second <{kind}> here; urdfdom and urdfkit use "
                     "the first, this one is kept as an unknown element")
@@ -272,9 +278,10 @@ class _Parser:
         if rs is not None and rpy is None:
             rpy = self.vec_s(rs, el, "rpy", 3, _RPY)
         n_attr = len(el.attrib)
+        kids = self.kids(el)
         if n_attr == (xs is not None) + (rs is not None):  # the common case: xyz and/or rpy
             return Origin(xyz=xyz or _ZERO3, rpy=rpy or _ZERO3,  # type: ignore[arg-type]
-                          line=el.sourceline)
+                          extras=kids, line=el.sourceline)
         quat = el.get("quat_xyzw")
         q4: tuple[float, ...] | None = None
         n = (xyz is not None) + (rpy is not None)
@@ -287,7 +294,7 @@ class _Parser:
                             "rejects this, urdfkit uses quat_xyzw (expected one of them)")
         extra = self.extra_attrib(el, _ORIGIN_ATTRS) if n_attr != n else ()
         return Origin(xyz=xyz or _ZERO3, rpy=rpy or _ZERO3, quat_xyzw=q4,  # type: ignore[arg-type]
-                      extra_attrib=extra, line=el.sourceline)
+                      extras=kids, extra_attrib=extra, line=el.sourceline)
 
     def geometry(self, el: Any, owner: Any) -> tuple[Geometry | None, list[RawElement]]:
         shape: Geometry | None = None
@@ -313,6 +320,7 @@ class _Parser:
                     self.bad_scale(c, scale)
                 k = 1 + (scale is not None)
                 shape = Mesh(filename=filename, scale=scale,  # type: ignore[arg-type]
+                             extras=self.kids(c),
                              extra_attrib=self.extra_attrib(c, _MESH_ATTRS) if n_attr > k else (),
                              line=c.sourceline)
             elif tag == "box":
@@ -324,6 +332,7 @@ class _Parser:
                     self.report("bad-size", c, f"box size {_fmt(size)} is zero or negative "
                                 "(expected positive lengths)", "size")
                 shape = Box(size=size,  # type: ignore[arg-type]
+                            extras=self.kids(c),
                             extra_attrib=self.extra_attrib(c, _BOX_ATTRS) if n_attr > 1 else (),
                             line=c.sourceline)
             elif tag == "cylinder" or tag == "capsule":
@@ -338,10 +347,12 @@ class _Parser:
                                 "negative (expected positive sizes)")
                 extra = self.extra_attrib(c, _CYL_ATTRS) if n_attr > 2 else ()
                 if tag == "cylinder":
-                    shape = Cylinder(radius=r, length=ln, extra_attrib=extra, line=c.sourceline)
+                    shape = Cylinder(radius=r, length=ln, extras=self.kids(c), extra_attrib=extra,
+                                     line=c.sourceline)
                 else:
                     self.needs_version(c, 1, "<capsule>")
-                    shape = Capsule(radius=r, length=ln, extra_attrib=extra, line=c.sourceline)
+                    shape = Capsule(radius=r, length=ln, extras=self.kids(c), extra_attrib=extra,
+                                    line=c.sourceline)
             elif tag == "sphere":
                 r = self.num(c, "radius", "radius, metres")
                 if r is None:
@@ -350,7 +361,7 @@ class _Parser:
                 if r <= 0:
                     self.report("bad-size", c, f"sphere radius {r!r} is zero or negative "
                                 "(expected a positive radius)", "radius")
-                shape = Sphere(radius=r,
+                shape = Sphere(radius=r, extras=self.kids(c),
                                extra_attrib=self.extra_attrib(c, _SPHERE_ATTRS) if n_attr > 1
                                else (), line=c.sourceline)
             else:
@@ -363,7 +374,10 @@ class _Parser:
                         f"{_local(owner.tag)}")
         return shape, extras
 
-    def color_texture(self, el: Any, extras: list[RawElement]) -> tuple[Any, str | None]:
+    def color_texture(self, el: Any, extras: list[RawElement], annex: dict[str, Any]
+                      ) -> tuple[Any, str | None]:
+        """(rgba, texture) of a material; what <color> and <texture> hold besides the rgba
+        or filename goes into ``annex`` (Material's color_* and texture_* fields)."""
         rgba: tuple[float, ...] | None = None
         texture: str | None = None
         for c in el.getchildren():
@@ -394,9 +408,8 @@ class _Parser:
                                 "(expected 4 numbers in [0, 1]; 0..255 colours must be "
                                 "divided by 255)", "rgba")
                 if len(c.attrib) > 1 or len(c):
-                    self.report("duplicate-element", c, "<color> carries more than rgba; "
-                                "kept as an unknown element too")
-                    extras.append(self.raw(c))
+                    annex["color_extra_attrib"] = self.extra_attrib(c, _RGBA_ATTRS)
+                    annex["color_extras"] = self.kids(c)
                 rgba = vals
             elif tag == "texture" and texture is None:
                 fn = c.get("filename")
@@ -406,6 +419,9 @@ class _Parser:
                     extras.append(self.raw(c))
                     continue
                 texture = fn
+                if len(c.attrib) > 1 or len(c):
+                    annex["texture_extra_attrib"] = self.extra_attrib(c, _FILENAME_ATTRS)
+                    annex["texture_extras"] = self.kids(c)
             else:
                 extras.append(self.raw(c))
         return rgba, texture
@@ -413,7 +429,8 @@ class _Parser:
     def material(self, el: Any, top: bool) -> Material:
         name = el.get("name")
         extras: list[RawElement] = []
-        rgba, texture = self.color_texture(el, extras) if len(el) else (None, None)
+        annex: dict[str, Any] = {}
+        rgba, texture = self.color_texture(el, extras, annex) if len(el) else (None, None)
         if name is None and top:  # a visual's unnamed material is validate_robot's to report
             self.report("material-unnamed", el,
                         "<material> has no name (expected name=\"...\"); urdfdom rejects it",
@@ -423,11 +440,13 @@ class _Parser:
                         "<texture> (expected at least one)")
         extra = self.extra_attrib(el, _NAME_ATTRS) if len(el.attrib) > (name is not None) else ()
         return Material(name=name, rgba=rgba, texture=texture,
-                        extras=tuple(extras), extra_attrib=extra, line=el.sourceline)
+                        extras=tuple(extras), extra_attrib=extra, line=el.sourceline, **annex)
 
     def inertial(self, el: Any) -> Inertial:
         origin: Origin | None = None
         mass: float | None = None
+        mass_extras: tuple[RawElement, ...] = ()
+        mass_attrib: Attrib = ()
         inertia: Inertia | None = None
         extras: list[RawElement] = []
         for c in el.getchildren():
@@ -443,8 +462,8 @@ class _Parser:
                 elif mass < 0:
                     self.report("bad-mass", c, f"mass {mass!r} is negative (expected >= 0 kg)",
                                 "value")
-                if len(c.attrib) > 1:
-                    extras.append(self.raw(c))
+                mass_attrib = self.extra_attrib(c, _VALUE_ATTRS)
+                mass_extras = self.kids(c)
             elif tag == "inertia" and inertia is None:
                 terms: list[float] = []
                 for k in _INERTIA_TERMS:
@@ -455,7 +474,7 @@ class _Parser:
                         v = 0.0
                     terms.append(v)
                 inertia = Inertia(ixx=terms[0], ixy=terms[1], ixz=terms[2], iyy=terms[3],
-                                  iyz=terms[4], izz=terms[5],
+                                  iyz=terms[4], izz=terms[5], extras=self.kids(c),
                                   extra_attrib=self.extra_attrib(c, _INERTIA_ATTRS)
                                   if len(c.attrib) > 6 else (), line=c.sourceline)
                 _check_inertia(self, c, terms)
@@ -470,7 +489,8 @@ class _Parser:
                         "urdfdom rejects it and drops the link's visuals and collisions)")
         return Inertial(origin=origin or Origin(), mass=mass or 0.0, inertia=inertia or Inertia(),
                         extras=tuple(extras), extra_attrib=self.extra_attrib(el, _NONE)
-                        if len(el.attrib) else (), line=el.sourceline)
+                        if len(el.attrib) else (), mass_extras=mass_extras,
+                        mass_extra_attrib=mass_attrib, line=el.sourceline)
 
     def visual(self, el: Any, collision: bool) -> Visual | Collision:
         origin: Origin | None = None
@@ -574,6 +594,7 @@ class _Parser:
         axis: tuple[float, ...] | None = None
         axis_seen = False
         axis_extra: Attrib = ()
+        annex: dict[str, Any] = {}  # what <parent>, <child>, <axis> hold besides their value
         limit = dynamics = calibration = mimic = safety = None
         extras: list[RawElement] = []
         for c in el.getchildren():
@@ -586,8 +607,9 @@ class _Parser:
                     self.report(f"missing-{tag}", c, f"joint {name!r}: <{tag}> has no link "
                                 "(expected link=\"...\")", "link")
                     ref = ""
-                if len(c.attrib) > 1 or len(c):
-                    extras.append(self.raw(c))
+                if len(c.attrib) > (ref != "") or len(c):
+                    annex[f"{tag}_extra_attrib"] = self.extra_attrib(c, _LINK_ATTRS)
+                    annex[f"{tag}_extras"] = self.kids(c)
                 if tag == "parent":
                     parent = ref
                 else:
@@ -610,32 +632,25 @@ class _Parser:
                                     "normalizes it)", "xyz")
                 if len(c.attrib) > (axis is not None):
                     axis_extra = self.extra_attrib(c, _XYZ_ATTRS)
-                if len(c):
-                    extras.append(self.raw(c))
+                annex["axis_extras"] = self.kids(c)
             elif tag == "limit" and limit is None:
                 limit = self.limit(c, name)
-                if len(c):  # children (comments, vendor tags): kept whole, as for <axis>
-                    extras.append(self.raw(c))
             elif tag == "dynamics" and dynamics is None:
                 d = self.num(c, "damping", "damping")
                 f = self.num(c, "friction", "friction")
                 if d is None and f is None:
                     self.report("empty-dynamics", c, "<dynamics> gives neither damping nor "
                                 "friction; both default to 0 (urdfdom rejects this)")
-                dynamics = Dynamics(damping=d, friction=f,
+                dynamics = Dynamics(damping=d, friction=f, extras=self.kids(c),
                                     extra_attrib=self.extra_attrib(c, _DYN_ATTRS)
                                     if len(c.attrib) > (d is not None) + (f is not None) else (),
                                     line=c.sourceline)
-                if len(c):
-                    extras.append(self.raw(c))
             elif tag == "calibration" and calibration is None:
                 vals = [self.num(c, k, "a joint position") for k in _CALIB_ATTRS_T]
                 calibration = Calibration(rising=vals[0], falling=vals[1],
-                                          reference_position=vals[2],
+                                          reference_position=vals[2], extras=self.kids(c),
                                           extra_attrib=self.extra_attrib(c, _CALIB_ATTRS),
                                           line=c.sourceline)
-                if len(c):
-                    extras.append(self.raw(c))
             elif tag == "mimic" and mimic is None:
                 target = c.get("joint")
                 if target is None:
@@ -643,12 +658,10 @@ class _Parser:
                                      "joint (expected joint=\"name\")", "joint")
                 mult = self.num(c, "multiplier", "a multiplier")
                 off = self.num(c, "offset", "an offset, rad or m")
-                mimic = Mimic(joint=target, multiplier=mult, offset=off,
+                mimic = Mimic(joint=target, multiplier=mult, offset=off, extras=self.kids(c),
                               extra_attrib=self.extra_attrib(c, _MIMIC_ATTRS)
                               if len(c.attrib) > 1 + (mult is not None) + (off is not None)
                               else (), line=c.sourceline)
-                if len(c):
-                    extras.append(self.raw(c))
             elif tag == "safety_controller" and safety is None:
                 vals = [self.num(c, k, "a number") for k in _SAFETY_ATTRS_T]
                 if vals[3] is None:
@@ -658,11 +671,10 @@ class _Parser:
                 known = 4 - vals.count(None)
                 safety = SafetyController(soft_lower_limit=vals[0], soft_upper_limit=vals[1],
                                           k_position=vals[2], k_velocity=vals[3],
+                                          extras=self.kids(c),
                                           extra_attrib=self.extra_attrib(c, _SAFETY_ATTRS)
                                           if len(c.attrib) > known else (),
                                           line=c.sourceline)
-                if len(c):
-                    extras.append(self.raw(c))
             else:
                 if isinstance(tag, str) and tag in _JOINT_CHILDREN:
                     self.first_only(c, tag)
@@ -681,7 +693,7 @@ class _Parser:
                      limit=limit, dynamics=dynamics, calibration=calibration, mimic=mimic,
                      safety_controller=safety, extras=tuple(extras),
                      extra_attrib=self.extra_attrib(el, _JOINT_ATTRS) if len(el.attrib) > 2
-                     else (), axis_extra_attrib=axis_extra, line=el.sourceline)
+                     else (), axis_extra_attrib=axis_extra, line=el.sourceline, **annex)
 
     def limit(self, c: Any, jname: str) -> Limit:
         get = c.get
@@ -722,8 +734,8 @@ class _Parser:
                     self.report("bad-limit", c, f"joint {jname!r}: {k} {v!r} is negative "
                                 "(expected >= 0)", k)
         return Limit(lower=lower, upper=upper, effort=effort, velocity=velocity,
-                     acceleration=acc, deceleration=dec, jerk=jerk, extra_attrib=extra,
-                     line=c.sourceline)
+                     acceleration=acc, deceleration=dec, jerk=jerk, extras=self.kids(c),
+                     extra_attrib=extra, line=c.sourceline)
 
     def transmission(self, el: Any) -> Transmission:
         name = el.get("name")
@@ -966,6 +978,10 @@ _BOX_ATTRS = frozenset({"size"})
 _CYL_ATTRS = frozenset({"radius", "length"})
 _SPHERE_ATTRS = frozenset({"radius"})
 _NAME_ATTRS = frozenset({"name"})
+_VALUE_ATTRS = frozenset({"value"})
+_LINK_ATTRS = frozenset({"link"})
+_RGBA_ATTRS = frozenset({"rgba"})
+_FILENAME_ATTRS = frozenset({"filename"})
 _NONE: frozenset[str] = frozenset()
 _XYZ_ATTRS = frozenset({"xyz"})
 _INERTIA_ATTRS = frozenset(_INERTIA_TERMS)

@@ -34,48 +34,61 @@ __all__ = ["inertial", "joint", "origin", "positional", "transmission", "visual"
 _T = TypeVar("_T")
 
 
-def positional(cls: type[_T]) -> Callable[..., _T]:
-    """A constructor of the model dataclass ``cls`` taking every field positionally.
+def positional(cls: type[_T], *names: str) -> Callable[..., _T]:
+    """A constructor of the model dataclass ``cls`` taking the fields ``names`` (all of
+    them, in declaration order, when none are named) positionally.
 
-    The fields come in declaration order, with no defaults.  A keyword call of a class
-    costs about twice as much (CPython packs the keywords into a dict first), and a
-    parse builds one object per element.
+    A field left out gets its default, which must be a plain value (not a factory).  A
+    keyword call of a class costs about twice as much (CPython packs the keywords into a
+    dict first), and a parse builds one object per element.
     """
     fields = dataclasses.fields(cls)  # type: ignore[arg-type]
     if any(not f.init for f in fields) or hasattr(cls, "__post_init__"):
         raise TypeError(f"{cls.__name__} needs its __init__")
-    names = [f.name for f in fields]
-    body = "".join(f"    o.{n} = {n}\n" for n in names)
-    src = f"def new_{cls.__name__}({', '.join(names)}):\n    o = new(cls)\n{body}    return o\n"
+    known = {f.name: f for f in fields}
+    args = list(names) or list(known)
+    unknown = [n for n in args if n not in known]
+    if unknown or len(set(args)) != len(args):
+        raise TypeError(f"{cls.__name__} has no field {unknown[0]!r}" if unknown
+                        else f"a field of {cls.__name__} is named twice")
     scope: dict[str, Any] = {"new": object.__new__, "cls": cls}
+    body = []
+    for f in fields:
+        if f.name in args:
+            body.append(f"    o.{f.name} = {f.name}\n")
+            continue
+        if f.default is dataclasses.MISSING:
+            raise TypeError(f"{cls.__name__}.{f.name} has no plain default; pass it")
+        scope[f"default_{f.name}"] = f.default
+        body.append(f"    o.{f.name} = default_{f.name}\n")
+    src = (f"def new_{cls.__name__}({', '.join(args)}):\n    o = new(cls)\n"
+           f"{''.join(body)}    return o\n")
     exec(src, scope)  # the source is built from the dataclass's own field names
     made: Callable[..., _T] = scope[f"new_{cls.__name__}"]
     return made
 
 
-# (field order: see each class in model.py; the calls below name the fields in comments)
-_Origin = positional(model.Origin)  # xyz rpy quat_xyzw extra_attrib line
-_Box = positional(model.Box)  # size extra_attrib line
-_Cylinder = positional(model.Cylinder)  # radius length extra_attrib line
-_Sphere = positional(model.Sphere)  # radius extra_attrib line
-_Mesh = positional(model.Mesh)  # filename scale extra_attrib line
-_Material = positional(model.Material)  # name rgba texture extras extra_attrib line
-_Inertia = positional(model.Inertia)  # ixx ixy ixz iyy iyz izz extra_attrib line
-_Inertial = positional(model.Inertial)  # origin mass inertia extras extra_attrib line
-# name origin geometry material geometry_extras geometry_attrib extras extra_attrib line
-_Visual = positional(model.Visual)
-# name origin geometry geometry_extras geometry_attrib extras extra_attrib line
-_Collision = positional(model.Collision)
-# lower upper effort velocity acceleration deceleration jerk extra_attrib line
-_Limit = positional(model.Limit)
-_Dynamics = positional(model.Dynamics)  # damping friction extra_attrib line
-_Calibration = positional(model.Calibration)  # rising falling reference_position extra line
-_Mimic = positional(model.Mimic)  # joint multiplier offset extra_attrib line
-# soft_lower_limit soft_upper_limit k_position k_velocity extra_attrib line
-_SafetyController = positional(model.SafetyController)
-# name type parent child origin axis limit dynamics calibration mimic safety_controller
-# extras extra_attrib axis_extra_attrib line
-_Joint = positional(model.Joint)
+_Origin = positional(model.Origin, "xyz", "rpy", "line")
+_Box = positional(model.Box, "size", "line")
+_Cylinder = positional(model.Cylinder, "radius", "length", "line")
+_Sphere = positional(model.Sphere, "radius", "line")
+_Mesh = positional(model.Mesh, "filename", "scale", "line")
+_Material = positional(model.Material, "name", "rgba", "line")
+_Inertia = positional(model.Inertia, "ixx", "ixy", "ixz", "iyy", "iyz", "izz", "line")
+_Inertial = positional(model.Inertial, "origin", "mass", "inertia", "extras", "line")
+_Visual = positional(model.Visual, "name", "origin", "geometry", "material", "geometry_extras",
+                     "extras", "line")
+_Collision = positional(model.Collision, "name", "origin", "geometry", "geometry_extras",
+                        "extras", "line")
+_Limit = positional(model.Limit, "lower", "upper", "effort", "velocity", "line")
+_Dynamics = positional(model.Dynamics, "damping", "friction", "extra_attrib", "line")
+_Calibration = positional(model.Calibration, "rising", "falling", "reference_position",
+                          "extra_attrib", "line")
+_Mimic = positional(model.Mimic, "joint", "multiplier", "offset", "extra_attrib", "line")
+_SafetyController = positional(model.SafetyController, "soft_lower_limit", "soft_upper_limit",
+                               "k_position", "k_velocity", "extra_attrib", "line")
+_Joint = positional(model.Joint, "name", "type", "parent", "child", "origin", "axis", "limit",
+                    "dynamics", "calibration", "mimic", "safety_controller", "extras", "line")
 
 _ZERO3 = (0.0, 0.0, 0.0)
 _COMMENT = etree.Comment  # the .tag of a comment node
@@ -92,7 +105,9 @@ _INERTIA = "an inertia term, kg m^2"
 
 
 def origin(p: _Parser, el: Any) -> model.Origin | None:
-    """``<origin/>`` with xyz and/or rpy only."""
+    """``<origin/>`` with xyz and/or rpy only, and no children."""
+    if len(el):
+        return None
     it = el.items()
     n = len(it)
     v3 = p.v3cache
@@ -108,20 +123,20 @@ def origin(p: _Parser, el: Any) -> model.Origin | None:
         rpy = v3.get(rs) or p.vec3_miss(rs, el, "rpy", _RPY)
         if xyz is None or rpy is None:
             return None
-        return _Origin(xyz, rpy, None, (), el.sourceline)
+        return _Origin(xyz, rpy, el.sourceline)
     if n == 1:
         k0, s0 = it[0]
         v = v3.get(s0)
         if k0 == "xyz":
             v = v or p.vec3_miss(s0, el, "xyz", _XYZ)
-            return None if v is None else _Origin(v, _ZERO3, None, (), el.sourceline)
+            return None if v is None else _Origin(v, _ZERO3, el.sourceline)
         if k0 == "rpy":
             v = v or p.vec3_miss(s0, el, "rpy", _RPY)
-            return None if v is None else _Origin(_ZERO3, v, None, (), el.sourceline)
+            return None if v is None else _Origin(_ZERO3, v, el.sourceline)
         return None
     if n:
         return None
-    return _Origin(_ZERO3, _ZERO3, None, (), el.sourceline)
+    return _Origin(_ZERO3, _ZERO3, el.sourceline)
 
 
 def _geometry(p: _Parser, el: Any) -> tuple[Any, tuple[model.RawElement, ...]] | None:
@@ -145,7 +160,10 @@ def _geometry(p: _Parser, el: Any) -> tuple[Any, tuple[model.RawElement, ...]] |
 
 
 def _shape(p: _Parser, c: Any) -> Any:
-    """A box, cylinder, sphere or mesh with its usual attributes, clean and positive."""
+    """A box, cylinder, sphere or mesh with its usual attributes, clean and positive, and
+    no children."""
+    if len(c):
+        return None
     tag = c.tag
     it = c.items()
     n = len(it)
@@ -157,13 +175,13 @@ def _shape(p: _Parser, c: Any) -> Any:
         size = p.v3cache.get(s) or p.vec3_miss(s, c, "size", _XYZ)
         if size is None or min(size) <= 0:
             return None
-        return _Box(size, (), c.sourceline)
+        return _Box(size, c.sourceline)
     if tag == "mesh":
         if n == 1:
             k0, filename = it[0]
             if k0 != "filename" or not filename:
                 return None
-            return _Mesh(filename, None, (), c.sourceline)
+            return _Mesh(filename, None, c.sourceline)
         if n != 2:
             return None
         (k0, s0), (k1, s1) = it
@@ -180,7 +198,7 @@ def _shape(p: _Parser, c: Any) -> Any:
             return None
         if 0.0 in scale:  # reported here, as in general
             p.bad_scale(c, scale)
-        return _Mesh(filename, scale, (), c.sourceline)
+        return _Mesh(filename, scale, c.sourceline)
     if tag == "cylinder":
         if n != 2:
             return None
@@ -199,7 +217,7 @@ def _shape(p: _Parser, c: Any) -> Any:
             ln = p.float_miss(ls, c, "length", "length, metres")
         if r is None or ln is None or r <= 0 or ln <= 0:
             return None
-        return _Cylinder(r, ln, (), c.sourceline)
+        return _Cylinder(r, ln, c.sourceline)
     if tag == "sphere":
         if n != 1 or it[0][0] != "radius":
             return None
@@ -209,7 +227,7 @@ def _shape(p: _Parser, c: Any) -> Any:
             r = p.float_miss(s, c, "radius", "radius, metres")
         if r is None or r <= 0:
             return None
-        return _Sphere(r, (), c.sourceline)
+        return _Sphere(r, c.sourceline)
     return None
 
 
@@ -237,7 +255,7 @@ def _material(p: _Parser, el: Any) -> model.Material | None:
         return None
     kids = el.getchildren()
     if not kids:
-        return _Material(it[0][1], None, None, (), (), el.sourceline)
+        return _Material(it[0][1], None, el.sourceline)
     if len(kids) != 1:
         return None
     c = kids[0]
@@ -247,7 +265,7 @@ def _material(p: _Parser, el: Any) -> model.Material | None:
     rgba = _rgba(p, ci[0][1])
     if rgba is None:
         return None
-    return _Material(it[0][1], rgba, None, (), (), el.sourceline)
+    return _Material(it[0][1], rgba, el.sourceline)
 
 
 def visual(p: _Parser, el: Any, collision: bool) -> model.Visual | model.Collision | None:
@@ -282,10 +300,10 @@ def visual(p: _Parser, el: Any, collision: bool) -> model.Visual | model.Collisi
     if geometry is None:
         return None
     if collision:
-        return _Collision(name, org or model.Origin(), geometry[0], geometry[1], (), extras,
-                          (), el.sourceline)
-    return _Visual(name, org or model.Origin(), geometry[0], material, geometry[1], (), extras,
-                   (), el.sourceline)
+        return _Collision(name, org or model.Origin(), geometry[0], geometry[1], extras,
+                          el.sourceline)
+    return _Visual(name, org or model.Origin(), geometry[0], material, geometry[1], extras,
+                   el.sourceline)
 
 
 def inertial(p: _Parser, el: Any) -> model.Inertial | None:
@@ -305,7 +323,7 @@ def inertial(p: _Parser, el: Any) -> model.Inertial | None:
                 return None
         elif tag == "mass" and mass is None:
             it = c.items()
-            if len(it) != 1 or it[0][0] != "value":
+            if len(it) != 1 or it[0][0] != "value" or len(c):
                 return None
             s = it[0][1]
             mass = fc.get(s)
@@ -315,7 +333,7 @@ def inertial(p: _Parser, el: Any) -> model.Inertial | None:
                 return None
         elif tag == "inertia" and inertia is None:
             it = c.items()
-            if len(it) != 6:
+            if len(it) != 6 or len(c):
                 return None
             (k0, s0), (k1, s1), (k2, s2), (k3, s3), (k4, s4), (k5, s5) = it
             if k0 == "ixx" and k1 == "ixy" and k2 == "ixz" and k3 == "iyy" and k4 == "iyz" \
@@ -334,7 +352,7 @@ def inertial(p: _Parser, el: Any) -> model.Inertial | None:
                     return None
                 t = got
             ixx, ixy, ixz, iyy, iyz, izz = t
-            inertia = _Inertia(ixx, ixy, ixz, iyy, iyz, izz, (), c.sourceline)
+            inertia = _Inertia(ixx, ixy, ixz, iyy, iyz, izz, c.sourceline)
             if not (ixy == 0.0 and ixz == 0.0 and iyz == 0.0 and ixx >= 0.0 and iyy >= 0.0
                     and izz >= 0.0 and ixx + iyy >= izz and ixx + izz >= iyy
                     and iyy + izz >= ixx):
@@ -343,7 +361,7 @@ def inertial(p: _Parser, el: Any) -> model.Inertial | None:
             return None
     if mass is None or inertia is None:
         return None
-    return _Inertial(org or model.Origin(), mass or 0.0, inertia, extras, (), el.sourceline)
+    return _Inertial(org or model.Origin(), mass or 0.0, inertia, extras, el.sourceline)
 
 
 _INERTIA_TERMS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
@@ -407,7 +425,7 @@ def _limit(p: _Parser, el: Any) -> model.Limit | None:
     if effort < 0 or velocity < 0 or (lower is not None and upper is not None
                                       and lower > upper):
         return None
-    return _Limit(lower, upper, effort, velocity, None, None, None, (), el.sourceline)
+    return _Limit(lower, upper, effort, velocity, el.sourceline)
 
 
 def _extra(d: dict[str, str]) -> tuple[tuple[str, str], ...] | None:
@@ -526,7 +544,7 @@ def joint(p: _Parser, el: Any) -> model.Joint | None:
     if parent is None or child is None or (limit is None and jtype in _NEEDS_LIMIT):
         return None
     return _Joint(name, jtype, parent, child, org or model.Origin(), axis, limit, dynamics,
-                  calibration, mimic, safety, extras, (), (), el.sourceline)
+                  calibration, mimic, safety, extras, el.sourceline)
 
 
 _CALIB_ATTRS_T = ("rising", "falling", "reference_position")

@@ -157,6 +157,7 @@ class Origin:
     xyz: Vec3 = (0.0, 0.0, 0.0)
     rpy: Vec3 = (0.0, 0.0, 0.0)
     quat_xyzw: Vec4 | None = None
+    extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
 
@@ -180,6 +181,7 @@ class Box:
     """A box centred on its origin; ``size`` is the full extent along x, y, z (m)."""
 
     size: Vec3
+    extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
 
@@ -190,6 +192,7 @@ class Cylinder:
 
     radius: float
     length: float
+    extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
 
@@ -199,6 +202,7 @@ class Sphere:
     """A sphere centred on its origin (m)."""
 
     radius: float
+    extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
 
@@ -209,6 +213,7 @@ class Capsule:
 
     radius: float
     length: float
+    extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
 
@@ -222,6 +227,7 @@ class Mesh:
 
     filename: str
     scale: Vec3 | None = None
+    extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
 
@@ -234,6 +240,8 @@ class Material:
     """A material: a top-level definition, or a visual's reference/inline definition.
 
     ``rgba`` components are in [0, 1]; ``texture`` is a filename.  Either may be None.
+    ``color_*`` and ``texture_*`` keep what ``<color>`` and ``<texture>`` hold besides
+    the rgba or filename (vendor attributes, comments, vendor tags).
     """
 
     name: str | None = None
@@ -241,6 +249,10 @@ class Material:
     texture: str | None = None
     extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
+    color_extras: tuple[RawElement, ...] = ()
+    color_extra_attrib: Attrib = ()
+    texture_extras: tuple[RawElement, ...] = ()
+    texture_extra_attrib: Attrib = ()
     line: int | None = _LINE
 
 
@@ -254,6 +266,7 @@ class Inertia:
     iyy: float = 0.0
     iyz: float = 0.0
     izz: float = 0.0
+    extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
 
@@ -268,13 +281,18 @@ class Inertia:
 
 @dataclass(slots=True, kw_only=True)
 class Inertial:
-    """Mass properties of a link: centre-of-mass frame ``origin``, ``mass`` (kg), ``inertia``."""
+    """Mass properties of a link: centre-of-mass frame ``origin``, ``mass`` (kg), ``inertia``.
+
+    ``mass_extras`` and ``mass_extra_attrib`` keep what ``<mass>`` holds besides its value.
+    """
 
     origin: Origin = field(default_factory=Origin)
     mass: float = 0.0
     inertia: Inertia = field(default_factory=Inertia)
     extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
+    mass_extras: tuple[RawElement, ...] = ()
+    mass_extra_attrib: Attrib = ()
     line: int | None = _LINE
 
 
@@ -366,6 +384,7 @@ class Limit:
     acceleration: float | None = None
     deceleration: float | None = None
     jerk: float | None = None
+    extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
 
@@ -376,6 +395,7 @@ class Dynamics:
 
     damping: float | None = None
     friction: float | None = None
+    extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
 
@@ -387,6 +407,7 @@ class Calibration:
     rising: float | None = None
     falling: float | None = None
     reference_position: float | None = None
+    extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
 
@@ -402,6 +423,7 @@ class Mimic:
     joint: str
     multiplier: float | None = None
     offset: float | None = None
+    extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
 
@@ -424,6 +446,7 @@ class SafetyController:
     soft_upper_limit: float | None = None
     k_position: float | None = None
     k_velocity: float | None = None
+    extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
 
@@ -434,6 +457,8 @@ class Joint:
 
     ``axis`` is None when the file has no ``<axis>`` (the spec default is (1, 0, 0));
     it is expressed in the joint frame and, for planar joints, is the plane normal.
+    ``axis_*``, ``parent_*`` and ``child_*`` keep what ``<axis>``, ``<parent>`` and
+    ``<child>`` hold besides the xyz or link name (vendor attributes, comments, tags).
     """
 
     name: str
@@ -449,7 +474,12 @@ class Joint:
     safety_controller: SafetyController | None = None
     extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
+    axis_extras: tuple[RawElement, ...] = ()
     axis_extra_attrib: Attrib = ()
+    parent_extras: tuple[RawElement, ...] = ()
+    parent_extra_attrib: Attrib = ()
+    child_extras: tuple[RawElement, ...] = ()
+    child_extra_attrib: Attrib = ()
     line: int | None = _LINE
 
     @property

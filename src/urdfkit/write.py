@@ -86,16 +86,26 @@ class _Writer:
         for x in xs:
             self.raw(depth, x)
 
+    def leaf(self, depth: int, tag: str, attrs: str, kids: tuple[RawElement, ...]) -> None:
+        """``<tag attrs/>``, or with the child nodes the model kept for it."""
+        if not kids:
+            self.line(depth, f"<{tag}{attrs}/>")
+            return
+        self.line(depth, f"<{tag}{attrs}>")
+        self.raws(depth + 1, kids)
+        self.line(depth, f"</{tag}>")
+
     def origin(self, depth: int, o: Origin, tag: str = "origin") -> None:
         # An identity origin the file did not write (no line) is the default: omit it.
-        if o.line is None and not o.extra_attrib and o.quat_xyzw is None \
+        if o.line is None and not o.extra_attrib and o.quat_xyzw is None and not o.extras \
                 and all(v == 0.0 and math.copysign(1.0, v) > 0 for v in (*o.xyz, *o.rpy)):
             return
         nonzero = any(v != 0.0 or math.copysign(1.0, v) < 0 for v in o.rpy)  # -0.0 counts
         rot = _attr("rpy", _nums(o.rpy)) if nonzero else ""
         if o.quat_xyzw is not None:  # both when the file gave both (rpy-and-quat)
             rot += _attr("quat_xyzw", _nums(o.quat_xyzw))
-        self.line(depth, f"<{tag}{_attr('xyz', _nums(o.xyz))}{rot}{_extra(o.extra_attrib)}/>")
+        self.leaf(depth, tag, f"{_attr('xyz', _nums(o.xyz))}{rot}{_extra(o.extra_attrib)}",
+                  o.extras)
 
     def geometry(self, depth: int, g: Geometry | None, extras: tuple[RawElement, ...],
                  attrib: Attrib = ()) -> None:
@@ -104,17 +114,20 @@ class _Writer:
         self.line(depth, f"<geometry{_extra(attrib)}>")
         d = depth + 1
         if isinstance(g, Box):
-            self.line(d, f"<box{_attr('size', _nums(g.size))}{_extra(g.extra_attrib)}/>")
+            self.leaf(d, "box", f"{_attr('size', _nums(g.size))}{_extra(g.extra_attrib)}",
+                      g.extras)
         elif isinstance(g, Cylinder | Capsule):
             tag = "cylinder" if isinstance(g, Cylinder) else "capsule"
-            self.line(d, f"<{tag}{_attr('radius', format_float(g.radius))}"
-                         f"{_attr('length', format_float(g.length))}{_extra(g.extra_attrib)}/>")
+            self.leaf(d, tag, f"{_attr('radius', format_float(g.radius))}"
+                              f"{_attr('length', format_float(g.length))}"
+                              f"{_extra(g.extra_attrib)}", g.extras)
         elif isinstance(g, Sphere):
-            self.line(d, f"<sphere{_attr('radius', format_float(g.radius))}"
-                         f"{_extra(g.extra_attrib)}/>")
+            self.leaf(d, "sphere", f"{_attr('radius', format_float(g.radius))}"
+                                   f"{_extra(g.extra_attrib)}", g.extras)
         elif isinstance(g, Mesh):
             scale = _attr("scale", _nums(g.scale)) if g.scale is not None else ""
-            self.line(d, f"<mesh{_attr('filename', g.filename)}{scale}{_extra(g.extra_attrib)}/>")
+            self.leaf(d, "mesh", f"{_attr('filename', g.filename)}{scale}"
+                                 f"{_extra(g.extra_attrib)}", g.extras)
         self.raws(d, extras)
         self.line(depth, "</geometry>")
 
@@ -126,9 +139,11 @@ class _Writer:
             return
         self.line(depth, head + ">")
         if m.rgba is not None:
-            self.line(depth + 1, f"<color{_attr('rgba', _nums(m.rgba))}/>")
+            self.leaf(depth + 1, "color", f"{_attr('rgba', _nums(m.rgba))}"
+                                          f"{_extra(m.color_extra_attrib)}", m.color_extras)
         if m.texture is not None:
-            self.line(depth + 1, f"<texture{_attr('filename', m.texture)}/>")
+            self.leaf(depth + 1, "texture", f"{_attr('filename', m.texture)}"
+                                            f"{_extra(m.texture_extra_attrib)}", m.texture_extras)
         self.raws(depth + 1, m.extras)
         self.line(depth, "</material>")
 
@@ -136,11 +151,12 @@ class _Writer:
         self.line(depth, f"<inertial{_extra(i.extra_attrib)}>")
         d = depth + 1
         self.origin(d, i.origin)
-        self.line(d, f"<mass{_attr('value', format_float(i.mass))}/>")
+        self.leaf(d, "mass", f"{_attr('value', format_float(i.mass))}"
+                             f"{_extra(i.mass_extra_attrib)}", i.mass_extras)
         n = i.inertia
         terms = "".join(_attr(k, format_float(getattr(n, k)))
                         for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"))
-        self.line(d, f"<inertia{terms}{_extra(n.extra_attrib)}/>")
+        self.leaf(d, "inertia", f"{terms}{_extra(n.extra_attrib)}", n.extras)
         self.raws(d, i.extras)
         self.line(depth, "</inertial>")
 
@@ -182,28 +198,30 @@ class _Writer:
                          f"{_extra(j.extra_attrib)}>")
         d = depth + 1
         self.origin(d, j.origin)
-        for role, link in (("parent", j.parent), ("child", j.child)):
-            if link:
-                self.line(d, f"<{role}{_attr('link', link)}/>")
+        for role, link, attrib, kids in (
+                ("parent", j.parent, j.parent_extra_attrib, j.parent_extras),
+                ("child", j.child, j.child_extra_attrib, j.child_extras)):
+            if link or attrib or kids:
+                ref = _attr("link", link) if link else ""
+                self.leaf(d, role, f"{ref}{_extra(attrib)}", kids)
             elif any(x.tag == role for x in j.extras):  # keep the unusable first one first
                 self.line(d, f"<{role}/>")
-        if j.axis is not None or j.axis_extra_attrib or any(x.tag == "axis" for x in j.extras):
+        if j.axis is not None or j.axis_extra_attrib or j.axis_extras \
+                or any(x.tag == "axis" for x in j.extras):
             xyz = _attr("xyz", _nums(j.axis)) if j.axis is not None else ""
-            self.line(d, f"<axis{xyz}{_extra(j.axis_extra_attrib)}/>")
-        if j.calibration is not None:
-            self.line(d, f"<calibration{_opt(j.calibration, _CALIB)}"
-                         f"{_extra(j.calibration.extra_attrib)}/>")
-        if j.dynamics is not None:
-            self.line(d, f"<dynamics{_opt(j.dynamics, _DYN)}{_extra(j.dynamics.extra_attrib)}/>")
-        if j.limit is not None:
-            self.line(d, f"<limit{_opt(j.limit, _LIMIT)}{_extra(j.limit.extra_attrib)}/>")
-        if j.mimic is not None:
-            m = j.mimic
-            self.line(d, f"<mimic{_attr('joint', m.joint)}{_opt(m, _MIMIC)}"
-                         f"{_extra(m.extra_attrib)}/>")
-        if j.safety_controller is not None:
-            s = j.safety_controller
-            self.line(d, f"<safety_controller{_opt(s, _SAFETY)}{_extra(s.extra_attrib)}/>")
+            self.leaf(d, "axis", f"{xyz}{_extra(j.axis_extra_attrib)}", j.axis_extras)
+        if (c := j.calibration) is not None:
+            self.leaf(d, "calibration", f"{_opt(c, _CALIB)}{_extra(c.extra_attrib)}", c.extras)
+        if (y := j.dynamics) is not None:
+            self.leaf(d, "dynamics", f"{_opt(y, _DYN)}{_extra(y.extra_attrib)}", y.extras)
+        if (lim := j.limit) is not None:
+            self.leaf(d, "limit", f"{_opt(lim, _LIMIT)}{_extra(lim.extra_attrib)}", lim.extras)
+        if (m := j.mimic) is not None:
+            self.leaf(d, "mimic", f"{_attr('joint', m.joint)}{_opt(m, _MIMIC)}"
+                                  f"{_extra(m.extra_attrib)}", m.extras)
+        if (s := j.safety_controller) is not None:
+            self.leaf(d, "safety_controller", f"{_opt(s, _SAFETY)}{_extra(s.extra_attrib)}",
+                      s.extras)
         self.raws(d, j.extras)
         self.line(depth, "</joint>")
 

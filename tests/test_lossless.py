@@ -1,0 +1,139 @@
+"""Whatever an element holds beyond what the spec types is written back where it was.
+
+Every element of a document that uses every typed URDF element gets, in turn, a
+vendor attribute, a comment, or a namespaced vendor child.  The document must load
+with no new diagnostic, and writing it must put the addition back inside the same
+element (found by the same path in the written file), once: no second copy of the
+element, and a re-read that reports nothing new and gives the same model.  Both
+parser paths (fast and general) must agree on each document.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import pytest
+from lxml import etree
+
+import urdfkit
+from test_parse_fast import assert_same
+
+BASE = """<robot name="r" version="1.2">
+  <material name="m"><color rgba="1 0 0 1"/><texture filename="t.png"/></material>
+  <link name="a">
+    <inertial>
+      <origin xyz="0 0 1" rpy="0 0 0"/><mass value="1"/>
+      <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
+    </inertial>
+    <visual name="v">
+      <origin xyz="0 0 1"/>
+      <geometry><mesh filename="a.stl" scale="1 1 1"/></geometry>
+      <material name="m"/>
+    </visual>
+    <visual>
+      <origin xyz="0 0 1" quat_xyzw="0 0 0 1"/>
+      <geometry><box size="1 1 1"/></geometry>
+      <material name="q"><color rgba="0 1 0 1"/></material>
+    </visual>
+    <collision><geometry><cylinder radius="1" length="2"/></geometry></collision>
+    <collision><geometry><sphere radius="1"/></geometry></collision>
+    <collision><geometry><capsule radius="1" length="2"/></geometry></collision>
+  </link>
+  <link name="b"/>
+  <link name="c"/>
+  <joint name="j" type="revolute">
+    <origin xyz="0 0 1"/><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <calibration rising="0.1"/><dynamics damping="0.1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1" acceleration="2"/>
+    <safety_controller k_velocity="1"/>
+  </joint>
+  <joint name="k" type="revolute">
+    <parent link="b"/><child link="c"/><limit effort="1" velocity="1"/>
+    <mimic joint="j" multiplier="2"/>
+  </joint>
+  <transmission name="t">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="j"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="m1"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+</robot>
+"""
+
+_ROOT = etree.fromstring(BASE)
+PATHS = [_ROOT.getroottree().getpath(e) for e in _ROOT.iter()
+         if isinstance(e.tag, str) and e is not _ROOT]
+# Elements whose text is their value (a child would end it), so only attributes.
+_TEXT_VALUED = {"type", "hardwareInterface", "mechanicalReduction"}
+CASES = [(p, kind) for p in PATHS for kind in ("attribute", "comment", "vendor child")
+         if kind == "attribute" or p.rsplit("/", 1)[-1].split("[")[0] not in _TEXT_VALUED]
+
+
+def _load(text: str | bytes) -> urdfkit.Robot:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", urdfkit.URDFWarning)
+        return urdfkit.loads(text)
+
+
+def _codes(robot: urdfkit.Robot) -> list[str]:
+    return [d.code for d in robot.diagnostics]
+
+
+def _enriched(path: str, kind: str) -> str:
+    root = etree.fromstring(BASE)
+    el = root.getroottree().xpath(path)[0]
+    if kind == "attribute":
+        el.set("{urn:vendor}note", "kept")
+    elif kind == "comment":
+        el.append(etree.Comment(" kept "))
+    else:
+        etree.SubElement(el, "{urn:vendor}note", {"v": "kept"})
+    return etree.tostring(root, encoding="unicode")
+
+
+def _addition(el: etree._Element, kind: str) -> int:
+    """How many copies of the addition ``el`` itself holds."""
+    if kind == "attribute":
+        return sum(1 for k, v in el.attrib.items() if k == "{urn:vendor}note" and v == "kept")
+    if kind == "comment":
+        return sum(1 for c in el if isinstance(c, etree._Comment) and c.text == " kept ")
+    return sum(1 for c in el if c.tag == "{urn:vendor}note" and c.get("v") == "kept")
+
+
+def test_base_loads_cleanly() -> None:
+    assert _codes(_load(BASE)) == []
+    assert len(CASES) > 100
+
+
+@pytest.mark.parametrize(("path", "kind"), CASES, ids=[f"{p}:{k}" for p, k in CASES])
+def test_addition_is_kept_in_place(path: str, kind: str) -> None:
+    text = _enriched(path, kind)
+    robot = _load(text)
+    assert _codes(robot) == [], path
+    out = urdfkit.dumps(robot)
+    written = etree.fromstring(out.encode())
+    # Same path, same element: the writer keeps the order of same-named siblings.
+    (el,) = written.getroottree().xpath(path, namespaces={"v": "urn:vendor"})
+    assert _addition(el, kind) == 1, out
+    everywhere = sum(_addition(e, kind) for e in written.iter() if isinstance(e.tag, str))
+    assert everywhere == 1, out
+    again = _load(out)
+    assert again == robot
+    assert _codes(again) == []
+    assert urdfkit.dumps(again) == out
+    assert_same(text.encode())
+
+
+def test_edited_value_is_written_with_the_kept_children() -> None:
+    """The typed value stays the one source of truth: an edit is written, and the
+    comment inside the edited element stays with it."""
+    import dataclasses
+
+    robot = _load(_enriched("/robot/joint[1]/limit", "comment"))
+    j = robot.joint("j")
+    assert j.limit is not None and len(j.limit.extras) == 1
+    edited = dataclasses.replace(j, limit=dataclasses.replace(j.limit, upper=0.5))
+    robot2 = dataclasses.replace(robot, joints=(edited, *robot.joints[1:]))
+    out = urdfkit.dumps(robot2)
+    (lim,) = etree.fromstring(out.encode()).xpath("/robot/joint[1]/limit")
+    assert lim.get("upper") == "0.5"
+    assert _addition(lim, "comment") == 1
