@@ -16,29 +16,43 @@ unit = st.floats(min_value=0.0, max_value=1.0)
 vec3 = st.tuples(finite, finite, finite)
 name_chars = st.characters(blacklist_categories=("Cs", "Cc"), blacklist_characters='\x00')
 names = st.text(name_chars, min_size=1, max_size=12)
+# What a typed element may hold besides its values: comments and vendor tags, kept in it.
+kept = st.lists(st.sampled_from([urdfkit.RawElement("<!-- note -->"),
+                                 urdfkit.RawElement('<v:x xmlns:v="urn:v" k="1"/>')]),
+                max_size=2).map(tuple)
 
 
 @st.composite
 def origins(draw: st.DrawFn) -> urdfkit.Origin:
     if draw(st.booleans()):
         q = draw(st.tuples(finite, finite, finite, finite))
-        return urdfkit.Origin(xyz=draw(vec3), quat_xyzw=q)
-    return urdfkit.Origin(xyz=draw(vec3), rpy=draw(vec3))
+        return urdfkit.Origin(xyz=draw(vec3), quat_xyzw=q, extras=draw(kept))
+    return urdfkit.Origin(xyz=draw(vec3), rpy=draw(vec3), extras=draw(kept))
 
 
 @st.composite
 def geometries(draw: st.DrawFn) -> urdfkit.Box | urdfkit.Cylinder | urdfkit.Sphere | urdfkit.Mesh:
     kind = draw(st.sampled_from(["box", "cylinder", "sphere", "mesh", "capsule"]))
+    extras = draw(kept)
     if kind == "box":
-        return urdfkit.Box(size=draw(st.tuples(positive, positive, positive)))
+        return urdfkit.Box(size=draw(st.tuples(positive, positive, positive)), extras=extras)
     if kind == "cylinder":
-        return urdfkit.Cylinder(radius=draw(positive), length=draw(positive))
+        return urdfkit.Cylinder(radius=draw(positive), length=draw(positive), extras=extras)
     if kind == "capsule":
-        return urdfkit.Capsule(radius=draw(positive), length=draw(positive))  # type: ignore[return-value]
+        return urdfkit.Capsule(radius=draw(positive), length=draw(positive),  # type: ignore[return-value]
+                               extras=extras)
     if kind == "sphere":
-        return urdfkit.Sphere(radius=draw(positive))
+        return urdfkit.Sphere(radius=draw(positive), extras=extras)
     scale = draw(st.none() | st.tuples(positive, positive, positive))
-    return urdfkit.Mesh(filename="package://pkg/" + draw(names), scale=scale)
+    return urdfkit.Mesh(filename="package://pkg/" + draw(names), scale=scale, extras=extras)
+
+
+@st.composite
+def materials(draw: st.DrawFn) -> urdfkit.Material:
+    rgba = draw(st.none() | st.tuples(unit, unit, unit, unit))
+    # A <color> only exists with its rgba, so only then can it keep anything.
+    color_extras = draw(kept) if rgba is not None else ()
+    return urdfkit.Material(name=draw(names), rgba=rgba, color_extras=color_extras)
 
 
 @st.composite
@@ -46,9 +60,7 @@ def links(draw: st.DrawFn, name: str) -> urdfkit.Link:
     visuals = tuple(
         urdfkit.Visual(name=draw(st.none() | names), origin=draw(origins()),
                        geometry=draw(geometries()),
-                       material=draw(st.none() | st.builds(
-                           urdfkit.Material, name=names,
-                           rgba=st.none() | st.tuples(unit, unit, unit, unit))))
+                       material=draw(st.none() | materials()))
         for _ in range(draw(st.integers(0, 2))))
     collisions = tuple(
         urdfkit.Collision(name=draw(st.none() | names), origin=draw(origins()),
@@ -58,7 +70,8 @@ def links(draw: st.DrawFn, name: str) -> urdfkit.Link:
     if draw(st.booleans()):
         inertial = urdfkit.Inertial(origin=draw(origins()), mass=draw(positive),
                                     inertia=urdfkit.Inertia(ixx=1.0, iyy=2.0, izz=2.5,
-                                                            ixy=draw(finite)))
+                                                            ixy=draw(finite), extras=draw(kept)),
+                                    mass_extras=draw(kept))
     return urdfkit.Link(name=name, inertial=inertial, visuals=visuals, collisions=collisions)
 
 
@@ -77,16 +90,18 @@ def robots(draw: st.DrawFn) -> urdfkit.Robot:
         limit = None
         if jtype in (JointType.REVOLUTE, JointType.PRISMATIC) or draw(st.booleans()):
             limit = urdfkit.Limit(lower=draw(opt), upper=draw(opt), effort=draw(finite),
-                                  velocity=draw(finite), jerk=draw(opt))
+                                  velocity=draw(finite), jerk=draw(opt), extras=draw(kept))
         mimic = None
         if i > 1 and draw(st.booleans()):
-            mimic = urdfkit.Mimic(joint=joint_names[0], multiplier=draw(opt), offset=draw(opt))
+            mimic = urdfkit.Mimic(joint=joint_names[0], multiplier=draw(opt), offset=draw(opt),
+                                  extras=draw(kept))
         joints.append(urdfkit.Joint(
             name=joint_names[i - 1], type=jtype,
             parent=link_names[draw(st.integers(0, i - 1))], child=link_names[i],
             origin=draw(origins()), axis=draw(st.none() | vec3), limit=limit, mimic=mimic,
             dynamics=draw(st.none() | st.builds(urdfkit.Dynamics, damping=finite,
-                                                friction=opt))))
+                                                friction=opt, extras=kept)),
+            axis_extras=draw(kept), parent_extras=draw(kept), child_extras=draw(kept)))
     return urdfkit.Robot(name=draw(names), version="1.2", links=lks, joints=joints)
 
 
