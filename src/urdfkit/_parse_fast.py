@@ -27,7 +27,7 @@ from . import model
 from .model import JointType
 
 if TYPE_CHECKING:
-    from ._build import _Parser
+    from ._reader import _Reader
 
 __all__ = ["inertial", "joint", "origin", "positional", "transmission", "visual"]
 
@@ -104,7 +104,7 @@ _AXIS = "3 numbers x y z"
 _INERTIA = "an inertia term, kg m^2"
 
 
-def origin(p: _Parser, el: Any) -> model.Origin | None:
+def origin(p: _Reader, el: Any) -> model.Origin | None:
     """``<origin/>`` with xyz and/or rpy only, and no children."""
     if len(el):
         return None
@@ -139,7 +139,7 @@ def origin(p: _Parser, el: Any) -> model.Origin | None:
     return _Origin(_ZERO3, _ZERO3, el.sourceline)
 
 
-def _geometry(p: _Parser, el: Any) -> tuple[Any, tuple[model.RawElement, ...]] | None:
+def _geometry(p: _Reader, el: Any) -> tuple[Any, tuple[model.RawElement, ...]] | None:
     """``<geometry>`` holding one box, cylinder, sphere or mesh, and maybe comments:
     (shape, comments)."""
     if el.items():
@@ -159,7 +159,7 @@ def _geometry(p: _Parser, el: Any) -> tuple[Any, tuple[model.RawElement, ...]] |
     return None if shape is None else (shape, extras)
 
 
-def _shape(p: _Parser, c: Any) -> Any:
+def _shape(p: _Reader, c: Any) -> Any:
     """A box, cylinder, sphere or mesh with its usual attributes, clean and positive, and
     no children."""
     if len(c):
@@ -231,7 +231,7 @@ def _shape(p: _Parser, c: Any) -> Any:
     return None
 
 
-def _rgba(p: _Parser, s: str) -> tuple[float, ...] | None:
+def _rgba(p: _Reader, s: str) -> tuple[float, ...] | None:
     """Four numbers in [0, 1], else None (the general builder reports)."""
     cache = p.rgba_cache
     v = cache.get(s)
@@ -248,7 +248,7 @@ def _rgba(p: _Parser, s: str) -> tuple[float, ...] | None:
     return v
 
 
-def _material(p: _Parser, el: Any) -> model.Material | None:
+def _material(p: _Reader, el: Any) -> model.Material | None:
     """A visual's ``<material name>``, empty or with one ``<color rgba>`` in range."""
     it = el.items()
     if len(it) != 1 or it[0][0] != "name":
@@ -268,7 +268,7 @@ def _material(p: _Parser, el: Any) -> model.Material | None:
     return _Material(it[0][1], rgba, el.sourceline)
 
 
-def visual(p: _Parser, el: Any, collision: bool) -> model.Visual | model.Collision | None:
+def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collision | None:
     """A ``<visual>``/``<collision>`` with an optional name, origin and material."""
     it = el.items()
     if not it:
@@ -306,7 +306,7 @@ def visual(p: _Parser, el: Any, collision: bool) -> model.Visual | model.Collisi
                    el.sourceline)
 
 
-def inertial(p: _Parser, el: Any) -> model.Inertial | None:
+def inertial(p: _Reader, el: Any) -> model.Inertial | None:
     """``<inertial>`` with an optional origin, a mass and a physical inertia."""
     if el.items():
         return None
@@ -367,7 +367,7 @@ def inertial(p: _Parser, el: Any) -> model.Inertial | None:
 _INERTIA_TERMS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 
 
-def _inertia_terms(p: _Parser, c: Any, d: dict[str, str]) -> list[float] | None:
+def _inertia_terms(p: _Reader, c: Any, d: dict[str, str]) -> list[float] | None:
     """The six terms in the general builder's order, or None if one is absent or not clean."""
     fc = p.fcache
     t: list[float] = []
@@ -386,7 +386,7 @@ _LIMIT_ORDER = (("lower", "a position"), ("upper", "a position"), ("effort", "an
                 ("velocity", "a velocity"))
 
 
-def _limit(p: _Parser, el: Any) -> model.Limit | None:
+def _limit(p: _Reader, el: Any) -> model.Limit | None:
     """``<limit>`` with effort, velocity and optional lower/upper, all clean."""
     ls = us = es = vs = None
     for k, s in el.items():
@@ -437,7 +437,7 @@ def _extra(d: dict[str, str]) -> tuple[tuple[str, str], ...] | None:
     return tuple(d.items())
 
 
-def _dynamics(p: _Parser, el: Any) -> model.Dynamics | None:
+def _dynamics(p: _Reader, el: Any) -> model.Dynamics | None:
     """``<dynamics>`` with damping and/or friction, clean."""
     if len(el):
         return None
@@ -466,7 +466,7 @@ def _dynamics(p: _Parser, el: Any) -> model.Dynamics | None:
     return _Dynamics(damping, friction, extra, el.sourceline)
 
 
-def joint(p: _Parser, el: Any) -> model.Joint | None:
+def joint(p: _Reader, el: Any) -> model.Joint | None:
     """A joint with name and type, and parent, child, origin, axis, limit, dynamics."""
     it = el.items()
     if len(it) != 2:
@@ -554,7 +554,7 @@ _SAFETY = tuple((k, "a number") for k in _SAFETY_ATTRS_T)
 _MIMIC = (("multiplier", "a multiplier"), ("offset", "an offset, rad or m"))
 
 
-def _floats(p: _Parser, el: Any, d: dict[str, str], names: tuple[tuple[str, str], ...]
+def _floats(p: _Reader, el: Any, d: dict[str, str], names: tuple[tuple[str, str], ...]
             ) -> list[float | None] | None:
     """Take the optional numbers ``names`` ((name, what) pairs) out of ``el``'s attributes
     ``d``, in that order, None where absent; None when a value is not clean."""
@@ -574,7 +574,7 @@ def _floats(p: _Parser, el: Any, d: dict[str, str], names: tuple[tuple[str, str]
     return out
 
 
-def _mimic(p: _Parser, el: Any) -> model.Mimic | None:
+def _mimic(p: _Reader, el: Any) -> model.Mimic | None:
     """``<mimic joint multiplier offset/>``, clean."""
     if len(el):
         return None
@@ -602,7 +602,7 @@ def _text_only(c: Any) -> bool:
     return not len(c) and not c.items()
 
 
-def transmission(p: _Parser, el: Any) -> model.Transmission | None:
+def transmission(p: _Reader, el: Any) -> model.Transmission | None:
     """A ROS-style transmission: ``<type>``, joints and actuators with hardware
     interfaces and mechanical reductions, and comments."""
     it = el.items()
@@ -653,7 +653,7 @@ def _only_name(items: list[tuple[str, str]]) -> bool:
     return not items or (len(items) == 1 and items[0][0] == "name")
 
 
-def _text_float(p: _Parser, c: Any) -> float | None:
+def _text_float(p: _Reader, c: Any) -> float | None:
     s = (c.text or "").strip()
     v = p.fcache.get(s)
     return p.float_miss(s, c, None, "a mechanical reduction") if v is None else v

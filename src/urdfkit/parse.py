@@ -8,7 +8,8 @@ joint type, duplicate link or joint names, an unsupported version) raises
 
 The pipeline: :mod:`urdfkit._xml` (hardened lxml) turns the bytes into an element
 tree, :mod:`urdfkit._build` and :mod:`urdfkit._parse_fast` turn its elements into
-model objects, :mod:`urdfkit.validate` checks the whole document, and this module
+model objects, reading every value through :mod:`urdfkit._reader` (which reports
+where each problem is), :mod:`urdfkit.validate` checks the whole document, and this module
 applies the policy (warn, or raise).
 """
 
@@ -23,7 +24,8 @@ from typing import IO, Any
 from lxml import etree
 
 from . import _xml
-from ._build import SUPPORTED_VERSIONS, _Fatal, _Parser
+from ._build import SUPPORTED_VERSIONS, _Parser
+from ._reader import _Fatal
 from .errors import Diagnostic, Severity, URDFError, URDFWarning
 from .model import Robot
 from .validate import validate_robot

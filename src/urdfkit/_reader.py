@@ -1,0 +1,298 @@
+"""Typed readers for one document's elements: values in, located diagnostics out.
+
+:class:`_Reader` parses attribute text into numbers and vectors (caching clean text
+per document), collects unknown attributes and child nodes, and reports every
+problem with the file, the line and the element path
+(``/robot/joint[@name='q2']/origin/@xyz``).  The element builders in
+:mod:`urdfkit._parse_fast` and :mod:`urdfkit._build` read through it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from typing import Any
+
+from .errors import CODES, Diagnostic
+from .model import Attrib, RawElement
+
+__all__ = ["element_path"]
+
+_XML_NS = "http://www.w3.org/XML/1998/namespace"
+
+
+class _Fatal(Exception):
+    """Internal: a value that cannot be represented; already reported."""
+
+
+class _Reader:
+    """Reads the values of one document's elements, reporting each problem where it is.
+
+    The element builders (:class:`urdfkit._build._Parser` and the fast ones in
+    :mod:`urdfkit._parse_fast`) read every number, vector and unknown attribute
+    through it; it keeps the diagnostics, in order and without repeats, and the
+    per-document caches of number text.
+    """
+
+    __slots__ = ("diags", "fcache", "namespaces", "rgba_cache", "seen", "source", "v3cache",
+                 "vcache", "version")
+
+    def __init__(self, source: str) -> None:
+        self.source = source
+        self.diags: list[Diagnostic] = []
+        self.seen: set[tuple[str, int | None, str]] = set()
+        self.version = (1, 0)
+        self.namespaces: dict[str, str] = {}
+        # Attribute text -> parsed value, for text that parsed cleanly.  Real files repeat
+        # "0 0 0" and "1" thousands of times; a dict hit is ten times cheaper than a parse.
+        self.fcache: dict[str, float] = {}
+        self.v3cache: dict[str, tuple[float, ...]] = {}  # 3-vectors
+        self.vcache: dict[str, tuple[float, ...]] = {}  # other lengths
+        self.rgba_cache: dict[str, tuple[float, ...]] = {}  # in-range colours
+
+    # -- reporting -------------------------------------------------------------
+    def report(self, code: str, el: Any, message: str, attr: str | None = None) -> None:
+        line = el.sourceline if el is not None else None
+        path = element_path(el, attr) if el is not None else ""
+        key = (code, line, path + message)
+        if key in self.seen:
+            return
+        self.seen.add(key)
+        self.diags.append(Diagnostic(code, CODES[code].severity, message, self.source, line, path))
+
+    def fatal(self, code: str, el: Any, message: str, attr: str | None = None) -> _Fatal:
+        self.report(code, el, message, attr)
+        return _Fatal()
+
+    # -- attribute readers -----------------------------------------------------
+    def req(self, el: Any, attr: str, what: str) -> str:
+        v: str | None = el.get(attr)
+        if v is None:
+            raise self.fatal("missing-attribute", el, f"missing required attribute '{attr}' "
+                             f"(expected {what})", attr)
+        return v
+
+    def num(self, el: Any, attr: str, what: str = "a number") -> float | None:
+        s: str | None = el.get(attr)
+        if s is None:
+            return None
+        v = self.fcache.get(s)
+        if v is not None:
+            return v
+        return self._parse_float(s, el, attr, what)
+
+    def to_float(self, s: str, el: Any, attr: str | None, what: str) -> float:
+        cached = self.fcache.get(s)
+        if cached is not None:
+            return cached
+        return self._parse_float(s, el, attr, what)
+
+    def _parse_float(self, s: str, el: Any, attr: str | None, what: str) -> float:
+        """Parse text that missed the cache; cache it when it is clean."""
+        # Clean text (ASCII, no control characters such as tabs, no '_', finite) is parsed
+        # and cached here; the rest goes on below, which says what is wrong with it.
+        if s.isascii() and s.isprintable() and "_" not in s:
+            try:
+                v = float(s)
+            except ValueError:
+                pass
+            else:
+                if v - v == 0.0:  # finite: inf - inf and nan - nan are nan
+                    self.fcache[s] = v
+                    return v
+        try:
+            if not s.isascii() or "_" in s:
+                raise ValueError
+            v = float(s)
+        except ValueError:
+            raise self.fatal("bad-number", el, f"{s!r} is not a number (expected {what})",
+                             attr) from None
+        if "\t" in s or "\n" in s or "\r" in s:
+            self.report("tab-separator", el, f"{s!r} contains a tab or newline; urdfdom "
+                        "reads numbers separated by spaces only", attr)
+        if not math.isfinite(v):
+            self.report("non-finite", el, f"{s!r} is not finite (expected {what})", attr)
+        elif "\t" not in s and "\n" not in s and "\r" not in s:
+            self.fcache[s] = v  # only clean values: a cached hit reports nothing
+        return v
+
+    def vec(self, el: Any, attr: str, n: int, what: str) -> tuple[float, ...] | None:
+        s: str | None = el.get(attr)
+        if s is None:
+            return None
+        return self.vec_s(s, el, attr, n, what)
+
+    def float_miss(self, s: str, el: Any, attr: str | None, what: str) -> float | None:
+        """The value of number text that missed the cache, or None when it is not clean
+        (then it has been reported, as :meth:`num` would)."""
+        self._parse_float(s, el, attr, what)
+        return self.fcache.get(s)
+
+    def vec3_miss(self, s: str, el: Any, attr: str, what: str) -> tuple[float, ...] | None:
+        """Like :meth:`float_miss`, for three numbers."""
+        self.vec_s(s, el, attr, 3, what)
+        return self.v3cache.get(s)
+
+    def vec_s(self, s: str, el: Any, attr: str, n: int, what: str) -> tuple[float, ...]:
+        """Parse the text ``s`` of attribute ``attr`` as ``n`` numbers."""
+        cache = self.v3cache if n == 3 else self.vcache
+        cached = cache.get(s)
+        if cached is not None and len(cached) == n:
+            return cached
+        # Clean text is parsed and cached here, as in _parse_float; the rest goes on below.
+        vals: tuple[float, ...]
+        if s.isascii() and s.isprintable() and "_" not in s:
+            try:
+                if n == 3:  # the usual case, unpacked: faster than map()
+                    x, y, z = s.split()
+                    vals = (float(x), float(y), float(z))
+                else:
+                    vals = tuple(map(float, s.split()))
+            except ValueError:
+                pass
+            else:
+                t = sum(vals)
+                if len(vals) == n and t - t == 0.0:  # all finite (a sum that overflows
+                    cache[s] = vals  # goes the long way)
+                    return vals
+        try:
+            if not s.isascii() or "_" in s:
+                raise ValueError
+            vals = tuple(map(float, s.split()))
+        except ValueError:
+            bad = next((t for t in s.split() if not _is_float(t)), s)
+            raise self.fatal("bad-number", el, f"{bad!r} in {s!r} is not a number (expected "
+                             f"{what})", attr) from None
+        if len(vals) != n:
+            raise self.fatal("bad-count", el, f"{s!r} holds {len(vals)} value"
+                             f"{'' if len(vals) == 1 else 's'} (expected {what})", attr)
+        if "\t" in s or "\n" in s or "\r" in s:
+            self.report("tab-separator", el, f"{s!r} is separated by tabs or newlines; "
+                        "urdfdom splits on spaces only and rejects it", attr)
+            return vals
+        if ("n" in s or "N" in s or "e" in s or "E" in s) and not all(map(math.isfinite, vals)):
+            self.report("non-finite", el, f"{s!r} holds a value that is not finite (expected "
+                        f"{what})", attr)
+            return vals
+        cache[s] = vals  # only clean values: a cached hit reports nothing
+        return vals
+
+    def extra_attrib(self, el: Any, known: frozenset[str]) -> Attrib:
+        return tuple((self.qname(el, k), v) for k, v in el.attrib.items() if k not in known)
+
+    def qname(self, el: Any, key: str) -> str:
+        """``{uri}local`` -> ``prefix:local``, using the element's namespace map."""
+        if not key.startswith("{"):
+            return key
+        uri, local = key[1:].split("}", 1)
+        if uri == _XML_NS:
+            return f"xml:{local}"
+        for prefix, u in el.nsmap.items():
+            if u == uri and prefix is not None:
+                self.namespaces.setdefault(prefix, uri)
+                return f"{prefix}:{local}"
+        prefix = f"ns{len(self.namespaces)}"
+        self.namespaces.setdefault(prefix, uri)
+        return f"{prefix}:{local}"
+
+    def raw(self, el: Any) -> RawElement:
+        return RawElement(element=el)
+
+    def kids(self, el: Any) -> tuple[RawElement, ...]:
+        """The child nodes (comments, vendor tags) of an element the spec gives none,
+        kept whole in its typed object."""
+        return tuple(RawElement(element=c) for c in el.getchildren()) if len(el) else ()
+
+    def first_only(self, el: Any, kind: str) -> None:
+        self.report("duplicate-element", el, f"a second <{kind}> here; urdfdom and urdfkit use "
+                    "the first, this one is kept as an unknown element")
+
+    def needs_version(self, el: Any, minor: int, feature: str, attr: str | None = None) -> None:
+        if self.version < (1, minor):
+            self.report("version-feature", el, f"{feature} is URDF 1.{minor}, but the file "
+                        f"declares version {self.version[0]}.{self.version[1]}; urdfdom ignores "
+                        f"it, urdfkit keeps it (declare version=\"1.{minor}\")", attr)
+
+    def bad_scale(self, el: Any, scale: tuple[float, ...]) -> None:
+        self.report("bad-scale", el, f"scale {_fmt(scale)} has a zero factor, which flattens "
+                    "the mesh (expected non-zero factors; a negative one mirrors the mesh)",
+                    "scale")
+
+    def check_inertia(self, el: Any, t: list[float]) -> None:
+        """Report inertia terms ``t`` (ixx ixy ixz iyy iyz izz) that are not physical."""
+        what = _inertia_problem(t)
+        if what is not None:
+            self.report("bad-inertia", el, f"inertia (ixx ixy ixz iyy iyz izz) = {_fmt(t)} "
+                        f"{what} (expected a physical inertia matrix)")
+
+
+def _bad() -> tuple[float, ...]:
+    raise ValueError
+
+
+def _is_float(t: str) -> bool:
+    try:
+        float(t)
+    except ValueError:
+        return False
+    return t.isascii() and "_" not in t
+
+
+def _fmt(v: Iterable[float]) -> str:
+    return "(" + ", ".join(repr(x) for x in v) + ")"
+
+
+def _local(tag: str) -> str:
+    return tag.rsplit("}", 1)[-1] if tag.startswith("{") else tag
+
+
+def _inertia_problem(t: list[float]) -> str | None:
+    """What is unphysical about the inertia terms ``t`` (ixx ixy ixz iyy iyz izz), or None."""
+    ixx, ixy, ixz, iyy, iyz, izz = t
+    if ixy == 0.0 and ixz == 0.0 and iyz == 0.0 and ixx >= 0.0 and iyy >= 0.0 and izz >= 0.0 \
+            and ixx + iyy >= izz and ixx + izz >= iyy and iyy + izz >= ixx:
+        return None  # diagonal and physical: the common case
+    if ixx >= 0.0 and iyy >= 0.0 and izz >= 0.0 and ixx * iyy >= ixy * ixy \
+            and ixx * izz >= ixz * ixz and iyy * izz >= iyz * iyz \
+            and ixx * (iyy * izz - iyz * iyz) - ixy * (ixy * izz - iyz * ixz) \
+            + ixz * (ixy * iyz - iyy * ixz) >= 0.0 \
+            and ixx + iyy >= izz and ixx + izz >= iyy and iyy + izz >= ixx:
+        return None  # physical with no tolerance needed (NaN fails these and goes on)
+    scale = max(abs(ixx), abs(ixy), abs(ixz), abs(iyy), abs(iyz), abs(izz))
+    if scale < 1e-15 or not math.isfinite(scale):
+        return None  # all terms are zero (or round-off noise): nothing physical to check
+    # Work on the matrix scaled to unit size, with a tolerance for values written to
+    # about six significant digits.
+    k = 1.0 / scale
+    ixx *= k
+    ixy *= k
+    ixz *= k
+    iyy *= k
+    iyz *= k
+    izz *= k
+    eps = 1e-6
+    bad = (ixx < -eps or iyy < -eps or izz < -eps or ixx * iyy - ixy * ixy < -eps
+           or ixx * izz - ixz * ixz < -eps or iyy * izz - iyz * iyz < -eps
+           or ixx * (iyy * izz - iyz * iyz) - ixy * (ixy * izz - iyz * ixz)
+           + ixz * (ixy * iyz - iyy * ixz) < -eps)
+    tri = (ixx + iyy < izz - eps) or (ixx + izz < iyy - eps) or (iyy + izz < ixx - eps)
+    if bad:
+        return "is not positive semi-definite"
+    return "breaks the triangle inequality" if tri else None
+
+
+def element_path(el: Any, attr: str | None = None) -> str:
+    """The element path of an lxml element, e.g. ``/robot/joint[@name='q2']/origin/@xyz``."""
+    parts: list[str] = []
+    cur = el
+    while cur is not None:
+        tag = cur.tag
+        if isinstance(tag, str):
+            t = _local(tag)
+            name = cur.get("name")
+            parts.append(f"{t}[@name={name!r}]" if name is not None and t != "robot" else t)
+        else:
+            parts.append("comment()")
+        cur = cur.getparent()
+    path = "/" + "/".join(reversed(parts))
+    return f"{path}/@{attr}" if attr else path
