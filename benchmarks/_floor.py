@@ -2,7 +2,7 @@
 
 :func:`build` parses a file and builds the same model objects ``urdfkit.load`` builds
 for links, joints and top-level materials (origins, shapes, inertias, limits, ...),
-with the positional constructors urdfkit uses, but checks nothing: no diagnostics,
+with the constructors urdfkit's parser uses, but checks nothing: no diagnostics,
 no unknown content kept, no fallback for unusual shapes, no whole-document checks,
 numbers parsed with ``float`` through a per-document cache.  It is not a parser (bad
 input gives wrong objects or a KeyError); it measures what the objects alone cost,
@@ -17,27 +17,26 @@ from typing import Any
 from lxml import etree
 
 from urdfkit import model
-from urdfkit._parse_fast import positional
+from urdfkit._build import _new_link
+from urdfkit._parse_fast import (  # the constructors urdfkit's parser uses
+    _Box,
+    _Calibration,
+    _Collision,
+    _Cylinder,
+    _Dynamics,
+    _Inertia,
+    _Inertial,
+    _Joint,
+    _Limit,
+    _Material,
+    _Mesh,
+    _Mimic,
+    _Origin,
+    _SafetyController,
+    _Sphere,
+    _Visual,
+)
 
-_Origin = positional(model.Origin, "xyz", "rpy", "line")
-_Box = positional(model.Box, "size", "line")
-_Cylinder = positional(model.Cylinder, "radius", "length", "line")
-_Sphere = positional(model.Sphere, "radius", "line")
-_Mesh = positional(model.Mesh, "filename", "scale", "line")
-_Material = positional(model.Material, "name", "rgba", "line")
-_Inertia = positional(model.Inertia, "ixx", "ixy", "ixz", "iyy", "iyz", "izz", "line")
-_Inertial = positional(model.Inertial, "origin", "mass", "inertia", "line")
-_Visual = positional(model.Visual, "name", "origin", "geometry", "material", "line")
-_Collision = positional(model.Collision, "name", "origin", "geometry", "line")
-_Link = positional(model.Link, "name", "inertial", "visuals", "collisions", "line")
-_Limit = positional(model.Limit, "lower", "upper", "effort", "velocity", "line")
-_Dynamics = positional(model.Dynamics, "damping", "friction", "line")
-_Calibration = positional(model.Calibration, "rising", "falling", "reference_position", "line")
-_Mimic = positional(model.Mimic, "joint", "multiplier", "offset", "line")
-_Safety = positional(model.SafetyController, "soft_lower_limit", "soft_upper_limit",
-                     "k_position", "k_velocity", "line")
-_Joint = positional(model.Joint, "name", "type", "parent", "child", "origin", "axis", "limit",
-                    "dynamics", "calibration", "mimic", "safety_controller", "line")
 _TYPES = {t.value: t for t in model.JointType}
 _ZERO = (0.0, 0.0, 0.0)
 
@@ -104,9 +103,9 @@ def build(path: Path) -> tuple[list[Any], list[Any], list[Any]]:
                     elif t == "material":
                         mat = material(cc)
                 if tag == "visual":
-                    visuals.append(_Visual(c.get("name"), org, geo, mat, c.sourceline))
+                    visuals.append(_Visual(c.get("name"), org, geo, mat, (), (), c.sourceline))
                 else:
-                    collisions.append(_Collision(c.get("name"), org, geo, c.sourceline))
+                    collisions.append(_Collision(c.get("name"), org, geo, (), (), c.sourceline))
             elif tag == "inertial":
                 org = mass = inertia = None
                 for cc in c.getchildren():
@@ -120,8 +119,9 @@ def build(path: Path) -> tuple[list[Any], list[Any], list[Any]]:
                         inertia = _Inertia(num(d["ixx"]), num(d["ixy"]), num(d["ixz"]),
                                            num(d["iyy"]), num(d["iyz"]), num(d["izz"]),
                                            cc.sourceline)
-                inertial = _Inertial(org, mass, inertia, c.sourceline)
-        return _Link(el.get("name"), inertial, tuple(visuals), tuple(collisions), el.sourceline)
+                inertial = _Inertial(org, mass, inertia, (), c.sourceline)
+        return _new_link(el.get("name"), inertial, tuple(visuals), tuple(collisions), (), (),
+                         el.sourceline)
 
     def joint(el: Any) -> Any:
         org = parent = child = axis = limit = dyn = cal = mimic = safety = None
@@ -142,17 +142,19 @@ def build(path: Path) -> tuple[list[Any], list[Any], list[Any]]:
                     limit = _Limit(num(g("lower")), num(g("upper")), num(g("effort")),
                                    num(g("velocity")), c.sourceline)
                 elif tag == "dynamics":
-                    dyn = _Dynamics(num(g("damping")), num(g("friction")), c.sourceline)
+                    dyn = _Dynamics(num(g("damping")), num(g("friction")), (), c.sourceline)
                 elif tag == "calibration":
                     cal = _Calibration(num(g("rising")), num(g("falling")),
-                                       num(g("reference_position")), c.sourceline)
+                                       num(g("reference_position")), (), c.sourceline)
                 elif tag == "mimic":
-                    mimic = _Mimic(d["joint"], num(g("multiplier")), num(g("offset")), c.sourceline)
+                    mimic = _Mimic(d["joint"], num(g("multiplier")), num(g("offset")), (),
+                                   c.sourceline)
                 elif tag == "safety_controller":
-                    safety = _Safety(num(g("soft_lower_limit")), num(g("soft_upper_limit")),
-                                     num(g("k_position")), num(g("k_velocity")), c.sourceline)
+                    safety = _SafetyController(num(g("soft_lower_limit")),
+                                               num(g("soft_upper_limit")), num(g("k_position")),
+                                               num(g("k_velocity")), (), c.sourceline)
         return _Joint(el.get("name"), _TYPES[el.get("type")], parent, child, org, axis, limit,
-                      dyn, cal, mimic, safety, el.sourceline)
+                      dyn, cal, mimic, safety, (), el.sourceline)
 
     links, joints, materials = [], [], []
     for el in root.getchildren():
