@@ -10,7 +10,9 @@ parser paths (fast and general) must agree on each document.
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
+from typing import Any
 
 import pytest
 from lxml import etree
@@ -78,6 +80,19 @@ def _codes(robot: urdfkit.Robot) -> list[str]:
     return [d.code for d in robot.diagnostics]
 
 
+def _typed(x: Any) -> Any:
+    """The typed content of a model value: everything but kept nodes, unknown attributes
+    and lines."""
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        return (type(x).__name__, *((f.name, _typed(getattr(x, f.name)))
+                                    for f in dataclasses.fields(x)
+                                    if f.compare and f.name not in ("line", "namespaces")
+                                    and not f.name.endswith(("extras", "attrib"))))
+    if isinstance(x, tuple):
+        return tuple(_typed(v) for v in x)
+    return x
+
+
 def _enriched(path: str, kind: str) -> str:
     root = etree.fromstring(BASE)
     el = root.getroottree().xpath(path)[0]
@@ -109,6 +124,11 @@ def test_addition_is_kept_in_place(path: str, kind: str) -> None:
     text = _enriched(path, kind)
     robot = _load(text)
     assert _codes(robot) == [], path
+    # The addition does not change what is typed (the element is not set aside as unknown),
+    # except for the elements whose text is their value: with attributes, those are kept
+    # whole as unknown elements of their parent.
+    if path.rsplit("/", 1)[-1].split("[")[0] not in _TEXT_VALUED:
+        assert _typed(robot) == _typed(_load(BASE))
     out = urdfkit.dumps(robot)
     written = etree.fromstring(out.encode())
     # Same path, same element: the writer keeps the order of same-named siblings.
@@ -126,8 +146,6 @@ def test_addition_is_kept_in_place(path: str, kind: str) -> None:
 def test_edited_value_is_written_with_the_kept_children() -> None:
     """The typed value stays the one source of truth: an edit is written, and the
     comment inside the edited element stays with it."""
-    import dataclasses
-
     robot = _load(_enriched("/robot/joint[1]/limit", "comment"))
     j = robot.joint("j")
     assert j.limit is not None and len(j.limit.extras) == 1

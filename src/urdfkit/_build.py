@@ -22,7 +22,6 @@ from ._parse_fast import (
     _CALIB_ATTRS_T,
     _JOINT_TYPES,
     _SAFETY_ATTRS_T,
-    _only_name,
     positional,
 )
 from ._reader import _Fatal, _fmt, _local
@@ -289,11 +288,12 @@ class _Parser(_PartBuilder):
             if tag == "type" and legacy_type is None and ttype is None and not len(c) \
                     and not c.attrib:
                 ttype = (c.text or "").strip()
-            elif tag == "joint" and _only_name(c.items()):
+            elif tag == "joint":
                 ifaces, ex = self._interfaces(c)
                 joints.append(TransmissionJoint(name=c.get("name") or "", hardware_interfaces=ifaces,
-                                                extras=ex, line=c.sourceline))
-            elif tag in _ACTUATORS and _only_name(c.items()):
+                                                extras=ex, extra_attrib=self.extra_attrib(
+                                                    c, _NAME_ATTRS), line=c.sourceline))
+            elif tag in _ACTUATORS:
                 ifaces, ex = self._interfaces(c, reduction=True)
                 red = None
                 rest = []
@@ -307,7 +307,9 @@ class _Parser(_PartBuilder):
                         rest.append(x)
                 actuators.append(Actuator(name=c.get("name") or "", mechanical_reduction=red,
                                           hardware_interfaces=ifaces, tag=tag,
-                                          extras=tuple(rest), line=c.sourceline))
+                                          extras=tuple(rest),
+                                          extra_attrib=self.extra_attrib(c, _NAME_ATTRS),
+                                          line=c.sourceline))
             elif tag == "mechanicalReduction" and reduction is None and not len(c) \
                     and not c.attrib:
                 reduction = self.to_float((c.text or "").strip(), c, None, "a mechanical reduction")

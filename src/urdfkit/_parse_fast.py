@@ -618,7 +618,10 @@ def transmission(p: _Reader, el: Any) -> model.Transmission | None:
             extras += (_Raw(element=c),)
         elif tag == "type" and ttype is None and _text_only(c):
             ttype = (c.text or "").strip()
-        elif (tag == "joint" or tag in _ACTUATORS) and _only_name(ci := c.items()):
+        elif tag == "joint" or tag in _ACTUATORS:
+            ci = c.items()
+            if not _only_name(ci):  # other attributes: the general builder keeps them
+                return None
             ifaces: list[str] = []
             red = None
             rest: tuple[model.RawElement, ...] = ()

@@ -232,7 +232,8 @@ class _Writer:
         if not t.legacy and t.type is not None:
             self.line(d, f"<type>{t.type.translate(_TEXT_ESC)}</type>")
         for tj in t.joints:
-            self._interfaced(d, "joint", tj.name, tj.hardware_interfaces, None, tj.extras)
+            self._interfaced(d, "joint", tj.name, tj.hardware_interfaces, None, tj.extras,
+                             tj.extra_attrib)
         for a in t.actuators:
             self._actuator(d, a)
         if t.mechanical_reduction is not None:
@@ -243,11 +244,12 @@ class _Writer:
 
     def _actuator(self, depth: int, a: Actuator) -> None:
         self._interfaced(depth, a.tag, a.name, a.hardware_interfaces, a.mechanical_reduction,
-                         a.extras)
+                         a.extras, a.extra_attrib)
 
     def _interfaced(self, depth: int, tag: str, name: str, ifaces: tuple[str, ...],
-                    reduction: float | None, extras: tuple[RawElement, ...]) -> None:
-        head = f"<{tag}{_attr('name', name)}"
+                    reduction: float | None, extras: tuple[RawElement, ...],
+                    attrib: Attrib) -> None:
+        head = f"<{tag}{_attr('name', name)}{_extra(attrib)}"
         if not ifaces and reduction is None and not extras:
             self.line(depth, head + "/>")
             return
