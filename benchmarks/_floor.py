@@ -103,9 +103,11 @@ def build(path: Path) -> tuple[list[Any], list[Any], list[Any]]:
                     elif t == "material":
                         mat = material(cc)
                 if tag == "visual":
-                    visuals.append(_Visual(c.get("name"), org, geo, mat, (), (), c.sourceline))
+                    visuals.append(_Visual(c.get("name"), org, geo, mat, (), (), None,
+                                           c.sourceline))
                 else:
-                    collisions.append(_Collision(c.get("name"), org, geo, (), (), c.sourceline))
+                    collisions.append(_Collision(c.get("name"), org, geo, (), (), None,
+                                                 c.sourceline))
             elif tag == "inertial":
                 org = mass = inertia = None
                 for cc in c.getchildren():
@@ -119,9 +121,9 @@ def build(path: Path) -> tuple[list[Any], list[Any], list[Any]]:
                         inertia = _Inertia(num(d["ixx"]), num(d["ixy"]), num(d["ixz"]),
                                            num(d["iyy"]), num(d["iyz"]), num(d["izz"]),
                                            cc.sourceline)
-                inertial = _Inertial(org, mass, inertia, (), c.sourceline)
+                inertial = _Inertial(org, mass, inertia, (), None, c.sourceline)
         return _new_link(el.get("name"), inertial, tuple(visuals), tuple(collisions), (), (),
-                         el.sourceline)
+                         None, el.sourceline)
 
     def joint(el: Any) -> Any:
         org = parent = child = axis = limit = dyn = cal = mimic = safety = None
@@ -154,7 +156,7 @@ def build(path: Path) -> tuple[list[Any], list[Any], list[Any]]:
                                                num(g("soft_upper_limit")), num(g("k_position")),
                                                num(g("k_velocity")), (), c.sourceline)
         return _Joint(el.get("name"), _TYPES[el.get("type")], parent, child, org, axis, limit,
-                      dyn, cal, mimic, safety, (), el.sourceline)
+                      dyn, cal, mimic, safety, (), None, el.sourceline)
 
     links, joints, materials = [], [], []
     for el in root.getchildren():

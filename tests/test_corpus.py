@@ -112,6 +112,24 @@ def _element_count(root: etree._Element) -> int:
     return sum(1 for e in root.iter() if isinstance(e.tag, str))
 
 
+def _children(el: etree._Element) -> list[str]:
+    return [f"<!--{c.text}-->" if isinstance(c, etree._Comment) else str(c.tag) for c in el]
+
+
+@pytest.mark.parametrize("path", FILES, ids=IDS)
+def test_comments_stay_where_they_were(path: Path) -> None:
+    """Inside every link, joint, inertial, visual and collision that holds a comment, the
+    written file has the same children in the same order as the original (580 of the 676
+    such elements in this corpus used to get their comments moved to the end)."""
+    src = etree.parse(str(path)).getroot()
+    out = etree.fromstring(urdfkit.dumps(load_quiet(path)).encode()).getroottree()
+    for el in src.iter("link", "joint", "inertial", "visual", "collision"):
+        if any(isinstance(c, etree._Comment) for c in el):
+            xpath = src.getroottree().getpath(el)
+            (written,) = out.xpath(xpath)
+            assert _children(written) == _children(el), xpath
+
+
 @pytest.mark.parametrize("path", FILES[::7], ids=IDS[::7])
 def test_cli_info_and_check(path: Path) -> None:
     import json

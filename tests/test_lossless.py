@@ -155,3 +155,54 @@ def test_edited_value_is_written_with_the_kept_children() -> None:
     (lim,) = etree.fromstring(out.encode()).xpath("/robot/joint[1]/limit")
     assert lim.get("upper") == "0.5"
     assert _addition(lim, "comment") == 1
+
+
+ORDERED = """<robot name="r">
+  <link name="a">
+    <!-- the body -->
+    <visual><geometry><box size="1 1 1"/></geometry></visual>
+    <!-- its collision -->
+    <collision><geometry><box size="1 1 1"/></geometry></collision>
+  </link>
+  <link name="b"/>
+  <joint name="j" type="fixed">
+    <parent link="a"/><!-- from a --><child link="b"/><origin xyz="0 0 1"/>
+  </joint>
+</robot>
+"""
+
+
+def _order(text: str, xpath: str) -> list[str]:
+    (el,) = etree.fromstring(text.encode()).xpath(xpath)
+    return [f"<!--{c.text}-->" if isinstance(c, etree._Comment) else str(c.tag) for c in el]
+
+
+def test_children_are_written_in_the_file_order() -> None:
+    out = urdfkit.dumps(_load(ORDERED))
+    assert _order(out, "/robot/link[1]") == [
+        "<!-- the body -->", "visual", "<!-- its collision -->", "collision"]
+    assert _order(out, "/robot/joint") == ["parent", "<!-- from a -->", "child", "origin"]
+
+
+def test_an_edit_keeps_the_order_while_it_still_fits() -> None:
+    robot = _load(ORDERED)
+    j = robot.joint("j")
+    moved = dataclasses.replace(j, origin=urdfkit.Origin(xyz=(0.0, 0.0, 2.0)))
+    out = urdfkit.dumps(dataclasses.replace(robot, joints=(moved,)))
+    assert _order(out, "/robot/joint") == ["parent", "<!-- from a -->", "child", "origin"]
+    assert 'xyz="0 0 2"' in out
+
+
+def test_an_edit_that_changes_the_children_falls_back_to_the_usual_order() -> None:
+    """A removed comment or an added visual no longer fits the recorded order: the
+    element is written in the usual order, with nothing lost or doubled."""
+    robot = _load(ORDERED)
+    a = robot.link("a")
+    box = urdfkit.Visual(geometry=urdfkit.Box(size=(2.0, 2.0, 2.0)))
+    for link in (dataclasses.replace(a, extras=a.extras[:1]),
+                 dataclasses.replace(a, visuals=(*a.visuals, box))):
+        out = urdfkit.dumps(dataclasses.replace(robot, links=(link, robot.links[1])))
+        kids = _order(out, "/robot/link[1]")
+        assert kids == ["visual"] * len(link.visuals) + ["collision"] + [
+            x.xml for x in link.extras]
+        assert _load(out).link("a") == link

@@ -20,8 +20,11 @@ from ._parse_fast import (
     _ACTUATORS,
     _AXIS,
     _CALIB_ATTRS_T,
+    _JOINT_LETTERS,
     _JOINT_TYPES,
+    _LINK_LETTERS,
     _SAFETY_ATTRS_T,
+    layout,
     positional,
 )
 from ._reader import _Fatal, _fmt, _local
@@ -57,7 +60,7 @@ _VERSION_LOOSE = re.compile(r"\A\s*(\d+)(?:\.(\d+))?(?:\.\d+)*\s*\Z")
 
 
 _new_link = positional(Link, "name", "inertial", "visuals", "collisions", "extras",
-                       "extra_attrib", "line")
+                       "extra_attrib", "layout", "line")
 
 
 class _Parser(_PartBuilder):
@@ -98,6 +101,7 @@ class _Parser(_PartBuilder):
                 extras.append(self.raw(c))
         return _new_link(name, inertial, tuple(visuals), tuple(collisions), tuple(extras),
                          self.extra_attrib(el, _NAME_ATTRS) if len(it) > 1 else (),
+                         layout(el, _LINK_LETTERS, "vc") if extras else None,
                          el.sourceline)
 
     def joint(self, el: Any) -> Joint:
@@ -228,7 +232,8 @@ class _Parser(_PartBuilder):
                      limit=limit, dynamics=dynamics, calibration=calibration, mimic=mimic,
                      safety_controller=safety, extras=tuple(extras),
                      extra_attrib=self.extra_attrib(el, _JOINT_ATTRS) if len(el.attrib) > 2
-                     else (), axis_extra_attrib=axis_extra, line=el.sourceline, **annex)
+                     else (), axis_extra_attrib=axis_extra, line=el.sourceline,
+                     layout=layout(el, _JOINT_LETTERS) if extras else None, **annex)
 
     def limit(self, c: Any, jname: str) -> Limit:
         get = c.get

@@ -10,7 +10,17 @@ from __future__ import annotations
 
 from typing import Any
 
-from ._parse_fast import _INERTIA, _INERTIA_TERMS, _RPY, _XYZ, _ZERO3
+from ._parse_fast import (
+    _COLLISION_LETTERS,
+    _INERTIA,
+    _INERTIA_TERMS,
+    _INERTIAL_LETTERS,
+    _RPY,
+    _VISUAL_LETTERS,
+    _XYZ,
+    _ZERO3,
+    layout,
+)
 from ._reader import _bad, _fmt, _local, _Reader
 from .model import (
     Attrib,
@@ -260,7 +270,8 @@ class _PartBuilder(_Reader):
         return Inertial(origin=origin or Origin(), mass=mass or 0.0, inertia=inertia or Inertia(),
                         extras=tuple(extras), extra_attrib=self.extra_attrib(el, _NONE)
                         if len(el.attrib) else (), mass_extras=mass_extras,
-                        mass_extra_attrib=mass_attrib, line=el.sourceline)
+                        mass_extra_attrib=mass_attrib, line=el.sourceline,
+                        layout=layout(el, _INERTIAL_LETTERS) if extras else None)
 
     def visual(self, el: Any, collision: bool) -> Visual | Collision:
         origin: Origin | None = None
@@ -291,15 +302,17 @@ class _PartBuilder(_Reader):
                         "shape); urdfdom drops it")
         name = el.get("name")
         extra = self.extra_attrib(el, _NAME_ATTRS) if len(el.attrib) > (name is not None) else ()
+        order = layout(el, _COLLISION_LETTERS if collision else _VISUAL_LETTERS) if extras \
+            else None
         if collision:
             return Collision(name=name, origin=origin or Origin(), geometry=geometry,
                              geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
-                             extras=tuple(extras),
-                             extra_attrib=extra, line=el.sourceline)
+                             extras=tuple(extras), extra_attrib=extra, line=el.sourceline,
+                             layout=order)
         return Visual(name=name, origin=origin or Origin(), geometry=geometry, material=material,
                       geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
-                      extras=tuple(extras), extra_attrib=extra,
-                      line=el.sourceline)
+                      extras=tuple(extras), extra_attrib=extra, line=el.sourceline,
+                      layout=order)
 
 
 _ORIGIN_ATTRS = frozenset({"xyz", "rpy", "quat_xyzw"})

@@ -75,11 +75,11 @@ _Sphere = positional(model.Sphere, "radius", "line")
 _Mesh = positional(model.Mesh, "filename", "scale", "line")
 _Material = positional(model.Material, "name", "rgba", "line")
 _Inertia = positional(model.Inertia, "ixx", "ixy", "ixz", "iyy", "iyz", "izz", "line")
-_Inertial = positional(model.Inertial, "origin", "mass", "inertia", "extras", "line")
+_Inertial = positional(model.Inertial, "origin", "mass", "inertia", "extras", "layout", "line")
 _Visual = positional(model.Visual, "name", "origin", "geometry", "material", "geometry_extras",
-                     "extras", "line")
+                     "extras", "layout", "line")
 _Collision = positional(model.Collision, "name", "origin", "geometry", "geometry_extras",
-                        "extras", "line")
+                        "extras", "layout", "line")
 _Limit = positional(model.Limit, "lower", "upper", "effort", "velocity", "line")
 _Dynamics = positional(model.Dynamics, "damping", "friction", "extra_attrib", "line")
 _Calibration = positional(model.Calibration, "rising", "falling", "reference_position",
@@ -88,9 +88,17 @@ _Mimic = positional(model.Mimic, "joint", "multiplier", "offset", "extra_attrib"
 _SafetyController = positional(model.SafetyController, "soft_lower_limit", "soft_upper_limit",
                                "k_position", "k_velocity", "extra_attrib", "line")
 _Joint = positional(model.Joint, "name", "type", "parent", "child", "origin", "axis", "limit",
-                    "dynamics", "calibration", "mimic", "safety_controller", "extras", "line")
+                    "dynamics", "calibration", "mimic", "safety_controller", "extras", "layout",
+                    "line")
 
 _ZERO3 = (0.0, 0.0, 0.0)
+# The letter of each typed child in a container's ``layout`` (see model.py).
+_LINK_LETTERS = {"inertial": "i", "visual": "v", "collision": "c"}
+_JOINT_LETTERS = {"origin": "o", "parent": "p", "child": "h", "axis": "a", "calibration": "k",
+                  "dynamics": "d", "limit": "l", "mimic": "m", "safety_controller": "s"}
+_INERTIAL_LETTERS = {"origin": "o", "mass": "m", "inertia": "i"}
+_VISUAL_LETTERS = {"origin": "o", "geometry": "g", "material": "m"}
+_COLLISION_LETTERS = {"origin": "o", "geometry": "g"}
 _COMMENT = etree.Comment  # the .tag of a comment node
 _Raw = model.RawElement
 _FIXED = JointType.FIXED
@@ -102,6 +110,23 @@ _XYZ = "3 numbers x y z, metres"
 _RPY = "3 numbers roll pitch yaw, radians"
 _AXIS = "3 numbers x y z"
 _INERTIA = "an inertia term, kg m^2"
+
+
+def layout(el: Any, letters: dict[str, str], repeat: str = "") -> str:
+    """The order of ``el``'s children, one letter each: a typed child's from ``letters``
+    (the first of each kind, or every one for the letters in ``repeat``), ``x`` for a
+    kept node.  Both builders type and keep children by that rule."""
+    out: list[str] = []
+    seen: set[str] = set()
+    for c in el.getchildren():
+        tag = c.tag
+        k = letters.get(tag) if isinstance(tag, str) else None
+        if k is None or (k in seen and k not in repeat):
+            out.append("x")
+        else:
+            seen.add(k)
+            out.append(k)
+    return "".join(out)
 
 
 def origin(p: _Reader, el: Any) -> model.Origin | None:
@@ -301,9 +326,9 @@ def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collisi
         return None
     if collision:
         return _Collision(name, org or model.Origin(), geometry[0], geometry[1], extras,
-                          el.sourceline)
+                          layout(el, _COLLISION_LETTERS) if extras else None, el.sourceline)
     return _Visual(name, org or model.Origin(), geometry[0], material, geometry[1], extras,
-                   el.sourceline)
+                   layout(el, _VISUAL_LETTERS) if extras else None, el.sourceline)
 
 
 def inertial(p: _Reader, el: Any) -> model.Inertial | None:
@@ -361,7 +386,8 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
             return None
     if mass is None or inertia is None:
         return None
-    return _Inertial(org or model.Origin(), mass or 0.0, inertia, extras, el.sourceline)
+    return _Inertial(org or model.Origin(), mass or 0.0, inertia, extras,
+                     layout(el, _INERTIAL_LETTERS) if extras else None, el.sourceline)
 
 
 _INERTIA_TERMS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
@@ -544,7 +570,8 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
     if parent is None or child is None or (limit is None and jtype in _NEEDS_LIMIT):
         return None
     return _Joint(name, jtype, parent, child, org or model.Origin(), axis, limit, dynamics,
-                  calibration, mimic, safety, extras, el.sourceline)
+                  calibration, mimic, safety, extras,
+                  layout(el, _JOINT_LETTERS) if extras else None, el.sourceline)
 
 
 _CALIB_ATTRS_T = ("rising", "falling", "reference_position")

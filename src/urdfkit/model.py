@@ -144,6 +144,10 @@ class RawElement:
 
 
 _LINE = field(default=None, compare=False, repr=False)
+# A container's ``layout``: the order of its children in the file when they include kept
+# nodes (one letter per child, ``x`` for the next of ``extras``), so that writing puts
+# comments back where they were; None means the usual order.  Not part of equality.
+_LAYOUT = field(default=None, compare=False, repr=False)
 
 
 @dataclass(slots=True, kw_only=True)
@@ -294,6 +298,7 @@ class Inertial:
     mass_extras: tuple[RawElement, ...] = ()
     mass_extra_attrib: Attrib = ()
     line: int | None = _LINE
+    layout: str | None = _LAYOUT
 
 
 @dataclass(slots=True, kw_only=True)
@@ -313,6 +318,7 @@ class Visual:
     extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
+    layout: str | None = _LAYOUT
 
 
 @dataclass(slots=True, kw_only=True)
@@ -328,6 +334,7 @@ class Collision:
     extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
+    layout: str | None = _LAYOUT
 
 
 @dataclass(slots=True, kw_only=True)
@@ -341,6 +348,7 @@ class Link:
     extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
+    layout: str | None = _LAYOUT
 
 
 class JointType(str, Enum):
@@ -481,6 +489,7 @@ class Joint:
     child_extras: tuple[RawElement, ...] = ()
     child_extra_attrib: Attrib = ()
     line: int | None = _LINE
+    layout: str | None = _LAYOUT
 
     @property
     def axis_or_default(self) -> Vec3:

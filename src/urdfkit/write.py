@@ -86,6 +86,34 @@ class _Writer:
         for x in xs:
             self.raw(depth, x)
 
+    def kept(self, depth: int, chunks: list[tuple[str, list[str]]],
+             extras: tuple[RawElement, ...], layout: str | None) -> None:
+        """Add the kept nodes ``extras`` to the children in ``chunks`` and write them all."""
+        start = len(self.out)
+        for x in extras:
+            self.raw(depth, x)
+            self.put(chunks, "x", start)
+        self.place(chunks, layout)
+
+    def put(self, chunks: list[tuple[str, list[str]]], letter: str, start: int) -> None:
+        """Move what was written since ``start`` into ``chunks``, as one child ``letter``."""
+        if len(self.out) > start:
+            chunks.append((letter, self.out[start:]))
+            del self.out[start:]
+
+    def place(self, chunks: list[tuple[str, list[str]]], layout: str | None) -> None:
+        """Write the children in ``chunks`` in the file's order ``layout`` when it still
+        describes them (one letter per child), else in the order they were written."""
+        if layout is not None and sorted(layout) == sorted(k for k, _ in chunks):
+            queues: dict[str, list[list[str]]] = {}
+            for k, lines in reversed(chunks):
+                queues.setdefault(k, []).append(lines)
+            for k in layout:
+                self.out.extend(queues[k].pop())
+            return
+        for _, lines in chunks:
+            self.out.extend(lines)
+
     def leaf(self, depth: int, tag: str, attrs: str, kids: tuple[RawElement, ...]) -> None:
         """``<tag attrs/>``, or with the child nodes the model kept for it."""
         if not kids:
@@ -150,14 +178,19 @@ class _Writer:
     def inertial(self, depth: int, i: Inertial) -> None:
         self.line(depth, f"<inertial{_extra(i.extra_attrib)}>")
         d = depth + 1
+        chunks: list[tuple[str, list[str]]] = []
+        start = len(self.out)
         self.origin(d, i.origin)
+        self.put(chunks, "o", start)
         self.leaf(d, "mass", f"{_attr('value', format_float(i.mass))}"
                              f"{_extra(i.mass_extra_attrib)}", i.mass_extras)
+        self.put(chunks, "m", start)
         n = i.inertia
         terms = "".join(_attr(k, format_float(getattr(n, k)))
                         for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"))
         self.leaf(d, "inertia", f"{terms}{_extra(n.extra_attrib)}", n.extras)
-        self.raws(d, i.extras)
+        self.put(chunks, "i", start)
+        self.kept(d, chunks, i.extras, i.layout)
         self.line(depth, "</inertial>")
 
     def visual(self, depth: int, v: Visual | Collision) -> None:
@@ -165,16 +198,21 @@ class _Writer:
         name = _attr("name", v.name) if v.name is not None else ""
         self.line(depth, f"<{tag}{name}{_extra(v.extra_attrib)}>")
         d = depth + 1
+        chunks: list[tuple[str, list[str]]] = []
+        start = len(self.out)
         self.origin(d, v.origin)
+        self.put(chunks, "o", start)
         if v.geometry is None and not v.geometry_extras and any(x.tag == "geometry"
                                                                  for x in v.extras):
             # the first <geometry> was empty; the extra one stays second
             self.line(d, f"<geometry{_extra(v.geometry_attrib)}/>")
         else:
             self.geometry(d, v.geometry, v.geometry_extras, v.geometry_attrib)
+        self.put(chunks, "g", start)
         if isinstance(v, Visual) and v.material is not None:
             self.material(d, v.material)
-        self.raws(d, v.extras)
+            self.put(chunks, "m", start)
+        self.kept(d, chunks, v.extras, v.layout)
         self.line(depth, f"</{tag}>")
 
     def link(self, depth: int, lk: Link) -> None:
@@ -184,45 +222,60 @@ class _Writer:
             return
         self.line(depth, head + ">")
         d = depth + 1
+        chunks: list[tuple[str, list[str]]] = []
+        start = len(self.out)
         if lk.inertial is not None:
             self.inertial(d, lk.inertial)
+            self.put(chunks, "i", start)
         for v in lk.visuals:
             self.visual(d, v)
+            self.put(chunks, "v", start)
         for c in lk.collisions:
             self.visual(d, c)
-        self.raws(d, lk.extras)
+            self.put(chunks, "c", start)
+        self.kept(d, chunks, lk.extras, lk.layout)
         self.line(depth, "</link>")
 
     def joint(self, depth: int, j: Joint) -> None:
         self.line(depth, f"<joint{_attr('name', j.name)}{_attr('type', j.type.value)}"
                          f"{_extra(j.extra_attrib)}>")
         d = depth + 1
+        chunks: list[tuple[str, list[str]]] = []
+        start = len(self.out)
         self.origin(d, j.origin)
-        for role, link, attrib, kids in (
-                ("parent", j.parent, j.parent_extra_attrib, j.parent_extras),
-                ("child", j.child, j.child_extra_attrib, j.child_extras)):
+        self.put(chunks, "o", start)
+        for role, letter, link, attrib, kids in (
+                ("parent", "p", j.parent, j.parent_extra_attrib, j.parent_extras),
+                ("child", "h", j.child, j.child_extra_attrib, j.child_extras)):
             if link or attrib or kids:
                 ref = _attr("link", link) if link else ""
                 self.leaf(d, role, f"{ref}{_extra(attrib)}", kids)
             elif any(x.tag == role for x in j.extras):  # keep the unusable first one first
                 self.line(d, f"<{role}/>")
+            self.put(chunks, letter, start)
         if j.axis is not None or j.axis_extra_attrib or j.axis_extras \
                 or any(x.tag == "axis" for x in j.extras):
             xyz = _attr("xyz", _nums(j.axis)) if j.axis is not None else ""
             self.leaf(d, "axis", f"{xyz}{_extra(j.axis_extra_attrib)}", j.axis_extras)
+            self.put(chunks, "a", start)
         if (c := j.calibration) is not None:
             self.leaf(d, "calibration", f"{_opt(c, _CALIB)}{_extra(c.extra_attrib)}", c.extras)
+            self.put(chunks, "k", start)
         if (y := j.dynamics) is not None:
             self.leaf(d, "dynamics", f"{_opt(y, _DYN)}{_extra(y.extra_attrib)}", y.extras)
+            self.put(chunks, "d", start)
         if (lim := j.limit) is not None:
             self.leaf(d, "limit", f"{_opt(lim, _LIMIT)}{_extra(lim.extra_attrib)}", lim.extras)
+            self.put(chunks, "l", start)
         if (m := j.mimic) is not None:
             self.leaf(d, "mimic", f"{_attr('joint', m.joint)}{_opt(m, _MIMIC)}"
                                   f"{_extra(m.extra_attrib)}", m.extras)
+            self.put(chunks, "m", start)
         if (s := j.safety_controller) is not None:
             self.leaf(d, "safety_controller", f"{_opt(s, _SAFETY)}{_extra(s.extra_attrib)}",
                       s.extras)
-        self.raws(d, j.extras)
+            self.put(chunks, "s", start)
+        self.kept(d, chunks, j.extras, j.layout)
         self.line(depth, "</joint>")
 
     def transmission(self, depth: int, t: Transmission) -> None:
