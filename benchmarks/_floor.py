@@ -103,10 +103,10 @@ def build(path: Path) -> tuple[list[Any], list[Any], list[Any]]:
                     elif t == "material":
                         mat = material(cc)
                 if tag == "visual":
-                    visuals.append(_Visual(c.get("name"), org, geo, mat, (), (), None,
+                    visuals.append(_Visual(c.get("name"), org, geo, mat, (), (), None, None,
                                            c.sourceline))
                 else:
-                    collisions.append(_Collision(c.get("name"), org, geo, (), (), None,
+                    collisions.append(_Collision(c.get("name"), org, geo, (), (), None, None,
                                                  c.sourceline))
             elif tag == "inertial":
                 org = mass = inertia = None

@@ -12,6 +12,7 @@ from typing import Any
 
 from ._parse_fast import (
     _COLLISION_LETTERS,
+    _GEOMETRY_LETTERS,
     _INERTIA,
     _INERTIA_TERMS,
     _INERTIAL_LETTERS,
@@ -279,6 +280,7 @@ class _PartBuilder(_Reader):
         seen_geometry = False
         geometry_extras: tuple[RawElement, ...] = ()
         geometry_attrib: Attrib = ()
+        geometry_layout: str | None = None
         material: Material | None = None
         extras: list[RawElement] = []
         for c in el.getchildren():
@@ -289,6 +291,8 @@ class _PartBuilder(_Reader):
                 seen_geometry = True
                 geometry, gx = self.geometry(c, el)
                 geometry_extras = tuple(gx)
+                if gx:
+                    geometry_layout = layout(c, _GEOMETRY_LETTERS)
                 if len(c.attrib):
                     geometry_attrib = self.extra_attrib(c, _NONE)
             elif tag == "material" and not collision and material is None:
@@ -308,11 +312,11 @@ class _PartBuilder(_Reader):
             return Collision(name=name, origin=origin or Origin(), geometry=geometry,
                              geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
                              extras=tuple(extras), extra_attrib=extra, line=el.sourceline,
-                             layout=order)
+                             layout=order, geometry_layout=geometry_layout)
         return Visual(name=name, origin=origin or Origin(), geometry=geometry, material=material,
                       geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
                       extras=tuple(extras), extra_attrib=extra, line=el.sourceline,
-                      layout=order)
+                      layout=order, geometry_layout=geometry_layout)
 
 
 _ORIGIN_ATTRS = frozenset({"xyz", "rpy", "quat_xyzw"})

@@ -77,9 +77,9 @@ _Material = positional(model.Material, "name", "rgba", "line")
 _Inertia = positional(model.Inertia, "ixx", "ixy", "ixz", "iyy", "iyz", "izz", "line")
 _Inertial = positional(model.Inertial, "origin", "mass", "inertia", "extras", "layout", "line")
 _Visual = positional(model.Visual, "name", "origin", "geometry", "material", "geometry_extras",
-                     "extras", "layout", "line")
+                     "extras", "layout", "geometry_layout", "line")
 _Collision = positional(model.Collision, "name", "origin", "geometry", "geometry_extras",
-                        "extras", "layout", "line")
+                        "extras", "layout", "geometry_layout", "line")
 _Limit = positional(model.Limit, "lower", "upper", "effort", "velocity", "line")
 _Dynamics = positional(model.Dynamics, "damping", "friction", "extra_attrib", "line")
 _Calibration = positional(model.Calibration, "rising", "falling", "reference_position",
@@ -99,6 +99,7 @@ _JOINT_LETTERS = {"origin": "o", "parent": "p", "child": "h", "axis": "a", "cali
 _INERTIAL_LETTERS = {"origin": "o", "mass": "m", "inertia": "i"}
 _VISUAL_LETTERS = {"origin": "o", "geometry": "g", "material": "m"}
 _COLLISION_LETTERS = {"origin": "o", "geometry": "g"}
+_GEOMETRY_LETTERS = dict.fromkeys(("box", "cylinder", "sphere", "mesh", "capsule"), "s")
 _COMMENT = etree.Comment  # the .tag of a comment node
 _Raw = model.RawElement
 _FIXED = JointType.FIXED
@@ -164,9 +165,10 @@ def origin(p: _Reader, el: Any) -> model.Origin | None:
     return _Origin(_ZERO3, _ZERO3, el.sourceline)
 
 
-def _geometry(p: _Reader, el: Any) -> tuple[Any, tuple[model.RawElement, ...]] | None:
+def _geometry(p: _Reader, el: Any
+              ) -> tuple[Any, tuple[model.RawElement, ...], str | None] | None:
     """``<geometry>`` holding one box, cylinder, sphere or mesh, and maybe comments:
-    (shape, comments)."""
+    (shape, comments, their order)."""
     if el.items():
         return None
     shape_el = None
@@ -181,7 +183,9 @@ def _geometry(p: _Reader, el: Any) -> tuple[Any, tuple[model.RawElement, ...]] |
     if shape_el is None:
         return None
     shape = _shape(p, shape_el)
-    return None if shape is None else (shape, extras)
+    if shape is None:
+        return None
+    return shape, extras, layout(el, _GEOMETRY_LETTERS) if extras else None
 
 
 def _shape(p: _Reader, c: Any) -> Any:
@@ -326,9 +330,10 @@ def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collisi
         return None
     if collision:
         return _Collision(name, org or model.Origin(), geometry[0], geometry[1], extras,
-                          layout(el, _COLLISION_LETTERS) if extras else None, el.sourceline)
+                          layout(el, _COLLISION_LETTERS) if extras else None, geometry[2],
+                          el.sourceline)
     return _Visual(name, org or model.Origin(), geometry[0], material, geometry[1], extras,
-                   layout(el, _VISUAL_LETTERS) if extras else None, el.sourceline)
+                   layout(el, _VISUAL_LETTERS) if extras else None, geometry[2], el.sourceline)
 
 
 def inertial(p: _Reader, el: Any) -> model.Inertial | None:

@@ -306,7 +306,8 @@ class Visual:
     """Visual geometry of a link, placed by ``origin`` in the link frame.
 
     ``geometry_extras`` and ``geometry_attrib`` keep what the ``<geometry>`` element
-    holds besides its shape (comments, vendor tags, attributes).
+    holds besides its shape (comments, vendor tags, attributes), ``geometry_layout``
+    the order of its children (as ``layout`` does for the visual's).
     """
 
     name: str | None = None
@@ -319,6 +320,7 @@ class Visual:
     extra_attrib: Attrib = ()
     line: int | None = _LINE
     layout: str | None = _LAYOUT
+    geometry_layout: str | None = field(default=None, compare=False, repr=False)  # its children
 
 
 @dataclass(slots=True, kw_only=True)
@@ -335,6 +337,7 @@ class Collision:
     extra_attrib: Attrib = ()
     line: int | None = _LINE
     layout: str | None = _LAYOUT
+    geometry_layout: str | None = field(default=None, compare=False, repr=False)  # its children
 
 
 @dataclass(slots=True, kw_only=True)

@@ -136,11 +136,13 @@ class _Writer:
                   o.extras)
 
     def geometry(self, depth: int, g: Geometry | None, extras: tuple[RawElement, ...],
-                 attrib: Attrib = ()) -> None:
+                 attrib: Attrib = (), layout: str | None = None) -> None:
         if g is None and not extras and not attrib:
             return
         self.line(depth, f"<geometry{_extra(attrib)}>")
         d = depth + 1
+        chunks: list[tuple[str, list[str]]] = []
+        start = len(self.out)
         if isinstance(g, Box):
             self.leaf(d, "box", f"{_attr('size', _nums(g.size))}{_extra(g.extra_attrib)}",
                       g.extras)
@@ -156,7 +158,8 @@ class _Writer:
             scale = _attr("scale", _nums(g.scale)) if g.scale is not None else ""
             self.leaf(d, "mesh", f"{_attr('filename', g.filename)}{scale}"
                                  f"{_extra(g.extra_attrib)}", g.extras)
-        self.raws(d, extras)
+        self.put(chunks, "s", start)
+        self.kept(d, chunks, extras, layout)
         self.line(depth, "</geometry>")
 
     def material(self, depth: int, m: Material) -> None:
@@ -207,7 +210,7 @@ class _Writer:
             # the first <geometry> was empty; the extra one stays second
             self.line(d, f"<geometry{_extra(v.geometry_attrib)}/>")
         else:
-            self.geometry(d, v.geometry, v.geometry_extras, v.geometry_attrib)
+            self.geometry(d, v.geometry, v.geometry_extras, v.geometry_attrib, v.geometry_layout)
         self.put(chunks, "g", start)
         if isinstance(v, Visual) and v.material is not None:
             self.material(d, v.material)
