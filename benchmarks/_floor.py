@@ -17,8 +17,7 @@ from typing import Any
 from lxml import etree
 
 from urdfkit import model
-from urdfkit._build import _new_link
-from urdfkit._parse_fast import (  # the constructors urdfkit's parser uses
+from urdfkit._construct import (  # the constructors urdfkit's parser uses
     _Box,
     _Calibration,
     _Collision,
@@ -28,6 +27,7 @@ from urdfkit._parse_fast import (  # the constructors urdfkit's parser uses
     _Inertial,
     _Joint,
     _Limit,
+    _Link,
     _Material,
     _Mesh,
     _Mimic,
@@ -122,8 +122,8 @@ def build(path: Path) -> tuple[list[Any], list[Any], list[Any]]:
                                            num(d["iyy"]), num(d["iyz"]), num(d["izz"]),
                                            cc.sourceline)
                 inertial = _Inertial(org, mass, inertia, (), None, c.sourceline)
-        return _new_link(el.get("name"), inertial, tuple(visuals), tuple(collisions), (), (),
-                         None, el.sourceline)
+        return _Link(el.get("name"), inertial, tuple(visuals), tuple(collisions), (), (), None,
+                     el.sourceline)
 
     def joint(el: Any) -> Any:
         org = parent = child = axis = limit = dyn = cal = mimic = safety = None

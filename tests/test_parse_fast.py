@@ -26,7 +26,7 @@ from lxml import etree
 import urdfkit
 from conftest import EXAMPLES, erd_urdfs
 from test_fuzz import FUZZ, byte_mutants, tree_mutant
-from urdfkit import URDFError, URDFWarning, _parse_fast
+from urdfkit import URDFError, URDFWarning, _construct, _parse_fast
 from urdfkit.model import RawElement
 
 QUIRKS = Path(__file__).parent / "data" / "quirks"
@@ -257,7 +257,7 @@ def test_byte_mutations(data: bytes) -> None:
 def test_positional_constructor_sets_every_field(cls: type) -> None:
     fields = dataclasses.fields(cls)
     values = [object() for _ in fields]
-    made = _parse_fast.positional(cls)(*values)
+    made = _construct.positional(cls)(*values)
     assert type(made) is cls
     assert [getattr(made, f.name) for f in fields] == values
     assert not hasattr(made, "__dict__")
@@ -265,11 +265,11 @@ def test_positional_constructor_sets_every_field(cls: type) -> None:
 
 def test_positional_constructor_refuses_robot() -> None:
     with pytest.raises(TypeError, match="needs its __init__"):
-        _parse_fast.positional(urdfkit.model.Robot)
+        _construct.positional(urdfkit.model.Robot)
 
 
 def test_positional_constructor_of_some_fields_defaults_the_rest() -> None:
-    new = _parse_fast.positional(urdfkit.model.Limit, "effort", "velocity", "line")
+    new = _construct.positional(urdfkit.model.Limit, "effort", "velocity", "line")
     made = new(3.0, 4.0, 17)
     assert made == urdfkit.model.Limit(effort=3.0, velocity=4.0)
     assert (made.line, made.lower, made.extras, made.extra_attrib) == (17, None, (), ())
@@ -284,4 +284,4 @@ def test_positional_constructor_of_some_fields_defaults_the_rest() -> None:
 def test_positional_constructor_refuses_bad_field_lists(names: tuple[str, ...],
                                                         message: str) -> None:
     with pytest.raises(TypeError, match=message):
-        _parse_fast.positional(urdfkit.model.Joint, *names)
+        _construct.positional(urdfkit.model.Joint, *names)

@@ -16,6 +16,7 @@ from typing import Any
 
 from . import _parse_fast as fast
 from ._build_parts import _NAME_ATTRS, _PartBuilder
+from ._construct import _Link
 from ._parse_fast import (
     _ACTUATORS,
     _AXIS,
@@ -25,7 +26,6 @@ from ._parse_fast import (
     _LINK_LETTERS,
     _SAFETY_ATTRS_T,
     layout,
-    positional,
 )
 from ._reader import _Fatal, _fmt, _local
 from .model import (
@@ -57,10 +57,6 @@ SUPPORTED_VERSIONS = ((1, 0), (1, 1), (1, 2))
 
 _VERSION_EXACT = re.compile(r"\A(\d+)\.(\d+)\Z")
 _VERSION_LOOSE = re.compile(r"\A\s*(\d+)(?:\.(\d+))?(?:\.\d+)*\s*\Z")
-
-
-_new_link = positional(Link, "name", "inertial", "visuals", "collisions", "extras",
-                       "extra_attrib", "layout", "line")
 
 
 class _Parser(_PartBuilder):
@@ -99,7 +95,7 @@ class _Parser(_PartBuilder):
                 if tag == "inertial":
                     self.first_only(c, "inertial")
                 extras.append(self.raw(c))
-        return _new_link(name, inertial, tuple(visuals), tuple(collisions), tuple(extras),
+        return _Link(name, inertial, tuple(visuals), tuple(collisions), tuple(extras),
                          self.extra_attrib(el, _NAME_ATTRS) if len(it) > 1 else (),
                          layout(el, _LINK_LETTERS, "vc") if extras else None,
                          el.sourceline)

@@ -17,79 +17,39 @@ and a value they could not cache cleanly sends the element to the general builde
 
 from __future__ import annotations
 
-import dataclasses
-from collections.abc import Callable
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any
 
 from lxml import etree
 
 from . import model
+from ._construct import (
+    _Actuator,
+    _Box,
+    _Calibration,
+    _Collision,
+    _Cylinder,
+    _Dynamics,
+    _Inertia,
+    _Inertial,
+    _Joint,
+    _Limit,
+    _Material,
+    _Mesh,
+    _Mimic,
+    _Origin,
+    _SafetyController,
+    _Sphere,
+    _Transmission,
+    _TransmissionJoint,
+    _Visual,
+)
 from .model import JointType
 
 if TYPE_CHECKING:
     from ._reader import _Reader
 
-__all__ = ["inertial", "joint", "origin", "positional", "transmission", "visual"]
+__all__ = ["inertial", "joint", "layout", "origin", "transmission", "visual"]
 
-_T = TypeVar("_T")
-
-
-def positional(cls: type[_T], *names: str) -> Callable[..., _T]:
-    """A constructor of the model dataclass ``cls`` taking the fields ``names`` (all of
-    them, in declaration order, when none are named) positionally.
-
-    A field left out gets its default, which must be a plain value (not a factory).  A
-    keyword call of a class costs about twice as much (CPython packs the keywords into a
-    dict first), and a parse builds one object per element.
-    """
-    fields = dataclasses.fields(cls)  # type: ignore[arg-type]
-    if any(not f.init for f in fields) or hasattr(cls, "__post_init__"):
-        raise TypeError(f"{cls.__name__} needs its __init__")
-    known = {f.name: f for f in fields}
-    args = list(names) or list(known)
-    unknown = [n for n in args if n not in known]
-    if unknown or len(set(args)) != len(args):
-        raise TypeError(f"{cls.__name__} has no field {unknown[0]!r}" if unknown
-                        else f"a field of {cls.__name__} is named twice")
-    scope: dict[str, Any] = {"new": object.__new__, "cls": cls}
-    body = []
-    for f in fields:
-        if f.name in args:
-            body.append(f"    o.{f.name} = {f.name}\n")
-            continue
-        if f.default is dataclasses.MISSING:
-            raise TypeError(f"{cls.__name__}.{f.name} has no plain default; pass it")
-        scope[f"default_{f.name}"] = f.default
-        body.append(f"    o.{f.name} = default_{f.name}\n")
-    src = (f"def new_{cls.__name__}({', '.join(args)}):\n    o = new(cls)\n"
-           f"{''.join(body)}    return o\n")
-    exec(src, scope)  # the source is built from the dataclass's own field names
-    made: Callable[..., _T] = scope[f"new_{cls.__name__}"]
-    return made
-
-
-_Origin = positional(model.Origin, "xyz", "rpy", "line")
-_Box = positional(model.Box, "size", "line")
-_Cylinder = positional(model.Cylinder, "radius", "length", "line")
-_Sphere = positional(model.Sphere, "radius", "line")
-_Mesh = positional(model.Mesh, "filename", "scale", "line")
-_Material = positional(model.Material, "name", "rgba", "line")
-_Inertia = positional(model.Inertia, "ixx", "ixy", "ixz", "iyy", "iyz", "izz", "line")
-_Inertial = positional(model.Inertial, "origin", "mass", "inertia", "extras", "layout", "line")
-_Visual = positional(model.Visual, "name", "origin", "geometry", "material", "geometry_extras",
-                     "extras", "layout", "geometry_layout", "line")
-_Collision = positional(model.Collision, "name", "origin", "geometry", "geometry_extras",
-                        "extras", "layout", "geometry_layout", "line")
-_Limit = positional(model.Limit, "lower", "upper", "effort", "velocity", "line")
-_Dynamics = positional(model.Dynamics, "damping", "friction", "extra_attrib", "line")
-_Calibration = positional(model.Calibration, "rising", "falling", "reference_position",
-                          "extra_attrib", "line")
-_Mimic = positional(model.Mimic, "joint", "multiplier", "offset", "extra_attrib", "line")
-_SafetyController = positional(model.SafetyController, "soft_lower_limit", "soft_upper_limit",
-                               "k_position", "k_velocity", "extra_attrib", "line")
-_Joint = positional(model.Joint, "name", "type", "parent", "child", "origin", "axis", "limit",
-                    "dynamics", "calibration", "mimic", "safety_controller", "extras", "layout",
-                    "line")
 
 _ZERO3 = (0.0, 0.0, 0.0)
 # The letter of each typed child in a container's ``layout`` (see model.py).
@@ -621,11 +581,6 @@ def _mimic(p: _Reader, el: Any) -> model.Mimic | None:
     return _Mimic(target, vals[0], vals[1], extra, el.sourceline)
 
 
-_TransmissionJoint = positional(model.TransmissionJoint)  # name interfaces extras extra line
-# name mechanical_reduction hardware_interfaces tag extras extra_attrib line
-_Actuator = positional(model.Actuator)
-# name type legacy joints actuators mechanical_reduction extras extra_attrib line
-_Transmission = positional(model.Transmission)
 _ACTUATORS = ("actuator", "leftActuator", "rightActuator")
 
 
