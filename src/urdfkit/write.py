@@ -19,18 +19,23 @@ from .model import (
     Actuator,
     Attrib,
     Box,
+    Calibration,
     Capsule,
     Collision,
     Cylinder,
+    Dynamics,
     Geometry,
     Inertial,
     Joint,
+    Limit,
     Link,
     Material,
     Mesh,
+    Mimic,
     Origin,
     RawElement,
     Robot,
+    SafetyController,
     Sphere,
     Transmission,
     Visual,
@@ -261,23 +266,17 @@ class _Writer:
             xyz = _attr("xyz", _nums(j.axis)) if j.axis is not None else ""
             self.leaf(d, "axis", f"{xyz}{_extra(j.axis_extra_attrib)}", j.axis_extras)
             self.put(chunks, "a", start)
-        if (c := j.calibration) is not None:
-            self.leaf(d, "calibration", f"{_opt(c, _CALIB)}{_extra(c.extra_attrib)}", c.extras)
-            self.put(chunks, "k", start)
-        if (y := j.dynamics) is not None:
-            self.leaf(d, "dynamics", f"{_opt(y, _DYN)}{_extra(y.extra_attrib)}", y.extras)
-            self.put(chunks, "d", start)
-        if (lim := j.limit) is not None:
-            self.leaf(d, "limit", f"{_opt(lim, _LIMIT)}{_extra(lim.extra_attrib)}", lim.extras)
-            self.put(chunks, "l", start)
-        if (m := j.mimic) is not None:
-            self.leaf(d, "mimic", f"{_attr('joint', m.joint)}{_opt(m, _MIMIC)}"
-                                  f"{_extra(m.extra_attrib)}", m.extras)
-            self.put(chunks, "m", start)
-        if (s := j.safety_controller) is not None:
-            self.leaf(d, "safety_controller", f"{_opt(s, _SAFETY)}{_extra(s.extra_attrib)}",
-                      s.extras)
-            self.put(chunks, "s", start)
+        parts: tuple[tuple[str, str, Calibration | Dynamics | Limit | Mimic | SafetyController
+                           | None, tuple[str, ...]], ...] = (
+            ("calibration", "k", j.calibration, _CALIB), ("dynamics", "d", j.dynamics, _DYN),
+            ("limit", "l", j.limit, _LIMIT), ("mimic", "m", j.mimic, _MIMIC),
+            ("safety_controller", "s", j.safety_controller, _SAFETY))
+        for tag, letter, part, names in parts:
+            if part is not None:
+                target = _attr("joint", part.joint) if isinstance(part, Mimic) else ""
+                self.leaf(d, tag, f"{target}{_opt(part, names)}{_extra(part.extra_attrib)}",
+                          part.extras)
+                self.put(chunks, letter, start)
         self.kept(d, chunks, j.extras, j.layout)
         self.line(depth, "</joint>")
 
