@@ -118,12 +118,14 @@ def _children(el: etree._Element) -> list[str]:
 
 @pytest.mark.parametrize("path", FILES, ids=IDS)
 def test_comments_stay_where_they_were(path: Path) -> None:
-    """Inside every link, joint, inertial, visual, collision and geometry that holds a comment, the
-    written file has the same children in the same order as the original (580 of the 676
-    such elements in this corpus used to get their comments moved to the end)."""
+    """Inside every typed element that holds a comment, the written file has the same
+    children in the same order as the original (580 of the 676 such links, joints,
+    inertials, visuals and collisions in this corpus used to get their comments moved
+    to the end)."""
     src = etree.parse(str(path)).getroot()
     out = etree.fromstring(urdfkit.dumps(load_quiet(path)).encode()).getroottree()
-    for el in src.iter("link", "joint", "inertial", "visual", "collision", "geometry"):
+    for el in src.iter("link", "joint", "inertial", "visual", "collision", "geometry",
+                       "material", "transmission"):
         if any(isinstance(c, etree._Comment) for c in el):
             xpath = src.getroottree().getpath(el)
             (written,) = out.xpath(xpath)

@@ -158,6 +158,7 @@ def test_edited_value_is_written_with_the_kept_children() -> None:
 
 
 ORDERED = """<robot name="r">
+  <material name="red"><!-- the signal colour --><color rgba="1 0 0 1"/></material>
   <link name="a">
     <!-- the body -->
     <visual><geometry><box size="1 1 1"/></geometry></visual>
@@ -168,6 +169,10 @@ ORDERED = """<robot name="r">
   <joint name="j" type="fixed">
     <parent link="a"/><!-- from a --><child link="b"/><origin xyz="0 0 1"/>
   </joint>
+  <transmission name="t">
+    <type>transmission_interface/SimpleTransmission</type>
+    <actuator name="m"/><!-- drives j --><joint name="j"/>
+  </transmission>
 </robot>
 """
 
@@ -182,6 +187,9 @@ def test_children_are_written_in_the_file_order() -> None:
     assert _order(out, "/robot/link[1]") == [
         "<!-- the body -->", "visual", "<!-- its collision -->", "collision"]
     assert _order(out, "/robot/joint") == ["parent", "<!-- from a -->", "child", "origin"]
+    assert _order(out, "/robot/material") == ["<!-- the signal colour -->", "color"]
+    assert _order(out, "/robot/transmission") == ["type", "actuator", "<!-- drives j -->",
+                                                  "joint"]
 
 
 def test_an_edit_keeps_the_order_while_it_still_fits() -> None:

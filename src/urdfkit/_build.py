@@ -25,6 +25,7 @@ from ._parse_fast import (
     _JOINT_TYPES,
     _LINK_LETTERS,
     _SAFETY_ATTRS_T,
+    _TRANSMISSION_LETTERS,
     layout,
 )
 from ._reader import _Fatal, _fmt, _local
@@ -319,7 +320,8 @@ class _Parser(_PartBuilder):
         return Transmission(name=name or "", type=ttype, legacy=legacy_type is not None,
                             joints=tuple(joints), actuators=tuple(actuators),
                             mechanical_reduction=reduction, extras=tuple(extras),
-                            extra_attrib=self.extra_attrib(el, _TRANS_ATTRS), line=el.sourceline)
+                            extra_attrib=self.extra_attrib(el, _TRANS_ATTRS), line=el.sourceline,
+                            layout=layout(el, _TRANSMISSION_LETTERS, "ja") if extras else None)
 
     def _interfaces(self, el: Any, reduction: bool = False
                     ) -> tuple[tuple[str, ...], tuple[RawElement, ...]]:

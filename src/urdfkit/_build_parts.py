@@ -16,6 +16,7 @@ from ._parse_fast import (
     _INERTIA,
     _INERTIA_TERMS,
     _INERTIAL_LETTERS,
+    _MATERIAL_LETTERS,
     _RPY,
     _VISUAL_LETTERS,
     _XYZ,
@@ -221,7 +222,8 @@ class _PartBuilder(_Reader):
                         "<texture> (expected at least one)")
         extra = self.extra_attrib(el, _NAME_ATTRS) if len(el.attrib) > (name is not None) else ()
         return Material(name=name, rgba=rgba, texture=texture,
-                        extras=tuple(extras), extra_attrib=extra, line=el.sourceline, **annex)
+                        extras=tuple(extras), extra_attrib=extra, line=el.sourceline,
+                        layout=layout(el, _MATERIAL_LETTERS) if extras else None, **annex)
 
     def inertial(self, el: Any) -> Inertial:
         origin: Origin | None = None

@@ -81,4 +81,4 @@ _TransmissionJoint = positional(model.TransmissionJoint, "name", "hardware_inter
 _Actuator = positional(model.Actuator, "name", "mechanical_reduction", "hardware_interfaces",
                        "tag", "extras", "extra_attrib", "line")
 _Transmission = positional(model.Transmission, "name", "type", "legacy", "joints", "actuators",
-                           "mechanical_reduction", "extras", "extra_attrib", "line")
+                           "mechanical_reduction", "extras", "extra_attrib", "layout", "line")

@@ -60,6 +60,9 @@ _INERTIAL_LETTERS = {"origin": "o", "mass": "m", "inertia": "i"}
 _VISUAL_LETTERS = {"origin": "o", "geometry": "g", "material": "m"}
 _COLLISION_LETTERS = {"origin": "o", "geometry": "g"}
 _GEOMETRY_LETTERS = dict.fromkeys(("box", "cylinder", "sphere", "mesh", "capsule"), "s")
+_MATERIAL_LETTERS = {"color": "c", "texture": "t"}
+_TRANSMISSION_LETTERS = {"type": "t", "joint": "j", "actuator": "a", "leftActuator": "a",
+                         "rightActuator": "a", "mechanicalReduction": "r"}
 _COMMENT = etree.Comment  # the .tag of a comment node
 _Raw = model.RawElement
 _FIXED = JointType.FIXED
@@ -636,7 +639,8 @@ def transmission(p: _Reader, el: Any) -> model.Transmission | None:
         else:  # kept as unknown
             extras += (_Raw(element=c),)
     return _Transmission(it[0][1], ttype, False, tuple(joints), tuple(actuators), reduction,
-                         extras, (), el.sourceline)
+                         extras, (), layout(el, _TRANSMISSION_LETTERS, "ja") if extras else None,
+                         el.sourceline)
 
 
 def _only_name(items: list[tuple[str, str]]) -> bool:

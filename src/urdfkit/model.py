@@ -258,6 +258,7 @@ class Material:
     texture_extras: tuple[RawElement, ...] = ()
     texture_extra_attrib: Attrib = ()
     line: int | None = _LINE
+    layout: str | None = _LAYOUT
 
 
 @dataclass(slots=True, kw_only=True)
@@ -547,6 +548,7 @@ class Transmission:
     extras: tuple[RawElement, ...] = ()
     extra_attrib: Attrib = ()
     line: int | None = _LINE
+    layout: str | None = _LAYOUT
 
 
 TopLevel = Union[Material, Link, Joint, Transmission, RawElement]

@@ -174,13 +174,17 @@ class _Writer:
             self.line(depth, head + "/>")
             return
         self.line(depth, head + ">")
+        chunks: list[tuple[str, list[str]]] = []
+        start = len(self.out)
         if m.rgba is not None:
             self.leaf(depth + 1, "color", f"{_attr('rgba', _nums(m.rgba))}"
                                           f"{_extra(m.color_extra_attrib)}", m.color_extras)
+            self.put(chunks, "c", start)
         if m.texture is not None:
             self.leaf(depth + 1, "texture", f"{_attr('filename', m.texture)}"
                                             f"{_extra(m.texture_extra_attrib)}", m.texture_extras)
-        self.raws(depth + 1, m.extras)
+            self.put(chunks, "t", start)
+        self.kept(depth + 1, chunks, m.extras, m.layout)
         self.line(depth, "</material>")
 
     def inertial(self, depth: int, i: Inertial) -> None:
@@ -284,17 +288,23 @@ class _Writer:
         ttype = _attr("type", t.type) if t.legacy and t.type is not None else ""
         self.line(depth, f"<transmission{_attr('name', t.name)}{ttype}{_extra(t.extra_attrib)}>")
         d = depth + 1
+        chunks: list[tuple[str, list[str]]] = []
+        start = len(self.out)
         if not t.legacy and t.type is not None:
             self.line(d, f"<type>{t.type.translate(_TEXT_ESC)}</type>")
+            self.put(chunks, "t", start)
         for tj in t.joints:
             self._interfaced(d, "joint", tj.name, tj.hardware_interfaces, None, tj.extras,
                              tj.extra_attrib)
+            self.put(chunks, "j", start)
         for a in t.actuators:
             self._actuator(d, a)
+            self.put(chunks, "a", start)
         if t.mechanical_reduction is not None:
             self.line(d, f"<mechanicalReduction>{format_float(t.mechanical_reduction)}"
                          "</mechanicalReduction>")
-        self.raws(d, t.extras)
+            self.put(chunks, "r", start)
+        self.kept(d, chunks, t.extras, t.layout)
         self.line(depth, "</transmission>")
 
     def _actuator(self, depth: int, a: Actuator) -> None:
