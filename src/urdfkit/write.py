@@ -63,6 +63,8 @@ def _attr(name: str, value: str) -> str:
 
 
 def _extra(attrib: Attrib) -> str:
+    if not attrib:  # the usual case
+        return ""
     return "".join(_attr(k, v) for k, v in attrib)
 
 
@@ -91,18 +93,22 @@ class _Writer:
         for x in xs:
             self.raw(depth, x)
 
-    def kept(self, depth: int, chunks: list[tuple[str, list[str]]],
+    def kept(self, depth: int, chunks: list[tuple[str, list[str]]] | None,
              extras: tuple[RawElement, ...], layout: str | None) -> None:
-        """Add the kept nodes ``extras`` to the children in ``chunks`` and write them all."""
+        """Add the kept nodes ``extras`` to the children in ``chunks`` and write them all
+        (``chunks`` is None when the element has no recorded order: written as they come)."""
+        if chunks is None:
+            self.raws(depth, extras)
+            return
         start = len(self.out)
         for x in extras:
             self.raw(depth, x)
             self.put(chunks, "x", start)
         self.place(chunks, layout)
 
-    def put(self, chunks: list[tuple[str, list[str]]], letter: str, start: int) -> None:
+    def put(self, chunks: list[tuple[str, list[str]]] | None, letter: str, start: int) -> None:
         """Move what was written since ``start`` into ``chunks``, as one child ``letter``."""
-        if len(self.out) > start:
+        if chunks is not None and len(self.out) > start:
             chunks.append((letter, self.out[start:]))
             del self.out[start:]
 
@@ -122,7 +128,7 @@ class _Writer:
     def leaf(self, depth: int, tag: str, attrs: str, kids: tuple[RawElement, ...]) -> None:
         """``<tag attrs/>``, or with the child nodes the model kept for it."""
         if not kids:
-            self.line(depth, f"<{tag}{attrs}/>")
+            self.out.append(f"{self.indent * depth}<{tag}{attrs}/>")
             return
         self.line(depth, f"<{tag}{attrs}>")
         self.raws(depth + 1, kids)
@@ -146,7 +152,7 @@ class _Writer:
             return
         self.line(depth, f"<geometry{_extra(attrib)}>")
         d = depth + 1
-        chunks: list[tuple[str, list[str]]] = []
+        chunks: list[tuple[str, list[str]]] | None = None if layout is None else []
         start = len(self.out)
         if isinstance(g, Box):
             self.leaf(d, "box", f"{_attr('size', _nums(g.size))}{_extra(g.extra_attrib)}",
@@ -174,7 +180,7 @@ class _Writer:
             self.line(depth, head + "/>")
             return
         self.line(depth, head + ">")
-        chunks: list[tuple[str, list[str]]] = []
+        chunks: list[tuple[str, list[str]]] | None = None if m.layout is None else []
         start = len(self.out)
         if m.rgba is not None:
             self.leaf(depth + 1, "color", f"{_attr('rgba', _nums(m.rgba))}"
@@ -190,7 +196,7 @@ class _Writer:
     def inertial(self, depth: int, i: Inertial) -> None:
         self.line(depth, f"<inertial{_extra(i.extra_attrib)}>")
         d = depth + 1
-        chunks: list[tuple[str, list[str]]] = []
+        chunks: list[tuple[str, list[str]]] | None = None if i.layout is None else []
         start = len(self.out)
         self.origin(d, i.origin)
         self.put(chunks, "o", start)
@@ -210,7 +216,7 @@ class _Writer:
         name = _attr("name", v.name) if v.name is not None else ""
         self.line(depth, f"<{tag}{name}{_extra(v.extra_attrib)}>")
         d = depth + 1
-        chunks: list[tuple[str, list[str]]] = []
+        chunks: list[tuple[str, list[str]]] | None = None if v.layout is None else []
         start = len(self.out)
         self.origin(d, v.origin)
         self.put(chunks, "o", start)
@@ -234,7 +240,7 @@ class _Writer:
             return
         self.line(depth, head + ">")
         d = depth + 1
-        chunks: list[tuple[str, list[str]]] = []
+        chunks: list[tuple[str, list[str]]] | None = None if lk.layout is None else []
         start = len(self.out)
         if lk.inertial is not None:
             self.inertial(d, lk.inertial)
@@ -252,7 +258,7 @@ class _Writer:
         self.line(depth, f"<joint{_attr('name', j.name)}{_attr('type', j.type.value)}"
                          f"{_extra(j.extra_attrib)}>")
         d = depth + 1
-        chunks: list[tuple[str, list[str]]] = []
+        chunks: list[tuple[str, list[str]]] | None = None if j.layout is None else []
         start = len(self.out)
         self.origin(d, j.origin)
         self.put(chunks, "o", start)
@@ -288,7 +294,7 @@ class _Writer:
         ttype = _attr("type", t.type) if t.legacy and t.type is not None else ""
         self.line(depth, f"<transmission{_attr('name', t.name)}{ttype}{_extra(t.extra_attrib)}>")
         d = depth + 1
-        chunks: list[tuple[str, list[str]]] = []
+        chunks: list[tuple[str, list[str]]] | None = None if t.layout is None else []
         start = len(self.out)
         if not t.legacy and t.type is not None:
             self.line(d, f"<type>{t.type.translate(_TEXT_ESC)}</type>")
