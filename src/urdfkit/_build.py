@@ -364,20 +364,12 @@ class _Parser(_PartBuilder):
             try:
                 if tag == "link":
                     lk = self.link(c)
-                    if lk.name in link_names:
-                        self.report("duplicate-link", c, f"link {lk.name!r} is defined twice "
-                                    "(expected unique link names)", "name")
-                        failed = True
-                    link_names.add(lk.name)
+                    failed |= self._duplicate("link", lk.name, link_names, c)
                     links.append(lk)
                     layout.append("l")
                 elif tag == "joint":
                     jt = fast.joint(self, c) or self.joint(c)
-                    if jt.name in joint_names:
-                        self.report("duplicate-joint", c, f"joint {jt.name!r} is defined twice "
-                                    "(expected unique joint names)", "name")
-                        failed = True
-                    joint_names.add(jt.name)
+                    failed |= self._duplicate("joint", jt.name, joint_names, c)
                     joints.append(jt)
                     layout.append("j")
                 elif tag == "material":
@@ -413,6 +405,16 @@ class _Parser(_PartBuilder):
                      if len(root.attrib) > (version is not None) + 1 else (),
                      namespaces=nsmap, layout="".join(layout), source=self.source,
                      line=root.sourceline)
+
+    def _duplicate(self, kind: str, name: str, seen: set[str], el: Any) -> bool:
+        """Note ``name`` as a ``kind`` (link or joint) name; True, reported, when it is a
+        second one."""
+        if name in seen:
+            self.report(f"duplicate-{kind}", el, f"{kind} {name!r} is defined twice (expected "
+                        f"unique {kind} names)", "name")
+            return True
+        seen.add(name)
+        return False
 
     def _version(self, root: Any, version: str) -> tuple[int, int]:
         m = _VERSION_EXACT.match(version.lstrip())  # urdfdom skips leading blanks

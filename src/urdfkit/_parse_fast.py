@@ -485,16 +485,14 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
             org = origin(p, c)
             if org is None:
                 return None
-        elif tag == "parent" and parent is None:
+        elif (tag == "parent" and parent is None) or (tag == "child" and child is None):
             ci = c.items()
             if len(ci) != 1 or ci[0][0] != "link" or not ci[0][1] or len(c):
                 return None
-            parent = ci[0][1]
-        elif tag == "child" and child is None:
-            ci = c.items()
-            if len(ci) != 1 or ci[0][0] != "link" or not ci[0][1] or len(c):
-                return None
-            child = ci[0][1]
+            if tag == "parent":
+                parent = ci[0][1]
+            else:
+                child = ci[0][1]
         elif tag == "axis" and axis is None:
             ci = c.items()
             if len(ci) != 1 or ci[0][0] != "xyz" or len(c):
