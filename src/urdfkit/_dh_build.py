@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from fractions import Fraction
 from typing import Literal
 
 import numpy as np
@@ -63,6 +64,7 @@ class Chain:
     post: F64
     snapped: tuple[str, ...] = ()
     scale: float = field(default=1.0)
+    path: tuple[str, ...] = ()  # every joint from base to tip, fixed ones too
 
     @property
     def n(self) -> int:
@@ -218,7 +220,7 @@ def build_chain(robot: Robot, base: str | None, tip: str | None,
     if not steps:
         raise NotDHExpressible(f"no movable joint between {base!r} and {tip!r}")
     return Chain(base, tip, tuple(steps), T, tuple(dict.fromkeys(snapped)),
-                 scale=max(1.0, reach))
+                 scale=max(1.0, reach), path=tuple(j.name for j in path))
 
 
 # -- DH forward kinematics ---------------------------------------------------------------
@@ -334,27 +336,87 @@ class _Pair:
     f2: F64  # ... on the second line
     n: F64  # unit u1 x u2 (skew / intersect)
     angle: float
+    #: True when the axes are not parallel but their common normal lies so far away
+    #: that treating them as parallel is predicted to be more accurate (see
+    #: :func:`_pair`); the FK check then decides.
+    far: bool = False
+    foot: float = 0.0  # distance of the common normal's feet from the joint origins (m)
+
+    @property
+    def off(self) -> float:
+        """How far the axes are from parallel or anti-parallel (rad)."""
+        return min(self.angle, math.pi - self.angle)
+
+    def predicted(self, scale: float) -> float:
+        """The FK error this pair is predicted to cause (m): ``off * scale`` when
+        treated as parallel, ``_EPS * foot`` when placed on its common normal."""
+        if self.kind in ("parallel", "coincident"):
+            return self.off * scale
+        return _EPS * self.foot
 
 
-def _pair(p1: F64, u1: F64, p2: F64, u2: F64, tol: float, scale: float) -> _Pair:
-    c = np.cross(u1, u2)
+#: Unit roundoff of float64 times 2: a DH table whose lengths reach L (m) evaluates its
+#: FK with errors of about this times L (the rounding of d_i and d_(i+1) = -d_i + ...,
+#: which cancel; measured 0.1 to 1 times this in tests/test_dh_nearparallel.py).
+_EPS = 2.0 * 2.0 ** -53
+
+
+def _exact_cross(u: F64, v: F64) -> tuple[F64, list[Fraction]]:
+    """``u x v`` correctly rounded, and exactly (as fractions).
+
+    The float cross product of nearly parallel unit vectors loses about
+    log10(1/angle) digits to cancellation, which tilts the common normal off both
+    axes by 1e-16/angle rad; the exact product keeps it orthogonal to both to 1e-16.
+    """
+    a = [Fraction(float(x)) for x in u]
+    b = [Fraction(float(x)) for x in v]
+    c = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    return np.array([float(x) for x in c]), c
+
+
+def _parallel_pair(p1: F64, u1: F64, p2: F64, tol: float, scale: float, angle: float,
+                   far: bool = False) -> _Pair:
+    w = p2 - p1
+    off = float(np.linalg.norm(w - float(w @ u1) * u1))
+    kind: Literal["skew", "intersect", "parallel", "coincident"] = (
+        "coincident" if off < tol * scale else "parallel")
+    return _Pair(kind, p1, p2, np.zeros(3), angle, far)
+
+
+def _pair(p1: F64, u1: F64, p2: F64, u2: F64, tol: float, scale: float,
+          far: bool = True) -> _Pair:
+    c, cx = _exact_cross(u1, u2)
     s = float(np.linalg.norm(c))
     angle = math.atan2(s, float(u1 @ u2))
     if s < tol:
-        w = p2 - p1
-        off = float(np.linalg.norm(w - float(w @ u1) * u1))
-        kind: Literal["skew", "intersect", "parallel", "coincident"] = (
-            "coincident" if off < tol * scale else "parallel")
-        return _Pair(kind, p1, p2, np.zeros(3), angle)
+        return _parallel_pair(p1, u1, p2, tol, scale, angle)
     n = c / s
-    w0 = p1 - p2
-    b, d, e = float(u1 @ u2), float(u1 @ w0), float(u2 @ w0)
-    den = 1.0 - b * b
-    t1 = (b * e - d) / den
-    t2 = (e - b * d) / den
+    # Feet p1 + t1 u1 and p2 + t2 u2 with t1 = (w x u2).c / |c|^2, t2 = (w x u1).c / |c|^2
+    # (w = p2 - p1), in exact arithmetic: no 1 - cos^2 cancellation.
+    w = [Fraction(float(b)) - Fraction(float(a)) for a, b in zip(p1, p2, strict=True)]
+    a1 = [Fraction(float(x)) for x in u1]
+    a2 = [Fraction(float(x)) for x in u2]
+    cc = cx[0] * cx[0] + cx[1] * cx[1] + cx[2] * cx[2]
+
+    def _t(v: list[Fraction]) -> float:
+        wx = [w[1] * v[2] - w[2] * v[1], w[2] * v[0] - w[0] * v[2], w[0] * v[1] - w[1] * v[0]]
+        return float((wx[0] * cx[0] + wx[1] * cx[1] + wx[2] * cx[2]) / cc)
+
+    t1, t2 = _t(a2), _t(a1)
+    foot = max(abs(t1), abs(t2))
+    # Nearly parallel lines that are not coplanar-skew meet (nearly) far away, at
+    # foot ~ offset / angle.  Placed there, the table is accurate to ~ _EPS * foot;
+    # treated as parallel, it is off by ~ angle * scale (the tilt times the lever).
+    # Take the smaller; the FK check proves the result either way.
+    # With ``far`` False the pair is always placed on its common normal (the retry).
+    if far and _EPS * foot > min(angle, math.pi - angle) * scale:
+        out = _parallel_pair(p1, u1, p2, tol, scale, angle, far=True)
+        out.foot = foot
+        return out
     f1, f2 = p1 + t1 * u1, p2 + t2 * u2
     dist = abs(float((f2 - f1) @ n))
-    return _Pair("intersect" if dist < tol * scale else "skew", f1, f2, n, angle)
+    return _Pair("intersect" if dist < tol * scale else "skew", f1, f2, n, angle,
+                 foot=foot)
 
 
 def _normal_sign(pair: _Pair, ref_x: F64) -> tuple[F64, str]:
@@ -375,6 +437,16 @@ class Construction:
 
     frames: list[F64]  # F_0 .. F_n in the base frame
     notes: list[str]
+    #: Nearly parallel consecutive pairs: (joint, next joint, angle off parallel (rad),
+    #: predicted FK error (m)), the suspects when the FK check fails.
+    near: list[tuple[str, str, float, float]] = field(default_factory=list)
+    far: bool = False  # some pair was treated as parallel for being far (see _pair)
+
+
+def _suspect(out: list[tuple[str, str, float, float]], pair: _Pair, a: str, b: str,
+             scale: float) -> None:
+    if 0.0 < pair.off < _NEAR_PARALLEL:
+        out.append((a, b, pair.off, pair.predicted(scale)))
 
 
 def _axis_lines(chain: Chain) -> tuple[list[F64], list[F64], list[F64], F64, list[str]]:
@@ -393,29 +465,41 @@ def _axis_lines(chain: Chain) -> tuple[list[F64], list[F64], list[F64], F64, lis
 
 
 def _pair_note(pair: _Pair, a: str, b: str, what: str) -> str:
-    if pair.kind == "skew" and pair.angle < _NEAR_PARALLEL:
-        return (f"axes of {a!r} and {b!r} are nearly parallel ({pair.angle:.2g} rad): their "
-                f"common normal is far away; {what}. If they are meant to be parallel, "
-                "use snap to round the URDF angles")
+    if pair.kind in ("skew", "intersect") and pair.off < _NEAR_PARALLEL:
+        anti = "anti-" if pair.angle > _HALF_PI else ""
+        return (f"axes of {a!r} and {b!r} are nearly {anti}parallel ({pair.off:.2g} rad): "
+                f"their common normal is {pair.foot:.2g} m away; {what}. If they are meant "
+                "to be parallel, use snap to round the URDF angles")
     return what
 
 
 def _within(pair: _Pair) -> str:
     """For axes parallel only to within tol: how far off (the table inherits it)."""
-    off = min(pair.angle, math.pi - pair.angle)
+    off = pair.off
+    if pair.far:
+        return (f" to within {off:.2g} rad (their common normal lies {pair.foot:.2g} m "
+                "away, beyond what float64 places accurately; snap rounds the file's "
+                "angles)")
     return f" to within {off:.2g} rad (not exactly: snap rounds the file's angles)" \
         if off > 0 else ""
 
 
-def construct(chain: Chain, convention: Convention, tol: float) -> Construction:
-    """DH frames by the common-normal construction, in the base frame at q = 0."""
+def construct(chain: Chain, convention: Convention, tol: float,
+              far: bool = True) -> Construction:
+    """DH frames by the common-normal construction, in the base frame at q = 0.
+
+    ``far`` lets a nearly parallel pair whose common normal is far away be treated as
+    parallel when that is predicted to be more accurate (see :func:`_pair`).
+    """
     if convention == "standard":
-        return _construct_standard(chain, tol)
-    return _construct_modified(chain, tol)
+        return _construct_standard(chain, tol, far)
+    return _construct_modified(chain, tol, far)
 
 
-def _construct_standard(chain: Chain, tol: float) -> Construction:
+def _construct_standard(chain: Chain, tol: float, far: bool) -> Construction:
     p, u, C, tip, notes = _axis_lines(chain)
+    near: list[tuple[str, str, float, float]] = []
+    far_pairs: list[bool] = []
     names = [s.name for s in chain.steps]
     kinds = [s.kind for s in chain.steps]
     n, scale = chain.n, chain.scale
@@ -431,8 +515,10 @@ def _construct_standard(chain: Chain, tol: float) -> Construction:
             p[i] = o_prev.copy()
             notes.append(f"prismatic {names[i]!r}: axis line placed through the origin of "
                          f"frame {i - 1}")
-        pair = _pair(p[i - 1], u[i - 1], p[i], u[i], tol, scale)
+        pair = _pair(p[i - 1], u[i - 1], p[i], u[i], tol, scale, far)
         a, b = names[i - 1], names[i]
+        _suspect(near, pair, a, b, scale)
+        far_pairs.append(pair.far)
         if pair.kind in ("skew", "intersect"):
             x, why = _normal_sign(pair, C[i - 1][:3, 0])
             o = pair.f2
@@ -477,11 +563,13 @@ def _construct_standard(chain: Chain, tol: float) -> Construction:
     notes.append(f"frame {n}: " + ("the tip frame itself (tool = identity)" if valid else
                  f"{where}, z as close as possible to the tip's z (the tool transform holds "
                  "the rest)"))
-    return Construction(F, notes)
+    return Construction(F, notes, near, any(pf for pf in far_pairs))
 
 
-def _construct_modified(chain: Chain, tol: float) -> Construction:
+def _construct_modified(chain: Chain, tol: float, far: bool) -> Construction:
     p, u, C, tip, notes = _axis_lines(chain)
+    near: list[tuple[str, str, float, float]] = []
+    far_pairs: list[bool] = []
     names = [s.name for s in chain.steps]
     kinds = [s.kind for s in chain.steps]
     n, scale = chain.n, chain.scale
@@ -511,8 +599,10 @@ def _construct_modified(chain: Chain, tol: float) -> Construction:
             p[i] = P.copy()
             notes.append(f"prismatic {names[i]!r}: axis line placed through the origin of "
                          f"frame {i}")
-        pair = _pair(p[i - 1], u[i - 1], p[i], u[i], tol, scale)
+        pair = _pair(p[i - 1], u[i - 1], p[i], u[i], tol, scale, far)
         a, b = names[i - 1], names[i]
+        _suspect(near, pair, a, b, scale)
+        far_pairs.append(pair.far)
         if pair.kind in ("skew", "intersect"):
             x, why = _normal_sign(pair, C[i - 1][:3, 0])
             o, P = pair.f1, pair.f2
@@ -546,7 +636,7 @@ def _construct_modified(chain: Chain, tol: float) -> Construction:
     notes.append(f"frame {n}: " + ("the tip frame itself (tool = identity)" if valid else
                  "z on the last axis, origin at the foot of the tip origin, x from the tip's "
                  "x axis (the tool transform holds the rest)"))
-    return Construction(F, notes)
+    return Construction(F, notes, near, any(pf for pf in far_pairs))
 
 
 # -- parameters ----------------------------------------------------------------------------

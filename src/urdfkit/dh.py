@@ -12,7 +12,9 @@ with, per row, ``A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`` (standard) or
 holds ``a_{i-1}`` and ``alpha_{i-1}`` in its ``a`` and ``alpha`` fields).  A revolute
 row's ``theta`` is ``q + offset`` and a prismatic row's ``d`` is ``q + offset``; the
 row stores the offset.  Every build checks this identity at q = 0, at the limits and
-at random configurations, and fails loudly if it is off by more than 1e-9.
+at random configurations, and refuses (:class:`NotDHExpressible`, naming the
+nearly parallel axes to blame and a ``snap`` that fixes them) if it is off by more
+than 1e-9.
 
 The frames come from the geometric common-normal construction on the joint axes at
 q = 0 (each z along the URDF axis direction), handling skew, intersecting, parallel
@@ -36,7 +38,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _dh_build as _b
 from . import _dh_format as _f
 from ._so3 import inverse_transform, matrix_to_rpy
-from .errors import NotDHExpressible, URDFError
+from .errors import DH_ILL_CONDITIONED, NotDHExpressible, URDFError
 from .model import (
     Box,
     Cylinder,
@@ -57,7 +59,7 @@ Convention = Literal["standard", "modified"]
 JointKind = Literal["R", "P"]
 
 #: A table whose FK differs from the URDF's by more than this (max abs entry of the
-#: 4x4 pose, m or dimensionless) is a bug: building it raises.
+#: 4x4 pose, m or dimensionless) is refused: building it raises NotDHExpressible.
 MAX_ERROR = 1e-9
 
 
@@ -371,7 +373,9 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
         convention: ``"standard"`` or ``"modified"`` (Craig).
         tol: Relative tolerance of the parallel and intersection tests: axes whose
             directions differ by less than ``tol`` (rad) are parallel, lines closer than
-            ``tol`` times the chain's length scale (m, at least 1) meet.
+            ``tol`` times the chain's length scale (m, at least 1) meet.  Nearly
+            parallel axes whose common normal is too far away to place accurately in
+            float64 are treated as parallel too (see docs/dh.md).
         snap: If given, round the chain's URDF origin angles within ``snap`` of a
             multiple of pi/2, and origin offsets and axis components within ``snap``
             of 0, before extracting (real files write pi/2 as 1.5708); the FK change
@@ -382,9 +386,11 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
     Raises:
         NotDHExpressible: planar or floating or mimic joint in the chain, a zero axis,
             no movable joint, ``tip`` not below ``base``, or a branched robot without
-            ``tip`` (the message lists the tips).
+            ``tip`` (the message lists the tips); or (code ``dh-ill-conditioned``) no
+            table passes the FK check (max error above :data:`MAX_ERROR`) because two
+            axes are nearly parallel: ``.joints``, ``.angle``, and the ``.snap`` that
+            fixes it with its ``.fk_change``.
         UnknownNameError: ``base`` or ``tip`` is not a link.
-        URDFError: the FK check failed (max error above :data:`MAX_ERROR`).
     """
     if convention not in ("standard", "modified"):
         raise ValueError(f"convention must be 'standard' or 'modified', not {convention!r}")
@@ -392,8 +398,41 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
         raise ValueError(f"tol must be positive, got {tol!r}")
     if snap is not None and not snap > 0:
         raise ValueError(f"snap must be positive, got {snap!r}")
+    out = _extract(robot, base, tip, convention, tol, snap, n_check, seed)
+    if isinstance(out, DHTable):
+        return out
+    raise _refusal(robot, out, convention, tol, n_check, seed)
+
+
+@dataclass(slots=True)
+class _Failed:
+    """An extraction whose table failed the FK check, kept to explain why."""
+
+    chain: _b.Chain
+    near: list[tuple[str, str, float, float]]
+    err: float
+    Q: F64
+    far: bool
+
+
+def _extract(robot: Robot, base: str | None, tip: str | None, convention: Convention,
+             tol: float, snap: float | None, n_check: int, seed: int) -> DHTable | _Failed:
     chain = _b.build_chain(robot, base, tip, snap)
-    cons = _b.construct(chain, convention, tol)
+    out = _attempt(robot, chain, _b.construct(chain, convention, tol), convention, snap,
+                   n_check, seed)
+    if isinstance(out, _Failed) and out.far:
+        # The accuracy prediction treated a far-normal pair as parallel and was wrong:
+        # place it on its common normal after all (modified tables often allow it).
+        again = _attempt(robot, chain, _b.construct(chain, convention, tol, far=False),
+                         convention, snap, n_check, seed)
+        if isinstance(again, DHTable):
+            return again
+    return out
+
+
+def _attempt(robot: Robot, chain: _b.Chain, cons: _b.Construction,
+             convention: Convention, snap: float | None, n_check: int,
+             seed: int) -> DHTable | _Failed:
     raw = _b.params_from_frames(cons.frames, convention)
     scale = chain.scale
     steps = chain.steps
@@ -412,11 +451,7 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
     got = _b.dh_fk(params, kinds, convention, base_T, tool_T, Q)
     err = float(np.max(np.abs(got - chain.fk(Q))))
     if not err <= MAX_ERROR:
-        hints = [n for n in cons.notes if "nearly parallel" in n or "to within" in n]
-        raise URDFError(
-            f"DH extraction of {chain.base!r} -> {chain.tip!r} failed its FK check: max "
-            f"error {err:.3g} > {MAX_ERROR:g}" + ("; " + "; ".join(hints) if hints else
-                                                  " (this is a bug in urdfkit)"))
+        return _Failed(chain, cons.near, err, Q, cons.far)
     snap_change = None
     if snap is not None:
         plain = _b.build_chain(robot, chain.base, chain.tip, None)
@@ -427,6 +462,72 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
         notes = cons.notes
     return DHTable(rows, convention, base_T, tool_T, tuple(notes), err, Q.shape[0],
                    robot.name, chain.base, chain.tip, snap, snap_change, chain.snapped)
+
+
+#: The largest ``snap`` a refusal suggests (rad or m): beyond it snapping is editing.
+SNAP_LIMIT = 1e-2
+
+
+def _snap_candidates(robot: Robot, chain: _b.Chain) -> list[float]:
+    """Each small deviation in the chain's origins and axes that ``snap`` can round
+    (an rpy angle off a multiple of pi/2, an axis component or offset off 0), rounded
+    up to two significant digits, ascending."""
+    devs: set[float] = set()
+    for name in chain.path:
+        j = robot.joint(name)
+        for v in j.origin.rpy:
+            k = round(v / (math.pi / 2))
+            devs.add(abs(v - k * (math.pi / 2)))
+        devs.update(abs(v) for v in j.origin.xyz)
+        raw = j.axis_or_default
+        norm = math.sqrt(sum(v * v for v in raw))
+        if norm > 0.0 and math.isfinite(norm):
+            devs.update(abs(v / norm) for v in raw)
+    out: set[float] = set()
+    for d in devs:
+        if 0.0 < d <= SNAP_LIMIT:
+            step = 10.0 ** (math.floor(math.log10(d)) - 1)
+            up = math.ceil(d / step) * step
+            out.add(float(f"{up if up >= d else up + step:.2g}"))
+    return sorted(out)
+
+
+def _pose_change(A: F64, B: F64) -> tuple[float, float]:
+    """Max tip position change (m) and rotation change (rad) between pose batches."""
+    dp = float(np.max(np.linalg.norm(A[:, :3, 3] - B[:, :3, 3], axis=-1)))
+    R = np.swapaxes(A[:, :3, :3], -1, -2) @ B[:, :3, :3]
+    w = np.stack([R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]], -1)
+    ang = np.arctan2(np.linalg.norm(w, axis=-1) / 2, (np.trace(R, axis1=1, axis2=2) - 1) / 2)
+    return dp, float(np.max(ang))
+
+
+def _refusal(robot: Robot, failed: _Failed, convention: Convention, tol: float,
+             n_check: int, seed: int) -> NotDHExpressible:
+    """The coded error for a table that failed its FK check: the worst nearly parallel
+    pair, and the smallest snap (with its FK change) that makes the chain verify."""
+    chain = failed.chain
+    snap: float | None = None
+    change: tuple[float, float] | None = None
+    for eps in _snap_candidates(robot, chain)[:12]:
+        try:
+            got = _extract(robot, chain.base, chain.tip, convention, tol, eps, n_check, seed)
+        except NotDHExpressible:
+            continue
+        if isinstance(got, DHTable):
+            snap = eps
+            change = _pose_change(got.fk(failed.Q), chain.fk(failed.Q))
+            break
+    what = (f"the table's FK differs from the URDF's by {failed.err:.3g} (more than "
+            f"{MAX_ERROR:g}) between {chain.base!r} and {chain.tip!r}")
+    if not failed.near:
+        return NotDHExpressible(f"{what}: the chain is too ill-conditioned for float64",
+                                snap=snap, fk_change=change, code=DH_ILL_CONDITIONED)
+    a, b, angle, _ = max(failed.near, key=lambda t: t[3])
+    return NotDHExpressible(
+        f"{what}: the axes of {a!r} and {b!r} are {angle:.3g} rad from parallel, too "
+        "little for an accurate common normal in float64 (it lies about offset/angle "
+        "away) and too much to treat them as parallel",
+        joints=(a, b), angle=angle, snap=snap, fk_change=change, code=DH_ILL_CONDITIONED)
 
 
 # -- and back --------------------------------------------------------------------------------

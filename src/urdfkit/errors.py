@@ -235,6 +235,16 @@ CODES: dict[str, Code] = {
         Code("gazebo-reference", _W, False,
              "A <gazebo reference> names neither a link nor a joint.",
              '<gazebo reference="nowhere">'),
+        # --- DH extraction (raised by robot.dh, never found in a document) -------
+        Code("dh-not-expressible", _E, True,
+             "The chain has no Denavit-Hartenberg form (a planar, floating or mimic joint, "
+             "a zero axis, no movable joint, or no serial chain from base to tip).",
+             'robot.dh() through <joint type="planar">'),
+        Code("dh-ill-conditioned", _E, True,
+             "Two consecutive joint axes are so nearly parallel that no DH table passes the "
+             "1e-9 FK check in float64; the error names them, their angle and the snap "
+             "value that makes them parallel.",
+             'robot.dh() with rpy="0 1e-8 0" between parallel axes 0.5 m apart'),
         # --- files -------------------------------------------------------------
         Code("unresolved-path", _E, False,
              "A mesh or texture filename does not resolve to an existing file.",
@@ -342,15 +352,57 @@ class XacroError(URDFError):
     """xacro could not expand a file (or the ``xacro`` extra is missing)."""
 
 
+#: Code of :class:`NotDHExpressible` when the chain has no DH form at all.
+DH_NOT_EXPRESSIBLE = "dh-not-expressible"
+#: Code of :class:`NotDHExpressible` when float64 cannot build a table that verifies.
+DH_ILL_CONDITIONED = "dh-ill-conditioned"
+
+
 class NotDHExpressible(URDFError):
     """A chain cannot be written as a Denavit-Hartenberg table.
 
-    ``.joint`` names the joint at fault (or is None) and ``.reason`` says why.
+    Attributes:
+        reason: Why, in words.
+        joint: The joint at fault, or None.
+        code: ``"dh-not-expressible"`` (no DH form) or ``"dh-ill-conditioned"``
+            (nearly parallel axes: no table passes the FK check in float64).
+        joints: The two consecutive joints whose axes are to blame, or None.
+        angle: How far their axes are from parallel or anti-parallel (rad), or None.
+        snap: A ``snap`` value that makes the chain expressible, or None if none
+            was found.
+        fk_change: What that snap does to the FK: (max tip position change (m),
+            max tip rotation change (rad)) over the verification configurations.
     """
 
     def __init__(self, reason: str, joint: str | None = None,
-                 diagnostics: tuple[Diagnostic, ...] = ()) -> None:
+                 diagnostics: tuple[Diagnostic, ...] = (),
+                 joints: tuple[str, str] | None = None, angle: float | None = None,
+                 snap: float | None = None, fk_change: tuple[float, float] | None = None,
+                 code: str = DH_NOT_EXPRESSIBLE) -> None:
         self.reason = reason
         self.joint = joint
+        self.code = code
+        self.joints = joints
+        self.angle = angle
+        self.snap = snap
+        self.fk_change = fk_change
         text = f"joint {joint!r}: {reason}" if joint else reason
-        super().__init__(f"not DH-expressible: {text}", diagnostics)
+        extra = []
+        if joints is not None:
+            extra.append(f"joints {joints[0]!r} and {joints[1]!r}")
+        if angle is not None:
+            extra.append(f"angle {angle:.3g} rad")
+        if snap is not None:
+            move = ("" if fk_change is None else
+                    f", which moves the tip by up to {fk_change[0]:.2g} m and "
+                    f"{fk_change[1]:.2g} rad")
+            extra.append(f"snap={snap:g} makes it expressible{move}")
+        elif code == DH_ILL_CONDITIONED:
+            extra.append("no snap value up to 0.01 makes it expressible")
+        tail = f" [{'; '.join(extra)}]" if extra else ""
+        super().__init__(f"not DH-expressible: {text}{tail}", diagnostics)
+
+    def __reduce__(self) -> tuple[type[NotDHExpressible], tuple[object, ...]]:
+        # The default would call NotDHExpressible(message) and prefix it a second time.
+        return (type(self), (self.reason, self.joint, self.diagnostics, self.joints,
+                             self.angle, self.snap, self.fk_change, self.code))

@@ -1,0 +1,246 @@
+"""DH extraction on nearly parallel axes: every angle from 1e-12 to 1e-2 rad, four pair
+geometries, both conventions.  Each case either gives a table whose FK matches
+pinocchio's FK of the URDF, or refuses with a coded NotDHExpressible that names the two
+joints, their angle, and a snap that makes the chain verify.  Never any other exception,
+and never a message blaming urdfkit."""
+
+from __future__ import annotations
+
+import inspect
+import math
+import pickle
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import urdfkit
+import urdfkit._dh_build
+import urdfkit.dh
+from conftest import loads_quiet
+from test_dh import pin_chain_fk
+from urdfkit import NotDHExpressible
+from urdfkit.dh import MAX_ERROR, DHTable
+from urdfkit.errors import CODES
+
+#: Every half decade from 1e-12 to 1e-2 rad.
+ANGLES = [10.0 ** (k / 2) for k in range(-24, -3)]
+CONVENTIONS = ("standard", "modified")
+
+
+def joint(name: str, parent: str, child: str, kind: str, xyz: str, rpy: str,
+          axis: str = "0 0 1") -> str:
+    lim = '<limit lower="-2" upper="2" effort="1" velocity="1"/>' if kind == "revolute" else ""
+    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/>'
+            f'<child link="{child}"/><origin xyz="{xyz}" rpy="{rpy}"/><axis xyz="{axis}"/>'
+            f"{lim}</joint>")
+
+
+def chain_text(j2_xyz: str, j2_rpy: str, j2_axis: str = "0 0 1") -> str:
+    """j1 (z through the origin) -> j2 (the pair under test) -> j3 (a well-conditioned
+    skew axis along x) -> a fixed tip, so the tilt has a downstream lever."""
+    links = "".join(f'<link name="l{i}"/>' for i in range(5))
+    return ('<robot name="near">' + links
+            + joint("j1", "l0", "l1", "revolute", "0 0 0.1", "0 0 0")
+            + joint("j2", "l1", "l2", "revolute", j2_xyz, j2_rpy, j2_axis)
+            + joint("j3", "l2", "l3", "revolute", "0.2 0.1 0.3", "0 0 0", "1 0 0")
+            + joint("tip", "l3", "l4", "fixed", "0.1 0 0.2", "0 0 0")
+            + "</robot>")
+
+
+#: The pair j1 -> j2 at angle ``eps`` from (anti-)parallel, as j2's origin and axis.
+#: Axis 1 is z through the origin; the angles are exact in the file (tilt rpy = eps).
+GEOMETRIES = {
+    # Offset 0.5 m along x, axis 2 tilted towards x: coplanar lines meeting ~0.5/eps away.
+    "parallel": lambda e: ("0.5 0 0", f"0 {e!r} 0", "0 0 1"),
+    # The same with axis 2 pointing down: eps from anti-parallel.
+    "antiparallel": lambda e: ("0.5 0 0", f"0 {e!r} 0", "0 0 -1"),
+    # Both axes through (0, 0, 0.5): intersecting near the joints, at angle eps.
+    "intersecting": lambda e: ("0 0 0.4", f"0 {e!r} 0", "0 0 1"),
+    # Offset along x, tilted about x: skew, common normal along x (a = 0.5, alpha = eps).
+    "skew": lambda e: ("0.5 0 0", f"{e!r} 0 0", "0 0 1"),
+}
+
+
+def random_q(n: int, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    out: np.ndarray = rng.uniform(-2.0, 2.0, (n, 3))
+    return out
+
+
+def pin_fk(text: str, joints: tuple[str, ...], Q: np.ndarray) -> np.ndarray:
+    return pin_chain_fk(pin.buildModelFromXML(text), "l0", "l4", joints, Q)
+
+
+def assert_matches_pinocchio(table: DHTable, text: str, seed: int) -> None:
+    Q = random_q(20, seed)
+    err = float(np.abs(table.fk(Q) - pin_fk(text, table.joint_names, Q)).max())
+    assert err <= MAX_ERROR, err
+
+
+def check_refusal(err: NotDHExpressible, robot: urdfkit.Robot, text: str, eps: float,
+                  conv: str, seed: int) -> None:
+    assert "bug" not in str(err).lower()
+    assert err.code == "dh-ill-conditioned" and err.code in CODES
+    assert err.joints == ("j1", "j2")
+    assert err.angle == pytest.approx(eps, rel=1e-6, abs=1e-15)
+    assert "'j1'" in str(err) and "'j2'" in str(err) and f"{err.angle:.3g} rad" in str(err)
+    # The suggestion: a snap that makes the chain verify, and what it does to the FK.
+    assert err.snap is not None and err.fk_change is not None
+    assert f"snap={err.snap:g}" in str(err)
+    table = robot.dh(convention=conv, snap=err.snap)
+    assert table.max_error <= MAX_ERROR
+    assert "j2" in table.snapped_joints
+    # Snapping rounds the tilt eps away, so the tip turns by about eps; at q = 0 exactly
+    # eps (the j2 origin's rotation), elsewhere at most eps (the tilt moves the rotated
+    # axis, the rotation between the frames stays eps) plus the j1-j2 coupling, <= 3 eps.
+    dp, dr = err.fk_change
+    assert 0.5 * eps <= dr <= 3 * eps
+    # ... and its position by at most the tilt times the lever (< 1.5 m here).
+    assert dp <= 3 * 1.5 * eps
+    # Against pinocchio's FK of the unsnapped URDF, the snapped table is off by about
+    # that change (checked at other configurations: allow a factor 2).
+    Q = random_q(20, seed)
+    T, ref = table.fk(Q), pin_fk(text, table.joint_names, Q)
+    assert float(np.linalg.norm(T[:, :3, 3] - ref[:, :3, 3], axis=-1).max()) <= 2 * dp + 1e-9
+
+
+@pytest.mark.parametrize("conv", CONVENTIONS)
+@pytest.mark.parametrize("geometry", list(GEOMETRIES))
+def test_every_angle_builds_or_refuses_with_a_working_snap(geometry: str, conv: str) -> None:
+    built, refused = [], []
+    for k, eps in enumerate(ANGLES):
+        text = chain_text(*GEOMETRIES[geometry](eps))
+        robot = loads_quiet(text)
+        try:
+            table = robot.dh(convention=conv)
+        except NotDHExpressible as err:
+            check_refusal(err, robot, text, eps, conv, k)
+            refused.append(eps)
+            continue
+        assert table.max_error <= MAX_ERROR
+        assert_matches_pinocchio(table, text, k)
+        built.append(eps)
+    # The clear cases always build: 1e-3 rad and more, and the smallest angles (treated
+    # as parallel, the tilt moves the FK by less than 1e-9).
+    assert all(e in built for e in ANGLES if e >= 1e-3 or e <= 1e-11), refused
+    if geometry in ("intersecting", "skew"):
+        # The common normal is near the joints: nothing is ill-conditioned.
+        assert not refused, refused
+
+
+def test_the_reported_case_builds_or_refuses_but_never_blames_urdfkit() -> None:
+    # Two z axes 0.5 m apart at 1e-7 rad: the common normal is 5e6 m away, which the
+    # exact construction places to about 1e-9 (it used to be off by 8e-4 and called a bug).
+    links = "".join(f'<link name="l{i}"/>' for i in range(4))
+    text = ('<robot name="r">' + links
+            + joint("j1", "l0", "l1", "revolute", "0 0 0", "0 0 0")
+            + joint("j2", "l1", "l2", "revolute", "0.5 0 0", "0 1e-7 0")
+            + joint("tip", "l2", "l3", "fixed", "0.3 0 0.2", "0 0 0") + "</robot>")
+    robot = loads_quiet(text)
+    for conv in CONVENTIONS:
+        try:
+            table = robot.dh(convention=conv)
+        except NotDHExpressible as err:
+            assert err.joints == ("j1", "j2") and err.snap is not None
+            assert robot.dh(convention=conv, snap=err.snap).max_error <= MAX_ERROR
+        else:
+            Q = random_q(20, 7)[:, :2]
+            ref = pin_chain_fk(pin.buildModelFromXML(text), "l0", "l3", ("j1", "j2"), Q)
+            assert float(np.abs(table.fk(Q) - ref).max()) <= MAX_ERROR
+            assert any("nearly parallel" in n for n in table.notes)
+    assert "bug in urdfkit" not in inspect.getsource(urdfkit.dh)
+    assert "bug in urdfkit" not in inspect.getsource(urdfkit._dh_build)
+
+
+def test_a_refusal_in_the_ill_conditioned_window() -> None:
+    # 1e-8 rad, 0.5 m apart, standard convention: the common normal is 5e7 m away
+    # (placed there, the table is off by ~5e7 * 2.2e-16 = 1e-8), and treating the axes
+    # as parallel moves the tip by ~1e-8 * 0.5 m: both above 1e-9, so it must refuse.
+    text = chain_text("0.5 0 0", "0 1e-08 0")
+    robot = loads_quiet(text)
+    with pytest.raises(NotDHExpressible) as info:
+        robot.dh()
+    err = info.value
+    check_refusal(err, robot, text, 1e-8, "standard", 3)
+    # snap rounds 1e-8 up to two digits: exactly the deviation in the file.
+    assert err.snap == 1e-8
+    assert err.reason in str(err)
+
+
+def test_leg_with_1_57075_for_half_pi() -> None:
+    # A hip written with rpy 1.57075 (pi/2 - 4.6e-5) turns the pitch axis 4.6e-5 rad off
+    # the knee's, in the plane of the 0.3 m thigh: their lines meet 0.3 / 4.6e-5 = 6.5 km
+    # away, far enough for float64 (6.5e3 * 2.2e-16 = 1.4e-12): the table is exact for
+    # the file, and snap rounds it to the intended pi/2.
+    links = "".join(f'<link name="l{i}"/>' for i in range(5))
+    text = ('<robot name="leg">' + links
+            + joint("hip_roll", "l0", "l1", "revolute", "0 0 0", "0 0 0", "1 0 0")
+            + joint("hip_pitch", "l1", "l2", "revolute", "0 0.05 0", "1.57075 0 0")
+            + joint("knee", "l2", "l3", "revolute", "0 -0.3 0", "-1.5707963267948966 0 0",
+                    "0 -1 0")
+            + joint("foot", "l3", "l4", "fixed", "0 0 -0.3", "0 0 0") + "</robot>")
+    robot = loads_quiet(text)
+    for conv in CONVENTIONS:
+        table = robot.dh(convention=conv)
+        Q = random_q(20, 11)
+        ref = pin_chain_fk(pin.buildModelFromXML(text), "l0", "l4", table.joint_names, Q)
+        assert float(np.abs(table.fk(Q) - ref).max()) <= MAX_ERROR
+        snapped = robot.dh(convention=conv, snap=1e-4)
+        assert snapped.snapped_joints == ("hip_pitch",)
+        # The knee and hip pitch axes are parallel once snapped: a = thigh length.
+        assert any("'hip_pitch' and 'knee' are parallel" in n for n in snapped.notes)
+
+
+def test_hand_with_3_1416_for_pi() -> None:
+    # A finger joint flipped by rpy 3.1416 (pi + 7.3e-6) about x: its axis is 7.3e-6 rad
+    # from anti-parallel to the previous one, tilted in the plane of their 0.03 m offset.
+    links = "".join(f'<link name="l{i}"/>' for i in range(5))
+    text = ('<robot name="hand">' + links
+            + joint("f1", "l0", "l1", "revolute", "0 0 0", "0 0 0")
+            + joint("f2", "l1", "l2", "revolute", "0 0.03 0.04", "3.1416 0 0")
+            + joint("f3", "l2", "l3", "revolute", "0 0.02 0.03", "0 0 0")
+            + joint("tipf", "l3", "l4", "fixed", "0.02 0 0", "0 0 0") + "</robot>")
+    robot = loads_quiet(text)
+    for conv in CONVENTIONS:
+        table = robot.dh(convention=conv)
+        Q = random_q(20, 13)
+        ref = pin_chain_fk(pin.buildModelFromXML(text), "l0", "l4", table.joint_names, Q)
+        assert float(np.abs(table.fk(Q) - ref).max()) <= MAX_ERROR
+        assert robot.dh(convention=conv, snap=1e-5).snapped_joints == ("f2",)
+
+
+def test_not_dh_expressible_pickles_with_the_same_message() -> None:
+    robot = loads_quiet(chain_text("0.5 0 0", "0 1e-08 0"))
+    with pytest.raises(NotDHExpressible) as info:
+        robot.dh()
+    for err in (info.value, NotDHExpressible("a zero axis", "j2")):
+        back = pickle.loads(pickle.dumps(err))
+        assert type(back) is NotDHExpressible and str(back) == str(err)
+        assert (back.reason, back.joint, back.joints, back.angle, back.snap,
+                back.fk_change, back.code) == (err.reason, err.joint, err.joints, err.angle,
+                                               err.snap, err.fk_change, err.code)
+    assert isinstance(info.value, urdfkit.URDFError) and isinstance(info.value, ValueError)
+
+
+def test_structural_refusals_keep_their_code_and_no_near_parallel_fields() -> None:
+    text = chain_text("0.5 0 0", "0 0 0").replace('name="j2" type="revolute"',
+                                                  'name="j2" type="planar"')
+    with pytest.raises(NotDHExpressible) as info:
+        loads_quiet(text).dh()
+    err = info.value
+    assert err.code == "dh-not-expressible" and err.code in CODES
+    assert (err.joint, err.joints, err.angle, err.snap) == ("j2", None, None, None)
+
+
+def test_exact_cross_product_keeps_the_normal_orthogonal_to_both_axes() -> None:
+    # Two unit vectors 1e-9 rad apart: the float cross product's direction is off by
+    # ~1e-16 / 1e-9 = 1e-7 rad; the exact one is orthogonal to both to ~1e-16.
+    e = 1e-9
+    u1 = np.array([0.0, 0.0, 1.0])
+    u2 = np.array([math.sin(e) * 0.6, math.sin(e) * 0.8, math.cos(e)])
+    c, _ = urdfkit._dh_build._exact_cross(u1, u2)
+    n = c / np.linalg.norm(c)
+    assert abs(float(n @ u1)) < 1e-15 and abs(float(n @ u2)) < 1e-15
+    # Hand value: z x (0.6 s, 0.8 s, c) = (-0.8 s, 0.6 s, 0).
+    assert n == pytest.approx([-0.8, 0.6, 0.0], abs=1e-15)
