@@ -55,7 +55,9 @@ def test_corpus_exercises_every_document_code() -> None:
         for line in (exp["lenient"].get("raises"), exp["strict"]):
             if line and line != "loads":
                 seen.add(line.split("[", 1)[1].split("]", 1)[0])
-    not_here = {"unresolved-path", "xml-limit"} | {c for c in CODES if c.startswith("xacro")}
+    # (dh-* codes are raised by robot.dh, not found in documents: tests/test_dh*.py)
+    not_here = {"unresolved-path", "xml-limit"} | {c for c in CODES
+                                                   if c.startswith(("xacro", "dh-"))}
     assert set(CODES) - not_here <= seen, sorted(set(CODES) - not_here - seen)
 
 
