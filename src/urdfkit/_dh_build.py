@@ -357,7 +357,8 @@ class _Pair:
 
 #: Unit roundoff of float64 times 2: a DH table whose lengths reach L (m) evaluates its
 #: FK with errors of about this times L (the rounding of d_i and d_(i+1) = -d_i + ...,
-#: which cancel; measured 0.1 to 1 times this in tests/test_dh_nearparallel.py).
+#: which cancel; measured 0.2 to 0.7 times this in the standard convention on the
+#: nearly parallel pairs of tests/test_dh_nearparallel.py, less in the modified one).
 _EPS = 2.0 * 2.0 ** -53
 
 

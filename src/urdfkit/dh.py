@@ -487,8 +487,8 @@ def _snap_candidates(robot: Robot, chain: _b.Chain) -> list[float]:
     for d in devs:
         if 0.0 < d <= SNAP_LIMIT:
             step = 10.0 ** (math.floor(math.log10(d)) - 1)
-            up = math.ceil(d / step) * step
-            out.add(float(f"{up if up >= d else up + step:.2g}"))
+            up = float(f"{math.ceil(d / step) * step:.2g}")
+            out.add(up if up >= d else float(f"{up + step:.2g}"))
     return sorted(out)
 
 
