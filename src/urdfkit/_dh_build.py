@@ -355,7 +355,7 @@ class _Pair:
         return _EPS * self.foot
 
 
-#: Unit roundoff of float64 times 2: a DH table whose lengths reach L (m) evaluates its
+#: float64 machine epsilon (2.2e-16): a DH table whose lengths reach L (m) evaluates its
 #: FK with errors of about this times L (the rounding of d_i and d_(i+1) = -d_i + ...,
 #: which cancel; measured 0.2 to 0.7 times this in the standard convention on the
 #: nearly parallel pairs of tests/test_dh_nearparallel.py, less in the modified one).
@@ -405,7 +405,7 @@ def _pair(p1: F64, u1: F64, p2: F64, u2: F64, tol: float, scale: float,
 
     t1, t2 = _t(a2), _t(a1)
     foot = max(abs(t1), abs(t2))
-    # Nearly parallel lines that are not coplanar-skew meet (nearly) far away, at
+    # Nearly parallel lines tilted within the plane of their offset meet far away, at
     # foot ~ offset / angle.  Placed there, the table is accurate to ~ _EPS * foot;
     # treated as parallel, it is off by ~ angle * scale (the tilt times the lever).
     # Take the smaller; the FK check proves the result either way.
@@ -438,16 +438,26 @@ class Construction:
 
     frames: list[F64]  # F_0 .. F_n in the base frame
     notes: list[str]
-    #: Nearly parallel consecutive pairs: (joint, next joint, angle off parallel (rad),
-    #: predicted FK error (m)), the suspects when the FK check fails.
-    near: list[tuple[str, str, float, float]] = field(default_factory=list)
+    #: Nearly parallel consecutive pairs, the suspects when the FK check fails.
+    near: list[Suspect] = field(default_factory=list)
     far: bool = False  # some pair was treated as parallel for being far (see _pair)
 
 
-def _suspect(out: list[tuple[str, str, float, float]], pair: _Pair, a: str, b: str,
-             scale: float) -> None:
+@dataclass(frozen=True, slots=True)
+class Suspect:
+    """A nearly parallel pair of consecutive axes, as built."""
+
+    joints: tuple[str, str]
+    off: float  # angle from parallel or anti-parallel (rad)
+    anti: bool  # nearly anti-parallel
+    predicted: float  # predicted FK error of the choice made (m)
+    foot: float  # distance of the common normal from the joints (m), 0 if not computed
+
+
+def _suspect(out: list[Suspect], pair: _Pair, a: str, b: str, scale: float) -> None:
     if 0.0 < pair.off < _NEAR_PARALLEL:
-        out.append((a, b, pair.off, pair.predicted(scale)))
+        out.append(Suspect((a, b), pair.off, pair.angle > _HALF_PI, pair.predicted(scale),
+                           pair.foot))
 
 
 def _axis_lines(chain: Chain) -> tuple[list[F64], list[F64], list[F64], F64, list[str]]:
@@ -499,7 +509,7 @@ def construct(chain: Chain, convention: Convention, tol: float,
 
 def _construct_standard(chain: Chain, tol: float, far: bool) -> Construction:
     p, u, C, tip, notes = _axis_lines(chain)
-    near: list[tuple[str, str, float, float]] = []
+    near: list[Suspect] = []
     far_pairs: list[bool] = []
     names = [s.name for s in chain.steps]
     kinds = [s.kind for s in chain.steps]
@@ -569,7 +579,7 @@ def _construct_standard(chain: Chain, tol: float, far: bool) -> Construction:
 
 def _construct_modified(chain: Chain, tol: float, far: bool) -> Construction:
     p, u, C, tip, notes = _axis_lines(chain)
-    near: list[tuple[str, str, float, float]] = []
+    near: list[Suspect] = []
     far_pairs: list[bool] = []
     names = [s.name for s in chain.steps]
     kinds = [s.kind for s in chain.steps]

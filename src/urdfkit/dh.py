@@ -409,7 +409,7 @@ class _Failed:
     """An extraction whose table failed the FK check, kept to explain why."""
 
     chain: _b.Chain
-    near: list[tuple[str, str, float, float]]
+    near: list[_b.Suspect]
     err: float
     Q: F64
     far: bool
@@ -517,17 +517,20 @@ def _refusal(robot: Robot, failed: _Failed, convention: Convention, tol: float,
             snap = eps
             change = _pose_change(got.fk(failed.Q), chain.fk(failed.Q))
             break
-    what = (f"the table's FK differs from the URDF's by {failed.err:.3g} (more than "
-            f"{MAX_ERROR:g}) between {chain.base!r} and {chain.tip!r}")
+    what = (f"no DH table of {chain.base!r} -> {chain.tip!r} reproduces the URDF's FK to "
+            f"{MAX_ERROR:g} in float64 (the one built is off by {failed.err:.3g})")
     if not failed.near:
-        return NotDHExpressible(f"{what}: the chain is too ill-conditioned for float64",
+        return NotDHExpressible(f"{what}: the chain is too ill-conditioned",
                                 snap=snap, fk_change=change, code=DH_ILL_CONDITIONED)
-    a, b, angle, _ = max(failed.near, key=lambda t: t[3])
+    worst = max(failed.near, key=lambda t: t.predicted)
+    a, b = worst.joints
+    where = f" ({worst.foot:.2g} m away)" if worst.foot > 0 else ""
     return NotDHExpressible(
-        f"{what}: the axes of {a!r} and {b!r} are {angle:.3g} rad from parallel, too "
-        "little for an accurate common normal in float64 (it lies about offset/angle "
-        "away) and too much to treat them as parallel",
-        joints=(a, b), angle=angle, snap=snap, fk_change=change, code=DH_ILL_CONDITIONED)
+        f"{what}: the axes of {a!r} and {b!r} are {worst.off:.3g} rad from "
+        f"{'anti-' if worst.anti else ''}parallel, too much to treat them as parallel and "
+        f"too little to place their common normal{where} accurately",
+        joints=(a, b), angle=worst.off, snap=snap, fk_change=change,
+        code=DH_ILL_CONDITIONED)
 
 
 # -- and back --------------------------------------------------------------------------------
