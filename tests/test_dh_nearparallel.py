@@ -86,7 +86,7 @@ def check_refusal(err: NotDHExpressible, robot: urdfkit.Robot, text: str, eps: f
     assert err.angle == pytest.approx(eps, rel=1e-6, abs=1e-15)
     assert "'j1'" in str(err) and "'j2'" in str(err) and f"{err.angle:.3g} rad" in str(err)
     anti = "anti-parallel" in str(err)
-    assert anti == robot.joint("j2").axis_or_default[2] < 0
+    assert anti == (robot.joint("j2").axis_or_default[2] < 0)
     # The suggestion: a snap that makes the chain verify, and what it does to the FK.
     assert err.snap is not None and err.fk_change is not None
     assert f"snap={err.snap:g}" in str(err)
