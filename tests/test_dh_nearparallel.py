@@ -246,3 +246,22 @@ def test_exact_cross_product_keeps_the_normal_orthogonal_to_both_axes() -> None:
     assert abs(float(n @ u1)) < 1e-15 and abs(float(n @ u2)) < 1e-15
     # Hand value: z x (0.6 s, 0.8 s, c) = (-0.8 s, 0.6 s, 0).
     assert n == pytest.approx([-0.8, 0.6, 0.0], abs=1e-15)
+
+
+def test_a_wrong_accuracy_prediction_is_retried_on_the_far_normal() -> None:
+    # Two axes 0.5 m apart at 1e-8 rad: placed on their common normal (5e7 m away) the
+    # table is predicted off by ~2.2e-16 * 5e7 = 1.1e-8, so they are treated as parallel,
+    # which moves the tip by ~1e-8 * 0.36 m and fails the check.  In the modified
+    # convention this table evaluates far better than predicted (measured 2.5e-16), so
+    # the retry on the far normal verifies: the table is returned, and matches pinocchio.
+    links = "".join(f'<link name="l{i}"/>' for i in range(4))
+    text = ('<robot name="r">' + links
+            + joint("j1", "l0", "l1", "revolute", "0 0 0", "0 0 0")
+            + joint("j2", "l1", "l2", "revolute", "0.5 0 0", "0 1e-8 0")
+            + joint("tip", "l2", "l3", "fixed", "0.3 0 0.2", "0 0 0") + "</robot>")
+    table = loads_quiet(text).dh(convention="modified")
+    assert any("nearly parallel (1e-08 rad)" in n and "5e+07 m away" in n
+               for n in table.notes), table.notes
+    Q = random_q(20, 5)[:, :2]
+    ref = pin_chain_fk(pin.buildModelFromXML(text), "l0", "l3", ("j1", "j2"), Q)
+    assert float(np.abs(table.fk(Q) - ref).max()) <= MAX_ERROR
