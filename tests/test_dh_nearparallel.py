@@ -9,16 +9,20 @@ from __future__ import annotations
 import inspect
 import math
 import pickle
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import urdfkit
 import urdfkit._dh_build
 import urdfkit.dh
 from conftest import loads_quiet
 from test_dh import pin_chain_fk
+from test_dh_property import chain_xml, configurations, joint_specs
 from urdfkit import NotDHExpressible
 from urdfkit.dh import MAX_ERROR, DHTable
 from urdfkit.errors import CODES
@@ -264,4 +268,56 @@ def test_a_wrong_accuracy_prediction_is_retried_on_the_far_normal() -> None:
                for n in table.notes), table.notes
     Q = random_q(20, 5)[:, :2]
     ref = pin_chain_fk(pin.buildModelFromXML(text), "l0", "l3", ("j1", "j2"), Q)
+    assert float(np.abs(table.fk(Q) - ref).max()) <= MAX_ERROR
+
+
+@st.composite
+def parallel_prone_specs(draw: Any) -> tuple[str, tuple[float, ...], tuple[float, ...],
+                                              tuple[float, ...]]:
+    """A joint whose axis is often parallel to the previous one: axes along the base
+    axes, origins turned by multiples of pi/2 or not at all, offsets up to 1 m."""
+    kind = draw(st.sampled_from(["revolute", "revolute", "continuous", "prismatic", "fixed"]))
+    axis = draw(st.sampled_from([(0.0, 0.0, 1.0), (0.0, 0.0, -1.0), (1.0, 0.0, 0.0),
+                                 (0.0, 1.0, 0.0)]))
+    quarter = st.sampled_from([0.0, 0.0, 0.0, math.pi / 2, -math.pi / 2, math.pi])
+    rpy = draw(st.tuples(quarter, quarter, quarter))
+    xyz = draw(st.tuples(*[st.floats(-1.0, 1.0, allow_subnormal=False)] * 3))
+    return kind, xyz, rpy, axis
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(st.one_of(parallel_prone_specs(), joint_specs()), min_size=2, max_size=5),
+       st.sampled_from(CONVENTIONS),
+       st.lists(st.tuples(st.integers(0, 4), st.integers(0, 2), st.floats(-12, -2),
+                          st.booleans()), min_size=1, max_size=3),
+       st.integers(0, 2**31 - 1))
+def test_random_chains_with_small_tilts_build_or_refuse_with_a_working_snap(
+        specs: list[Any], conv: str, tilts: list[tuple[int, int, float, bool]],
+        seed: int) -> None:
+    # Random chains (parallel, intersecting, coincident, skew axes, prismatic and fixed
+    # joints) with 1e-12..1e-2 rad added to some origin angles: the tilts that make
+    # nearly parallel pairs out of parallel ones.
+    specs = [list(s) for s in specs]
+    for k, comp, log_eps, neg in tilts:
+        spec = specs[k % len(specs)]
+        rpy = list(spec[2])
+        rpy[comp] += (-1.0 if neg else 1.0) * 10.0 ** log_eps
+        spec[2] = tuple(rpy)
+    xml = chain_xml([tuple(s) for s in specs])  # type: ignore[misc]
+    robot = loads_quiet(xml)
+    if all(s[0] == "fixed" for s in specs):
+        return
+    tip = f"l{len(specs)}"
+    try:
+        table = robot.dh(convention=conv)
+    except NotDHExpressible as err:
+        assert err.code == "dh-ill-conditioned" and "bug" not in str(err).lower()
+        assert err.joints is not None and err.angle is not None and 0 < err.angle < 1e-4
+        assert err.snap is not None and err.fk_change is not None
+        table = robot.dh(convention=conv, snap=err.snap)
+        assert table.max_error <= MAX_ERROR
+        return
+    assert table.max_error <= MAX_ERROR
+    Q = configurations(table, 10, seed)
+    ref = pin_chain_fk(pin.buildModelFromXML(xml), "l0", tip, table.joint_names, Q)
     assert float(np.abs(table.fk(Q) - ref).max()) <= MAX_ERROR

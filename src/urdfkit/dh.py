@@ -508,7 +508,11 @@ def _refusal(robot: Robot, failed: _Failed, convention: Convention, tol: float,
     chain = failed.chain
     snap: float | None = None
     change: tuple[float, float] | None = None
-    for eps in _snap_candidates(robot, chain)[:12]:
+    worst = max(failed.near, key=lambda t: t.predicted) if failed.near else None
+    # Rounding values of at most eps turns an axis by at most about 6 eps per joint
+    # (three rpy angles, three axis components): smaller snaps cannot remove the tilt.
+    least = worst.off / (6 * len(chain.path)) if worst is not None else 0.0
+    for eps in [e for e in _snap_candidates(robot, chain) if e >= least][:16]:
         try:
             got = _extract(robot, chain.base, chain.tip, convention, tol, eps, n_check, seed)
         except NotDHExpressible:
@@ -519,10 +523,9 @@ def _refusal(robot: Robot, failed: _Failed, convention: Convention, tol: float,
             break
     what = (f"no DH table of {chain.base!r} -> {chain.tip!r} reproduces the URDF's FK to "
             f"{MAX_ERROR:g} in float64 (the one built is off by {failed.err:.3g})")
-    if not failed.near:
+    if worst is None:
         return NotDHExpressible(f"{what}: the chain is too ill-conditioned",
                                 snap=snap, fk_change=change, code=DH_ILL_CONDITIONED)
-    worst = max(failed.near, key=lambda t: t.predicted)
     a, b = worst.joints
     where = f" ({worst.foot:.2g} m away)" if worst.foot > 0 else ""
     return NotDHExpressible(
