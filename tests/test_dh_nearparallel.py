@@ -321,3 +321,20 @@ def test_random_chains_with_small_tilts_build_or_refuse_with_a_working_snap(
     Q = configurations(table, 10, seed)
     ref = pin_chain_fk(pin.buildModelFromXML(xml), "l0", tip, table.joint_names, Q)
     assert float(np.abs(table.fk(Q) - ref).max()) <= MAX_ERROR
+
+
+def test_huge_lengths_refuse_with_a_coded_error_too() -> None:
+    # Offsets of 1e8 m: float64 resolves them to ~1e8 * 2.2e-16 = 2.2e-8 m, above the
+    # 1e-9 check, with no nearly parallel pair to blame.
+    links = "".join(f'<link name="l{i}"/>' for i in range(4))
+    text = ('<robot name="big">' + links
+            + joint("j1", "l0", "l1", "revolute", "0 0 0", "0 0 0")
+            + joint("j2", "l1", "l2", "revolute", "1e8 0.3 0", "0.3 0.2 0.1")
+            + joint("tip", "l2", "l3", "fixed", "0.3 1e7 0.2", "0.1 0.7 0") + "</robot>")
+    robot = loads_quiet(text)
+    for conv in CONVENTIONS:
+        with pytest.raises(NotDHExpressible) as info:
+            robot.dh(convention=conv)
+        err = info.value
+        assert err.code == "dh-ill-conditioned" and err.joints is None and err.snap is None
+        assert "ill-conditioned" in str(err) and "bug" not in str(err).lower()

@@ -524,7 +524,9 @@ def _refusal(robot: Robot, failed: _Failed, convention: Convention, tol: float,
     what = (f"no DH table of {chain.base!r} -> {chain.tip!r} reproduces the URDF's FK to "
             f"{MAX_ERROR:g} in float64 (the one built is off by {failed.err:.3g})")
     if worst is None:
-        return NotDHExpressible(f"{what}: the chain is too ill-conditioned",
+        return NotDHExpressible(f"{what}: the chain is too ill-conditioned (its origins "
+                                f"add up to {chain.scale:.3g} m, which float64 resolves "
+                                f"to about {chain.scale * _b._EPS:.2g} m)",
                                 snap=snap, fk_change=change, code=DH_ILL_CONDITIONED)
     a, b = worst.joints
     where = f" ({worst.foot:.2g} m away)" if worst.foot > 0 else ""
