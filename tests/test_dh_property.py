@@ -28,9 +28,10 @@ SETTINGS = settings(max_examples=60, deadline=None,
 def _clear(x: float) -> bool:
     """Away from multiples of pi/2 by 1e-3 unless exactly on one.
 
-    Axes parallel to within 1e-9..1e-6 rad are not DH-expressible to 1e-9 in floating
-    point (their common normal is kilometres away); real files reach that only through
-    rounded angles, which ``snap`` handles.  The generators avoid that window.
+    Axes parallel to within about 1e-9..1e-7 rad are not DH-expressible to 1e-9 in
+    floating point (their common normal is thousands of km away); real files reach that
+    only through rounded angles, which ``snap`` handles.  The generators avoid that
+    window; tests/test_dh_nearparallel.py covers it.
     """
     k = round(x / (PI / 2))
     off = abs(x - k * PI / 2)
