@@ -250,9 +250,11 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
                     k = int(np.argmax(np.abs(n)))
                     if kind != _PLA and n[k] < 0:
                         n, sign = -n, -1.0     # Rot(-n, q) = Rot(n, -q)
-                    if n[k] == 1.0:
+                    if n[k] == 1.0 and np.count_nonzero(n) == 1:
                         # A coordinate axis e_k: the motion mixes the other two columns
                         # directly (for a plane, e_(k+1), e_(k+2) is plane_basis's pair).
+                        # n[k] == 1 alone is not enough: normalizing (1e-8, -1, 0)
+                        # rounds its y to exactly -1 and keeps the 1e-8.
                         cols = ((k + 1) % 3, (k + 2) % 3, k)
                     else:
                         A[:3, :3] = plane_basis(n)
