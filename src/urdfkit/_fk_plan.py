@@ -21,7 +21,8 @@ and the joint is the parent's last reader, there is no GEMM: the joint works in
 place in the parent's buffer, whose columns are then held permuted and negated
 (L = P @ Pi, Pi folded into later constants), and the translation adds one column
 multiple per nonzero entry.  Entries within 1e-15 of 0 or +-1 count as exact there,
-which moves a pose by about 1e-16.  Batches run
+which moves a pose by about 1e-16; so do an axis's components within 1e-15 of 0 when
+deciding that it is a coordinate axis.  Batches run
 in chunks of :data:`CHUNK` configurations so the working set stays in cache, and
 each requested link's poses are copied out as one block per chunk.
 
@@ -250,11 +251,11 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
                     k = int(np.argmax(np.abs(n)))
                     if kind != _PLA and n[k] < 0:
                         n, sign = -n, -1.0     # Rot(-n, q) = Rot(n, -q)
-                    if n[k] == 1.0 and np.count_nonzero(n) == 1:
+                    if n[k] > 0.0 and float(np.abs(n).sum() - n[k]) <= _SNAP:
                         # A coordinate axis e_k: the motion mixes the other two columns
                         # directly (for a plane, e_(k+1), e_(k+2) is plane_basis's pair).
-                        # n[k] == 1 alone is not enough: normalizing (1e-8, -1, 0)
-                        # rounds its y to exactly -1 and keeps the 1e-8.
+                        # The test is on the other components (the 1e-15 rule), not on
+                        # n[k] == 1: normalizing (1e-8, -1, 0) gives y = -1 exactly.
                         cols = ((k + 1) % 3, (k + 2) % 3, k)
                     else:
                         A[:3, :3] = plane_basis(n)
