@@ -13,6 +13,8 @@ import math
 from collections.abc import Iterable
 from typing import Any
 
+import numpy as np
+
 from .errors import CODES, Diagnostic
 from .model import Attrib, RawElement
 
@@ -223,7 +225,7 @@ class _Reader:
         what = _inertia_problem(t)
         if what is not None:
             self.report("bad-inertia", el, f"inertia (ixx ixy ixz iyy iyz izz) = {_fmt(t)} "
-                        f"{what} (expected a physical inertia matrix)")
+                        f"{what}")
 
 
 def _bad() -> tuple[float, ...]:
@@ -246,39 +248,54 @@ def _local(tag: str) -> str:
     return tag.rsplit("}", 1)[-1] if tag.startswith("{") else tag
 
 
+#: Relative tolerance of the inertia check: terms written to six significant digits
+#: are off by up to 5e-7 of themselves, which moves the principal moments (and their
+#: sums) by a few 1e-6 of the largest; the smallest real violation in
+#: example-robot-data is 1.8e-3.
+_INERTIA_RTOL = 1e-5
+
+
+def _psd_minors(a: float, b: float, c: float, d: float, e: float, f: float) -> bool:
+    """True when every principal minor of [[a b c] [b d e] [c e f]] is >= 0 (it is PSD)."""
+    return (a >= 0.0 and d >= 0.0 and f >= 0.0 and a * d >= b * b and a * f >= c * c
+            and d * f >= e * e
+            and a * (d * f - e * e) - b * (b * f - e * c) + c * (b * e - d * c) >= 0.0)
+
+
 def _inertia_problem(t: list[float]) -> str | None:
-    """What is unphysical about the inertia terms ``t`` (ixx ixy ixz iyy iyz izz), or None."""
+    """What is unphysical about the inertia terms ``t`` (ixx ixy ixz iyy iyz izz), or None.
+
+    A physical inertia is positive semi-definite and its principal moments (the
+    eigenvalues, in any frame) obey the triangle inequality, which holds exactly when
+    trace/2 - I is positive semi-definite too.  Both are checked exactly first (the
+    common case needs no eigenvalues); a matrix that fails is judged on its
+    eigenvalues, with a tolerance relative to its scale.
+    """
     ixx, ixy, ixz, iyy, iyz, izz = t
     if ixy == 0.0 and ixz == 0.0 and iyz == 0.0 and ixx >= 0.0 and iyy >= 0.0 and izz >= 0.0 \
             and ixx + iyy >= izz and ixx + izz >= iyy and iyy + izz >= ixx:
         return None  # diagonal and physical: the common case
-    if ixx >= 0.0 and iyy >= 0.0 and izz >= 0.0 and ixx * iyy >= ixy * ixy \
-            and ixx * izz >= ixz * ixz and iyy * izz >= iyz * iyz \
-            and ixx * (iyy * izz - iyz * iyz) - ixy * (ixy * izz - iyz * ixz) \
-            + ixz * (ixy * iyz - iyy * ixz) >= 0.0 \
-            and ixx + iyy >= izz and ixx + izz >= iyy and iyy + izz >= ixx:
+    h = 0.5 * (ixx + iyy + izz)
+    if _psd_minors(ixx, ixy, ixz, iyy, iyz, izz) \
+            and _psd_minors(h - ixx, -ixy, -ixz, h - iyy, -iyz, h - izz):
         return None  # physical with no tolerance needed (NaN fails these and goes on)
     scale = max(abs(ixx), abs(ixy), abs(ixz), abs(iyy), abs(iyz), abs(izz))
     if scale < 1e-15 or not math.isfinite(scale):
         return None  # all terms are zero (or round-off noise): nothing physical to check
-    # Work on the matrix scaled to unit size, with a tolerance for values written to
-    # about six significant digits.
-    k = 1.0 / scale
-    ixx *= k
-    ixy *= k
-    ixz *= k
-    iyy *= k
-    iyz *= k
-    izz *= k
-    eps = 1e-6
-    bad = (ixx < -eps or iyy < -eps or izz < -eps or ixx * iyy - ixy * ixy < -eps
-           or ixx * izz - ixz * ixz < -eps or iyy * izz - iyz * iyz < -eps
-           or ixx * (iyy * izz - iyz * iyz) - ixy * (ixy * izz - iyz * ixz)
-           + ixz * (ixy * iyz - iyy * ixz) < -eps)
-    tri = (ixx + iyy < izz - eps) or (ixx + izz < iyy - eps) or (iyy + izz < ixx - eps)
-    if bad:
-        return "is not positive semi-definite"
-    return "breaks the triangle inequality" if tri else None
+    M = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+    lam = np.linalg.eigvalsh(M)            # ascending
+    tol = _INERTIA_RTOL * float(np.abs(lam).max())
+    # (shown as 0: eigenvalues of round-off size, as in a rank-one placeholder tensor)
+    m = tuple(float(x) if abs(x) > 1e-12 * tol / _INERTIA_RTOL else 0.0 for x in lam)
+    moments = f"principal moments {', '.join(f'{x:.6g}' for x in m)} kg m^2"
+    if m[0] < -tol:
+        return (f"is not positive semi-definite: its {moments} include {m[0]:.6g} < 0 "
+                "(expected every principal moment >= 0)")
+    if m[0] + m[1] < m[2] - tol:
+        return (f"breaks the triangle inequality: of its {moments}, {m[0]:.6g} + {m[1]:.6g} "
+                f"= {m[0] + m[1]:.6g} < {m[2]:.6g} (expected each moment at most the sum "
+                "of the other two)")
+    return None
 
 
 def element_path(el: Any, attr: str | None = None) -> str:
