@@ -16,7 +16,6 @@ import pinocchio as pin
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import urdfkit
 from conftest import loads_quiet
 
 # -- the independent reference ---------------------------------------------------------
@@ -242,7 +241,7 @@ def test_batch_equals_single_equals_reference(joints: list[_J], seed: int) -> No
             i = int(tree.q_index[tree.joint_names.index(name)])
             values[name] = q[i:i + tree.joint_types[tree.joint_names.index(name)].nq]
         want = _reference(joints, values)
-        for link, pos in zip(names, order):
+        for link, pos in zip(names, order, strict=True):
             assert np.abs(single[pos] - want[int(link[1:])]).max() < 1e-12, link
     for link in names:  # one-link plans take other paths through the batch engine
         one = robot.fk(Q, link=link)

@@ -1,6 +1,6 @@
 """Positional constructors of the model's dataclasses, for the parser's builders.
 
-A keyword call of a dataclass costs about twice a positional one (CPython packs the
+A keyword call of a dataclass costs more than a positional one (CPython packs the
 keywords into a dict first), and a parse builds one object per element, so the
 builders make their objects through the functions generated here.
 """
@@ -23,8 +23,8 @@ def positional(cls: type[_T], *names: str) -> Callable[..., _T]:
     them, in declaration order, when none are named) positionally.
 
     A field left out gets its default, which must be a plain value (not a factory).  A
-    keyword call of a class costs about twice as much (CPython packs the keywords into a
-    dict first), and a parse builds one object per element.
+    keyword call of a class costs more (CPython packs the keywords into a dict first),
+    and a parse builds one object per element.
     """
     fields = dataclasses.fields(cls)  # type: ignore[arg-type]
     if any(not f.init for f in fields) or hasattr(cls, "__post_init__"):

@@ -67,13 +67,6 @@ class _Reader:
         return _Fatal()
 
     # -- attribute readers -----------------------------------------------------
-    def req(self, el: Any, attr: str, what: str) -> str:
-        v: str | None = el.get(attr)
-        if v is None:
-            raise self.fatal("missing-attribute", el, f"missing required attribute '{attr}' "
-                             f"(expected {what})", attr)
-        return v
-
     def num(self, el: Any, attr: str, what: str = "a number") -> float | None:
         s: str | None = el.get(attr)
         if s is None:
@@ -145,7 +138,7 @@ class _Reader:
         vals: tuple[float, ...]
         if s.isascii() and s.isprintable() and "_" not in s:
             try:
-                if n == 3:  # the usual case, unpacked: faster than map()
+                if n == 3:  # the usual case, unpacked
                     x, y, z = s.split()
                     vals = (float(x), float(y), float(z))
                 else:

@@ -6,7 +6,6 @@ Quaternions are (x, y, z, w), the order of URDF 1.1's ``quat_xyzw``.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -57,30 +56,6 @@ def quat_to_matrix(quat_xyzw: ArrayLike) -> F64:
     out[..., 2, 1] = 2 * (y * z + x * w)
     out[..., 2, 2] = 1 - 2 * (x * x + y * y)
     return out
-
-
-def matrix_to_quat(R: ArrayLike) -> F64:
-    """Unit quaternions (x, y, z, w) with w >= 0 from rotation matrices ``(..., 3, 3)``."""
-    m = np.asarray(R, dtype=np.float64)
-    shape = m.shape[:-2]
-    m = m.reshape(-1, 3, 3)
-    out = np.empty((m.shape[0], 4))
-    for i, r in enumerate(m):
-        t = r[0, 0] + r[1, 1] + r[2, 2]
-        if t > 0:
-            s = math.sqrt(t + 1.0) * 2
-            out[i] = [(r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s, s / 4]
-        elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
-            s = math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2]) * 2
-            out[i] = [s / 4, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s, (r[2, 1] - r[1, 2]) / s]
-        elif r[1, 1] > r[2, 2]:
-            s = math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2]) * 2
-            out[i] = [(r[0, 1] + r[1, 0]) / s, s / 4, (r[1, 2] + r[2, 1]) / s, (r[0, 2] - r[2, 0]) / s]
-        else:
-            s = math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1]) * 2
-            out[i] = [(r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, s / 4, (r[1, 0] - r[0, 1]) / s]
-    out[out[:, 3] < 0] *= -1
-    return out.reshape(shape + (4,))
 
 
 def matrix_to_rpy(R: ArrayLike) -> F64:

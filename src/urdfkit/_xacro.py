@@ -32,7 +32,7 @@ from typing import Any
 from .errors import CODES, Diagnostic, XacroError
 from .resolve import PackageHook, PackageResolver
 
-__all__ = ["INSTALL_HINT", "XacroResult", "expand", "expand_xacro", "parse_assignments"]
+__all__ = ["INSTALL_HINT", "XacroResult", "expand_xacro"]
 
 #: The command that installs xacro support.
 INSTALL_HINT = 'pip install "urdfkit[xacro]"'
@@ -87,21 +87,6 @@ def _error(message: str, file: str, line: int | None) -> Diagnostic:
     return Diagnostic("xacro-error", CODES["xacro-error"].severity, message, file, line, "")
 
 
-def parse_assignments(items: list[str] | tuple[str, ...]) -> dict[str, str]:
-    """Parse xacro command-line arguments ``name:=value`` into a dict.
-
-    Raises:
-        ValueError: An item is not of the form ``name:=value``.
-    """
-    out: dict[str, str] = {}
-    for item in items:
-        name, sep, value = item.partition(":=")
-        if not sep or not name.strip():
-            raise ValueError(f"expected name:=value, got {item!r}")
-        out[name.strip()] = value
-    return out
-
-
 # -- the one expansion entry point --------------------------------------------------------
 
 def expand_xacro(path: _PathLike, args: Mapping[str, str] | None = None, *,
@@ -149,24 +134,6 @@ def expand_xacro(path: _PathLike, args: Mapping[str, str] | None = None, *,
         read = [top, *(str(f) for f in files)]
     diags = _printed_diagnostics(err.getvalue() + out.getvalue(), top, shown)
     return XacroResult(text, f"{shown} (expanded)", tuple(diags), tuple(dict.fromkeys(read)))
-
-
-def expand(path: Path, xacro_args: Mapping[str, str], packages: Mapping[str, _PathLike]
-           | None = None, *, hook: PackageHook | None = None,
-           use_env: bool = True) -> tuple[str, str]:
-    """Expand ``path`` for :func:`urdfkit.load`: ``(urdf_text, source_name)``.
-
-    What xacro printed is issued as :class:`~urdfkit.errors.URDFWarning`
-    (code ``xacro-warning``).  See :func:`expand_xacro` for the arguments.
-    """
-    import warnings
-
-    from .errors import URDFWarning
-
-    result = expand_xacro(path, xacro_args, packages=packages, hook=hook, use_env=use_env)
-    for d in result.diagnostics:
-        warnings.warn(URDFWarning(d), stacklevel=3)
-    return result.text, result.source
 
 
 # -- xacro's global state -----------------------------------------------------------------

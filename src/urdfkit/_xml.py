@@ -44,8 +44,8 @@ _local = threading.local()
 
 def _parser() -> etree.XMLParser:
     """This thread's parser.  A parser is reused, as lxml's default one is: a new one
-    starts a new libxml2 context and name dictionary, which costs about 8 % of a
-    parse.  lxml parsers are not thread-safe, hence one per thread."""
+    starts a new libxml2 context and name dictionary.  lxml parsers are not
+    thread-safe, hence one per thread."""
     parser: etree.XMLParser | None = getattr(_local, "parser", None)
     if parser is None:
         parser = _local.parser = _make_parser()

@@ -38,7 +38,6 @@ __all__ = [
     "as_configuration",
     "clamp",
     "fk",
-    "fk_all",
     "fk_link",
     "geometry_poses",
     "jacobian",
@@ -290,11 +289,6 @@ def fk(tree: TreeLike, q: QLike = None, link: str | None = None, *,
 def fk_link(tree: TreeLike, q: QLike, link: str, *, base: str | None = None) -> F64:
     """Pose (..., 4, 4) of one link; see :func:`fk`."""
     return fk(tree, q, link, base=base)
-
-
-def fk_all(tree: TreeLike, q: QLike = None, *, base: str | None = None) -> F64:
-    """Poses (..., n_links, 4, 4) of every link in ``tree.link_names`` order."""
-    return fk(tree, q, None, base=base)
 
 
 def fk_links(tree: TreeLike, q: QLike, links: Iterable[str], *,

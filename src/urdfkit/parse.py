@@ -70,8 +70,8 @@ def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None
     root, diags = _xml.parse_xml(data, source, max_bytes=max_bytes)
     if root is None:
         return None, diags
-    # Building the model allocates many small objects and no reference cycles; pausing the
-    # cyclic garbage collector meanwhile saves 10-15 % on large files.
+    # Building the model allocates many small objects and no reference cycles, so the
+    # cyclic garbage collector's passes over them would find nothing: pause it meanwhile.
     collecting = gc.isenabled()
     gc.disable()
     try:
