@@ -9,13 +9,13 @@ import re
 import sys
 import zlib
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
 import urdfkit
+from _helpers import dh_reference, pin_chain_fk, rz, tx, tz
 from conftest import EXAMPLES, distribution_files, erd_file, load_quiet, loads_quiet
 from urdfkit import JointType, NotDHExpressible
 from urdfkit.cli import main
@@ -24,63 +24,6 @@ from urdfkit.kinematics import fk
 
 CONVENTIONS = ("standard", "modified")
 HALF_PI = math.pi / 2
-
-
-# -- independent references ------------------------------------------------------------
-
-def rz(t: float) -> np.ndarray:
-    c, s = math.cos(t), math.sin(t)
-    return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
-
-
-def rx(t: float) -> np.ndarray:
-    c, s = math.cos(t), math.sin(t)
-    return np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1.0]])
-
-
-def tz(v: float) -> np.ndarray:
-    T = np.eye(4)
-    T[2, 3] = v
-    return T
-
-
-def tx(v: float) -> np.ndarray:
-    T = np.eye(4)
-    T[0, 3] = v
-    return T
-
-
-def dh_reference(rows: list[tuple[float, float, float, float]], kinds: str, q: np.ndarray,
-                 convention: str) -> np.ndarray:
-    """FK of [theta d a alpha] rows by composing elementary transforms one at a time."""
-    T = np.eye(4)
-    for (theta, d, a, alpha), k, qi in zip(rows, kinds, q, strict=True):
-        th = theta + qi if k == "R" else theta
-        dd = d + qi if k == "P" else d
-        if convention == "standard":
-            T = T @ rz(th) @ tz(dd) @ tx(a) @ rx(alpha)
-        else:
-            T = T @ rx(alpha) @ tx(a) @ rz(th) @ tz(dd)
-    return T
-
-
-def pin_chain_fk(model: Any, base: str, tip: str, joints: tuple[str, ...],
-                 Q: np.ndarray) -> np.ndarray:
-    """Pose of ``tip`` in ``base`` from pinocchio, the chain's joints set by name."""
-    data = model.createData()
-    fb, ft = model.getFrameId(base, pin.BODY), model.getFrameId(tip, pin.BODY)
-    out = np.empty((len(Q), 4, 4))
-    for k, q in enumerate(Q):
-        qp = pin.neutral(model)
-        for name, v in zip(joints, q, strict=True):
-            jm = model.joints[model.getJointId(name)]
-            if jm.nq == 2:  # continuous: (cos, sin)
-                qp[jm.idx_q], qp[jm.idx_q + 1] = math.cos(v), math.sin(v)
-            else:
-                qp[jm.idx_q] = v
-        pin.framesForwardKinematics(model, data, qp)
-        out[k] = (data.oMf[fb].inverse() * data.oMf[ft]).homogeneous
-    return out
 
 
 def sample(table: DHTable, n: int, seed: int) -> np.ndarray:

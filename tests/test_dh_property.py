@@ -13,8 +13,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import urdfkit
+from _helpers import dh_reference, pin_chain_fk
 from conftest import loads_quiet
-from test_dh import dh_reference, pin_chain_fk
 from urdfkit import NotDHExpressible
 from urdfkit.dh import DHRow, DHTable, to_robot
 from urdfkit.kinematics import fk

@@ -18,7 +18,7 @@ import pytest
 from lxml import etree
 
 import urdfkit
-from test_parse_fast import assert_same
+from _helpers import assert_same
 
 BASE = """<robot name="r" version="1.2">
   <material name="m"><color rgba="1 0 0 1"/><texture filename="t.png"/></material>

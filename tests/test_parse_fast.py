@@ -12,11 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import re
-import warnings
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
 
 import pytest
 from hypothesis import given, settings
@@ -24,66 +20,20 @@ from hypothesis import strategies as st
 from lxml import etree
 
 import urdfkit
+from _helpers import BUILDERS, FUZZ, assert_same, byte_mutants, tree_mutant
 from conftest import EXAMPLES, erd_urdfs
-from test_fuzz import FUZZ, byte_mutants, tree_mutant
-from urdfkit import URDFError, URDFWarning, _construct, _parse_fast
-from urdfkit.model import RawElement
+from urdfkit import _construct, _parse_fast
 
 QUIRKS = Path(__file__).parent / "data" / "quirks"
 # test_fuzz.py fuzzes the loader's contract at length; here each input is parsed twice.
 EQUAL_FUZZ = settings(FUZZ, max_examples=FUZZ.max_examples // 3)
 BUILD_SRC = Path(urdfkit.__file__).parent / "_build.py"
-BUILDERS = ("inertial", "joint", "transmission", "visual")
 
 
 def test_builders_cover_what_the_parser_calls() -> None:
     """Switching off BUILDERS switches off every fast builder the parser uses."""
     called = set(re.findall(r"\bfast\.(\w+)\(", BUILD_SRC.read_text(encoding="utf-8")))
     assert called == set(BUILDERS)
-
-
-@contextmanager
-def general_only() -> Iterator[None]:
-    saved = {name: getattr(_parse_fast, name) for name in BUILDERS}
-    try:
-        for name in BUILDERS:
-            setattr(_parse_fast, name, lambda *args: None)
-        yield
-    finally:
-        for name, fn in saved.items():
-            setattr(_parse_fast, name, fn)
-
-
-def _state(x: Any) -> Any:
-    """Everything about a model value, lines and kept XML included."""
-    if isinstance(x, RawElement):
-        return ("raw", x.xml, x.line)
-    if dataclasses.is_dataclass(x) and not isinstance(x, type):
-        return (type(x).__name__, *((f.name, _state(getattr(x, f.name)))
-                                    for f in dataclasses.fields(x)
-                                    if f.name not in ("diagnostics", "_index")))
-    if isinstance(x, tuple):
-        return tuple(_state(v) for v in x)
-    if isinstance(x, float):
-        return ("float", x.hex()) if x == x else ("float", "nan")
-    return x
-
-
-def _outcome(data: bytes, strict: bool = False) -> Any:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", URDFWarning)
-        try:
-            robot = urdfkit.loads(data, source="in.urdf", strict=strict)
-        except URDFError as err:
-            return ("error", [dataclasses.astuple(d) for d in err.diagnostics])
-    return ("robot", _state(robot), [dataclasses.astuple(d) for d in robot.diagnostics])
-
-
-def assert_same(data: bytes) -> None:
-    fast = _outcome(data)
-    with general_only():
-        general = _outcome(data)
-    assert fast == general
 
 
 def _real_files() -> list[Path]:
