@@ -10,7 +10,10 @@ from ._xacro import XacroResult, expand_xacro
 from .dh import DHRow, DHTable, extract_dh
 from .errors import (
     CODES,
+    BadArgumentError,
+    BadArgumentTypeError,
     Diagnostic,
+    MissingExtraError,
     NotDHExpressible,
     ResolveError,
     Severity,
@@ -56,6 +59,8 @@ __version__ = "0.1.0"
 __all__ = [
     "CODES",
     "Actuator",
+    "BadArgumentError",
+    "BadArgumentTypeError",
     "Box",
     "Calibration",
     "Capsule",
@@ -75,6 +80,7 @@ __all__ = [
     "Material",
     "Mesh",
     "Mimic",
+    "MissingExtraError",
     "NotDHExpressible",
     "Origin",
     "PackageResolver",

@@ -7,7 +7,11 @@ robot (``robot.diagnostics``), issued through :mod:`warnings` as
 :class:`URDFWarning`, and carried by :class:`URDFError` when loading fails.
 
 The table :data:`CODES` lists every code urdfkit can emit; the documentation's
-error table is generated from it.
+error table is generated from it.  Errors that are not about a document (a bad
+argument, a configuration that cannot be read, a chain that has no DH table) carry a
+code from the same table as ``.code``; bad arguments raise :class:`BadArgumentError`
+(a ``ValueError``) everywhere, and the codes raised by name are the module-level
+constants below (``CONFIG_COUNT``, ``UNKNOWN_NAME``, ...).
 """
 
 from __future__ import annotations
@@ -17,9 +21,12 @@ from enum import Enum
 
 __all__ = [
     "CODES",
+    "BadArgumentError",
+    "BadArgumentTypeError",
     "Code",
     "Diagnostic",
     "NotDHExpressible",
+    "MissingExtraError",
     "ResolveError",
     "Severity",
     "URDFError",
@@ -65,6 +72,33 @@ class Code:
 
 _E = Severity.ERROR
 _W = Severity.WARNING
+
+# Codes that raise sites name directly (module-level constants, so a typo is a NameError
+# and a test can check that every raised code is in CODES).
+BAD_ARGUMENT = "bad-argument"
+BAD_ARGUMENT_TYPE = "bad-argument-type"
+BAD_ASSIGNMENT = "bad-assignment"
+BAD_POSE = "bad-pose"
+USAGE = "usage"
+CONFIG_SYNTAX = "config-syntax"
+CONFIG_COUNT = "config-count"
+CONFIG_VALUE = "config-value"
+CONFIG_JOINT = "config-joint"
+CONFIG_DUPLICATE = "config-duplicate"
+UNKNOWN_NAME = "unknown-name"
+NOT_DESCENDANT = "not-descendant"
+MIMIC_TYPE = "mimic-type"
+NOT_DH_EXPRESSIBLE = "not-dh-expressible"
+DH_CHECK = "dh-check"
+BAD_DH_TABLE = "bad-dh-table"
+MISSING_EXTRA = "missing-extra"
+DUPLICATE_LINK = "duplicate-link"
+DUPLICATE_JOINT = "duplicate-joint"
+CYCLE = "cycle"
+MISSING_PARENT = "missing-parent"
+MISSING_CHILD = "missing-child"
+UNRESOLVED_PATH = "unresolved-path"
+XACRO_ERROR = "xacro-error"
 
 #: Every diagnostic code urdfkit emits, keyed by code.
 CODES: dict[str, Code] = {
@@ -243,6 +277,57 @@ CODES: dict[str, Code] = {
         Code("xacro-warning", _W, False,
              "xacro printed a warning or message while expanding the file.",
              '<xacro:property name="pi" value="3"/> (redefines a global symbol)'),
+        # --- arguments, configurations, kinematics, DH (raised, never collected) ----
+        Code(BAD_ARGUMENT, _E, True,
+             "An argument of a urdfkit function or command has a value outside its domain.",
+             'extract_dh(robot, convention="craig")'),
+        Code(BAD_ARGUMENT_TYPE, _E, True,
+             "An argument of a urdfkit function has the wrong type (also a TypeError).",
+             "loads(42)"),
+        Code(BAD_ASSIGNMENT, _E, True,
+             "A NAME=VALUE or NAME:=VALUE item lacks its separator or its name.",
+             "urdfkit fk arm.xacro prefix"),
+        Code(BAD_POSE, _E, True, "An array that must hold 4x4 poses has another shape.",
+             "to_se3(np.eye(3))"),
+        Code(USAGE, _E, True, "Command-line options that do not go together, or an option "
+             "value out of range.", "urdfkit dh arm.urdf --tol 0"),
+        Code(CONFIG_SYNTAX, _E, True,
+             "A configuration written as text cannot be read (not a number or a pi "
+             "expression, unbalanced parentheses, deg on a length, values and "
+             "name=value mixed).",
+             "--q 0,pi**2"),
+        Code(CONFIG_COUNT, _E, True,
+             "A configuration has the wrong number of values (or array shape) for the "
+             "robot's joint order.", "--q 0 for a 2-DoF robot"),
+        Code(CONFIG_VALUE, _E, True,
+             "A configuration value is NaN or infinite, or divides by zero.", "--q nan,0"),
+        Code(CONFIG_JOINT, _E, True,
+             "A configuration gives a value to a joint that takes none (fixed, mimic).",
+             "--q tool=1 (a fixed joint)"),
+        Code(CONFIG_DUPLICATE, _E, True, "A configuration names a joint twice.",
+             "--q q1=0,q1=1"),
+        Code(UNKNOWN_NAME, _E, True,
+             "A link, joint or material name that the robot does not have (also a KeyError).",
+             'robot.fk(q, link="nowhere")'),
+        Code(NOT_DESCENDANT, _E, True,
+             "A chain was asked for from a link to one that is not below it.",
+             "tree.chain(base=tip, tip=base)"),
+        Code(MIMIC_TYPE, _E, True,
+             "A mimic joint, or the joint it follows, is not revolute, continuous or "
+             "prismatic, so kinematics cannot use it.",
+             '<joint type="planar"><mimic joint="q1"/>'),
+        Code(NOT_DH_EXPRESSIBLE, _E, True,
+             "A chain cannot be written as a Denavit-Hartenberg table (branched, planar or "
+             "floating joint, mimic joint, zero axis, no movable joint).",
+             "urdfkit dh on a two-armed robot"),
+        Code(DH_CHECK, _E, True,
+             "An extracted DH table failed its forward-kinematics check against the URDF.",
+             "axes parallel to within the tolerance only"),
+        Code(BAD_DH_TABLE, _E, True, "A DH table (JSON or mapping) is malformed.",
+             '{"rows": [{"type": "X"}]}'),
+        Code(MISSING_EXTRA, _E, True,
+             "An optional dependency is not installed (also an ImportError).",
+             "plot() without matplotlib"),
     )
 }
 
@@ -296,10 +381,17 @@ class URDFError(ValueError):
 
     Carries every diagnostic found (``.diagnostics``), not only the first; ``str()``
     lists them, one compiler-style line each, so the first line names file and line.
+    ``.code`` is the code from :data:`CODES`: the one given, else the first
+    diagnostic's, else the class's own (``UnknownNameError`` is ``unknown-name``).
     """
 
-    def __init__(self, message: str | None = None, diagnostics: tuple[Diagnostic, ...] = ()) -> None:
+    #: The code of errors of this class raised without one (None: must be given).
+    default_code: str | None = None
+
+    def __init__(self, message: str | None = None, diagnostics: tuple[Diagnostic, ...] = (),
+                 *, code: str | None = None) -> None:
         self.diagnostics = tuple(diagnostics)
+        self._code = code
         if message is None:
             message = "\n".join(str(d) for d in self.diagnostics) or "invalid URDF"
         super().__init__(message)
@@ -309,18 +401,61 @@ class URDFError(ValueError):
         """The first diagnostic, if any."""
         return self.diagnostics[0] if self.diagnostics else None
 
+    @property
+    def code(self) -> str | None:
+        """The code of this error in :data:`CODES` (None only for an uncoded error)."""
+        if self._code is not None:
+            return self._code
+        if self.diagnostics:
+            return self.diagnostics[0].code
+        return self.default_code
 
-class UnknownNameError(URDFError, KeyError):
+
+class BadArgumentError(URDFError):
+    """An argument of a urdfkit function or command is wrong: a configuration that does
+    not fit the robot, an unknown name, an option out of range.
+
+    A ``ValueError`` (through :class:`URDFError`); ``.code`` says which problem it is,
+    e.g. ``config-count``.  The command line exits 2 on it.
+    """
+
+    default_code = BAD_ARGUMENT
+
+    def __init__(self, message: str, *, code: str) -> None:
+        super().__init__(message, code=code)
+
+
+class BadArgumentTypeError(BadArgumentError, TypeError):
+    """An argument has the wrong type; also a ``TypeError``, as Python's own are."""
+
+    default_code = BAD_ARGUMENT_TYPE
+
+
+class MissingExtraError(URDFError, ImportError):
+    """An optional dependency (an extra such as ``plot`` or ``rtb``) is not installed;
+    also an ``ImportError``."""
+
+    default_code = MISSING_EXTRA
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message, code=MISSING_EXTRA)
+
+
+class UnknownNameError(BadArgumentError, KeyError):
     """A link, joint or material name that the robot does not have."""
 
-    def __init__(self, kind: str, name: str, known: list[str] | tuple[str, ...]) -> None:
+    default_code = UNKNOWN_NAME
+
+    def __init__(self, kind: str, name: str, known: list[str] | tuple[str, ...],
+                 context: str = "") -> None:
         import difflib
 
         self.kind = kind
         self.name = name
         close = difflib.get_close_matches(name, list(known), n=3)
         hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
-        super().__init__(f"no {kind} named {name!r}{hint}")
+        where = f"{context}: " if context else ""
+        super().__init__(f"{where}no {kind} named {name!r}{hint}", code=UNKNOWN_NAME)
 
     def __str__(self) -> str:  # KeyError would repr() the message otherwise
         return str(self.args[0])
@@ -332,6 +467,8 @@ class ResolveError(URDFError):
     ``.tried`` lists every place that was looked at.
     """
 
+    default_code = UNRESOLVED_PATH
+
     def __init__(self, message: str, tried: tuple[str, ...] = (),
                  diagnostics: tuple[Diagnostic, ...] = ()) -> None:
         self.tried = tried
@@ -341,12 +478,16 @@ class ResolveError(URDFError):
 class XacroError(URDFError):
     """xacro could not expand a file (or the ``xacro`` extra is missing)."""
 
+    default_code = XACRO_ERROR
+
 
 class NotDHExpressible(URDFError):
     """A chain cannot be written as a Denavit-Hartenberg table.
 
     ``.joint`` names the joint at fault (or is None) and ``.reason`` says why.
     """
+
+    default_code = NOT_DH_EXPRESSIBLE
 
     def __init__(self, reason: str, joint: str | None = None,
                  diagnostics: tuple[Diagnostic, ...] = ()) -> None:
