@@ -395,14 +395,17 @@ def test_cli_fk_text_and_errors(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["fk", path]) == 0
     out = capsys.readouterr().out
     assert "end:" in out and "2.000000000" in out
+    # Every wrong argument is a usage error (exit 2) with its code, wherever it is found.
     assert main(["fk", path, "--q", "1"]) == 2
-    assert "expected 2: q1, q2" in capsys.readouterr().err
+    assert "[config-count] --q '1' has 1 value, expected 2 (joint order: q1, q2" \
+        in capsys.readouterr().err
     assert main(["fk", path, "--q", "1,abc"]) == 2
-    assert "'abc' is not a number" in capsys.readouterr().err
-    assert main(["fk", path, "--link", "nowhere"]) == 1
-    assert "no link named 'nowhere'" in capsys.readouterr().err
-    assert main(["fk", path, "--q-name", "tool=1"]) == 1
-    assert "'tool' is fixed" in capsys.readouterr().err
+    assert "[config-syntax] --q value 2 (joint 'q2'), 'abc': unknown name 'abc'" \
+        in capsys.readouterr().err
+    assert main(["fk", path, "--link", "nowhere"]) == 2
+    assert "[unknown-name] no link named 'nowhere'" in capsys.readouterr().err
+    assert main(["fk", path, "--q-name", "tool=1"]) == 2
+    assert "[config-joint] --q-name 'tool=1': joint 'tool' is fixed" in capsys.readouterr().err
 
 
 def test_cli_fk_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

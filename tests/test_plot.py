@@ -13,6 +13,7 @@ import pytest
 import urdfkit
 from conftest import EXAMPLES, erd_file, load_quiet, loads_quiet
 from urdfkit.cli import main
+from urdfkit.errors import BadArgumentError
 from urdfkit.plot import COLLISION_COLOR, DEFAULT_COLOR, parse_q, plot
 
 S = math.sqrt(0.5)  # cos 45° = sin 45°
@@ -237,11 +238,14 @@ def test_real_ur5_collision_meshes() -> None:
 
 
 def test_parse_q() -> None:
-    assert parse_q("0, pi/4 -pi/2,2pi 0.5*pi 1e-3 -π") == pytest.approx(
-        [0, math.pi / 4, -math.pi / 2, 2 * math.pi, 0.5 * math.pi, 1e-3, -math.pi])
-    for bad in ("x", "pi*2", "1,,a", "pi/"):
-        with pytest.raises(ValueError, match="is not a number"):
+    # The shared grammar (urdfkit.configuration): commas separate values.
+    assert parse_q("0, pi/4, -pi/2,2pi, 0.5*pi, pi*2, 1e-3, -π") == pytest.approx(
+        [0, math.pi / 4, -math.pi / 2, 2 * math.pi, 0.5 * math.pi, 2 * math.pi, 1e-3, -math.pi])
+    for bad, code in (("x", "config-syntax"), ("0 1", "config-syntax"), ("1,,2", "config-syntax"),
+                      ("pi/", "config-syntax"), ("pi/0", "config-value")):
+        with pytest.raises(ValueError) as info:
             parse_q(bad)
+        assert isinstance(info.value, BadArgumentError) and info.value.code == code
 
 
 # -- the command -------------------------------------------------------------------------
@@ -273,10 +277,10 @@ def test_cli_default_output_name(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 
 
 @pytest.mark.parametrize(("args", "code", "message"), [
-    (["--q", "1"], 1, "q has shape (1,), expected (..., 2): q1, q2"),
-    (["--q", "1,x"], 2, "'x' is not a number"),
-    (["--q", "0,0", "--q-name", "q1=1"], 2, "give --q or --q-name, not both"),
-    (["--q-name", "q9=1"], 1, "no joint named 'q9'"),
+    (["--q", "1"], 2, "[config-count] --q '1' has 1 value, expected 2 (joint order: q1, q2"),
+    (["--q", "1,x"], 2, "[config-syntax] --q value 2 (joint 'q2'), 'x': unknown name 'x'"),
+    (["--q", "q1=0", "--q-name", "q1=1"], 2, "[config-duplicate] --q-name 'q1=1': joint 'q1'"),
+    (["--q-name", "q9=1"], 2, "[unknown-name] --q-name 'q9=1' (joint order: q1, q2): no joint"),
 ])
 def test_cli_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str], args: list[str],
                     code: int, message: str) -> None:

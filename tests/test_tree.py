@@ -267,7 +267,7 @@ def test_cli_tree_text(capsys: pytest.CaptureFixture[str]) -> None:
 
 def test_cli_tree_dot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out_file = tmp_path / "planar2.gv"
-    assert main(["tree", str(EXAMPLES / "planar2.urdf"), "--dot", str(out_file)]) == 0
+    assert main(["tree", str(EXAMPLES / "planar2.urdf"), "--dot", "-o", str(out_file)]) == 0
     text = out_file.read_text()
     assert text.startswith('digraph "planar2"')
     assert re.search(r'"link1" -> "link2" \[label="q2\\ncontinuous\\nxyz: 1 0 0', text)

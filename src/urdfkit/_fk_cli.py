@@ -3,17 +3,13 @@
 from __future__ import annotations
 
 import json
-import math
 from collections.abc import Sequence
 from typing import Any
 
-import numpy as np
-
-from .errors import URDFError
 from .kinematics import fk
 from .tree import KinematicTree
 
-__all__ = ["fk_report", "parse_q", "tree_dot", "tree_text"]
+__all__ = ["fk_report", "tree_dot", "tree_text"]
 
 
 def tree_text(tree: KinematicTree) -> str:
@@ -58,68 +54,11 @@ def tree_dot(tree: KinematicTree) -> str:
     return "\n".join(out) + "\n"
 
 
-def parse_q(tree: KinematicTree, values: str | None, named: Sequence[str] | None) -> Any:
-    """A configuration from ``--q v1,v2,...`` and ``--q-name name=value`` arguments.
-
-    Values are in joint_order; ``pi`` expressions such as ``pi/4`` or ``-pi`` are
-    accepted.  Raises ValueError with a one-line reason on bad input.
-    """
-    q: Any = None
-    if values is not None:
-        items = [s for s in values.replace(" ", ",").split(",") if s]
-        q = np.array([_number(s) for s in items], dtype=np.float64)
-        if q.shape != (tree.dof,):
-            raise ValueError(f"--q has {len(items)} values, expected {tree.dof}: "
-                             f"{', '.join(tree.joint_order) or '(no actuated joints)'}")
-    if named:
-        from .kinematics import as_configuration
-
-        mapping: dict[str, Any] = {}
-        for item in named:
-            if "=" not in item:
-                raise ValueError(f"expected name=value, got {item!r}")
-            k, v = item.split("=", 1)
-            parts = [_number(s) for s in v.split(",") if s]
-            mapping[k.strip()] = parts[0] if len(parts) == 1 else parts
-        base = as_configuration(tree, q)
-        over = as_configuration(tree, mapping)
-        for name in mapping:
-            sl = tree.q_slice(name)
-            base[sl] = over[sl]
-        q = base
-    return q
-
-
-def _number(s: str) -> float:
-    t = s.strip().lower()
-    try:
-        return float(t)
-    except ValueError:
-        pass
-    sign = -1.0 if t.startswith("-") else 1.0
-    t = t.lstrip("+-")
-    if t.startswith("pi"):
-        rest = t[2:]
-        try:
-            if rest == "":
-                return sign * math.pi
-            if rest[0] == "/":
-                return sign * math.pi / float(rest[1:])
-            if rest[0] == "*":
-                return sign * math.pi * float(rest[1:])
-        except (ValueError, ZeroDivisionError):
-            pass
-    raise ValueError(f"{s!r} is not a number (expected e.g. 0.5, -1e-3, pi/4)")
-
-
 def fk_report(tree: KinematicTree, q: Any, link: str | None, as_json: bool) -> str:
     """The output of ``urdfkit fk``."""
-    try:
-        if link is not None:
-            tree.link_index(link)
-        X = fk(tree, q, link)
-    except KeyError as err:
-        raise URDFError(str(err)) from None
+    if link is not None:
+        tree.link_index(link)  # UnknownNameError (unknown-name) for a link it lacks
+    X = fk(tree, q, link)
     names = [link] if link is not None else list(tree.link_names)
     poses = X[None] if link is not None else X
     if as_json:

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .errors import CODES, Diagnostic, XacroError
+from .errors import BAD_ASSIGNMENT, CODES, BadArgumentError, Diagnostic, XacroError
 from .resolve import PackageHook, PackageResolver
 
 __all__ = ["INSTALL_HINT", "XacroResult", "expand", "expand_xacro", "parse_assignments"]
@@ -91,13 +91,13 @@ def parse_assignments(items: list[str] | tuple[str, ...]) -> dict[str, str]:
     """Parse xacro command-line arguments ``name:=value`` into a dict.
 
     Raises:
-        ValueError: An item is not of the form ``name:=value``.
+        BadArgumentError: An item is not of the form ``name:=value`` (``bad-assignment``).
     """
     out: dict[str, str] = {}
     for item in items:
         name, sep, value = item.partition(":=")
         if not sep or not name.strip():
-            raise ValueError(f"expected name:=value, got {item!r}")
+            raise BadArgumentError(f"expected name:=value, got {item!r}", code=BAD_ASSIGNMENT)
         out[name.strip()] = value
     return out
 

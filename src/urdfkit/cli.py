@@ -10,13 +10,22 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import warnings
 from collections import Counter
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from .errors import Diagnostic, Severity, URDFError, URDFWarning
+from .errors import (
+    BAD_ASSIGNMENT,
+    USAGE,
+    BadArgumentError,
+    Diagnostic,
+    Severity,
+    URDFError,
+    URDFWarning,
+)
 
 __all__ = ["main"]
 
@@ -24,9 +33,8 @@ EXIT_OK = 0
 EXIT_INVALID = 1
 EXIT_USAGE = 2
 
-
-class _UsageError(Exception):
-    """A usage problem found after argument parsing (exit code 2)."""
+#: Commands whose --q and --q-name take a configuration (urdfkit.configuration).
+_Q_COMMANDS = frozenset({"fk", "plot"})
 
 
 class _Parser(argparse.ArgumentParser):
@@ -62,22 +70,93 @@ def _load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     return kwargs
 
 
-def _add_xacro_options(p: Any, *, positional: bool = True) -> None:
-    """``NAME:=VALUE`` xacro arguments and ``--package NAME=DIR`` for a command reading FILE."""
-    if positional:
+def _add_file_arguments(p: Any, *, many: bool = False) -> None:
+    """FILE (or FILE...), ``NAME:=VALUE`` xacro arguments and ``--package NAME=DIR``: the
+    arguments of every command that reads a URDF or xacro file, read the same way.
+
+    ``NAME:=VALUE`` items may stand anywhere on the line (before or after FILE, between
+    options); :func:`_gather_files` sorts them out after parsing.
+    """
+    if many:
+        p.add_argument("files", nargs="+", metavar="FILE",
+                       help="URDF or xacro files; NAME:=VALUE items are xacro arguments")
+    else:
+        p.add_argument("file", metavar="FILE", help="URDF or xacro file")
         p.add_argument("xacro_arg", nargs="*", metavar="NAME:=VALUE",
                        help="xacro argument, for .xacro files (like xacro's own command line)")
     p.add_argument("--package", action="append", default=[], metavar="NAME=DIR",
                    help="where ROS package NAME is, for $(find NAME) and package://NAME "
                    "(repeatable)")
+    p.set_defaults(_file_command=True, _many_files=many)
+
+
+def _gather_files(args: argparse.Namespace, extra: Sequence[str]) -> list[str]:
+    """Split the positional words of a file command into files and ``NAME:=VALUE`` items
+    (``args.xacro_arg``); words argparse left over (``extra``) count too.  Anything left
+    that is neither is a usage error, as is a single-file command given several files."""
+    words = list(args.files) if args._many_files else [args.file, *args.xacro_arg]
+    words += extra
+    args.xacro_arg = [w for w in words if ":=" in w]
+    files = [w for w in words if ":=" not in w]
+    for w in files:
+        if "=" in w and not os.path.exists(w):
+            raise BadArgumentError(f"expected a FILE or a xacro argument name:=value, got "
+                                   f"{w!r}", code=BAD_ASSIGNMENT)
+    stray = [w for w in files if w.startswith("-") and w != "-"]
+    if stray:
+        raise BadArgumentError(f"unrecognized arguments: {' '.join(stray)}", code=USAGE)
+    if not files:
+        raise BadArgumentError("expected a FILE (NAME:=VALUE items are xacro arguments)",
+                               code=USAGE)
+    if args._many_files:
+        args.files = files
+    else:
+        if len(files) > 1:
+            hint = "; to write the output to a file, use -o OUT" \
+                if getattr(args, "command", None) == "tree" else ""
+            raise BadArgumentError(f"expected one FILE, got {len(files)}: "
+                                   f"{', '.join(map(repr, files))} (xacro arguments are "
+                                   f"written NAME:=VALUE{hint})", code=USAGE)
+        args.file = files[0]
+    return files
+
+
+def _normalize_argv(argv: Sequence[str]) -> list[str]:
+    """Rewrite the spellings argparse cannot read unaided.
+
+    ``--q -pi/4,0`` becomes ``--q=-pi/4,0`` (argparse takes a value that starts with
+    ``-`` for an option), for the commands in :data:`_Q_COMMANDS`; ``tree --dot=OUT``
+    becomes ``--dot -o OUT``.
+    """
+    out = list(argv)
+    command = next((w for w in out if not w.startswith("-")), None)
+    if command in _Q_COMMANDS:
+        i = 0
+        while i < len(out) - 1:
+            if out[i] in ("--q", "--q-name") and out[i + 1].startswith("-") \
+                    and not out[i + 1].startswith("--"):
+                out[i:i + 2] = [f"{out[i]}={out[i + 1]}"]
+            i += 1
+    if command == "tree":
+        fixed: list[str] = []
+        for w in out:
+            if w.startswith("--dot="):
+                fixed += ["--dot", "-o", w[len("--dot="):]]
+            else:
+                fixed.append(w)
+        out = fixed
+    return out
 
 
 def _parse_assignments(items: Sequence[str], sep: str) -> dict[str, str]:
+    """``NAME{sep}VALUE`` items as a mapping; the same rule for xacro arguments (``:=``),
+    --package and --q-name (``=``)."""
     out: dict[str, str] = {}
     for item in items:
-        if sep not in item:
-            raise _UsageError(f"expected name{sep}value, got {item!r}")
-        k, v = item.split(sep, 1)
+        k, found, v = item.partition(sep)
+        if not found or not k.strip():
+            raise BadArgumentError(f"expected NAME{sep}VALUE, got {item!r}",
+                                   code=BAD_ASSIGNMENT)
         out[k.strip()] = v
     return out
 
@@ -89,9 +168,7 @@ def _add_check(sub: Any) -> None:
                        description="Validate URDF files. Exit 0 when every file is a valid "
                        "robot (warnings are printed), 1 when one has an error (with --strict, "
                        "also a warning).")
-    p.add_argument("files", nargs="+", metavar="FILE",
-                   help="URDF or xacro files; NAME:=VALUE items are xacro arguments")
-    _add_xacro_options(p, positional=False)
+    _add_file_arguments(p, many=True)
     p.add_argument("--strict", action="store_true", help="fail on warnings too")
     p.add_argument("--meshes", action="store_true",
                    help="also check that every mesh and texture file resolves")
@@ -104,9 +181,8 @@ def _cmd_check(args: argparse.Namespace) -> int:
     from .resolve import missing_files
 
     status = EXIT_OK
-    args.xacro_arg = [f for f in args.files if ":=" in f]
     kwargs = _load_kwargs(args)
-    for path in [f for f in args.files if ":=" not in f]:
+    for path in args.files:
         diags = check(path, **kwargs)
         robot = None
         if not any(d.fatal for d in diags) and args.meshes:
@@ -129,8 +205,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
 
 def _add_info(sub: Any) -> None:
     p = sub.add_parser("info", help="summarize a robot (name, root, counts, DoF, joints)")
-    p.add_argument("file", metavar="FILE")
-    _add_xacro_options(p)
+    _add_file_arguments(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_cmd_info)
 
@@ -186,7 +261,7 @@ def _add_dh(sub: Any) -> None:
                        description="Extract the DH table (standard or modified) of the chain "
                        "from --base to --tip, proven by forward kinematics. Exit 1 with a "
                        "one-line reason when the chain is not DH-expressible.")
-    p.add_argument("file", metavar="FILE")
+    _add_file_arguments(p)
     p.add_argument("--base", help="base link (default: the root)")
     p.add_argument("--tip", help="tip link (default: the single leaf below the base)")
     p.add_argument("--convention", choices=("standard", "modified"), default="standard",
@@ -199,15 +274,14 @@ def _add_dh(sub: Any) -> None:
     p.add_argument("--tol", type=float, default=1e-9,
                    help="relative tolerance of the parallel/intersecting axis tests "
                    "(default 1e-9)")
-    _add_xacro_options(p, positional=False)
     p.set_defaults(func=_cmd_dh)
 
 
 def _cmd_dh(args: argparse.Namespace) -> int:
     if args.snap is not None and not args.snap > 0:
-        raise _UsageError("--snap must be positive")
+        raise BadArgumentError(f"--snap must be positive, got {args.snap!r}", code=USAGE)
     if not args.tol > 0:
-        raise _UsageError("--tol must be positive")
+        raise BadArgumentError(f"--tol must be positive, got {args.tol!r}", code=USAGE)
     robot = _load(args.file, args)
     table = robot.dh(args.base, args.tip, convention=args.convention, tol=args.tol,
                      snap=args.snap)
@@ -268,8 +342,7 @@ def _add_xacro(sub: Any) -> None:
                        "(line numbers in diagnostics on .xacro files refer to this text). "
                        "xacro evaluates Python expressions from the file: expand trusted "
                        "files only.")
-    p.add_argument("file", metavar="FILE")
-    _add_xacro_options(p)
+    _add_file_arguments(p)
     p.add_argument("-o", "--output", metavar="OUT", help="write the URDF to OUT, not stdout")
     p.set_defaults(func=_cmd_xacro)
 
@@ -293,6 +366,27 @@ def _cmd_xacro(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+# -- configurations (fk, plot) --------------------------------------------------------
+
+_Q_HELP = ("configuration: values in joint order, or NAME=VALUE pairs (others stay "
+           "neutral); numbers, pi expressions (pi/2, -3*pi/4, 2*pi) and degrees (90deg), "
+           "e.g. --q 0,pi/4 or --q q2=45deg")
+
+
+def _add_q_options(p: Any) -> None:
+    """--q and --q-name, read by :func:`urdfkit.configuration.parse_configuration`."""
+    p.add_argument("--q", metavar="V1,V2,...", help=_Q_HELP)
+    p.add_argument("--q-name", action="append", default=[], metavar="NAME=VALUE",
+                   help="value of one joint by name (repeatable; overrides --q; planar and "
+                   "floating joints: NAME=V1,V2,...)")
+
+
+def _configuration(tree: Any, args: argparse.Namespace) -> Any:
+    from .configuration import parse_configuration
+
+    return parse_configuration(tree, args.q, args.q_name)
+
+
 # -- plot ----------------------------------------------------------------------------
 
 def _add_plot(sub: Any) -> None:
@@ -300,13 +394,8 @@ def _add_plot(sub: Any) -> None:
                        description="Draw the robot in 3-D (link frames, joints, visual "
                        "geometry) at a configuration and write an image (PNG, SVG, PDF by "
                        "suffix). Needs matplotlib: pip install 'urdfkit[plot]'.")
-    p.add_argument("file", metavar="FILE")
-    _add_xacro_options(p)
-    p.add_argument("--q", metavar="V1,V2,...",
-                   help="configuration in joint order (rad, m); pi is understood, e.g. "
-                   "--q=0,pi/4 (use '=' when the first value is negative)")
-    p.add_argument("--q-name", action="append", default=[], metavar="JOINT=VALUE",
-                   help="value of one joint by name (repeatable; others stay neutral)")
+    _add_file_arguments(p)
+    _add_q_options(p)
     p.add_argument("-o", "--output", metavar="OUT",
                    help="image to write (default: FILE's name with .png, in the current "
                    "folder)")
@@ -323,27 +412,18 @@ def _add_plot(sub: Any) -> None:
 def _cmd_plot(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from .plot import parse_q, plot
+    from .errors import MissingExtraError
+    from .plot import plot
 
-    if args.q is not None and args.q_name:
-        raise _UsageError("give --q or --q-name, not both")
-    q: Any = None
-    try:
-        if args.q is not None:
-            q = parse_q(args.q)
-        elif args.q_name:
-            values = {k: parse_q(v) for k, v in _parse_assignments(args.q_name, "=").items()}
-            q = {k: v[0] if len(v) == 1 else v for k, v in values.items()}
-    except ValueError as err:
-        raise _UsageError(str(err)) from None
     out = Path(args.output) if args.output else Path(Path(args.file).name.split(".")[0]
                                                       + ".png")
     robot = _load(args.file, args)
+    q = _configuration(robot.tree(), args)
     try:
         result = plot(robot, q, geometry=args.geometry, frames=not args.no_frames,
                       packages=_load_kwargs(args).get("packages"), elev=args.elev,
                       azim=args.azim, title=args.title)
-    except ImportError as err:
+    except MissingExtraError as err:
         print(f"urdfkit plot: error: {err}", file=sys.stderr)
         return EXIT_INVALID
     for note in result.skipped:
@@ -363,10 +443,11 @@ def _add_tree(sub: Any) -> None:
     p = sub.add_parser("tree", help="print the kinematic tree (like check_urdf)",
                        description="Print the link tree as indented text, or with --dot as "
                        "Graphviz (links are nodes, joints edges labelled type/xyz/rpy).")
-    p.add_argument("file", metavar="FILE")
-    _add_xacro_options(p)
-    p.add_argument("--dot", nargs="?", const="-", metavar="OUT",
-                   help="write Graphviz text to OUT (default: standard output)")
+    _add_file_arguments(p)
+    p.add_argument("--dot", action="store_true", help="print Graphviz text instead")
+    p.add_argument("-o", "--output", metavar="OUT",
+                   help="write the text (or with --dot, the Graphviz file) to OUT, not "
+                   "standard output")
     p.add_argument("--strict", action="store_true", help="fail on topology warnings too")
     p.set_defaults(func=_cmd_tree)
 
@@ -375,20 +456,17 @@ def _cmd_tree(args: argparse.Namespace) -> int:
     from ._fk_cli import tree_dot, tree_text
 
     tree = _load(args.file, args).tree(strict=args.strict)
-    if args.dot is None:
-        sys.stdout.write(tree_text(tree))
-        return EXIT_OK
-    text = tree_dot(tree)
-    if args.dot == "-":
+    text = tree_dot(tree) if args.dot else tree_text(tree)
+    if args.output is None or args.output == "-":
         sys.stdout.write(text)
         return EXIT_OK
     try:
-        with open(args.dot, "w", encoding="utf-8") as f:
+        with open(args.output, "w", encoding="utf-8") as f:
             f.write(text)
     except OSError as err:
-        print(f"urdfkit tree: error: cannot write {args.dot!r}: {err}", file=sys.stderr)
+        print(f"urdfkit tree: error: cannot write {args.output!r}: {err}", file=sys.stderr)
         return EXIT_INVALID
-    print(f"wrote {args.dot}")
+    print(f"wrote {args.output}")
     return EXIT_OK
 
 
@@ -396,12 +474,8 @@ def _add_fk(sub: Any) -> None:
     p = sub.add_parser("fk", help="forward kinematics: link poses for a configuration",
                        description="Print the 4x4 pose of every link (or --link) in the root "
                        "frame.  The configuration is neutral unless --q or --q-name is given.")
-    p.add_argument("file", metavar="FILE")
-    _add_xacro_options(p)
-    p.add_argument("--q", metavar="V1,V2,...",
-                   help="values in joint order (rad or m; pi/4 style values accepted)")
-    p.add_argument("--q-name", action="append", default=[], metavar="NAME=VALUE",
-                   help="set one joint's value (repeatable; planar/floating: comma list)")
+    _add_file_arguments(p)
+    _add_q_options(p)
     p.add_argument("--link", metavar="L", help="only this link")
     p.add_argument("--json", action="store_true",
                    help="print a JSON object mapping link names to 4x4 nested lists")
@@ -409,15 +483,10 @@ def _add_fk(sub: Any) -> None:
 
 
 def _cmd_fk(args: argparse.Namespace) -> int:
-    from ._fk_cli import fk_report, parse_q
+    from ._fk_cli import fk_report
 
     tree = _load(args.file, args).tree()
-    try:
-        q = parse_q(tree, args.q, args.q_name)
-    except ValueError as err:
-        if isinstance(err, URDFError):
-            raise
-        raise _UsageError(str(err)) from None
+    q = _configuration(tree, args)
     sys.stdout.write(fk_report(tree, q, args.link, args.json))
     return EXIT_OK
 
@@ -439,20 +508,31 @@ def _build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit code."""
+    """Run the command line; returns the exit code.
+
+    Exit 2 for a wrong command line (argparse's own errors, and every
+    :class:`~urdfkit.errors.BadArgumentError`: a bad --q, an unknown link or joint
+    name, an option out of range), 1 for a file that is invalid or cannot do what was
+    asked (not a tree, not DH-expressible).
+    """
     parser = _build_parser()
-    args = parser.parse_args(argv)
+    words = _normalize_argv(sys.argv[1:] if argv is None else argv)
+    args, extra = parser.parse_known_args(words)
     try:
+        if getattr(args, "_file_command", False):
+            _gather_files(args, extra)
+        elif extra:
+            raise BadArgumentError(f"unrecognized arguments: {' '.join(extra)}", code=USAGE)
         code: int = args.func(args)
         return code
-    except _UsageError as err:
-        print(f"urdfkit {args.command}: error: {err}", file=sys.stderr)
+    except BadArgumentError as err:
+        print(f"urdfkit {args.command}: error: [{err.code}] {err}", file=sys.stderr)
         return EXIT_USAGE
     except URDFError as err:
         if err.diagnostics:
             _print_diags(err.diagnostics)
         else:
-            print(f"urdfkit {args.command}: error: {err}", file=sys.stderr)
+            print(f"urdfkit {args.command}: error: [{err.code}] {err}", file=sys.stderr)
         return EXIT_INVALID
     except BrokenPipeError:
         return EXIT_OK

@@ -36,7 +36,17 @@ from numpy.typing import ArrayLike, NDArray
 from . import _dh_build as _b
 from . import _dh_format as _f
 from ._so3 import inverse_transform, matrix_to_rpy
-from .errors import NotDHExpressible, URDFError
+from .errors import (
+    BAD_ARGUMENT,
+    BAD_DH_TABLE,
+    BAD_POSE,
+    CONFIG_COUNT,
+    DH_CHECK,
+    BadArgumentError,
+    MissingExtraError,
+    NotDHExpressible,
+    URDFError,
+)
 from .model import (
     Box,
     Cylinder,
@@ -92,7 +102,7 @@ class DHRow:
 def _frozen(T: ArrayLike) -> F64:
     a = np.array(T, dtype=np.float64)
     if a.shape != (4, 4):
-        raise ValueError(f"expected a 4x4 transform, got shape {a.shape}")
+        raise BadArgumentError(f"expected a 4x4 transform, got shape {a.shape}", code=BAD_POSE)
     a.flags.writeable = False
     return a
 
@@ -148,14 +158,15 @@ class DHTable:
 
     def __post_init__(self) -> None:
         if self.convention not in ("standard", "modified"):
-            raise ValueError(f"convention must be 'standard' or 'modified', not "
-                             f"{self.convention!r}")
+            raise BadArgumentError(f"convention must be 'standard' or 'modified', not "
+                                   f"{self.convention!r}", code=BAD_ARGUMENT)
         object.__setattr__(self, "rows", tuple(self.rows))
         object.__setattr__(self, "base", _frozen(self.base))
         object.__setattr__(self, "tool", _frozen(self.tool))
         for r in self.rows:
             if r.type not in ("R", "P"):
-                raise ValueError(f"row {r.joint!r}: type must be 'R' or 'P', not {r.type!r}")
+                raise BadArgumentError(f"row {r.joint!r}: type must be 'R' or 'P', not "
+                                       f"{r.type!r}", code=BAD_ARGUMENT)
 
     # -- container ------------------------------------------------------------------
     def __len__(self) -> int:
@@ -210,8 +221,8 @@ class DHTable:
         """Pose of the tip in the base link frame, ``(..., 4, 4)`` for ``q`` ``(..., n)``."""
         qa = np.asarray(q, dtype=np.float64)
         if qa.shape[-1:] != (self.dof,):
-            raise ValueError(f"q must have {self.dof} values per configuration, got shape "
-                             f"{qa.shape}")
+            raise BadArgumentError(f"q must have {self.dof} values per configuration, got "
+                                   f"shape {qa.shape}", code=CONFIG_COUNT)
         flat = qa.reshape(-1, self.dof)
         T = _b.dh_fk(self.params, self.types, self.convention, self.base, self.tool, flat)
         out: F64 = T.reshape(qa.shape[:-1] + (4, 4))
@@ -300,7 +311,8 @@ class DHTable:
             for i, r in enumerate(data["rows"], 1):
                 kind = str(r.get("type", "R")).upper()
                 if kind not in ("R", "P"):
-                    raise ValueError(f"row {i}: type must be 'R' or 'P', not {kind!r}")
+                    raise BadArgumentError(f"row {i}: type must be 'R' or 'P', not {kind!r}",
+                                           code=BAD_DH_TABLE)
                 lim = r.get("qlim")
                 qlim = None if lim is None else (float(lim[0]), float(lim[1]))
                 rows.append(DHRow(str(r.get("joint", f"joint{i}")), kind,  # type: ignore[arg-type]
@@ -312,7 +324,7 @@ class DHTable:
             return cls(tuple(rows), conv, base, tool, robot=data.get("robot"))
         except (KeyError, TypeError, ValueError, IndexError) as err:
             what = f"missing key {err}" if isinstance(err, KeyError) else str(err)
-            raise URDFError(f"not a DH table: {what}") from None
+            raise URDFError(f"not a DH table: {what}", code=BAD_DH_TABLE) from None
 
     @classmethod
     def from_json(cls, text: str) -> DHTable:
@@ -320,9 +332,9 @@ class DHTable:
         try:
             data = json.loads(text)
         except json.JSONDecodeError as err:
-            raise URDFError(f"not a DH table: invalid JSON ({err})") from None
+            raise URDFError(f"not a DH table: invalid JSON ({err})", code=BAD_DH_TABLE) from None
         if not isinstance(data, dict):
-            raise URDFError("not a DH table: expected a JSON object")
+            raise URDFError("not a DH table: expected a JSON object", code=BAD_DH_TABLE)
         return cls.from_dict(data)
 
     def to_rtb(self, name: str | None = None) -> Any:
@@ -330,13 +342,13 @@ class DHTable:
         ``...MDH`` classes) with offsets, limits, base and tool.
 
         Raises:
-            ImportError: roboticstoolbox-python is not installed.
+            MissingExtraError: roboticstoolbox-python is not installed (an ImportError).
         """
         try:
             import roboticstoolbox as rtb
         except ImportError as err:
-            raise ImportError("to_rtb() needs roboticstoolbox-python: pip install "
-                              "'urdfkit[rtb]'") from err
+            raise MissingExtraError("to_rtb() needs roboticstoolbox-python: pip install "
+                                    "'urdfkit[rtb]'") from err
         from spatialmath import SE3
 
         mdh = self.convention == "modified"
@@ -387,11 +399,12 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
         URDFError: the FK check failed (max error above :data:`MAX_ERROR`).
     """
     if convention not in ("standard", "modified"):
-        raise ValueError(f"convention must be 'standard' or 'modified', not {convention!r}")
+        raise BadArgumentError(f"convention must be 'standard' or 'modified', not "
+                               f"{convention!r}", code=BAD_ARGUMENT)
     if not tol > 0:
-        raise ValueError(f"tol must be positive, got {tol!r}")
+        raise BadArgumentError(f"tol must be positive, got {tol!r}", code=BAD_ARGUMENT)
     if snap is not None and not snap > 0:
-        raise ValueError(f"snap must be positive, got {snap!r}")
+        raise BadArgumentError(f"snap must be positive, got {snap!r}", code=BAD_ARGUMENT)
     chain = _b.build_chain(robot, base, tip, snap)
     cons = _b.construct(chain, convention, tol)
     raw = _b.params_from_frames(cons.frames, convention)
@@ -416,7 +429,8 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
         raise URDFError(
             f"DH extraction of {chain.base!r} -> {chain.tip!r} failed its FK check: max "
             f"error {err:.3g} > {MAX_ERROR:g}" + ("; " + "; ".join(hints) if hints else
-                                                  " (this is a bug in urdfkit)"))
+                                                  " (this is a bug in urdfkit)"),
+            code=DH_CHECK)
     snap_change = None
     if snap is not None:
         plain = _b.build_chain(robot, chain.base, chain.tip, None)

@@ -26,7 +26,16 @@ from numpy.typing import ArrayLike, NDArray
 
 from ._fk_plan import get_plan, run_batch, run_single
 from ._so3 import inverse_transform, quat_to_matrix
-from .errors import UnknownNameError, URDFError
+from .errors import (
+    BAD_ARGUMENT,
+    BAD_ARGUMENT_TYPE,
+    CONFIG_COUNT,
+    CONFIG_JOINT,
+    CONFIG_VALUE,
+    BadArgumentError,
+    BadArgumentTypeError,
+    UnknownNameError,
+)
 from .model import Collision, JointType, Robot, Visual
 from .tree import KinematicTree, plane_basis
 
@@ -59,7 +68,8 @@ def _tree(obj: TreeLike) -> KinematicTree:
     if isinstance(obj, Robot):
         tree: KinematicTree = obj.tree()
         return tree
-    raise TypeError(f"expected a KinematicTree or Robot, got {type(obj).__name__}")
+    raise BadArgumentTypeError(f"expected a KinematicTree or Robot, got {type(obj).__name__}",
+                               code=BAD_ARGUMENT_TYPE)
 
 
 # -- configurations ------------------------------------------------------------------
@@ -99,8 +109,8 @@ def as_configuration(tree: TreeLike, q: QLike = None) -> F64:
             joints arrays (..., 3) and (..., 7)); missing joints take neutral values.
 
     Raises:
-        URDFError: Wrong shape, a non-numeric value, or a mapping naming a joint that
-            takes no value (fixed, mimic) or does not exist.
+        BadArgumentError: Wrong shape, a non-numeric value, or a mapping naming a joint
+            that takes no value (fixed, mimic) or does not exist.
     """
     t = _tree(tree)
     if q is None:
@@ -110,14 +120,15 @@ def as_configuration(tree: TreeLike, q: QLike = None) -> F64:
     try:
         a = np.asarray(q)
         if a.dtype.kind not in "biuf":
-            raise TypeError(f"dtype {a.dtype}")
+            raise BadArgumentTypeError(f"dtype {a.dtype}", code=BAD_ARGUMENT_TYPE)
         arr = a.astype(np.float64, copy=False)
     except (TypeError, ValueError) as err:
-        raise URDFError(f"q is not an array of numbers ({err}); expected (..., {t.dof}): "
-                        f"{_names_hint(t.joint_order)}") from None
+        raise BadArgumentError(f"q is not an array of numbers ({err}); expected (..., "
+                               f"{t.dof}): {_names_hint(t.joint_order)}",
+                               code=CONFIG_VALUE) from None
     if arr.ndim == 0 or arr.shape[-1] != t.dof:
-        raise URDFError(f"q has shape {arr.shape}, expected (..., {t.dof}): "
-                        f"{_names_hint(t.joint_order)}")
+        raise BadArgumentError(f"q has shape {arr.shape}, expected (..., {t.dof}): "
+                               f"{_names_hint(t.joint_order)}", code=CONFIG_COUNT)
     return arr
 
 
@@ -130,26 +141,30 @@ def _from_mapping(t: KinematicTree, q: Mapping[str, Any]) -> F64:
         j = t._joint_idx[name]
         if t.q_index[j] < 0:
             if t.joint_types[j] is JointType.FIXED:
-                raise URDFError(f"joint {name!r} is fixed and takes no value; q holds: "
-                                f"{_names_hint(t.joint_order)}")
+                raise BadArgumentError(f"joint {name!r} is fixed and takes no value; q "
+                                       f"holds: {_names_hint(t.joint_order)}",
+                                       code=CONFIG_JOINT)
             src = int(t.mimic_src[j])
             follows = t.joint_names[src] if src >= 0 else "a fixed joint"
-            raise URDFError(f"joint {name!r} is a mimic joint (it follows {follows!r}); "
-                            "give the value of the joint it follows instead")
+            raise BadArgumentError(f"joint {name!r} is a mimic joint (it follows "
+                                   f"{follows!r}); give the value of the joint it follows "
+                                   "instead", code=CONFIG_JOINT)
         nq = t.joint_types[j].nq
         try:
             v = np.asarray(value, dtype=np.float64)
         except (TypeError, ValueError):
-            raise URDFError(f"value of joint {name!r} is not a number: {value!r}") from None
+            raise BadArgumentError(f"value of joint {name!r} is not a number: {value!r}",
+                                   code=CONFIG_VALUE) from None
         if nq > 1 and (v.ndim == 0 or v.shape[-1] != nq):
-            raise URDFError(f"value of {t.joint_types[j]} joint {name!r} has shape {v.shape}, "
-                            f"expected (..., {nq})")
+            raise BadArgumentError(f"value of {t.joint_types[j]} joint {name!r} has shape "
+                                   f"{v.shape}, expected (..., {nq})", code=CONFIG_COUNT)
         vb = v.shape[:-1] if nq > 1 else v.shape
         try:
             batch = np.broadcast_shapes(batch, vb)
         except ValueError:
-            raise URDFError(f"value of joint {name!r} has batch shape {vb}, which does not "
-                            f"broadcast with {batch}") from None
+            raise BadArgumentError(f"value of joint {name!r} has batch shape {vb}, which "
+                                   f"does not broadcast with {batch}",
+                                   code=CONFIG_COUNT) from None
         start = int(t.q_index[j])
         parts.append((slice(start, start + nq), v, nq))
     out: F64 = np.broadcast_to(neutral(t), batch + (t.dof,)).copy()
@@ -384,7 +399,8 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
         ``(..., 6, nv)``: linear velocity (m/s per unit rate) over angular velocity.
     """
     if frame not in ("world", "local"):
-        raise URDFError(f"frame must be 'world' or 'local', got {frame!r}")
+        raise BadArgumentError(f"frame must be 'world' or 'local', got {frame!r}",
+                               code=BAD_ARGUMENT)
     t = _tree(tree)
     a = as_configuration(t, q)
     tip = t.link_index(link)

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import TYPE_CHECKING, Any, Union
 
-from .errors import Diagnostic, UnknownNameError
+from .errors import BAD_ARGUMENT_TYPE, BadArgumentTypeError, Diagnostic, UnknownNameError
 
 if TYPE_CHECKING:
     import numpy as np
@@ -73,7 +73,8 @@ class RawElement:
 
     def __init__(self, xml: str | None = None, *, element: etree._Element | None = None) -> None:
         if xml is None and element is None:
-            raise TypeError("RawElement needs xml text or an lxml element")
+            raise BadArgumentTypeError("RawElement needs xml text or an lxml element",
+                                       code=BAD_ARGUMENT_TYPE)
         self._xml = xml
         self._el = element
 

@@ -26,7 +26,14 @@ from lxml import etree
 from . import _xml
 from ._build import SUPPORTED_VERSIONS, _Parser
 from ._reader import _Fatal
-from .errors import Diagnostic, Severity, URDFError, URDFWarning
+from .errors import (
+    BAD_ARGUMENT_TYPE,
+    BadArgumentTypeError,
+    Diagnostic,
+    Severity,
+    URDFError,
+    URDFWarning,
+)
 from .model import Robot
 from .validate import validate_robot
 
@@ -118,7 +125,8 @@ def _to_bytes(text: str | bytes) -> bytes:
                 stripped = decl + stripped[end:]
         # A lone surrogate cannot be UTF-8: pass it through so libxml2 reports it, located.
         return stripped.encode("utf-8", "surrogatepass")
-    raise TypeError(f"expected str or bytes, got {type(text).__name__}")
+    raise BadArgumentTypeError(f"expected str or bytes, got {type(text).__name__}",
+                               code=BAD_ARGUMENT_TYPE)
 
 
 def _read_source(source: PathLike | IO[Any], max_bytes: int = _xml.MAX_BYTES
@@ -183,7 +191,8 @@ def load(source: PathLike | IO[Any], *, strict: bool = False, xacro: bool | None
         from ._xacro import expand_xacro
 
         if not is_path:
-            raise TypeError("xacro expansion needs a path, not an open file")
+            raise BadArgumentTypeError("xacro expansion needs a path, not an open file",
+                                       code=BAD_ARGUMENT_TYPE)
         expanded = expand_xacro(os.fspath(source), xacro_args,  # type: ignore[arg-type]
                                 packages=packages)
         robot, diags = _parse_bytes(expanded.text.encode("utf-8"), expanded.source, max_bytes)

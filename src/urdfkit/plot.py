@@ -25,6 +25,7 @@ from typing import IO, TYPE_CHECKING, Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .errors import CONFIG_COUNT, BadArgumentError, MissingExtraError
 from .model import Box, Capsule, Collision, Cylinder, Geometry, Mesh, Robot, Sphere, Visual
 
 if TYPE_CHECKING:
@@ -113,40 +114,18 @@ class PlotResult:
 # -- configurations -------------------------------------------------------------------
 
 def parse_q(text: str) -> list[float]:
-    """Read a configuration written as ``"0, pi/4, -0.5"`` (commas or spaces).
-
-    Each value is a number, optionally times or over ``pi`` (``pi/2``, ``-pi``,
-    ``0.5*pi``, ``2pi``); angles in rad, lengths in m.
+    """Read a configuration written as ``"0, pi/4, -0.5"``: the grammar of
+    :mod:`urdfkit.configuration` (``pi`` expressions such as ``pi/2``, ``2*pi``,
+    ``pi*2``, degrees ``90deg``), comma-separated, without a robot to check the count
+    against; angles in rad, lengths in m.
 
     Raises:
-        ValueError: A value is none of these.
+        BadArgumentError: A value does not follow the grammar (``config-syntax``) or is
+            not finite (``config-value``).
     """
-    out: list[float] = []
-    for token in text.replace(",", " ").split():
-        out.append(_value(token))
-    return out
+    from .configuration import parse_values
 
-
-def _value(token: str) -> float:
-    t = token.strip().lower().replace("π", "pi")
-    sign = 1.0
-    if t.startswith(("-", "+")):
-        sign = -1.0 if t[0] == "-" else 1.0
-        t = t[1:]
-    try:
-        if "pi" not in t:
-            return sign * float(t)
-        head, _, tail = t.partition("pi")
-        head = head.rstrip("*")
-        factor = float(head) if head else 1.0
-        if tail:
-            if not tail.startswith("/"):
-                raise ValueError(token)
-            factor /= float(tail[1:])
-        return sign * factor * math.pi
-    except ValueError:
-        raise ValueError(f"{token!r} is not a number (expected e.g. 0.5, -1e-3, pi/4, "
-                         "2*pi)") from None
+    return parse_values(text)
 
 
 # -- geometry ------------------------------------------------------------------------
@@ -382,13 +361,14 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
 
     Raises:
         URDFError: The robot does not form a kinematic tree, or ``q`` is invalid.
-        ImportError: matplotlib is not installed (``pip install 'urdfkit[plot]'``).
+        MissingExtraError: matplotlib is not installed (``pip install 'urdfkit[plot]'``);
+            an ImportError.
     """
     try:
         import matplotlib  # noqa: F401
     except ImportError:
-        raise ImportError("urdfkit.plot needs matplotlib: pip install 'urdfkit[plot]'") \
-            from None
+        raise MissingExtraError("urdfkit.plot needs matplotlib: pip install "
+                                "'urdfkit[plot]'") from None
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     from .kinematics import fk
@@ -398,10 +378,9 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
     tree = robot.tree()
     T_all = np.asarray(fk(tree, q), dtype=np.float64)
     if T_all.ndim != 3:
-        from .errors import URDFError
-
-        raise URDFError(f"plot draws one configuration, but q has batch shape "
-                        f"{T_all.shape[:-3]} (expected shape ({tree.dof},) or a mapping)")
+        raise BadArgumentError(f"plot draws one configuration, but q has batch shape "
+                               f"{T_all.shape[:-3]} (expected shape ({tree.dof},) or a "
+                               "mapping)", code=CONFIG_COUNT)
     names = tuple(tree.link_names)
     poses = {name: T_all[i] for i, name in enumerate(names)}
 

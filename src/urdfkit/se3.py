@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .errors import BAD_POSE, BadArgumentError
 from .kinematics import QLike, TreeLike, fk
 
 __all__ = ["as_matrix", "fk_se3", "to_se3"]
@@ -33,7 +34,8 @@ def to_se3(T: Any) -> Any:
 
     a = np.asarray(T, dtype=np.float64)
     if a.ndim < 2 or a.shape[-2:] != (4, 4):
-        raise ValueError(f"expected poses of shape (..., 4, 4), got {a.shape}")
+        raise BadArgumentError(f"expected poses of shape (..., 4, 4), got {a.shape}",
+                               code=BAD_POSE)
     if a.ndim == 2:
         return SE3(a, check=False)
     return SE3(list(a.reshape(-1, 4, 4)), check=False)
@@ -52,7 +54,8 @@ def as_matrix(x: Any) -> F64:
         return np.array(A, dtype=np.float64)
     a = np.array(x, dtype=np.float64)
     if a.ndim < 2 or a.shape[-2:] != (4, 4):
-        raise ValueError(f"expected poses of shape (..., 4, 4), got {a.shape}")
+        raise BadArgumentError(f"expected poses of shape (..., 4, 4), got {a.shape}",
+                               code=BAD_POSE)
     return a
 
 

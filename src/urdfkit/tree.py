@@ -27,7 +27,22 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._so3 import origin_matrix
-from .errors import CODES, Diagnostic, Severity, UnknownNameError, URDFError
+from .errors import (
+    CODES,
+    CONFIG_JOINT,
+    CYCLE,
+    DUPLICATE_JOINT,
+    DUPLICATE_LINK,
+    MIMIC_TYPE,
+    MISSING_CHILD,
+    MISSING_PARENT,
+    NOT_DESCENDANT,
+    BadArgumentError,
+    Diagnostic,
+    Severity,
+    UnknownNameError,
+    URDFError,
+)
 from .model import Joint, JointType, Robot, independent_joints
 from .validate import validate_robot
 
@@ -182,7 +197,7 @@ class KinematicTree:
         for j in robot.joints:
             for role, target in (("parent", j.parent), ("child", j.child)):
                 if not target:
-                    code = f"missing-{role}"
+                    code = MISSING_PARENT if role == "parent" else MISSING_CHILD
                     diags.append(Diagnostic(code, CODES[code].severity,
                                             f"joint {j.name!r} has no {role} link (expected "
                                             f"<{role} link=\"...\"/>)", src, j.line,
@@ -221,14 +236,15 @@ class KinematicTree:
         """The slice of ``q`` that actuated joint ``joint`` occupies.
 
         Raises:
-            URDFError: The joint is fixed or a mimic joint (it takes no value).
+            BadArgumentError: The joint is fixed or a mimic joint (it takes no value).
         """
         j = self.joint_index(joint)
         start = int(self.q_index[j])
         if start < 0:
             why = "is fixed" if self.jtype[j] == 0 else "mimics another joint"
-            raise URDFError(f"joint {joint!r} {why} and has no entry in q; "
-                            f"q holds: {', '.join(self.joint_order)}")
+            raise BadArgumentError(f"joint {joint!r} {why} and has no entry in q; "
+                                   f"q holds: {', '.join(self.joint_order)}",
+                                   code=CONFIG_JOINT)
         return slice(start, start + self.joint_types[j].nq)
 
     # -- topology -------------------------------------------------------------------
@@ -274,7 +290,7 @@ class KinematicTree:
         """Names of the joints from ``base`` down to ``tip``, in that order.
 
         Raises:
-            URDFError: ``tip`` is not ``base`` or a descendant of it.
+            BadArgumentError: ``tip`` is not ``base`` or a descendant of it.
         """
         b = self.link_index(base)
         t = self.link_index(tip)
@@ -283,9 +299,10 @@ class KinematicTree:
         while cur != b:
             j = int(self.parent_joint_index[cur])
             if j < 0:
-                raise URDFError(f"link {tip!r} is not a descendant of link {base!r} "
-                                f"(the path from the root {self.root!r} to {tip!r} is "
-                                f"{' -> '.join(self.ancestors(tip) + (tip,))})")
+                raise BadArgumentError(f"link {tip!r} is not a descendant of link {base!r} "
+                                       f"(the path from the root {self.root!r} to {tip!r} "
+                                       f"is {' -> '.join(self.ancestors(tip) + (tip,))})",
+                                       code=NOT_DESCENDANT)
             out.append(j)
             cur = int(self.parent[cur])
         return tuple(self.joint_names[j] for j in reversed(out))
@@ -330,7 +347,8 @@ def _compile(robot: Robot, diags: list[Diagnostic]) -> KinematicTree:
             names = [x.name for x in (links if kind == "link" else joints)]
             dup = next(x for i, x in enumerate(names) if x in names[:i])
             raise URDFError(f"{robot.source or '<robot>'}: error: two {kind}s are named "
-                            f"{dup!r} (expected unique {kind} names)")
+                            f"{dup!r} (expected unique {kind} names)",
+                            code=DUPLICATE_LINK if kind == "link" else DUPLICATE_JOINT)
 
     # Tree edges: per child link, the last joint by name (urdfdom's choice).
     edge_of: dict[int, int] = {}
@@ -369,7 +387,7 @@ def _compile(robot: Robot, diags: list[Diagnostic]) -> KinematicTree:
         raise URDFError(
             f"{robot.source or '<robot>'}: error: links {', '.join(map(repr, lost))} are "
             f"not connected to the root link {links[root].name!r} (expected a single tree)",
-            tuple(cyc))
+            tuple(cyc), code=CYCLE)
 
     # Per-joint constants.
     X_PJ = np.empty((nj, 4, 4))
@@ -432,7 +450,8 @@ def _compile(robot: Robot, diags: list[Diagnostic]) -> KinematicTree:
                 raise URDFError(
                     f"{robot.source or '<robot>'}:{j.line or '?'}: error: mimic joint "
                     f"{j.name!r} follows {cur.name!r}, but {who.name!r} is a {who.type} joint "
-                    f"(expected revolute, continuous or prismatic joints on both sides)")
+                    f"(expected revolute, continuous or prismatic joints on both sides)",
+                    code=MIMIC_TYPE)
         mimic_src[i] = src
         mimic_mult[i] = mult
         mimic_off[i] = off
