@@ -67,12 +67,8 @@ class _Tok:
     pos: int
 
 
-class _Syntax(Exception):
-    """Internal: the problem found in one value; turned into a BadArgumentError."""
-
-    def __init__(self, message: str, code: str = CONFIG_SYNTAX) -> None:
-        super().__init__(message)
-        self.code = code
+class _Syntax(BadArgumentError):
+    """The problem found in one value, before the caller adds where the value stands."""
 
 
 def _tokens(text: str) -> list[_Tok]:
@@ -85,7 +81,8 @@ def _tokens(text: str) -> list[_Tok]:
         kind = m.lastgroup or "bad"
         tok = _Tok(kind, m.group(kind), m.start(kind))
         if kind == "bad":
-            raise _Syntax(f"unexpected {tok.text!r} at position {tok.pos + 1} ({_EXPECTED})")
+            raise _Syntax(f"unexpected {tok.text!r} at position {tok.pos + 1} ({_EXPECTED})",
+                          code=CONFIG_SYNTAX)
         out.append(tok)
         pos = m.end()
     out.append(_Tok("end", "", len(text)))
@@ -110,14 +107,14 @@ class _Expr:
 
     def parse(self) -> float:
         if self.peek().kind == "end":
-            raise _Syntax("the value is empty")
+            raise _Syntax("the value is empty", code=CONFIG_SYNTAX)
         v = self.sum()
         tok = self.peek()
         if tok.kind != "end":
             what = "')' without '('" if tok.text == ")" else repr(tok.text)
             raise _Syntax(f"unexpected {what} at position {tok.pos + 1} (expected an "
                           "operator + - * / or the end of the value; values are separated "
-                          "by commas)")
+                          "by commas)", code=CONFIG_SYNTAX)
         return v
 
     def sum(self) -> float:
@@ -136,7 +133,7 @@ class _Expr:
             if op.text == "*":
                 v = v * w
             elif w == 0.0:
-                raise _Syntax(f"division by zero at position {op.pos + 1}", CONFIG_VALUE)
+                raise _Syntax(f"division by zero at position {op.pos + 1}", code=CONFIG_VALUE)
             else:
                 v = v / w
         return v
@@ -168,22 +165,24 @@ class _Expr:
                 return math.pi
             if word in ("nan", "inf", "infinity"):
                 raise _Syntax(f"{tok.text!r} is not a finite number (expected a finite "
-                              "number)", CONFIG_VALUE)
+                              "number)", code=CONFIG_VALUE)
             if word == "deg":
                 raise _Syntax(f"'deg' at position {tok.pos + 1} follows no number "
-                              "(expected e.g. 90deg)")
+                              "(expected e.g. 90deg)", code=CONFIG_SYNTAX)
             raise _Syntax(f"unknown name {tok.text!r} at position {tok.pos + 1} (the only "
-                          f"name a value may use is pi; {_EXPECTED})")
+                          f"name a value may use is pi; {_EXPECTED})", code=CONFIG_SYNTAX)
         if tok.kind == "op" and tok.text == "(":
             v = self.sum()
             close = self.take()
             if close.text != ")":
-                raise _Syntax(f"'(' at position {tok.pos + 1} is not closed (expected ')')")
+                raise _Syntax(f"'(' at position {tok.pos + 1} is not closed (expected ')')",
+                              code=CONFIG_SYNTAX)
             return v
         if tok.kind == "end":
-            raise _Syntax("the value ends where a number, pi or '(' was expected")
+            raise _Syntax("the value ends where a number, pi or '(' was expected",
+                          code=CONFIG_SYNTAX)
         raise _Syntax(f"unexpected {tok.text!r} at position {tok.pos + 1} (expected a "
-                      "number, pi or '(')")
+                      "number, pi or '(')", code=CONFIG_SYNTAX)
 
 
 def _evaluate(text: str) -> tuple[float, bool]:
@@ -192,7 +191,7 @@ def _evaluate(text: str) -> tuple[float, bool]:
     v = e.parse()
     if not math.isfinite(v):
         raise _Syntax("the value overflows to infinity (expected a finite number)",
-                      CONFIG_VALUE)
+                      code=CONFIG_VALUE)
     return v, e.degrees
 
 
@@ -206,7 +205,7 @@ def parse_value(text: str) -> float:
     try:
         return _evaluate(text)[0]
     except _Syntax as err:
-        raise BadArgumentError(f"{text!r}: {err}", code=err.code) from None
+        raise BadArgumentError(f"{text!r}: {err}", code=err.code or CONFIG_SYNTAX) from None
 
 
 def parse_values(text: str) -> list[float]:
@@ -222,7 +221,7 @@ def parse_values(text: str) -> list[float]:
             out.append(_evaluate(item)[0])
         except _Syntax as err:
             raise BadArgumentError(f"value {k} of {len(items)}, {item.strip()!r}: {err}",
-                                   code=err.code) from None
+                                   code=err.code or CONFIG_SYNTAX) from None
     return out
 
 
@@ -286,7 +285,7 @@ def _values(tree: KinematicTree, texts: Sequence[str], kinds: Sequence[str],
             v, deg = _evaluate(text)
         except _Syntax as err:
             raise BadArgumentError(f"{option} {label}, {text.strip()!r}: {err}; "
-                                   f"{_order_hint(tree)}", code=err.code) from None
+                                   f"{_order_hint(tree)}", code=err.code or CONFIG_SYNTAX) from None
         if deg and kind != "angle":
             raise BadArgumentError(f"{option} {label}, {text.strip()!r}: degrees given for a "
                                    f"{'length (m)' if kind == 'length' else 'plain number'} "
@@ -363,7 +362,7 @@ def parse_configuration(tree: KinematicTree, text: str | None = None,
                     except _Syntax as err:
                         raise BadArgumentError(
                             f"{option} value {k}, {it.text!r}: {err}; {_order_hint(tree)}",
-                            code=err.code) from None
+                            code=err.code or CONFIG_SYNTAX) from None
                 raise BadArgumentError(
                     f"{option} {text.strip()!r} has {len(items)} value"
                     f"{'s' * (len(items) != 1)}, expected {tree.dof} ({_order_hint(tree)}; "

@@ -29,7 +29,7 @@ from typing import Any, Union
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .errors import Diagnostic, Severity, URDFError, URDFWarning
+from .errors import BAD_POSE, BadArgumentTypeError, Diagnostic, Severity, URDFError, URDFWarning
 from .model import JointType, Robot
 
 __all__ = [
@@ -184,8 +184,8 @@ def _as_pose(expected: Any) -> NDArray[np.float64]:
     if arr.shape[-1:] == (3,):
         return arr
     if arr.shape[-2:] != (4, 4):
-        raise TypeError(f"expected a 4x4 pose, an SE3 or a 3-vector position, got shape "
-                        f"{arr.shape}")
+        raise BadArgumentTypeError(f"expected a 4x4 pose, an SE3 or a 3-vector position, got "
+                                   f"shape {arr.shape}", code=BAD_POSE)
     return arr
 
 
