@@ -253,7 +253,7 @@ class _Item:
     values: list[str]
 
 
-def _split(text: str, option: str) -> list[_Item]:
+def _split(text: str, option: str, hint: str) -> list[_Item]:
     """Items of one option's text; unnamed items after a named one continue it."""
     groups: list[_Item] = []
     for raw in text.split(","):
@@ -261,7 +261,8 @@ def _split(text: str, option: str) -> list[_Item]:
         if sep:
             if not name.strip():
                 raise BadArgumentError(f"{option} item {raw.strip()!r} has no joint name "
-                                       "before '=' (expected name=value)", code=CONFIG_SYNTAX)
+                                       f"before '=' (expected name=value; {hint})",
+                                       code=CONFIG_SYNTAX)
             groups.append(_Item(raw.strip(), name.strip(), [value]))
         elif groups and groups[-1].name is not None:
             groups[-1].values.append(raw)
@@ -273,7 +274,7 @@ def _split(text: str, option: str) -> list[_Item]:
         first = next(g for g in groups if g.name is not None)
         raise BadArgumentError(f"{option} mixes values in joint order with name=value "
                                f"({first.text!r}); give either all values in joint order or "
-                               "only name=value pairs", code=CONFIG_SYNTAX)
+                               f"only name=value pairs ({hint})", code=CONFIG_SYNTAX)
     return groups
 
 
@@ -352,7 +353,7 @@ def parse_configuration(tree: KinematicTree, text: str | None = None,
     seen: dict[str, str] = {}
     pairs: list[tuple[_Item, str]] = []
     if text is not None:
-        items = _split(text, option) if text.strip() else []
+        items = _split(text, option, _order_hint(tree)) if text.strip() else []
         if not items or items[0].name is None:
             kinds, labels = _labels(tree)
             if len(items) != tree.dof:
@@ -371,7 +372,7 @@ def parse_configuration(tree: KinematicTree, text: str | None = None,
         else:
             pairs.extend((it, option) for it in items)
     for entry in named:
-        items = _split(entry, "--q-name")
+        items = _split(entry, "--q-name", _order_hint(tree))
         if items[0].name is None:
             raise BadArgumentError(f"--q-name {entry.strip()!r}: expected name=value "
                                    f"({_order_hint(tree)})", code=CONFIG_SYNTAX)
