@@ -203,7 +203,7 @@ def test_every_raise_is_a_coded_urdfkit_error() -> None:
     problems, _, total = _walk_all()
     assert total > 100  # the walk really sees the package's raises
     assert not problems, "\n".join(map(str, problems))
-    assert USED == set(ALLOWED), f"stale allowlist entries: {set(ALLOWED) - USED}"
+    assert set(ALLOWED) == USED, f"stale allowlist entries: {set(ALLOWED) - USED}"
 
 
 def test_every_raised_code_is_in_codes() -> None:
@@ -239,6 +239,7 @@ def test_raised_code_constants_are_module_level_in_errors() -> None:
               if k.isupper() and not k.startswith("_") and type(v) is str}
     assert consts, "errors.py defines its codes as constants"
     assert set(consts.values()) <= set(CODES), sorted(set(consts.values()) - set(CODES))
+    assert set(consts.values()) >= errors.RAISED_CODES
     for c in ("BadArgumentError", "BadArgumentTypeError", "MissingExtraError"):
         assert c in urdfkit.__all__ and c in errors.__all__
 
@@ -318,6 +319,18 @@ def test_tree_on_a_detached_cycle() -> None:
         robot = urdfkit.loads(text)
     err = _raises(robot.tree, URDFError, "cycle")
     assert "'b', 'c' are not connected to the root link 'r'" in str(err)
+
+
+def test_tree_on_a_cycle_without_root() -> None:
+    # a -> b and b -> a: every link has a parent, so there is no root (urdfdom: "No root").
+    text = ('<robot name="c"><link name="a"/><link name="b"/>'
+            '<joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>'
+            '<joint name="j2" type="fixed"><parent link="b"/><child link="a"/></joint></robot>')
+    with pytest.warns(urdfkit.URDFWarning) as seen:
+        robot = urdfkit.loads(text)  # lenient: loads, warns
+    assert {w.message.diagnostic.code for w in seen  # type: ignore[union-attr]
+            } == {"no-root", "cycle"}
+    _raises(robot.tree, URDFError, "no-root")
 
 
 def test_dh_on_a_branched_robot() -> None:

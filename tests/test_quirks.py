@@ -24,6 +24,7 @@ import pytest
 
 import urdfkit
 from urdfkit import CODES, Severity, URDFError, URDFWarning
+from urdfkit.errors import RAISED_CODES
 
 QUIRKS = Path(__file__).parent / "data" / "quirks"
 EXPECT: dict[str, dict[str, Any]] = json.loads(
@@ -56,6 +57,7 @@ def test_corpus_exercises_every_document_code() -> None:
             if line and line != "loads":
                 seen.add(line.split("[", 1)[1].split("]", 1)[0])
     not_here = {"unresolved-path", "xml-limit"} | {c for c in CODES if c.startswith("xacro")}
+    not_here |= RAISED_CODES  # arguments and uses of a robot, not documents
     assert set(CODES) - not_here <= seen, sorted(set(CODES) - not_here - seen)
 
 

@@ -331,6 +331,14 @@ CODES: dict[str, Code] = {
     )
 }
 
+#: Codes of errors raised for an argument or a use of a robot (a configuration, a name,
+#: a DH chain, a missing extra); they are never collected as a document's diagnostics.
+RAISED_CODES: frozenset[str] = frozenset({
+    BAD_ARGUMENT, BAD_ARGUMENT_TYPE, BAD_ASSIGNMENT, BAD_POSE, USAGE, CONFIG_SYNTAX,
+    CONFIG_COUNT, CONFIG_VALUE, CONFIG_JOINT, CONFIG_DUPLICATE, UNKNOWN_NAME,
+    NOT_DESCENDANT, MIMIC_TYPE, NOT_DH_EXPRESSIBLE, DH_CHECK, BAD_DH_TABLE, MISSING_EXTRA,
+})
+
 
 @dataclass(frozen=True, slots=True)
 class Diagnostic:
