@@ -38,7 +38,17 @@ from numpy.typing import ArrayLike, NDArray
 from . import _dh_build as _b
 from . import _dh_format as _f
 from ._so3 import inverse_transform, matrix_to_rpy
-from .errors import DH_ILL_CONDITIONED, NotDHExpressible, URDFError
+from .errors import (
+    BAD_ARGUMENT,
+    BAD_DH_TABLE,
+    BAD_POSE,
+    CONFIG_COUNT,
+    DH_ILL_CONDITIONED,
+    BadArgumentError,
+    MissingExtraError,
+    NotDHExpressible,
+    URDFError,
+)
 from .model import (
     Box,
     Cylinder,
@@ -94,7 +104,7 @@ class DHRow:
 def _frozen(T: ArrayLike) -> F64:
     a = np.array(T, dtype=np.float64)
     if a.shape != (4, 4):
-        raise ValueError(f"expected a 4x4 transform, got shape {a.shape}")
+        raise BadArgumentError(f"expected a 4x4 transform, got shape {a.shape}", code=BAD_POSE)
     a.flags.writeable = False
     return a
 
@@ -150,14 +160,15 @@ class DHTable:
 
     def __post_init__(self) -> None:
         if self.convention not in ("standard", "modified"):
-            raise ValueError(f"convention must be 'standard' or 'modified', not "
-                             f"{self.convention!r}")
+            raise BadArgumentError(f"convention must be 'standard' or 'modified', not "
+                                   f"{self.convention!r}", code=BAD_ARGUMENT)
         object.__setattr__(self, "rows", tuple(self.rows))
         object.__setattr__(self, "base", _frozen(self.base))
         object.__setattr__(self, "tool", _frozen(self.tool))
         for r in self.rows:
             if r.type not in ("R", "P"):
-                raise ValueError(f"row {r.joint!r}: type must be 'R' or 'P', not {r.type!r}")
+                raise BadArgumentError(f"row {r.joint!r}: type must be 'R' or 'P', not "
+                                       f"{r.type!r}", code=BAD_ARGUMENT)
 
     # -- container ------------------------------------------------------------------
     def __len__(self) -> int:
@@ -212,8 +223,8 @@ class DHTable:
         """Pose of the tip in the base link frame, ``(..., 4, 4)`` for ``q`` ``(..., n)``."""
         qa = np.asarray(q, dtype=np.float64)
         if qa.shape[-1:] != (self.dof,):
-            raise ValueError(f"q must have {self.dof} values per configuration, got shape "
-                             f"{qa.shape}")
+            raise BadArgumentError(f"q must have {self.dof} values per configuration, got "
+                                   f"shape {qa.shape}", code=CONFIG_COUNT)
         flat = qa.reshape(-1, self.dof)
         T = _b.dh_fk(self.params, self.types, self.convention, self.base, self.tool, flat)
         out: F64 = T.reshape(qa.shape[:-1] + (4, 4))
@@ -302,7 +313,8 @@ class DHTable:
             for i, r in enumerate(data["rows"], 1):
                 kind = str(r.get("type", "R")).upper()
                 if kind not in ("R", "P"):
-                    raise ValueError(f"row {i}: type must be 'R' or 'P', not {kind!r}")
+                    raise BadArgumentError(f"row {i}: type must be 'R' or 'P', not {kind!r}",
+                                           code=BAD_DH_TABLE)
                 lim = r.get("qlim")
                 qlim = None if lim is None else (float(lim[0]), float(lim[1]))
                 rows.append(DHRow(str(r.get("joint", f"joint{i}")), kind,  # type: ignore[arg-type]
@@ -314,7 +326,7 @@ class DHTable:
             return cls(tuple(rows), conv, base, tool, robot=data.get("robot"))
         except (KeyError, TypeError, ValueError, IndexError) as err:
             what = f"missing key {err}" if isinstance(err, KeyError) else str(err)
-            raise URDFError(f"not a DH table: {what}") from None
+            raise URDFError(f"not a DH table: {what}", code=BAD_DH_TABLE) from None
 
     @classmethod
     def from_json(cls, text: str) -> DHTable:
@@ -322,9 +334,9 @@ class DHTable:
         try:
             data = json.loads(text)
         except json.JSONDecodeError as err:
-            raise URDFError(f"not a DH table: invalid JSON ({err})") from None
+            raise URDFError(f"not a DH table: invalid JSON ({err})", code=BAD_DH_TABLE) from None
         if not isinstance(data, dict):
-            raise URDFError("not a DH table: expected a JSON object")
+            raise URDFError("not a DH table: expected a JSON object", code=BAD_DH_TABLE)
         return cls.from_dict(data)
 
     def to_rtb(self, name: str | None = None) -> Any:
@@ -332,13 +344,13 @@ class DHTable:
         ``...MDH`` classes) with offsets, limits, base and tool.
 
         Raises:
-            ImportError: roboticstoolbox-python is not installed.
+            MissingExtraError: roboticstoolbox-python is not installed (an ImportError).
         """
         try:
             import roboticstoolbox as rtb
         except ImportError as err:
-            raise ImportError("to_rtb() needs roboticstoolbox-python: pip install "
-                              "'urdfkit[rtb]'") from err
+            raise MissingExtraError("to_rtb() needs roboticstoolbox-python: pip install "
+                                    "'urdfkit[rtb]'") from err
         from spatialmath import SE3
 
         mdh = self.convention == "modified"
@@ -393,11 +405,12 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
         UnknownNameError: ``base`` or ``tip`` is not a link.
     """
     if convention not in ("standard", "modified"):
-        raise ValueError(f"convention must be 'standard' or 'modified', not {convention!r}")
+        raise BadArgumentError(f"convention must be 'standard' or 'modified', not "
+                               f"{convention!r}", code=BAD_ARGUMENT)
     if not tol > 0:
-        raise ValueError(f"tol must be positive, got {tol!r}")
+        raise BadArgumentError(f"tol must be positive, got {tol!r}", code=BAD_ARGUMENT)
     if snap is not None and not snap > 0:
-        raise ValueError(f"snap must be positive, got {snap!r}")
+        raise BadArgumentError(f"snap must be positive, got {snap!r}", code=BAD_ARGUMENT)
     out = _extract(robot, base, tip, convention, tol, snap, n_check, seed)
     if isinstance(out, DHTable):
         return out
