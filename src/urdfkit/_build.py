@@ -345,7 +345,6 @@ class _Parser(_PartBuilder):
         if name is None:
             self.report("unnamed-robot", root, "<robot> has no name (expected name=\"...\"; "
                         "urdfdom rejects it)", "name")
-            name = ""
         version = root.get("version")
         if version is not None:
             self.version = self._version(root, version)

@@ -18,7 +18,7 @@ __all__ = ["fk_report", "parse_q", "tree_dot", "tree_text"]
 
 def tree_text(tree: KinematicTree) -> str:
     """The tree as indented text, in the manner of urdfdom's ``check_urdf``."""
-    lines = [f"robot name is: {tree.name}",
+    lines = [f"robot name is: {tree.name or ''}",
              "---------- Successfully Parsed XML ---------------",
              f"root Link: {tree.root} has {len(tree.child_joints(tree.root))} child(ren)"]
     # Depth-first without recursion: (link, depth).
@@ -45,7 +45,7 @@ def _q(s: str) -> str:
 def tree_dot(tree: KinematicTree) -> str:
     """Graphviz text: links as nodes, joints as edges labelled with type, xyz and rpy."""
     robot = tree.robot
-    out = [f"digraph {_q(tree.name)} {{", "  node [shape=box];"]
+    out = [f"digraph {_q(tree.name or '')} {{", "  node [shape=box];"]
     for name in tree.link_names:
         out.append(f"  {_q(name)};")
     for i, j in enumerate(robot.joints):

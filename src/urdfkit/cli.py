@@ -164,7 +164,8 @@ def _cmd_info(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(info, indent=2))
         return EXIT_OK
-    print(f"robot {info['name']!r}" + (f" (URDF {info['version']})" if info["version"] else ""))
+    named = "an unnamed robot" if info["name"] is None else f"robot {info['name']!r}"
+    print(named + (f" (URDF {info['version']})" if info["version"] else ""))
     print(f"  root:        {info['root']}")
     print(f"  links:       {info['links']}")
     print(f"  joints:      {info['joints']} "

@@ -15,7 +15,8 @@ so a model is cheap to compare and safe to share; edit with
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+import os
+from dataclasses import FrozenInstanceError, dataclass, field, fields
 from enum import Enum
 from typing import TYPE_CHECKING, Any, Union
 
@@ -67,25 +68,47 @@ class RawElement:
     ``xml`` is its serialization (without tail text); two raw elements are equal when
     their serializations are.  The lxml element is built on demand by
     :meth:`element`, so keeping unknown content costs almost nothing at load time.
+    Like the rest of the model it is immutable, and it pickles as its XML text (the
+    source line is not kept).
     """
 
     __slots__ = ("_el", "_xml")
+    _el: etree._Element | None
+    _xml: str | None
 
     def __init__(self, xml: str | None = None, *, element: etree._Element | None = None) -> None:
         if xml is None and element is None:
             raise TypeError("RawElement needs xml text or an lxml element")
-        self._xml = xml
-        self._el = element
+        _set = object.__setattr__
+        _set(self, "_xml", xml)
+        _set(self, "_el", element)
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise FrozenInstanceError(f"cannot assign to field {name!r}")
+
+    def __delattr__(self, name: str) -> None:
+        raise FrozenInstanceError(f"cannot delete field {name!r}")
+
+    def __reduce__(self) -> tuple[type[RawElement], tuple[str]]:
+        return (RawElement, (self.xml,))
+
+    def __copy__(self) -> RawElement:
+        return self  # immutable
+
+    def __deepcopy__(self, memo: dict[int, object]) -> RawElement:
+        return self
 
     @property
     def xml(self) -> str:
         """The node's XML text."""
-        if self._xml is None:
+        text = self._xml
+        if text is None:
             from lxml import etree
 
             assert self._el is not None
-            self._xml = etree.tostring(self._el, encoding="unicode", with_tail=False)
-        return self._xml
+            text = etree.tostring(self._el, encoding="unicode", with_tail=False)
+            object.__setattr__(self, "_xml", text)  # a cache of what _el already says
+        return text
 
     def element(self) -> etree._Element:
         """A fresh lxml copy of the node (changing it does not change the model)."""
@@ -95,7 +118,10 @@ class RawElement:
 
         if self._el is not None:
             return deepcopy(self._el)
-        return etree.fromstring(self.xml)
+        text = self.xml
+        if text.startswith(("<!--", "<?")):  # a comment or PI is no document on its own
+            return etree.fromstring(f"<_>{text}</_>")[0]
+        return etree.fromstring(text)
 
     @property
     def tag(self) -> str:
@@ -150,7 +176,7 @@ _LINE = field(default=None, compare=False, repr=False)
 _LAYOUT = field(default=None, compare=False, repr=False)
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Origin:
     """A pose: translation ``xyz`` (m) then fixed-axis rotation.
 
@@ -180,7 +206,7 @@ class Origin:
         return self.xyz == (0.0, 0.0, 0.0) and self.rpy == (0.0, 0.0, 0.0)
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Box:
     """A box centred on its origin; ``size`` is the full extent along x, y, z (m)."""
 
@@ -190,7 +216,7 @@ class Box:
     line: int | None = _LINE
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Cylinder:
     """A cylinder along z, centred on its origin (m)."""
 
@@ -201,7 +227,7 @@ class Cylinder:
     line: int | None = _LINE
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Sphere:
     """A sphere centred on its origin (m)."""
 
@@ -211,7 +237,7 @@ class Sphere:
     line: int | None = _LINE
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Capsule:
     """A capsule along z (URDF 1.1): a cylinder of ``length`` with hemispherical caps (m)."""
 
@@ -222,7 +248,7 @@ class Capsule:
     line: int | None = _LINE
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Mesh:
     """A mesh file (``package://``, ``file://``, relative or absolute), scaled per axis.
 
@@ -239,7 +265,7 @@ class Mesh:
 Geometry = Union[Box, Cylinder, Sphere, Capsule, Mesh]
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Material:
     """A material: a top-level definition, or a visual's reference/inline definition.
 
@@ -261,7 +287,7 @@ class Material:
     layout: str | None = _LAYOUT
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Inertia:
     """The six terms of the symmetric rotational inertia (kg·m²), about the inertial origin."""
 
@@ -284,7 +310,7 @@ class Inertia:
                          [self.ixz, self.iyz, self.izz]])
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Inertial:
     """Mass properties of a link: centre-of-mass frame ``origin``, ``mass`` (kg), ``inertia``.
 
@@ -302,7 +328,7 @@ class Inertial:
     layout: str | None = _LAYOUT
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Visual:
     """Visual geometry of a link, placed by ``origin`` in the link frame.
 
@@ -324,7 +350,7 @@ class Visual:
     geometry_layout: str | None = field(default=None, compare=False, repr=False)  # its children
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Collision:
     """Collision geometry of a link, placed by ``origin`` in the link frame (``geometry_*``
     as for :class:`Visual`)."""
@@ -341,7 +367,7 @@ class Collision:
     geometry_layout: str | None = field(default=None, compare=False, repr=False)  # its children
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Link:
     """A rigid body with optional mass properties and any number of visuals and collisions."""
 
@@ -384,7 +410,7 @@ _NQ = {JointType.REVOLUTE: 1, JointType.CONTINUOUS: 1, JointType.PRISMATIC: 1,
 _NV = {**_NQ, JointType.FLOATING: 6}
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Limit:
     """Joint limits: position (rad or m), effort (N·m or N), velocity, and URDF 1.2's
     acceleration, deceleration and jerk.  None means the file does not say."""
@@ -401,7 +427,7 @@ class Limit:
     line: int | None = _LINE
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Dynamics:
     """Joint damping (N·s/m or N·m·s/rad) and static friction (N or N·m)."""
 
@@ -412,7 +438,7 @@ class Dynamics:
     line: int | None = _LINE
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Calibration:
     """Joint positions of the calibration edges (rad or m)."""
 
@@ -424,7 +450,7 @@ class Calibration:
     line: int | None = _LINE
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Mimic:
     """This joint's value is ``multiplier * value(joint) + offset``.
 
@@ -450,7 +476,7 @@ class Mimic:
         return 0.0 if self.offset is None else self.offset
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class SafetyController:
     """Soft limits (rad or m) and the gains of the PR2-style safety controller."""
 
@@ -463,7 +489,7 @@ class SafetyController:
     line: int | None = _LINE
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Joint:
     """A joint from ``parent`` to ``child``; its frame is ``origin`` in the parent frame.
 
@@ -506,7 +532,7 @@ class Joint:
         return self.type is not JointType.FIXED and self.mimic is None
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class TransmissionJoint:
     """A joint a transmission drives, with its hardware interfaces."""
 
@@ -517,7 +543,7 @@ class TransmissionJoint:
     line: int | None = _LINE
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Actuator:
     """An actuator of a transmission.
 
@@ -534,7 +560,7 @@ class Actuator:
     line: int | None = _LINE
 
 
-@dataclass(slots=True, kw_only=True)
+@dataclass(slots=True, frozen=True, kw_only=True)
 class Transmission:
     """A transmission, in the ROS format (``<type>`` child) or the older PR2 format
     (``type=`` attribute, ``legacy=True``)."""
@@ -554,20 +580,34 @@ class Transmission:
 TopLevel = Union[Material, Link, Joint, Transmission, RawElement]
 
 
-@dataclass(slots=True, kw_only=True, repr=False)
-class Robot:
-    """A URDF robot: the document model.
+class _Derived:
+    """The slot a :class:`Robot` keeps derived data in (name tables, independent joints,
+    compiled trees): not a dataclass field, so it is never compared, copied by
+    :func:`dataclasses.replace` or pickled, and never stale, since the robot is frozen."""
+
+    __slots__ = ("_cache",)
+    _cache: dict[Any, Any]
+
+
+@dataclass(slots=True, frozen=True, kw_only=True, repr=False)
+class Robot(_Derived):
+    """A URDF robot: the document model, immutable (edit with :func:`dataclasses.replace`).
 
     ``materials``, ``links``, ``joints`` and ``transmissions`` keep document order;
     ``extras`` holds every other top-level node (``<gazebo>``, ``ros2_control``,
     comments).  ``layout`` records how these kinds interleave in the file so writing
-    reproduces it; it is optional and ignored in comparisons.
+    reproduces it; it is optional and ignored in comparisons.  ``name`` is None when
+    the ``<robot>`` has none.
 
     Look elements up by name with :meth:`link`, :meth:`joint` and :meth:`material`
-    (O(1)).  ``diagnostics`` holds what the parser found (not compared).
+    (O(1)).  Where the robot came from is kept, not compared, and carried over by
+    :func:`dataclasses.replace`: ``diagnostics`` (what the parser found), ``source``
+    (the file), ``packages`` (the ``{package: directory}`` map it was loaded with, as
+    pairs; see :attr:`package_map`) and ``display_source`` (the name diagnostics give
+    for xacro-expanded text, whose lines are not the file's).
     """
 
-    name: str
+    name: str | None
     version: str | None = None
     materials: tuple[Material, ...] = ()
     links: tuple[Link, ...] = ()
@@ -579,14 +619,31 @@ class Robot:
     layout: str | None = field(default=None, compare=False, repr=False)
     diagnostics: tuple[Diagnostic, ...] = field(default=(), compare=False, repr=False)
     source: str | None = field(default=None, compare=False, repr=False)
+    packages: tuple[tuple[str, str], ...] = field(default=(), compare=False, repr=False)
+    display_source: str | None = field(default=None, compare=False, repr=False)
     line: int | None = _LINE
-    _index: dict[str, Any] = field(default_factory=dict, init=False, compare=False, repr=False)
 
     def __post_init__(self) -> None:
-        for attr in ("materials", "links", "joints", "transmissions", "extras"):
+        _set = object.__setattr__
+        for attr in ("materials", "links", "joints", "transmissions", "extras", "diagnostics"):
             value = getattr(self, attr)
             if not isinstance(value, tuple):
-                setattr(self, attr, tuple(value))
+                _set(self, attr, tuple(value))
+        packages: Any = self.packages
+        if not isinstance(packages, tuple):  # a {package: directory} mapping
+            items = packages.items() if hasattr(packages, "items") else packages
+            _set(self, "packages", tuple((str(k), os.fspath(v)) for k, v in items))
+        _set(self, "_cache", {})
+
+    def __getstate__(self) -> tuple[Any, ...]:
+        # The fields only: derived data is rebuilt on demand, so a pickle stays small.
+        return tuple(getattr(self, f.name) for f in fields(self))
+
+    def __setstate__(self, state: tuple[Any, ...]) -> None:
+        _set = object.__setattr__
+        for f, value in zip(fields(self), state):
+            _set(self, f.name, value)
+        _set(self, "_cache", {})
 
     def __repr__(self) -> str:
         # A summary: the full dataclass repr of a real robot runs to hundreds of kilobytes.
@@ -596,17 +653,20 @@ class Robot:
                 f"joints={len(self.joints)}, dof={self.dof}, materials={len(self.materials)}, "
                 f"transmissions={len(self.transmissions)}, extras={len(self.extras)}{src})")
 
+    @property
+    def package_map(self) -> dict[str, str]:
+        """The package map it was loaded with, ``{package: directory}`` (a copy)."""
+        return dict(self.packages)
+
     # -- lookups -------------------------------------------------------------
     def _lookup(self, kind: str, items: tuple[Any, ...]) -> dict[str, Any]:
-        cached = self._index.get(kind)
-        if cached is not None and cached[0] is items:
-            table: dict[str, Any] = cached[1]
-            return table
-        table = {}
-        for item in items:
-            if item.name is not None:
-                table.setdefault(item.name, item)
-        self._index[kind] = (items, table)
+        table: dict[str, Any] | None = self._cache.get(kind)
+        if table is None:
+            table = {}
+            for item in items:
+                if item.name is not None:
+                    table.setdefault(item.name, item)
+            self._cache[kind] = table
         return table
 
     def link(self, name: str) -> Link:
@@ -693,12 +753,9 @@ class Robot:
         return sum(j.type.nq for j in self.actuated_joints)
 
     def _independent(self) -> frozenset[str]:
-        cached = self._index.get("independent")
-        if cached is not None and cached[0] is self.joints:
-            names: frozenset[str] = cached[1]
-            return names
-        names = independent_joints(self.joints)
-        self._index["independent"] = (self.joints, names)
+        names: frozenset[str] | None = self._cache.get("independent")
+        if names is None:
+            names = self._cache["independent"] = independent_joints(self.joints)
         return names
 
     # -- iteration helpers ------------------------------------------------------
@@ -724,16 +781,13 @@ class Robot:
         return resolve_for_robot(self, filename, **kwargs)
 
     def tree(self, *, strict: bool = False) -> Any:
-        """The compiled kinematic tree (cached per robot while its joints are unchanged)."""
-        key = (self.links, self.joints, strict)
-        cached = self._index.get("tree")
-        if cached is not None and cached[0][0] is key[0] and cached[0][1] is key[1] \
-                and cached[0][2] == strict:
-            return cached[1]
-        from .tree import KinematicTree
+        """The compiled kinematic tree, built once per robot (the robot is immutable)."""
+        key = ("tree", strict)
+        tree = self._cache.get(key)
+        if tree is None:
+            from .tree import KinematicTree
 
-        tree = KinematicTree.from_robot(self, strict=strict)
-        self._index["tree"] = (key, tree)
+            tree = self._cache[key] = KinematicTree.from_robot(self, strict=strict)
         return tree
 
     def fk(self, q: Any = None, link: str | None = None, **kwargs: Any) -> Any:

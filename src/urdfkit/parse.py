@@ -47,8 +47,15 @@ def parse_element(root: etree._Element, source: str = "<string>") -> tuple[Robot
         p.report("xml-limit", root, "the document nests too deeply to read")
         return None, p.diags
     diags = p.diags + validate_robot(robot, source)
-    robot.diagnostics = tuple(diags)
+    _settle(robot, diagnostics=tuple(diags))
     return robot, diags
+
+
+def _settle(robot: Robot, **values: Any) -> None:
+    """Fill in fields of a robot the parser is still building: it is frozen, but has not
+    been handed to anyone yet, so nothing can have seen (or cached) the old values."""
+    for name, value in values.items():
+        object.__setattr__(robot, name, value)
 
 
 # -- public entry points ----------------------------------------------------------
@@ -80,8 +87,8 @@ def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None
         if collecting:
             gc.enable()
     all_diags = diags + more
-    if robot is not None:
-        robot.diagnostics = tuple(all_diags)
+    if robot is not None and diags:
+        _settle(robot, diagnostics=tuple(all_diags))
     return robot, all_diags
 
 
@@ -188,16 +195,15 @@ def load(source: PathLike | IO[Any], *, strict: bool = False, xacro: bool | None
                                 packages=packages)
         robot, diags = _parse_bytes(expanded.text.encode("utf-8"), expanded.source, max_bytes)
         diags = [*expanded.diagnostics, *diags]  # what xacro printed, then the URDF's own
-        if robot is not None:
-            robot.diagnostics = tuple(diags)
-            robot._index["display"] = expanded.source  # lines refer to the expanded text
+        if robot is not None:  # lines refer to the expanded text
+            _settle(robot, diagnostics=tuple(diags), display_source=expanded.source)
     else:
         data, name = _read_source(source, max_bytes)
         robot, diags = _parse_bytes(data, name, max_bytes)
     if robot is not None and is_path:
-        robot.source = str(source)
+        _settle(robot, source=str(source))
         if packages:
-            robot._index["packages"] = {k: os.fspath(v) for k, v in packages.items()}
+            _settle(robot, packages=tuple((str(k), os.fspath(v)) for k, v in packages.items()))
     return _finish(robot, diags, strict)
 
 

@@ -501,7 +501,7 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
-    ax.set_title(robot.name if title is None else title)
+    ax.set_title((robot.name or "") if title is None else title)
     return result
 
 

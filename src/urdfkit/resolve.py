@@ -184,7 +184,7 @@ def _robot_resolver(robot: Robot, packages: Mapping[str, str | os.PathLike[str]]
                     hook: PackageHook | None) -> tuple[PackageResolver, Path | None]:
     base_dir = Path(robot.source).parent if robot.source and not robot.source.startswith("<") \
         else None
-    stored = robot._index.get("packages") or {}
+    stored = robot.package_map
     merged = {**stored, **(packages or {})}
     return PackageResolver(packages=merged, hook=hook, search_from=base_dir), base_dir
 
@@ -203,7 +203,7 @@ def missing_files(robot: Robot, *, packages: Mapping[str, str | os.PathLike[str]
     from .model import Mesh
 
     resolver, base_dir = _robot_resolver(robot, packages, hook)
-    src = robot._index.get("display") or robot.source or "<robot>"
+    src = robot.display_source or robot.source or "<robot>"
     out: list[Diagnostic] = []
     seen: set[str] = set()
     entries: list[tuple[str, int | None, str]] = []

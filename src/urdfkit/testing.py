@@ -60,7 +60,8 @@ def _plural(n: int, word: str) -> str:
 
 def _name(source: Source) -> str:
     if isinstance(source, Robot):
-        return source.source or f"robot {source.name!r}"
+        return source.source or (f"robot {source.name!r}" if source.name is not None
+                                 else "an unnamed robot")
     return os.fspath(source)
 
 

@@ -97,7 +97,7 @@ class KinematicTree:
     Build it with :meth:`from_robot` (or ``robot.tree()``).  Index-aligned fields:
 
     Attributes:
-        name: The robot's name.
+        name: The robot's name (None when it has none).
         link_names: Link names in document order; index ``i`` of every per-link array.
         joint_names: Joint names in document order; index of every per-joint array.
         joint_types: The :class:`~urdfkit.JointType` of each joint.
@@ -132,7 +132,7 @@ class KinematicTree:
         robot: The robot the tree was built from.
     """
 
-    name: str
+    name: str | None
     link_names: tuple[str, ...]
     joint_names: tuple[str, ...]
     joint_types: tuple[JointType, ...]

@@ -383,7 +383,8 @@ def dumps(robot: Robot, *, indent: str = "  ", xml_declaration: bool = True) -> 
         w.out.append('<?xml version="1.0" encoding="utf-8"?>')
     ns = "".join(_attr("xmlns" if k is None else f"xmlns:{k}", v) for k, v in robot.namespaces)
     version = _attr("version", robot.version) if robot.version is not None else ""
-    w.out.append(f"<robot{_attr('name', robot.name)}{version}{ns}{_extra(robot.extra_attrib)}>")
+    name = _attr("name", robot.name) if robot.name is not None else ""
+    w.out.append(f"<robot{name}{version}{ns}{_extra(robot.extra_attrib)}>")
     for kind, item in _ordered(robot):
         if kind == "m":
             w.material(1, item)  # type: ignore[arg-type]
