@@ -281,5 +281,5 @@ def test_unnamed_robot_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
         assert main(["tree", str(path)]) == 0
         out = capsys.readouterr().out
         assert "robot name is: \n" in out and "child(0):  b  [j: continuous]" in out
-        assert main(["tree", "--dot", str(path)]) == 0
+        assert main(["tree", str(path), "--dot"]) == 0
         assert capsys.readouterr().out.startswith('digraph "" {')
