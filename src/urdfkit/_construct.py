@@ -68,7 +68,7 @@ def _draft(cls: type[Any]) -> type[Any]:
     if cls.__bases__ != (object,) or not isinstance(slots, tuple):
         raise TypeError(f"{cls.__name__} is not a slotted class of its own")
     draft = type(f"_{cls.__name__}Draft", (), {"__slots__": slots})
-    probe = object.__new__(draft)
+    probe: Any = object.__new__(draft)
     probe.__class__ = cls  # raises TypeError unless the layouts are the same
     return draft
 

@@ -14,8 +14,8 @@ so a model is cheap to compare and safe to share; edit with
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 import os
+from collections.abc import Iterator
 from dataclasses import FrozenInstanceError, dataclass, field, fields
 from enum import Enum
 from typing import TYPE_CHECKING, Any, Union
@@ -641,7 +641,7 @@ class Robot(_Derived):
 
     def __setstate__(self, state: tuple[Any, ...]) -> None:
         _set = object.__setattr__
-        for f, value in zip(fields(self), state):
+        for f, value in zip(fields(self), state, strict=True):
             _set(self, f.name, value)
         _set(self, "_cache", {})
 
