@@ -635,15 +635,10 @@ class Robot(_Derived):
             _set(self, "packages", tuple((str(k), os.fspath(v)) for k, v in items))
         _set(self, "_cache", {})
 
-    def __getstate__(self) -> tuple[Any, ...]:
+    def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]:
         # The fields only: derived data is rebuilt on demand, so a pickle stays small.
-        return tuple(getattr(self, f.name) for f in fields(self))
-
-    def __setstate__(self, state: tuple[Any, ...]) -> None:
-        _set = object.__setattr__
-        for f, value in zip(fields(self), state, strict=True):
-            _set(self, f.name, value)
-        _set(self, "_cache", {})
+        # (A __reduce__ rather than __getstate__, which dataclasses replaces on 3.10.)
+        return (_unpickle_robot, ({f.name: getattr(self, f.name) for f in fields(self)},))
 
     def __repr__(self) -> str:
         # A summary: the full dataclass repr of a real robot runs to hundreds of kilobytes.
@@ -801,6 +796,11 @@ class Robot(_Derived):
         from .dh import extract_dh
 
         return extract_dh(self, base=base, tip=tip, **kwargs)
+
+
+def _unpickle_robot(values: dict[str, Any]) -> Robot:
+    """A pickled :class:`Robot` from its fields (see ``Robot.__reduce__``)."""
+    return Robot(**values)
 
 
 def independent_joints(joints: tuple[Joint, ...]) -> frozenset[str]:
