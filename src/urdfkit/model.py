@@ -79,9 +79,8 @@ class RawElement:
     def __init__(self, xml: str | None = None, *, element: etree._Element | None = None) -> None:
         if xml is None and element is None:
             raise TypeError("RawElement needs xml text or an lxml element")
-        _set = object.__setattr__
-        _set(self, "_xml", xml)
-        _set(self, "_el", element)
+        _set_xml(self, xml)  # the slots' own setters: object.__setattr__ costs twice as much
+        _set_el(self, element)
 
     def __setattr__(self, name: str, value: object) -> None:
         raise FrozenInstanceError(f"cannot assign to field {name!r}")
@@ -107,7 +106,7 @@ class RawElement:
 
             assert self._el is not None
             text = etree.tostring(self._el, encoding="unicode", with_tail=False)
-            object.__setattr__(self, "_xml", text)  # a cache of what _el already says
+            _set_xml(self, text)  # a cache of what _el already says
         return text
 
     def element(self) -> etree._Element:
@@ -168,6 +167,9 @@ class RawElement:
         text = self.xml
         return f"RawElement({text[:60] + '...' if len(text) > 60 else text!r})"
 
+
+_set_xml: Any = RawElement.__dict__["_xml"].__set__
+_set_el: Any = RawElement.__dict__["_el"].__set__
 
 _LINE = field(default=None, compare=False, repr=False)
 # A container's ``layout``: the order of its children in the file when they include kept
