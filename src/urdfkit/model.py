@@ -7,9 +7,11 @@ urdfkit does not type (``<gazebo>``, vendor tags, comments) is kept as
 :class:`RawElement` in the ``extras`` of the element that holds it, so writing a
 loaded robot loses nothing.
 
-Units are SI throughout: metres, radians, kilograms, kg·m².  Collections are tuples,
-so a model is cheap to compare and safe to share; edit with
-:func:`dataclasses.replace`.
+Units are SI throughout: metres, radians, kilograms, kg·m².  The model is immutable:
+every class is a frozen dataclass and collections are tuples, so a model is cheap to
+compare and safe to share, and what a robot derives from it (name tables, the
+compiled kinematic tree) can be kept with it and never goes stale.  Edit with
+:func:`dataclasses.replace`, which returns new objects.
 """
 
 from __future__ import annotations
