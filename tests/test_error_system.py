@@ -49,6 +49,8 @@ ALLOWED: dict[tuple[str, str], str] = {
                           "code) through the reader; parse turns it into a URDFError",
     ("_xacro", "_PackageNotFound"): "raised inside xacro's $(find) callback; _to_error turns "
                                     "it into a XacroError (xacro-error)",
+    ("model", "FrozenInstanceError"): "RawElement refuses assignment as the frozen dataclasses "
+                                      "do: the same class, so one except clause catches both",
 }
 
 USED: set[tuple[str, str]] = set()
