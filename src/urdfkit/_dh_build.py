@@ -23,6 +23,7 @@ from .model import Joint, JointType, Origin, Robot
 F64 = NDArray[np.float64]
 Kind = Literal["R", "P"]
 Convention = Literal["standard", "modified"]
+MimicMode = Literal["refuse", "independent", "coupled"]
 
 _HALF_PI = math.pi / 2
 #: |x . u| below this counts as "x has no useful component off u" (cosmetic choices only).
@@ -48,6 +49,21 @@ class Step:
     pre: F64
     axis: F64
     qlim: tuple[float, float] | None
+    #: With mimic="coupled": (leader, multiplier, offset), the value being
+    #: ``multiplier * leader + offset`` (mimics of mimics resolved to the first leader
+    #: that moves on its own).
+    follows: tuple[str, float, float] | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Variable:
+    """One independent variable of a chain: a joint of the chain or, with
+    mimic="coupled", a leader outside it that some joint of the chain follows."""
+
+    name: str
+    kind: Kind
+    qlim: tuple[float, float] | None
+    in_chain: bool = True
 
 
 @dataclass(slots=True)
@@ -65,6 +81,21 @@ class Chain:
     snapped: tuple[str, ...] = ()
     scale: float = field(default=1.0)
     path: tuple[str, ...] = ()  # every joint from base to tip, fixed ones too
+    variables: tuple[Variable, ...] = ()  # q's entries: the steps without ``follows``, then leaders
+    notes: tuple[str, ...] = ()  # on mimic joints
+
+    def coupling(self) -> tuple[F64, F64]:
+        """(M, c) with step values = q_vars @ M.T + c: M (n, n_vars), c (n,)."""
+        index = {v.name: k for k, v in enumerate(self.variables)}
+        M = np.zeros((self.n, len(self.variables)))
+        c = np.zeros(self.n)
+        for i, s in enumerate(self.steps):
+            if s.follows is None:
+                M[i, index[s.name]] = 1.0
+            else:
+                M[i, index[s.follows[0]]] = s.follows[1]
+                c[i] = s.follows[2]
+        return M, c
 
     @property
     def n(self) -> int:
@@ -141,9 +172,40 @@ def _snap_axis(axis: tuple[float, float, float], eps: float) -> tuple[float, ...
     return tuple(0.0 if abs(v) <= eps else float(v) for v in a)
 
 
+def _leader(robot: Robot, j: Joint, own: set[str]) -> tuple[Joint, float, float]:
+    """The joint that ``j`` (a mimic) finally follows, with the composed multiplier and
+    offset: value(j) = m * value(leader) + o."""
+    m, o = 1.0, 0.0
+    cur, seen = j, {j.name}
+    while cur.name not in own and cur.mimic is not None:
+        f, sh = cur.mimic.factor, cur.mimic.shift
+        o += m * sh
+        m *= f
+        cur = robot.joint(cur.mimic.joint)
+        if cur.name in seen:  # pragma: no cover - independent_joints breaks cycles
+            break
+        seen.add(cur.name)
+    if cur.type is JointType.FIXED or cur.name not in own:
+        raise NotDHExpressible(f"a mimic joint that follows {cur.name!r}, which does not "
+                               "move on its own", j.name)
+    return cur, m, o
+
+
+def _mimic_note(name: str, leader: str, m: float, o: float, mode: str) -> str:
+    rel = f"{leader} * {m:.12g}" + (f" + {o:.12g}" if o > 0 else f" - {-o:.12g}" if o else "")
+    if mode == "coupled":
+        return f"mimic {name!r} = {rel}: its row is driven by the variable of {leader!r}"
+    return (f"mimic {name!r} follows {rel} in the URDF; here it is an independent "
+            "variable (mimic='independent')")
+
+
 def build_chain(robot: Robot, base: str | None, tip: str | None,
-                snap: float | None = None) -> Chain:
+                snap: float | None = None, mimic: MimicMode = "refuse") -> Chain:
     """Walk the model from ``tip`` up to ``base`` and fold it into :class:`Chain` steps.
+
+    ``mimic`` says what a mimic joint in the chain becomes: an error (``"refuse"``),
+    a variable of its own (``"independent"``), or a row driven by its leader's
+    variable (``"coupled"``).
 
     Raises:
         NotDHExpressible: the chain cannot be a DH table (see :mod:`urdfkit.dh`).
@@ -183,6 +245,7 @@ def build_chain(robot: Robot, base: str | None, tip: str | None,
     T = np.eye(4)
     snapped: list[str] = []
     reach = 0.0
+    notes: list[str] = []
     for j in path:
         origin = j.origin
         if snap is not None:
@@ -197,9 +260,17 @@ def build_chain(robot: Robot, base: str | None, tip: str | None,
         if j.type in (JointType.PLANAR, JointType.FLOATING):
             raise NotDHExpressible(f"a {j.type.value} joint has more than one degree of "
                                    "freedom", j.name)
+        follows: tuple[str, float, float] | None = None
         if j.mimic is not None and j.name not in own:
-            raise NotDHExpressible(f"a mimic joint (it follows {j.mimic.joint!r}) is not an "
-                                   "independent variable", j.name)
+            if mimic == "refuse":
+                raise NotDHExpressible(
+                    f"a mimic joint (it follows {j.mimic.joint!r}) is not an independent "
+                    "variable; pass mimic='independent' to give it a variable of its own "
+                    "or mimic='coupled' to drive it from its leader", j.name)
+            lead, m, o = _leader(robot, j, own)
+            notes.append(_mimic_note(j.name, lead.name, m, o, mimic))
+            if mimic == "coupled":
+                follows = (lead.name, m, o)
         raw = j.axis_or_default
         norm = math.sqrt(sum(v * v for v in raw))
         if not norm > 0.0 or not math.isfinite(norm):
@@ -215,12 +286,25 @@ def build_chain(robot: Robot, base: str | None, tip: str | None,
         if j.type is not JointType.CONTINUOUS and lim is not None \
                 and lim.lower is not None and lim.upper is not None:
             qlim = (float(lim.lower), float(lim.upper))
-        steps.append(Step(j.name, kind, T, axis, qlim))
+        steps.append(Step(j.name, kind, T, axis, qlim, follows))
         T = np.eye(4)
     if not steps:
         raise NotDHExpressible(f"no movable joint between {base!r} and {tip!r}")
+    variables = [Variable(s.name, s.kind, s.qlim) for s in steps if s.follows is None]
+    names = {v.name for v in variables}
+    for s in steps:
+        if s.follows is not None and s.follows[0] not in names:
+            lead = robot.joint(s.follows[0])
+            names.add(lead.name)
+            lim = lead.limit
+            qlim = None if lead.type is JointType.CONTINUOUS or lim is None \
+                or lim.lower is None or lim.upper is None \
+                else (float(lim.lower), float(lim.upper))
+            variables.append(Variable(lead.name, "P" if lead.type is JointType.PRISMATIC
+                                      else "R", qlim, in_chain=False))
     return Chain(base, tip, tuple(steps), T, tuple(dict.fromkeys(snapped)),
-                 scale=max(1.0, reach), path=tuple(j.name for j in path))
+                 scale=max(1.0, reach), path=tuple(j.name for j in path),
+                 variables=tuple(variables), notes=tuple(notes))
 
 
 # -- DH forward kinematics ---------------------------------------------------------------
@@ -264,25 +348,61 @@ def dh_fk(params: F64, kinds: tuple[Kind, ...], convention: Convention, base: F6
     return out
 
 
+#: Prismatic joints are verified within their limits clipped to +-this times the
+#: chain's length scale (m): limits like +-999999 mark "unbounded", and float64 FK at
+#: 1e6 m resolves only about 1e-10 m, which is the arithmetic, not the table.
+PRISMATIC_RANGE = 10.0
+
+
+def _range(lim: tuple[float, float] | None, kind: Kind, scale: float,
+           full: bool) -> tuple[float, float]:
+    """The interval a joint is verified over.
+
+    A DH table and the URDF are both periodic (2 pi) in a revolute joint's value, so a
+    revolute joint is checked over one turn: its limits when they span less (shifted
+    by whole turns to start within (-pi, pi]), else, or with ``full``, [-pi, pi].
+    A prismatic joint is checked within its limits clipped to +-PRISMATIC_RANGE times
+    ``scale``, +-``scale`` without limits.
+    """
+    ok = lim is not None and math.isfinite(lim[0]) and math.isfinite(lim[1]) \
+        and lim[0] < lim[1]
+    if kind == "R":
+        if full or not ok or lim is None or lim[1] - lim[0] >= 2 * math.pi:
+            return -math.pi, math.pi
+        lo = math.remainder(lim[0], 2 * math.pi)
+        return lo, lo + (lim[1] - lim[0])
+    if not ok or lim is None:
+        return -scale, scale
+    cap = PRISMATIC_RANGE * scale
+    lo, hi = max(lim[0], -cap), min(lim[1], cap)
+    return (lo, hi) if lo < hi else lim
+
+
 def check_configurations(qlims: list[tuple[float, float] | None], kinds: tuple[Kind, ...],
-                        scale: float, n_random: int = 200, seed: int = 0) -> F64:
-    """q = 0, the lower and upper limits, both alternations, and ``n_random`` draws."""
+                        scale: float, n_random: int = 200, seed: int = 0,
+                        full: bool = False) -> F64:
+    """q = 0, the lower and upper ends of each joint's range (see :func:`_range`; with
+    ``full``, revolute joints over a whole turn), both alternations, and ``n_random``
+    draws."""
     n = len(kinds)
     lo = np.empty(n)
     hi = np.empty(n)
     for i, (lim, k) in enumerate(zip(qlims, kinds, strict=True)):
-        if lim is not None and math.isfinite(lim[0]) and math.isfinite(lim[1]) \
-                and lim[0] < lim[1]:
-            lo[i], hi[i] = lim
-        else:
-            w = math.pi if k == "R" else scale
-            lo[i], hi[i] = -w, w
+        lo[i], hi[i] = _range(lim, k, scale, full)
     rng = np.random.default_rng(seed)
     alt = np.arange(n) % 2 == 0
     fixed = np.stack([np.zeros(n), lo, hi, np.where(alt, lo, hi), np.where(alt, hi, lo)])
     rand = lo + (hi - lo) * rng.random((n_random, n))
     out: F64 = np.concatenate([fixed, rand])
     return out
+
+
+def limited_turn(qlims: list[tuple[float, float] | None], kinds: tuple[Kind, ...]) -> bool:
+    """True when some revolute joint's limits span less than a full turn (so checking
+    within the limits and over full turns differ)."""
+    return any(k == "R" and lim is not None and math.isfinite(lim[0])
+               and math.isfinite(lim[1]) and lim[1] - lim[0] < 2 * math.pi
+               for lim, k in zip(qlims, kinds, strict=True))
 
 
 # -- geometry ----------------------------------------------------------------------------

@@ -86,15 +86,23 @@ def matrix_to_quat(R: ArrayLike) -> F64:
 def matrix_to_rpy(R: ArrayLike) -> F64:
     """Roll, pitch, yaw ``(..., 3)`` with R = Rz(y) Ry(p) Rx(r); pitch in [-pi/2, pi/2].
 
-    At gimbal lock (|pitch| = pi/2) roll is set to 0 and yaw takes the whole angle.
+    Accurate to a few ulp at and near gimbal lock (|pitch| = pi/2): roll comes from the
+    last row, then yaw from R Rx(roll)^T = Rz(yaw) Ry(pitch), whose column y is
+    (-sin yaw, cos yaw, 0) whatever the pitch, so yaw makes up exactly for the poorly
+    determined roll.  (Taking roll and yaw separately from entries of size cos(pitch)
+    loses 1e-16 / cos(pitch) in each, e.g. 6.8e-6 at 1e-11 from lock.)  At exact lock
+    (cos pitch = 0) roll is 0 and yaw takes the whole angle.
     """
     m = np.asarray(R, dtype=np.float64)
-    sp = np.clip(-m[..., 2, 0], -1.0, 1.0)
-    pitch = np.arctan2(sp, np.hypot(m[..., 0, 0], m[..., 1, 0]))  # exact near +-pi/2
-    cp = np.hypot(m[..., 0, 0], m[..., 1, 0])
-    lock = cp < 1e-12
-    roll = np.where(lock, 0.0, np.arctan2(m[..., 2, 1], m[..., 2, 2]))
-    yaw = np.where(lock, np.arctan2(-m[..., 0, 1], m[..., 1, 1]), np.arctan2(m[..., 1, 0], m[..., 0, 0]))
+    r21, r22 = m[..., 2, 1], m[..., 2, 2]
+    cp = np.hypot(r21, r22)  # cos(pitch) >= 0, to an absolute ulp
+    roll = np.where(cp > 0.0, np.arctan2(r21, r22), 0.0)
+    pitch = np.arctan2(-m[..., 2, 0], cp)
+    cr, sr = np.cos(roll), np.sin(roll)
+    # Column y of R Rx(roll)^T: (-sin yaw, cos yaw, 0).
+    k01 = m[..., 0, 1] * cr - m[..., 0, 2] * sr
+    k11 = m[..., 1, 1] * cr - m[..., 1, 2] * sr
+    yaw = np.arctan2(-k01, k11)
     return np.stack([roll, pitch, yaw], axis=-1)
 
 

@@ -75,6 +75,10 @@ class DHRow:
         a: Translation along x (m): ``a_i`` (standard) or ``a_{i-1}`` (modified).
         alpha: Rotation about x (rad): ``alpha_i`` or ``alpha_{i-1}``.
         qlim: (lower, upper) joint limits (rad or m), None when unbounded.
+        mimic: For a coupled mimic row, ``(leader, multiplier, offset)``: the row's
+            joint value is ``multiplier * q[leader] + offset`` (rad or m), where
+            ``leader`` is one of :attr:`DHTable.variables`; None for a row with a
+            variable of its own.
     """
 
     joint: str
@@ -84,6 +88,7 @@ class DHRow:
     a: float
     alpha: float
     qlim: tuple[float, float] | None = None
+    mimic: tuple[str, float, float] | None = None
 
     @property
     def offset(self) -> float:
@@ -126,12 +131,19 @@ class DHTable:
         tool: (4, 4) pose of the tip link in the last DH frame.
         notes: Every non-unique choice made while building the table.
         max_error: Max abs difference of FK(q) and the URDF pose over the checked
-            configurations (NaN when the table was not extracted from a URDF).
+            configurations within the joint ranges (revolute limits, at most one
+            turn; prismatic limits clipped, see docs/dh.md), NaN when the table was
+            not extracted from a URDF.  Building refuses above :data:`MAX_ERROR`.
         n_checked: Number of configurations checked.
         robot: The robot's name, base_link and tip_link the chain's end links.
         snap: The snapping epsilon used, or None.
         snap_change: With ``snap``, the max FK difference from the unsnapped URDF.
         snapped_joints: Joints whose origin or axis snapping changed.
+        max_error_full: The same maximum with every revolute joint over a full turn
+            (it may exceed :data:`MAX_ERROR`: it is reported, not required).
+        variables: The names of q's entries, in order: the joints of the rows
+            without ``mimic``, then leaders outside the chain that coupled rows
+            follow.  Default: one per row.
     """
 
     rows: tuple[DHRow, ...]
@@ -147,6 +159,8 @@ class DHTable:
     snap: float | None = None
     snap_change: float | None = None
     snapped_joints: tuple[str, ...] = ()
+    max_error_full: float = math.nan
+    variables: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if self.convention not in ("standard", "modified"):
@@ -158,6 +172,18 @@ class DHTable:
         for r in self.rows:
             if r.type not in ("R", "P"):
                 raise ValueError(f"row {r.joint!r}: type must be 'R' or 'P', not {r.type!r}")
+        own = [r.joint for r in self.rows if r.mimic is None]
+        if not self.variables:
+            lead = [r.mimic[0] for r in self.rows if r.mimic is not None]
+            object.__setattr__(self, "variables", tuple(dict.fromkeys([*own, *lead])))
+        else:
+            object.__setattr__(self, "variables", tuple(self.variables))
+        known = set(self.variables)
+        for r in self.rows:
+            need = r.joint if r.mimic is None else r.mimic[0]
+            if need not in known:
+                raise ValueError(f"row {r.joint!r}: variable {need!r} is not among the "
+                                 f"table's variables {self.variables}")
 
     # -- container ------------------------------------------------------------------
     def __len__(self) -> int:
@@ -168,13 +194,40 @@ class DHTable:
 
     @property
     def dof(self) -> int:
-        """Number of joints (rows)."""
-        return len(self.rows)
+        """Number of variables (entries of ``q``): the rows, unless rows are coupled."""
+        return len(self.variables)
 
     @property
     def joint_names(self) -> tuple[str, ...]:
-        """The joints, base to tip: the order of ``q``."""
+        """The rows' joints, base to tip (the order of ``q`` unless rows are coupled:
+        see :attr:`variables`)."""
         return tuple(r.joint for r in self.rows)
+
+    @property
+    def coupled(self) -> bool:
+        """True when some row is driven by another joint's variable (``mimic``)."""
+        return any(r.mimic is not None for r in self.rows)
+
+    def row_values(self, q: ArrayLike) -> F64:
+        """The rows' joint values ``(..., n_rows)`` for variables ``q`` ``(..., dof)``:
+        ``q`` itself unless rows are coupled (``multiplier * q[leader] + offset``)."""
+        qa = np.asarray(q, dtype=np.float64)
+        if qa.shape[-1:] != (self.dof,):
+            raise ValueError(f"q must have {self.dof} values per configuration "
+                             f"({', '.join(self.variables)}), got shape {qa.shape}")
+        if not self.coupled and self.variables == self.joint_names:
+            return qa
+        index = {v: k for k, v in enumerate(self.variables)}
+        M = np.zeros((len(self.rows), self.dof))
+        c = np.zeros(len(self.rows))
+        for i, r in enumerate(self.rows):
+            if r.mimic is None:
+                M[i, index[r.joint]] = 1.0
+            else:
+                M[i, index[r.mimic[0]]] = r.mimic[1]
+                c[i] = r.mimic[2]
+        out: F64 = qa @ M.T + c
+        return out
 
     @property
     def types(self) -> tuple[JointKind, ...]:
@@ -210,21 +263,19 @@ class DHTable:
     # -- kinematics -------------------------------------------------------------------
     def fk(self, q: ArrayLike) -> F64:
         """Pose of the tip in the base link frame, ``(..., 4, 4)`` for ``q`` ``(..., n)``."""
-        qa = np.asarray(q, dtype=np.float64)
-        if qa.shape[-1:] != (self.dof,):
-            raise ValueError(f"q must have {self.dof} values per configuration, got shape "
-                             f"{qa.shape}")
-        flat = qa.reshape(-1, self.dof)
+        qa = self.row_values(q)
+        flat = qa.reshape(-1, len(self.rows))
         T = _b.dh_fk(self.params, self.types, self.convention, self.base, self.tool, flat)
         out: F64 = T.reshape(qa.shape[:-1] + (4, 4))
         return out
 
     def link_transforms(self, q: ArrayLike) -> F64:
         """The row transforms A_i(q_i), ``(..., n, 4, 4)``."""
-        qa = np.asarray(q, dtype=np.float64)
-        flat = qa.reshape(-1, self.dof)
+        qa = self.row_values(q)
+        n = len(self.rows)
+        flat = qa.reshape(-1, n)
         A = _b.dh_matrices(self.params, self.types, self.convention, flat)
-        out: F64 = A.reshape(qa.shape[:-1] + (self.dof, 4, 4))
+        out: F64 = A.reshape(qa.shape[:-1] + (n, 4, 4))
         return out
 
     # -- renderings ---------------------------------------------------------------------
@@ -261,11 +312,16 @@ class DHTable:
             "convention": self.convention,
             "rows": [{"joint": r.joint, "type": r.type, "theta": r.theta, "d": r.d,
                       "a": r.a, "alpha": r.alpha,
-                      "qlim": None if r.qlim is None else list(r.qlim)} for r in self.rows],
+                      "qlim": None if r.qlim is None else list(r.qlim),
+                      **({} if r.mimic is None else {"mimic": list(r.mimic)})}
+                     for r in self.rows],
+            "variables": list(self.variables),
             "base": self.base.tolist(),
             "tool": self.tool.tolist(),
             "ets": self.to_ets(),
             "max_error": err,
+            "max_error_full": (None if math.isnan(self.max_error_full)
+                               else self.max_error_full),
             "n_checked": self.n_checked,
             "robot": self.robot,
             "base_link": self.base_link,
@@ -305,13 +361,18 @@ class DHTable:
                     raise ValueError(f"row {i}: type must be 'R' or 'P', not {kind!r}")
                 lim = r.get("qlim")
                 qlim = None if lim is None else (float(lim[0]), float(lim[1]))
+                mim = r.get("mimic")
+                follows = None if mim is None else (str(mim[0]), float(mim[1]), float(mim[2]))
                 rows.append(DHRow(str(r.get("joint", f"joint{i}")), kind,  # type: ignore[arg-type]
                                   float(r.get("theta", 0.0)), float(r.get("d", 0.0)),
-                                  float(r.get("a", 0.0)), float(r.get("alpha", 0.0)), qlim))
+                                  float(r.get("a", 0.0)), float(r.get("alpha", 0.0)), qlim,
+                                  follows))
             conv = data.get("convention", "standard")
             base = np.array(data.get("base", np.eye(4)), dtype=np.float64)
             tool = np.array(data.get("tool", np.eye(4)), dtype=np.float64)
-            return cls(tuple(rows), conv, base, tool, robot=data.get("robot"))
+            variables = tuple(str(v) for v in data.get("variables") or ())
+            return cls(tuple(rows), conv, base, tool, robot=data.get("robot"),
+                       variables=variables)
         except (KeyError, TypeError, ValueError, IndexError) as err:
             what = f"missing key {err}" if isinstance(err, KeyError) else str(err)
             raise URDFError(f"not a DH table: {what}") from None
@@ -330,6 +391,10 @@ class DHTable:
     def to_rtb(self, name: str | None = None) -> Any:
         """A robotics-toolbox-python ``DHRobot`` (``RevoluteDH``/``PrismaticDH`` or the
         ``...MDH`` classes) with offsets, limits, base and tool.
+
+        A ``DHRobot`` has one variable per link, so a coupled table (:attr:`coupled`)
+        exports every row as a joint of its own, with a ``UserWarning`` naming the rows
+        to drive by hand: pass ``table.row_values(q)`` to its ``fkine``.
 
         Raises:
             ImportError: roboticstoolbox-python is not installed.
@@ -354,6 +419,14 @@ class DHTable:
             else:
                 cls = rtb.PrismaticMDH if mdh else rtb.PrismaticDH
                 links.append(cls(theta=r.theta, offset=r.d, **kw))
+        if self.coupled:
+            import warnings
+
+            rel = "; ".join(f"{r.joint} = {r.mimic[1]:g} * {r.mimic[0]} + {r.mimic[2]:g}"
+                            for r in self.rows if r.mimic is not None)
+            warnings.warn(f"DHRobot has no coupled joints: each row is a joint of its own "
+                          f"({rel}); drive it with table.row_values(q)", UserWarning,
+                          stacklevel=2)
         return rtb.DHRobot(links, name=name or self.robot or "dh",
                            base=SE3(np.array(self.base), check=False),
                            tool=SE3(np.array(self.tool), check=False))
@@ -363,7 +436,8 @@ class DHTable:
 
 def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
                convention: Convention = "standard", tol: float = 1e-9,
-               snap: float | None = None, n_check: int = 200, seed: int = 0) -> DHTable:
+               snap: float | None = None, n_check: int = 200, seed: int = 0,
+               mimic: _b.MimicMode = "refuse") -> DHTable:
     """The DH table of the chain from link ``base`` to link ``tip``.
 
     Args:
@@ -380,11 +454,20 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
             multiple of pi/2, and origin offsets and axis components within ``snap``
             of 0, before extracting (real files write pi/2 as 1.5708); the FK change
             this causes is reported as :attr:`DHTable.snap_change`.
-        n_check: Number of random configurations in the FK check (at least 200).
+        n_check: Number of random configurations in the FK check (at least 200), run
+            once within the joint ranges and, when some revolute joint's limits span
+            less than a turn, once more over full turns.
         seed: Seed of those configurations.
+        mimic: What a mimic joint in the chain becomes: ``"refuse"`` (raise, the
+            default: either other choice changes what ``q`` means), ``"independent"``
+            (a variable of its own, as if it were not a mimic; a note says what it
+            follows) or ``"coupled"`` (its row is driven by the leader's variable,
+            ``multiplier * q[leader] + offset``; a leader outside the chain becomes a
+            variable without a row, see :attr:`DHTable.variables`).
 
     Raises:
-        NotDHExpressible: planar or floating or mimic joint in the chain, a zero axis,
+        NotDHExpressible: planar or floating joint in the chain, a mimic joint (with
+            ``mimic="refuse"``) or one following a fixed joint, a zero axis,
             no movable joint, ``tip`` not below ``base``, or a branched robot without
             ``tip`` (the message lists the tips); or (code ``dh-ill-conditioned``) no
             table passes the FK check (max error above :data:`MAX_ERROR`) because two
@@ -398,10 +481,12 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
         raise ValueError(f"tol must be positive, got {tol!r}")
     if snap is not None and not snap > 0:
         raise ValueError(f"snap must be positive, got {snap!r}")
-    out = _extract(robot, base, tip, convention, tol, snap, n_check, seed)
+    if mimic not in ("refuse", "independent", "coupled"):
+        raise ValueError(f"mimic must be 'refuse', 'independent' or 'coupled', not {mimic!r}")
+    out = _extract(robot, base, tip, convention, tol, snap, n_check, seed, mimic)
     if isinstance(out, DHTable):
         return out
-    raise _refusal(robot, out, convention, tol, n_check, seed)
+    raise _refusal(robot, out, convention, tol, n_check, seed, mimic)
 
 
 @dataclass(slots=True)
@@ -416,8 +501,9 @@ class _Failed:
 
 
 def _extract(robot: Robot, base: str | None, tip: str | None, convention: Convention,
-             tol: float, snap: float | None, n_check: int, seed: int) -> DHTable | _Failed:
-    chain = _b.build_chain(robot, base, tip, snap)
+             tol: float, snap: float | None, n_check: int, seed: int,
+             mimic: _b.MimicMode = "refuse") -> DHTable | _Failed:
+    chain = _b.build_chain(robot, base, tip, snap, mimic)
     out = _attempt(robot, chain, _b.construct(chain, convention, tol), convention, snap,
                    n_check, seed)
     if isinstance(out, _Failed) and out.far:
@@ -438,7 +524,8 @@ def _attempt(robot: Robot, chain: _b.Chain, cons: _b.Construction,
     steps = chain.steps
     rows = tuple(
         DHRow(s.name, s.kind, _b.clean_angle(float(p[0])), _b.clean_length(float(p[1]), scale),
-              _b.clean_length(float(p[2]), scale), _b.clean_angle(float(p[3])), s.qlim)
+              _b.clean_length(float(p[2]), scale), _b.clean_angle(float(p[3])), s.qlim,
+              s.follows)
         for s, p in zip(steps, raw, strict=True))
     kinds = tuple(s.kind for s in steps)
     params = np.array([[r.theta, r.d, r.a, r.alpha] for r in rows])
@@ -447,21 +534,43 @@ def _attempt(robot: Robot, chain: _b.Chain, cons: _b.Construction,
     zero = np.zeros((1, chain.n))
     reach = _b.dh_fk(params, kinds, convention, base_T, np.eye(4), zero)[0]
     tool_T = _b.clean_transform(inverse_transform(reach) @ tip_T, scale)
-    Q = _b.check_configurations([s.qlim for s in steps], kinds, scale, max(200, n_check), seed)
+    # Sample the variables (coupled rows follow theirs), verify within the joint
+    # ranges, then over full turns of the revolute joints when that differs.
+    lims = [v.qlim for v in chain.variables]
+    vkinds = tuple(v.kind for v in chain.variables)
+    M, c = chain.coupling()
+    n_rand = max(200, n_check)
+    V = _b.check_configurations(lims, vkinds, scale, n_rand, seed)
+    Q = V @ M.T + c
     got = _b.dh_fk(params, kinds, convention, base_T, tool_T, Q)
     err = float(np.max(np.abs(got - chain.fk(Q))))
     if not err <= MAX_ERROR:
         return _Failed(chain, cons.near, err, Q, cons.far)
+    err_full, n_checked = err, Q.shape[0]
+    if _b.limited_turn(lims, vkinds):
+        Qf = _b.check_configurations(lims, vkinds, scale, n_rand, seed + 1, full=True) @ M.T + c
+        full = _b.dh_fk(params, kinds, convention, base_T, tool_T, Qf)
+        err_full = max(err, float(np.max(np.abs(full - chain.fk(Qf)))))
+        n_checked += Qf.shape[0]
     snap_change = None
     if snap is not None:
-        plain = _b.build_chain(robot, chain.base, chain.tip, None)
+        plain = _b.build_chain(robot, chain.base, chain.tip, None, _chain_mode(chain))
         snap_change = float(np.max(np.abs(got - plain.fk(Q))))
         notes = [*cons.notes, f"snapped (eps {snap:g}) the origins or axes of: "
                  + (", ".join(chain.snapped) or "nothing")]
     else:
         notes = cons.notes
-    return DHTable(rows, convention, base_T, tool_T, tuple(notes), err, Q.shape[0],
-                   robot.name, chain.base, chain.tip, snap, snap_change, chain.snapped)
+    notes = [*notes, *chain.notes]
+    return DHTable(rows, convention, base_T, tool_T, tuple(notes), err, n_checked,
+                   robot.name, chain.base, chain.tip, snap, snap_change, chain.snapped,
+                   err_full, tuple(v.name for v in chain.variables))
+
+
+def _chain_mode(chain: _b.Chain) -> _b.MimicMode:
+    """The mimic mode a chain was built with, as far as it matters for rebuilding it."""
+    if any(s.follows is not None for s in chain.steps):
+        return "coupled"
+    return "independent" if chain.notes else "refuse"
 
 
 #: The largest ``snap`` a refusal suggests (rad or m): beyond it snapping is editing.
@@ -502,7 +611,7 @@ def _pose_change(A: F64, B: F64) -> tuple[float, float]:
 
 
 def _refusal(robot: Robot, failed: _Failed, convention: Convention, tol: float,
-             n_check: int, seed: int) -> NotDHExpressible:
+             n_check: int, seed: int, mimic: _b.MimicMode = "refuse") -> NotDHExpressible:
     """The coded error for a table that failed its FK check: the worst nearly parallel
     pair, and the smallest snap (with its FK change) that makes the chain verify."""
     chain = failed.chain
@@ -514,12 +623,14 @@ def _refusal(robot: Robot, failed: _Failed, convention: Convention, tol: float,
     least = worst.off / (6 * len(chain.path)) if worst is not None else 0.0
     for eps in [e for e in _snap_candidates(robot, chain) if e >= least][:16]:
         try:
-            got = _extract(robot, chain.base, chain.tip, convention, tol, eps, n_check, seed)
+            got = _extract(robot, chain.base, chain.tip, convention, tol, eps, n_check, seed,
+                           mimic)
         except NotDHExpressible:
             continue
         if isinstance(got, DHTable):
             snap = eps
-            change = _pose_change(got.fk(failed.Q), chain.fk(failed.Q))
+            rows_fk = _b.dh_fk(got.params, got.types, convention, got.base, got.tool, failed.Q)
+            change = _pose_change(rows_fk, chain.fk(failed.Q))
             break
     what = (f"no DH table of {chain.base!r} -> {chain.tip!r} reproduces the URDF's FK to "
             f"{MAX_ERROR:g} in float64 (the one built is off by {failed.err:.3g})")
