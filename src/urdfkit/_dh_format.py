@@ -50,13 +50,28 @@ def angle(x: float, digits: int = 6, *, latex: bool = False) -> str:
     return f"{sign}{top}" if k == 1 else f"{sign}{top}/{k}"
 
 
-def _var(i: int, offset: str, *, latex: bool = False) -> str:
-    q = f"q_{{{i}}}" if latex else f"q{i}"
+def _var(i: int | str, offset: str, *, latex: bool = False) -> str:
+    """``q<i>`` plus an offset; ``i`` may be a ready-made expression (coupled rows)."""
+    q = i if isinstance(i, str) else f"q_{{{i}}}" if latex else f"q{i}"
     if offset == "0":
         return q
     if offset.startswith("-"):
         return f"{q} - {offset[1:]}"
     return f"{q} + {offset}"
+
+
+def variable(table: DHTable, i: int, *, latex: bool = False) -> int | str:
+    """Row ``i`` (1-based)'s variable: its index in ``table.variables`` (1-based), or
+    for a coupled row the expression ``m*q<k> + o`` of its leader's variable."""
+    row = table.rows[i - 1]
+    if row.mimic is None:
+        return table.variables.index(row.joint) + 1
+    lead, m, o = row.mimic
+    k = table.variables.index(lead) + 1
+    q = f"q_{{{k}}}" if latex else f"q{k}"
+    mul = "\\cdot " if latex else "*"
+    expr = q if m == 1 else f"-{q}" if m == -1 else f"{num(m)}{mul}{q}"
+    return _var(expr, num(o)) if o else expr
 
 
 def transform_ets(T: F64, digits: int = 12) -> list[str]:
@@ -83,8 +98,8 @@ def transform_ets(T: F64, digits: int = 12) -> list[str]:
     return out
 
 
-def row_ets(i: int, row: DHRow, convention: str, digits: int = 12) -> list[str]:
-    """The elementary transforms of one row (joint i, 1-based)."""
+def row_ets(i: int | str, row: DHRow, convention: str, digits: int = 12) -> list[str]:
+    """The elementary transforms of one row (variable i, 1-based, or an expression)."""
     th = angle(row.theta, digits)
     dd = num(row.d, digits)
     ta = num(row.a, digits)
@@ -105,7 +120,7 @@ def ets(table: DHTable, digits: int = 12) -> str:
     """The whole chain as a Robotics-Toolbox-style ETS string."""
     parts = transform_ets(table.base, digits)
     for i, row in enumerate(table.rows, 1):
-        parts += row_ets(i, row, table.convention, digits)
+        parts += row_ets(variable(table, i), row, table.convention, digits)
     parts += transform_ets(table.tool, digits)
     return " ".join(parts)
 
@@ -116,8 +131,9 @@ def _columns(table: DHTable) -> tuple[list[str], list[list[str]]]:
             ["i", "joint", "type", "alpha(i-1)", "a(i-1)", "theta", "d", "qlim"])
     body: list[list[str]] = []
     for i, r in enumerate(table.rows, 1):
-        th = _var(i, angle(r.theta)) if r.type == "R" else angle(r.theta)
-        dd = _var(i, num(r.d)) if r.type == "P" else num(r.d)
+        v = variable(table, i)
+        th = _var(v, angle(r.theta)) if r.type == "R" else angle(r.theta)
+        dd = _var(v, num(r.d)) if r.type == "P" else num(r.d)
         lim = "-" if r.qlim is None else f"[{num(r.qlim[0], 4)}, {num(r.qlim[1], 4)}]"
         al = angle(r.alpha)
         vals = [th, dd, num(r.a), al] if std else [al, num(r.a), th, dd]
@@ -138,11 +154,24 @@ def _title(table: DHTable) -> str:
     return f"{table.convention} DH table{who}{where}: {n} joint{'s' * (n != 1)}"
 
 
+def _variables_text(table: DHTable) -> str | None:
+    """``q1 = j1, q2 = j2, ...`` when q's entries are not simply the rows' joints."""
+    if table.variables == table.joint_names:
+        return None
+    rows = set(table.joint_names)
+    return ", ".join(f"q{k} = {v}" + ("" if v in rows else " (not in the chain)")
+                     for k, v in enumerate(table.variables, 1))
+
+
 def _check_text(table: DHTable) -> str:
     if table.n_checked == 0:
         return "not verified against a URDF"
     text = (f"verified: max FK error {table.max_error:.2g} over {table.n_checked} "
             "configurations")
+    full = table.max_error_full
+    if not math.isnan(full):
+        text += (" (within the joint limits; the same over full turns)" if full <= table.max_error
+                 else f" ({full:.2g} with the revolute joints over full turns)")
     if table.snap_change is not None:
         text += (f"; snapping (eps {table.snap:g}) moved the FK by up to "
                  f"{table.snap_change:.2g} from the unsnapped URDF")
@@ -159,6 +188,9 @@ def text(table: DHTable) -> str:
     lines.append(f"base: {_transform_text(table.base, table.base_is_identity)}")
     lines.append(f"tool: {_transform_text(table.tool, table.tool_is_identity)}")
     lines.append(f"ETS:  {ets(table, 6)}")
+    var = _variables_text(table)
+    if var:
+        lines.append(f"variables: {var}")
     lines.append(_check_text(table))
     if table.notes:
         lines.append("notes:")
@@ -181,6 +213,9 @@ def markdown(table: DHTable) -> str:
     lines += ["", f"- base: `{_transform_text(table.base, table.base_is_identity)}`",
               f"- tool: `{_transform_text(table.tool, table.tool_is_identity)}`",
               f"- ETS: `{ets(table, 6)}`", f"- {_check_text(table)}"]
+    var = _variables_text(table)
+    if var:
+        lines.append(f"- variables: {var}")
     return "\n".join(lines)
 
 
@@ -200,11 +235,12 @@ def latex(table: DHTable) -> str:
     lines = ["\\begin{tabular}{clcccc}", "\\hline", " & ".join(head) + " \\\\", "\\hline"]
     for i, r in enumerate(table.rows, 1):
         th = angle(r.theta, latex=True)
+        v = variable(table, i, latex=True)
         if r.type == "R":
-            th = _var(i, th, latex=True)
+            th = _var(v, th, latex=True)
         dd = _tex_num(r.d)
         if r.type == "P":
-            dd = _var(i, dd, latex=True)
+            dd = _var(v, dd, latex=True)
         al = angle(r.alpha, latex=True)
         vals = [th, dd, _tex_num(r.a), al] if std else [al, _tex_num(r.a), th, dd]
         name = r.joint.replace("\\", "\\textbackslash{}").replace("_", "\\_")
@@ -230,7 +266,9 @@ def matlab(table: DHTable) -> str:
              "dh = ["]
     for r in table.rows:
         vals = " ".join(repr(float(v)) for v in (r.theta, r.d, r.a, r.alpha))
-        lines.append(f"  {vals};  % {r.joint} ({r.type})")
+        follows = "" if r.mimic is None else (f", driven by {r.mimic[0]}: "
+                                              f"{r.mimic[1]!r} * {r.mimic[0]} + {r.mimic[2]!r}")
+        lines.append(f"  {vals};  % {r.joint} ({r.type}{follows})")
     lines.append("];")
     lines.append("sigma = [" + " ".join("1" if r.type == "P" else "0" for r in table.rows)
                  + "];")

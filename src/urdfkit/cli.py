@@ -199,6 +199,9 @@ def _add_dh(sub: Any) -> None:
     p.add_argument("--tol", type=float, default=1e-9,
                    help="relative tolerance of the parallel/intersecting axis tests "
                    "(default 1e-9)")
+    p.add_argument("--mimic", choices=("refuse", "independent", "coupled"),
+                   default="refuse", help="a mimic joint in the chain: refuse (default), "
+                   "give it its own variable, or drive its row from its leader's variable")
     _add_xacro_options(p, positional=False)
     p.set_defaults(func=_cmd_dh)
 
@@ -210,7 +213,7 @@ def _cmd_dh(args: argparse.Namespace) -> int:
         raise _UsageError("--tol must be positive")
     robot = _load(args.file, args)
     table = robot.dh(args.base, args.tip, convention=args.convention, tol=args.tol,
-                     snap=args.snap)
+                     snap=args.snap, mimic=args.mimic)
     render = {"text": table.to_text, "markdown": table.to_markdown, "latex": table.to_latex,
               "json": table.to_json, "matlab": table.to_matlab, "ets": table.to_ets}
     print(render[args.format]())

@@ -47,6 +47,7 @@ from .model import (
     Limit,
     Link,
     Material,
+    Mimic,
     Origin,
     Robot,
     Visual,
@@ -702,8 +703,11 @@ def to_robot(table: DHTable, name: str = "dh_robot", *, visuals: bool = True) ->
     moves into the next joint's origin).  Revolute rows with limits become revolute
     joints, without them continuous; prismatic rows without limits get +-(the table's
     length scale) because URDF requires prismatic limits.  ``<limit>`` effort and
-    velocity are written as 0 (unknown).  With ``visuals``, each link gets a cylinder
-    along its joint axis and a box to the next joint.
+    velocity are written as 0 (unknown).  A coupled row whose leader is another row
+    gets a ``<mimic>`` of that row's joint; one whose leader is outside the chain
+    becomes an ordinary joint (the generated robot has no leader to follow).  With
+    ``visuals``, each link gets a cylinder along its joint axis and a box to the next
+    joint.
 
     Args:
         table: The DH table (either convention).
@@ -751,8 +755,12 @@ def to_robot(table: DHTable, name: str = "dh_robot", *, visuals: bool = True) ->
         links.append(Link(name=lname, visuals=tuple(vis)))
     joints = [Joint(name="base_joint", type=JointType.FIXED, parent="base_link",
                     child="link0", origin=_origin(np.asarray(table.base)))]
+    renamed = {r.joint: _unique(r.joint, taken) for r in rows if r.mimic is None}
     for i, (r, T) in enumerate(zip(rows, origins, strict=True), 1):
-        jname = _unique(r.joint, taken)
+        jname = renamed[r.joint] if r.mimic is None else _unique(r.joint, taken)
+        mimic = None
+        if r.mimic is not None and r.mimic[0] in renamed:
+            mimic = Mimic(joint=renamed[r.mimic[0]], multiplier=r.mimic[1], offset=r.mimic[2])
         limit: Limit | None = None
         if r.type == "R":
             jtype = JointType.CONTINUOUS if r.qlim is None else JointType.REVOLUTE
@@ -763,7 +771,8 @@ def to_robot(table: DHTable, name: str = "dh_robot", *, visuals: bool = True) ->
             lo, hi = r.qlim if r.qlim is not None else (-scale, scale)
             limit = Limit(lower=lo, upper=hi, effort=0.0, velocity=0.0)
         joints.append(Joint(name=jname, type=jtype, parent=f"link{i - 1}", child=f"link{i}",
-                            origin=_origin(T), axis=(0.0, 0.0, 1.0), limit=limit))
+                            origin=_origin(T), axis=(0.0, 0.0, 1.0), limit=limit,
+                            mimic=mimic))
     joints.append(Joint(name="tool_joint", type=JointType.FIXED, parent=f"link{n}",
                         child="tool_link", origin=_origin(tool)))
     materials = (Material(name="dh_joint", rgba=(0.9, 0.45, 0.1, 1.0)),
