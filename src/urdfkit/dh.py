@@ -3,7 +3,7 @@
 :func:`extract_dh` (also ``robot.dh(base, tip)``) turns the chain of revolute and
 prismatic joints from ``base`` to ``tip`` into a :class:`DHTable` in the standard
 (Spong/Hutchinson/Vidyasagar) or modified (Craig) convention, so that for every
-configuration ``q`` (URDF joint values, same sense)::
+configuration ``q`` within the joint limits (URDF joint values, same sense)::
 
     pose of tip in base  ==  base · A_1(q_1) ... A_n(q_n) · tool
 
@@ -11,8 +11,11 @@ with, per row, ``A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`` (standard) or
 ``A_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)`` (modified, where the row
 holds ``a_{i-1}`` and ``alpha_{i-1}`` in its ``a`` and ``alpha`` fields).  A revolute
 row's ``theta`` is ``q + offset`` and a prismatic row's ``d`` is ``q + offset``; the
-row stores the offset.  Every build checks this identity at q = 0, at the limits and
-at random configurations, and refuses (:class:`NotDHExpressible`, naming the
+row stores the offset.  Every build checks this identity at q = 0, at the ends of
+each joint's range (revolute joints over at most one turn, the table being periodic in
+them; prismatic limits clipped to +-10 times the chain's length scale) and at random
+configurations, reports the same check over full turns as ``max_error_full``, and
+refuses (:class:`NotDHExpressible`, naming the
 nearly parallel axes to blame and a ``snap`` that fixes them) if it is off by more
 than 1e-9.
 
