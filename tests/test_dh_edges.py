@@ -20,7 +20,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import urdfkit
-import urdfkit._dh_build as B
+import urdfkit._dh_build as dhb
 from conftest import loads_quiet
 from test_dh import dh_reference, pin_chain_fk
 from urdfkit import NotDHExpressible
@@ -155,9 +155,9 @@ def test_limits_of_999999_build_and_match_pinocchio(L: float) -> None:
     assert table.max_error <= 1e-12
     # The checked range: revolute joints over one turn, prismatic ones within
     # +-PRISMATIC_RANGE times the chain's length scale (origins add up to about 3 L).
-    Q = B.check_configurations([r.qlim for r in table.rows], table.types, 3 * L, 50)
+    Q = dhb.check_configurations([r.qlim for r in table.rows], table.types, 3 * L, 50)
     assert np.all(np.abs(Q[:, 2:]) <= PI)
-    assert np.all(np.abs(Q[:, :2]) <= B.PRISMATIC_RANGE * 3 * L)
+    assert np.all(np.abs(Q[:, :2]) <= dhb.PRISMATIC_RANGE * 3 * L)
     assert np.abs(Q[:, :2]).max() > 1.0
     model = pin_model(text)
     rng = np.random.default_rng(0)
@@ -174,12 +174,12 @@ def test_limits_of_999999_build_and_match_pinocchio(L: float) -> None:
 
 
 def test_a_narrow_range_far_from_zero_is_checked_in_one_turn() -> None:
-    lo, hi = B._range((100.0, 101.0), "R", 1.0, False)
+    lo, hi = dhb._range((100.0, 101.0), "R", 1.0, False)
     assert -PI <= lo <= PI and hi - lo == pytest.approx(1.0)
     assert (lo - 100.0) / (2 * PI) == pytest.approx(round((lo - 100.0) / (2 * PI)), abs=1e-12)
-    assert B._range((100.0, 101.0), "R", 1.0, True) == (-PI, PI)
-    assert B._range((-BIG, BIG), "P", 2.0, False) == (-20.0, 20.0)
-    assert B._range((5000.0, 6000.0), "P", 1.0, False) == (5000.0, 6000.0)
+    assert dhb._range((100.0, 101.0), "R", 1.0, True) == (-PI, PI)
+    assert dhb._range((-BIG, BIG), "P", 2.0, False) == (-20.0, 20.0)
+    assert dhb._range((5000.0, 6000.0), "P", 1.0, False) == (5000.0, 6000.0)
 
 
 # -- 3. full turns ---------------------------------------------------------------------
@@ -359,3 +359,31 @@ def test_dh_table_rejects_a_row_whose_variable_is_missing() -> None:
     assert DHTable(rows).variables == ("j1", "jz")
     with pytest.raises(ValueError, match="'jz' is not among"):
         DHTable(rows, variables=("j1",))
+
+
+def test_to_rtb_of_a_coupled_table_warns_with_the_relation(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """DHRobot has no coupled joints: every row is exported and a warning says how to
+    drive the coupled one (a stand-in module records what would be built)."""
+    import types
+
+    made: dict[str, object] = {}
+
+    class Link:
+        def __init__(self, **kw: object) -> None:
+            self.kw = kw
+
+    def robot(links: list[Link], **kw: object) -> str:
+        made["links"] = links
+        return "bot"
+
+    fake = types.ModuleType("roboticstoolbox")
+    for name in ("RevoluteDH", "PrismaticDH", "RevoluteMDH", "PrismaticMDH"):
+        setattr(fake, name, Link)
+    fake.DHRobot = robot  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "roboticstoolbox", fake)
+    table = loads_quiet(finger_chain()).dh("l0", "l3", mimic="coupled")
+    with pytest.warns(UserWarning, match=r"j2 = 2 \* jx \+ 0.1.*row_values"):
+        assert table.to_rtb() == "bot"
+    assert len(made["links"]) == 2  # type: ignore[arg-type]
+    assert np.allclose(table.row_values([0.3, 0.2]), [0.3, 0.5])
