@@ -387,3 +387,11 @@ def test_to_rtb_of_a_coupled_table_warns_with_the_relation(
         assert table.to_rtb() == "bot"
     assert len(made["links"]) == 2  # type: ignore[arg-type]
     assert np.allclose(table.row_values([0.3, 0.2]), [0.3, 0.5])
+
+
+def test_rows_with_the_same_name_keep_one_variable_each() -> None:
+    rows = (DHRow("j", "R", 0.0, 0.0, 1.0, 0.0), DHRow("j", "R", 0.0, 0.0, 1.0, 0.0))
+    table = DHTable(rows)
+    assert table.dof == 2
+    # Two unit links at q = (pi/2, -pi/2): the tip at (1, 1) (hand calculation).
+    assert np.allclose(table.fk([PI / 2, -PI / 2])[:3, 3], [1.0, 1.0, 0.0], atol=1e-15)

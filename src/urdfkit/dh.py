@@ -179,7 +179,9 @@ class DHTable:
         own = [r.joint for r in self.rows if r.mimic is None]
         if not self.variables:
             lead = [r.mimic[0] for r in self.rows if r.mimic is not None]
-            object.__setattr__(self, "variables", tuple(dict.fromkeys([*own, *lead])))
+            # Without coupling, one variable per row even if row names repeat.
+            names = tuple(own) if not lead else tuple(dict.fromkeys([*own, *lead]))
+            object.__setattr__(self, "variables", names)
         else:
             object.__setattr__(self, "variables", tuple(self.variables))
         known = set(self.variables)
@@ -219,7 +221,7 @@ class DHTable:
         if qa.shape[-1:] != (self.dof,):
             raise ValueError(f"q must have {self.dof} values per configuration "
                              f"({', '.join(self.variables)}), got shape {qa.shape}")
-        if not self.coupled and self.variables == self.joint_names:
+        if not self.coupled:
             return qa
         index = {v: k for k, v in enumerate(self.variables)}
         M = np.zeros((len(self.rows), self.dof))
