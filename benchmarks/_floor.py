@@ -17,7 +17,7 @@ from typing import Any
 from lxml import etree
 
 from urdfkit import model
-from urdfkit._construct import (  # the constructors urdfkit's parser uses
+from urdfkit.parse._construct import (  # the constructors urdfkit's parser uses
     _Box,
     _Calibration,
     _Collision,

@@ -28,8 +28,10 @@ from lxml import etree
 
 import urdfkit
 from conftest import erd_urdfs
-from urdfkit import URDFError, URDFWarning, _parse_fast
+from urdfkit import URDFError, URDFWarning
+from urdfkit.dh import DHTable
 from urdfkit.model import RawElement
+from urdfkit.parse import _fast as _parse_fast
 
 # -- DH references ---------------------------------------------------------------------
 
@@ -329,3 +331,77 @@ def assert_same(data: bytes) -> None:
     with general_only():
         general = _outcome(data)
     assert fast == general
+
+
+# -- random serial chains for the DH property tests ---------------------------------
+
+PI = math.pi
+
+
+SPECIAL_ANGLES = [0.0, PI / 2, -PI / 2, PI, PI / 4, -PI / 3]
+
+
+def _clear(x: float) -> bool:
+    """Away from multiples of pi/2 by 1e-3 unless exactly on one.
+
+    Axes parallel to within about 1e-9..1e-7 rad are not DH-expressible to 1e-9 in
+    floating point (their common normal is thousands of km away); real files reach that
+    only through rounded angles, which ``snap`` handles.  The generators avoid that
+    window; tests/test_dh_nearparallel.py covers it.
+    """
+    k = round(x / (PI / 2))
+    off = abs(x - k * PI / 2)
+    return off == 0.0 or off > 1e-3
+
+
+angles = st.one_of(st.sampled_from(SPECIAL_ANGLES),
+                   st.floats(-PI, PI, allow_subnormal=False).filter(_clear))
+
+
+lengths = st.one_of(st.just(0.0), st.floats(-1.0, 1.0, allow_subnormal=False))
+
+
+def configurations(table: DHTable, n: int, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    lo = np.array([r.qlim[0] if r.qlim else -PI for r in table.rows])
+    hi = np.array([r.qlim[1] if r.qlim else PI for r in table.rows])
+    out: np.ndarray = lo + (hi - lo) * rng.random((n, table.dof))
+    return out
+
+
+axes = st.one_of(
+    st.sampled_from([(0, 0, 1), (0, 1, 0), (1, 0, 0), (0, 0, -1), (-1, 0, 0), (1, 1, 0)]),
+    st.tuples(*[st.floats(-1, 1).filter(lambda v: v == 0 or abs(v) > 1e-3)] * 3)
+    .filter(lambda a: math.sqrt(sum(v * v for v in a)) > 0.1))
+
+
+@st.composite
+def joint_specs(draw: Any) -> tuple[str, tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+    kind = draw(st.sampled_from(["revolute", "continuous", "prismatic", "fixed"]))
+    axis = draw(axes)
+    # Origins that make the axes meet (xyz = 0), run parallel (rpy = 0, same axis) or
+    # coincide (both, and xyz along the axis), or anything.
+    shape = draw(st.sampled_from(["zero", "along", "any"]))
+    if shape == "zero":
+        xyz: tuple[float, ...] = (0.0, 0.0, 0.0)
+    elif shape == "along":
+        s = draw(lengths)
+        xyz = tuple(s * v for v in axis)
+    else:
+        xyz = tuple(draw(lengths) for _ in range(3))
+    rpy = draw(st.one_of(st.just((0.0, 0.0, 0.0)), st.tuples(angles, angles, angles)))
+    return kind, xyz, rpy, tuple(float(v) for v in axis)
+
+
+def chain_xml(specs: list[tuple[str, tuple[float, ...], tuple[float, ...],
+                                tuple[float, ...]]]) -> str:
+    links = "".join(f'<link name="l{i}"/>' for i in range(len(specs) + 1))
+    joints = ""
+    for i, (kind, xyz, rpy, axis) in enumerate(specs):
+        lim = ('<limit lower="-2" upper="2" effort="1" velocity="1"/>'
+               if kind in ("revolute", "prismatic") else "")
+        joints += (f'<joint name="j{i + 1}" type="{kind}"><parent link="l{i}"/>'
+                   f'<child link="l{i + 1}"/><origin xyz="{" ".join(map(repr, xyz))}" '
+                   f'rpy="{" ".join(map(repr, rpy))}"/><axis xyz="{" ".join(map(repr, axis))}"/>'
+                   f"{lim}</joint>")
+    return f'<robot name="chain">{links}{joints}</robot>'

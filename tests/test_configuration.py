@@ -1,4 +1,4 @@
-"""urdfkit.configuration: the one grammar of every ``--q``.
+"""urdfkit.kinematics.configuration: the one grammar of every ``--q``.
 
 Expected values are written by hand from the expression (math.pi arithmetic in the
 test), never taken from the parser's output.
@@ -15,8 +15,8 @@ import pytest
 import urdfkit
 from conftest import EXAMPLES
 from urdfkit.cli import main
-from urdfkit.configuration import parse_configuration, parse_value, parse_values
 from urdfkit.errors import BadArgumentError, UnknownNameError
+from urdfkit.kinematics.configuration import parse_configuration, parse_value, parse_values
 
 PI = math.pi
 PLANAR2 = EXAMPLES / "planar2.urdf"  # q1, q2 continuous; tool fixed

@@ -20,9 +20,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import urdfkit
-import urdfkit._dh_build as dhb
+import urdfkit.dh._build as dhb
+from _helpers import dh_reference, pin_chain_fk
 from conftest import loads_quiet
-from test_dh import dh_reference, pin_chain_fk
 from urdfkit import NotDHExpressible
 from urdfkit._so3 import matrix_to_rpy, rpy_to_matrix
 from urdfkit.dh import MAX_ERROR, DHRow, DHTable, to_robot

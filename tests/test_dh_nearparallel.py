@@ -18,11 +18,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import urdfkit
-import urdfkit._dh_build
 import urdfkit.dh
+import urdfkit.dh._build
+from _helpers import chain_xml, configurations, joint_specs, pin_chain_fk
 from conftest import loads_quiet
-from test_dh import pin_chain_fk
-from test_dh_property import chain_xml, configurations, joint_specs
 from urdfkit import NotDHExpressible
 from urdfkit.dh import MAX_ERROR, DHTable
 from urdfkit.errors import CODES
@@ -156,7 +155,7 @@ def test_the_reported_case_builds_or_refuses_but_never_blames_urdfkit() -> None:
             assert float(np.abs(table.fk(Q) - ref).max()) <= MAX_ERROR
             assert any("nearly parallel" in n for n in table.notes)
     assert "bug in urdfkit" not in inspect.getsource(urdfkit.dh)
-    assert "bug in urdfkit" not in inspect.getsource(urdfkit._dh_build)
+    assert "bug in urdfkit" not in inspect.getsource(urdfkit.dh._build)
 
 
 def test_a_refusal_in_the_ill_conditioned_window() -> None:
@@ -245,7 +244,7 @@ def test_exact_cross_product_keeps_the_normal_orthogonal_to_both_axes() -> None:
     e = 1e-9
     u1 = np.array([0.0, 0.0, 1.0])
     u2 = np.array([math.sin(e) * 0.6, math.sin(e) * 0.8, math.cos(e)])
-    c, _ = urdfkit._dh_build._exact_cross(u1, u2)
+    c, _ = urdfkit.dh._build._exact_cross(u1, u2)
     n = c / np.linalg.norm(c)
     assert abs(float(n @ u1)) < 1e-15 and abs(float(n @ u2)) < 1e-15
     # Hand value: z x (0.6 s, 0.8 s, c) = (-0.8 s, 0.6 s, 0).

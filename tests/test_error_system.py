@@ -41,13 +41,13 @@ DOCS = Path(__file__).resolve().parents[1] / "docs"
 #: (module, raised name) -> why it may raise something that is not a coded urdfkit error.
 ALLOWED: dict[tuple[str, str], str] = {
     ("testing", "AssertionError"): "pytest helpers: an assertion failure is their contract",
-    ("_construct", "TypeError"): "guards urdfkit's own dataclass definitions at import "
+    ("parse._construct", "TypeError"): "guards urdfkit's own dataclass definitions at import "
                                  "time; no user input reaches it",
-    ("_reader", "ValueError"): "caught a few lines below in the same function and reported "
+    ("parse._reader", "ValueError"): "caught a few lines below in the same function and reported "
                                "as bad-number",
-    ("_build", "_Fatal"): "internal signal that the problem was already reported (with its "
+    ("parse._build", "_Fatal"): "internal signal that the problem was already reported (with its "
                           "code) through the reader; parse turns it into a URDFError",
-    ("_xacro", "_PackageNotFound"): "raised inside xacro's $(find) callback; _to_error turns "
+    ("parse._xacro", "_PackageNotFound"): "raised inside xacro's $(find) callback; _to_error turns "
                                     "it into a XacroError (xacro-error)",
     ("model", "FrozenInstanceError"): "RawElement refuses assignment as the frozen dataclasses "
                                       "do: the same class, so one except clause catches both",
@@ -70,7 +70,15 @@ class Problem:
 
 
 def _modules() -> list[tuple[str, Path]]:
-    return sorted((p.stem, p) for p in SRC.glob("*.py") if p.stem != "__main__")
+    """(dotted name below urdfkit, path) of every module but ``__main__``."""
+    out = []
+    for p in SRC.rglob("*.py"):
+        parts = list(p.relative_to(SRC).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts.pop()
+        if parts and parts != ["__main__"]:
+            out.append((".".join(parts), p))
+    return sorted(out)
 
 
 def _code_value(node: ast.expr, module: Any, caught: set[str]) -> list[str] | None:

@@ -17,8 +17,8 @@ from spatialmath import SE3
 import urdfkit
 from conftest import EXAMPLES, erd_file, load_quiet, loads_quiet
 from urdfkit import kinematics as K  # noqa: N812
-from urdfkit._fk_plan import CHUNK
 from urdfkit.cli import main
+from urdfkit.kinematics._plan import CHUNK
 from urdfkit.se3 import as_matrix, fk_se3, to_se3
 
 

@@ -1,7 +1,7 @@
 """The parser's fast builders give exactly what the general builders give.
 
-``urdfkit._parse_fast`` reads the everyday shapes of elements and hands everything
-else to the general builders in ``urdfkit._build``.  Every test here loads the same
+``urdfkit.parse._fast`` reads the everyday shapes of elements and hands everything
+else to the general builders in ``urdfkit.parse._build``.  Every test here loads the same
 input twice, once as shipped and once with the fast builders switched off, and
 compares the two results field by field: every value (floats by their bits, so
 -0.0 is not 0.0), every line number, every kept unknown element, and every
@@ -22,12 +22,13 @@ from lxml import etree
 import urdfkit
 from _helpers import BUILDERS, FUZZ, assert_same, byte_mutants, tree_mutant
 from conftest import EXAMPLES, erd_urdfs
-from urdfkit import _construct, _parse_fast
+from urdfkit.parse import _construct
+from urdfkit.parse import _fast as _parse_fast
 
 QUIRKS = Path(__file__).parent / "data" / "quirks"
 # test_fuzz.py fuzzes the loader's contract at length; here each input is parsed twice.
 EQUAL_FUZZ = settings(FUZZ, max_examples=FUZZ.max_examples // 3)
-BUILD_SRC = Path(urdfkit.__file__).parent / "_build.py"
+BUILD_SRC = Path(urdfkit.__file__).parent / "parse" / "_build.py"
 
 
 def test_builders_cover_what_the_parser_calls() -> None:
@@ -48,7 +49,7 @@ def test_real_files(path: Path) -> None:
 def test_the_fast_builders_do_the_work() -> None:
     """On a real robot nearly every element goes the fast way (else this is all moot)."""
     root = etree.parse(str(next(p for p in erd_urdfs() if p.name == "panda.urdf"))).getroot()
-    from urdfkit._build import _Parser
+    from urdfkit.parse._build import _Parser
 
     p = _Parser("panda.urdf")
     joints = [c for c in root if c.tag == "joint"]

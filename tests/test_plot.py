@@ -238,7 +238,7 @@ def test_real_ur5_collision_meshes() -> None:
 
 
 def test_parse_q() -> None:
-    # The shared grammar (urdfkit.configuration): commas separate values.
+    # The shared grammar (urdfkit.kinematics.configuration): commas separate values.
     assert parse_q("0, pi/4, -pi/2,2pi, 0.5*pi, pi*2, 1e-3, -π") == pytest.approx(
         [0, math.pi / 4, -math.pi / 2, 2 * math.pi, 0.5 * math.pi, 2 * math.pi, 1e-3, -math.pi])
     for bad, code in (("x", "config-syntax"), ("0 1", "config-syntax"), ("1,,2", "config-syntax"),

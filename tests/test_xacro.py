@@ -21,8 +21,8 @@ from lxml import etree
 import urdfkit
 from conftest import DATA, distribution_files, load_quiet
 from urdfkit import URDFError, URDFWarning, XacroError
-from urdfkit._xacro import INSTALL_HINT, expand_xacro
 from urdfkit.cli import main
+from urdfkit.parse._xacro import INSTALL_HINT, expand_xacro
 from urdfkit.resolve import missing_files
 
 X = DATA / "xacro"

@@ -6,7 +6,6 @@ model, write it back with :func:`dumps`, and compute poses with ``robot.fk(q)``.
 
 from __future__ import annotations
 
-from ._xacro import XacroResult, expand_xacro
 from .dh import DHRow, DHTable, extract_dh
 from .errors import (
     CODES,
@@ -22,6 +21,7 @@ from .errors import (
     URDFWarning,
     XacroError,
 )
+from .kinematics.tree import KinematicTree
 from .model import (
     Actuator,
     Box,
@@ -49,9 +49,9 @@ from .model import (
     Visual,
 )
 from .parse import check, load, loads
+from .parse._xacro import XacroResult, expand_xacro
 from .plot import PlotResult, plot
 from .resolve import PackageResolver, find_package
-from .tree import KinematicTree
 from .write import dump, dumps
 
 __version__ = "0.1.0"

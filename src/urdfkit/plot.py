@@ -123,7 +123,7 @@ def parse_q(text: str) -> list[float]:
         BadArgumentError: A value does not follow the grammar (``config-syntax``) or is
             not finite (``config-value``).
     """
-    from .configuration import parse_values
+    from .kinematics.configuration import parse_values
 
     return parse_values(text)
 
@@ -371,7 +371,7 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
                                 "'urdfkit[plot]'") from None
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    from .kinematics import fk
+    from .kinematics.forward import fk
 
     if not isinstance(robot, Robot):
         robot = _load_quiet(robot, packages)

@@ -6,8 +6,8 @@ import json
 from collections.abc import Sequence
 from typing import Any
 
-from .kinematics import fk
-from .tree import KinematicTree
+from ..kinematics.forward import fk
+from ..kinematics.tree import KinematicTree
 
 __all__ = ["fk_report", "tree_dot", "tree_text"]
 

@@ -23,10 +23,7 @@ from typing import IO, Any
 
 from lxml import etree
 
-from . import _xml
-from ._build import SUPPORTED_VERSIONS, _Parser
-from ._reader import _Fatal
-from .errors import (
+from ..errors import (
     BAD_ARGUMENT_TYPE,
     BadArgumentTypeError,
     Diagnostic,
@@ -34,7 +31,10 @@ from .errors import (
     URDFError,
     URDFWarning,
 )
-from .model import Robot
+from ..model import Robot
+from . import _xml
+from ._build import SUPPORTED_VERSIONS, _Parser
+from ._reader import _Fatal
 from .validate import validate_robot
 
 __all__ = ["SUPPORTED_VERSIONS", "check", "load", "loads", "parse_element"]

@@ -10,21 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from ._parse_fast import (
-    _COLLISION_LETTERS,
-    _GEOMETRY_LETTERS,
-    _INERTIA,
-    _INERTIA_TERMS,
-    _INERTIAL_LETTERS,
-    _MATERIAL_LETTERS,
-    _RPY,
-    _VISUAL_LETTERS,
-    _XYZ,
-    _ZERO3,
-    layout,
-)
-from ._reader import _bad, _fmt, _local, _Reader
-from .model import (
+from ..model import (
     Attrib,
     Box,
     Capsule,
@@ -40,6 +26,20 @@ from .model import (
     Sphere,
     Visual,
 )
+from ._fast import (
+    _COLLISION_LETTERS,
+    _GEOMETRY_LETTERS,
+    _INERTIA,
+    _INERTIA_TERMS,
+    _INERTIAL_LETTERS,
+    _MATERIAL_LETTERS,
+    _RPY,
+    _VISUAL_LETTERS,
+    _XYZ,
+    _ZERO3,
+    layout,
+)
+from ._reader import _bad, _fmt, _local, _Reader
 
 __all__: list[str] = []
 

@@ -16,9 +16,9 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from ._so3 import axis_angle_matrix, inverse_transform, origin_matrix
-from .errors import NotDHExpressible
-from .model import Joint, JointType, Origin, Robot
+from .._so3 import axis_angle_matrix, inverse_transform, origin_matrix
+from ..errors import NotDHExpressible
+from ..model import Joint, JointType, Origin, Robot
 
 F64 = NDArray[np.float64]
 Kind = Literal["R", "P"]

@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import CODES, Diagnostic
-from .model import Attrib, RawElement
+from ..errors import CODES, Diagnostic
+from ..model import Attrib, RawElement
 
 __all__ = ["element_path"]
 

@@ -29,8 +29,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .errors import CODES, Diagnostic, XacroError
-from .resolve import PackageHook, PackageResolver
+from ..errors import CODES, Diagnostic, XacroError
+from ..resolve import PackageHook, PackageResolver
 
 __all__ = ["INSTALL_HINT", "XacroResult", "expand_xacro"]
 

@@ -15,7 +15,7 @@ from typing import Any
 
 from lxml import etree
 
-from .errors import Diagnostic, Severity
+from ..errors import Diagnostic, Severity
 
 #: Default limit on a document's size in bytes (64 MiB); the largest real URDFs are a few MB.
 MAX_BYTES = 64 * 1024 * 1024

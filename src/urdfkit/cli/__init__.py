@@ -17,7 +17,7 @@ from collections import Counter
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from .errors import (
+from ..errors import (
     BAD_ASSIGNMENT,
     USAGE,
     BadArgumentError,
@@ -50,7 +50,7 @@ def _print_diags(diags: Sequence[Diagnostic]) -> None:
 
 def _load(path: str, args: argparse.Namespace, *, strict: bool = False) -> Any:
     """Load ``path`` quietly; diagnostics are the caller's to print."""
-    from .parse import load
+    from ..parse import load
 
     kwargs = _load_kwargs(args)
     with warnings.catch_warnings():
@@ -177,8 +177,8 @@ def _add_check(sub: Any) -> None:
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
-    from .parse import check
-    from .resolve import missing_files
+    from ..parse import check
+    from ..resolve import missing_files
 
     status = EXIT_OK
     kwargs = _load_kwargs(args)
@@ -310,8 +310,8 @@ def _add_dh2urdf(sub: Any) -> None:
 def _cmd_dh2urdf(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from .dh import DHTable, to_robot
-    from .write import dumps
+    from ..dh import DHTable, to_robot
+    from ..write import dumps
 
     try:
         text = Path(args.table).read_text(encoding="utf-8")
@@ -352,7 +352,7 @@ def _add_xacro(sub: Any) -> None:
 
 
 def _cmd_xacro(args: argparse.Namespace) -> int:
-    from ._xacro import expand_xacro
+    from ..parse._xacro import expand_xacro
 
     kwargs = _load_kwargs(args)
     res = expand_xacro(args.file, kwargs.get("xacro_args"), packages=kwargs.get("packages"))
@@ -386,7 +386,7 @@ def _add_q_options(p: Any) -> None:
 
 
 def _configuration(tree: Any, args: argparse.Namespace) -> Any:
-    from .configuration import parse_configuration
+    from ..kinematics.configuration import parse_configuration
 
     return parse_configuration(tree, args.q, args.q_name)
 
@@ -416,8 +416,8 @@ def _add_plot(sub: Any) -> None:
 def _cmd_plot(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from .errors import MissingExtraError
-    from .plot import plot
+    from ..errors import MissingExtraError
+    from ..plot import plot
 
     out = Path(args.output) if args.output else Path(Path(args.file).name.split(".")[0]
                                                       + ".png")
@@ -457,7 +457,7 @@ def _add_tree(sub: Any) -> None:
 
 
 def _cmd_tree(args: argparse.Namespace) -> int:
-    from ._fk_cli import tree_dot, tree_text
+    from ._fk import tree_dot, tree_text
 
     tree = _load(args.file, args).tree(strict=args.strict)
     text = tree_dot(tree) if args.dot else tree_text(tree)
@@ -487,7 +487,7 @@ def _add_fk(sub: Any) -> None:
 
 
 def _cmd_fk(args: argparse.Namespace) -> int:
-    from ._fk_cli import fk_report
+    from ._fk import fk_report
 
     tree = _load(args.file, args).tree()
     q = _configuration(tree, args)
@@ -500,7 +500,7 @@ _COMMANDS: list[Callable[[Any], None]] = [_add_check, _add_info, _add_tree, _add
 
 
 def _build_parser() -> argparse.ArgumentParser:
-    from . import __version__
+    from .. import __version__
 
     parser = _Parser(prog="urdfkit", description="Inspect, check and compute with URDF robots.")
     parser.add_argument("--version", action="version", version=f"urdfkit {__version__}")

@@ -14,22 +14,7 @@ import math
 import re
 from typing import Any
 
-from . import _parse_fast as fast
-from ._build_parts import _NAME_ATTRS, _PartBuilder
-from ._construct import _Link
-from ._parse_fast import (
-    _ACTUATORS,
-    _AXIS,
-    _CALIB_ATTRS_T,
-    _JOINT_LETTERS,
-    _JOINT_TYPES,
-    _LINK_LETTERS,
-    _SAFETY_ATTRS_T,
-    _TRANSMISSION_LETTERS,
-    layout,
-)
-from ._reader import _Fatal, _fmt, _local
-from .model import (
+from ..model import (
     Actuator,
     Attrib,
     Calibration,
@@ -50,6 +35,21 @@ from .model import (
     TransmissionJoint,
     Visual,
 )
+from . import _fast as fast
+from ._construct import _Link
+from ._fast import (
+    _ACTUATORS,
+    _AXIS,
+    _CALIB_ATTRS_T,
+    _JOINT_LETTERS,
+    _JOINT_TYPES,
+    _LINK_LETTERS,
+    _SAFETY_ATTRS_T,
+    _TRANSMISSION_LETTERS,
+    layout,
+)
+from ._parts import _NAME_ATTRS, _PartBuilder
+from ._reader import _Fatal, _fmt, _local
 
 __all__ = ["SUPPORTED_VERSIONS"]
 

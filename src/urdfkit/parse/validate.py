@@ -9,8 +9,8 @@ element's line and a name-based path.
 
 from __future__ import annotations
 
-from .errors import CODES, Diagnostic
-from .model import Joint, JointType, Robot
+from ..errors import CODES, Diagnostic
+from ..model import Joint, JointType, Robot
 
 __all__ = ["validate_robot"]
 

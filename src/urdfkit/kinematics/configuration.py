@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import (
+from ..errors import (
     CONFIG_COUNT,
     CONFIG_DUPLICATE,
     CONFIG_JOINT,
@@ -47,7 +47,7 @@ from .errors import (
     BadArgumentError,
     UnknownNameError,
 )
-from .model import JointType
+from ..model import JointType
 from .tree import KinematicTree
 
 __all__ = ["parse_configuration", "parse_value", "parse_values"]
@@ -347,7 +347,7 @@ def parse_configuration(tree: KinematicTree, text: str | None = None,
             expected and the joint order.
         UnknownNameError: A name that is no joint of the robot (``unknown-name``).
     """
-    from .kinematics import neutral
+    from .forward import neutral
 
     q: F64 = neutral(tree)
     seen: dict[str, str] = {}

@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 if TYPE_CHECKING:
-    from .dh import DHRow, DHTable
+    from . import DHRow, DHTable
 
 F64 = NDArray[np.float64]
 
@@ -77,7 +77,7 @@ def variable(table: DHTable, i: int, *, latex: bool = False) -> int | str:
 def transform_ets(T: F64, digits: int = 12) -> list[str]:
     """Elementary transforms for a rigid transform: translations, then one rotation
     about a coordinate axis or Rz Ry Rx (URDF's rpy)."""
-    from ._so3 import matrix_to_rpy
+    from .._so3 import matrix_to_rpy
 
     out: list[str] = []
     for name, v in zip(("Tx", "Ty", "Tz"), T[:3, 3], strict=True):

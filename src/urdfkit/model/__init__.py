@@ -22,7 +22,7 @@ from dataclasses import FrozenInstanceError, dataclass, field, fields
 from enum import Enum
 from typing import TYPE_CHECKING, Any, Union
 
-from .errors import BAD_ARGUMENT_TYPE, BadArgumentTypeError, Diagnostic, UnknownNameError
+from ..errors import BAD_ARGUMENT_TYPE, BadArgumentTypeError, Diagnostic, UnknownNameError
 
 if TYPE_CHECKING:
     import numpy as np
@@ -198,7 +198,7 @@ class Origin:
 
     def matrix(self) -> NDArray[np.float64]:
         """The 4x4 homogeneous transform of this origin."""
-        from ._so3 import origin_matrix
+        from .._so3 import origin_matrix
 
         return origin_matrix(self.xyz, self.rpy, self.quat_xyzw)
 
@@ -770,13 +770,13 @@ class Robot(_Derived):
     # -- writing, paths, kinematics (thin wrappers over later pipeline steps) ------
     def to_xml(self) -> str:
         """The robot as URDF text (see :func:`urdfkit.dumps`)."""
-        from .write import dumps
+        from ..write import dumps
 
         return dumps(self)
 
     def resolve(self, filename: str, **kwargs: Any) -> Any:
         """Resolve a mesh or texture filename to a path (see :mod:`urdfkit.resolve`)."""
-        from .resolve import resolve_for_robot
+        from ..resolve import resolve_for_robot
 
         return resolve_for_robot(self, filename, **kwargs)
 
@@ -785,20 +785,20 @@ class Robot(_Derived):
         key = ("tree", strict)
         tree = self._cache.get(key)
         if tree is None:
-            from .tree import KinematicTree
+            from ..kinematics.tree import KinematicTree
 
             tree = self._cache[key] = KinematicTree.from_robot(self, strict=strict)
         return tree
 
     def fk(self, q: Any = None, link: str | None = None, **kwargs: Any) -> Any:
         """Forward kinematics; see :func:`urdfkit.kinematics.fk`."""
-        from .kinematics import fk
+        from ..kinematics.forward import fk
 
         return fk(self.tree(), q, link=link, **kwargs)
 
     def dh(self, base: str | None = None, tip: str | None = None, **kwargs: Any) -> Any:
         """Denavit-Hartenberg table of the chain from ``base`` to ``tip``; see :mod:`urdfkit.dh`."""
-        from .dh import extract_dh
+        from ..dh import extract_dh
 
         return extract_dh(self, base=base, tip=tip, **kwargs)
 

@@ -20,7 +20,7 @@ import dataclasses
 from collections.abc import Callable
 from typing import Any, TypeVar
 
-from . import model
+from .. import model
 
 __all__ = ["positional"]
 

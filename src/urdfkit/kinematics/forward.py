@@ -1,4 +1,4 @@
-"""Forward kinematics and geometric Jacobians on a :class:`~urdfkit.tree.KinematicTree`.
+"""Forward kinematics and geometric Jacobians on a :class:`~urdfkit.kinematics.tree.KinematicTree`.
 
 Arrays in, arrays out (float64).  A configuration ``q`` is an array of shape
 ``(dof,)`` or ``(..., dof)`` in the tree's ``joint_order``, a ``{joint_name: value}``
@@ -24,9 +24,8 @@ from typing import TYPE_CHECKING, Any, Literal, Union
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._fk_plan import get_plan, run_batch, run_single
-from ._so3 import inverse_transform, quat_to_matrix
-from .errors import (
+from .._so3 import inverse_transform, quat_to_matrix
+from ..errors import (
     BAD_ARGUMENT,
     BAD_ARGUMENT_TYPE,
     CONFIG_COUNT,
@@ -36,7 +35,8 @@ from .errors import (
     BadArgumentTypeError,
     UnknownNameError,
 )
-from .model import Collision, JointType, Robot, Visual
+from ..model import Collision, JointType, Robot, Visual
+from ._plan import get_plan, run_batch, run_single
 from .tree import KinematicTree, plane_basis
 
 if TYPE_CHECKING:

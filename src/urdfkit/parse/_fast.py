@@ -21,7 +21,8 @@ from typing import TYPE_CHECKING, Any
 
 from lxml import etree
 
-from . import model
+from .. import model
+from ..model import JointType
 from ._construct import (
     _Actuator,
     _Box,
@@ -43,7 +44,6 @@ from ._construct import (
     _TransmissionJoint,
     _Visual,
 )
-from .model import JointType
 
 if TYPE_CHECKING:
     from ._reader import _Reader

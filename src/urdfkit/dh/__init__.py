@@ -38,10 +38,8 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _dh_build as _b
-from . import _dh_format as _f
-from ._so3 import inverse_transform, matrix_to_rpy
-from .errors import (
+from .._so3 import inverse_transform, matrix_to_rpy
+from ..errors import (
     BAD_ARGUMENT,
     BAD_DH_TABLE,
     BAD_POSE,
@@ -52,7 +50,7 @@ from .errors import (
     NotDHExpressible,
     URDFError,
 )
-from .model import (
+from ..model import (
     Box,
     Cylinder,
     Joint,
@@ -65,6 +63,8 @@ from .model import (
     Robot,
     Visual,
 )
+from . import _build as _b
+from . import _format as _f
 
 __all__ = ["MAX_ERROR", "DHRow", "DHTable", "NotDHExpressible", "extract_dh", "to_robot"]
 
@@ -120,7 +120,7 @@ def _frozen(T: ArrayLike) -> F64:
 
 def _se3(T: F64) -> Any:
     try:
-        from .se3 import to_se3
+        from ..kinematics.se3 import to_se3
     except ImportError:  # pragma: no cover - se3 ships with urdfkit
         from spatialmath import SE3
 
