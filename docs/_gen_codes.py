@@ -32,6 +32,8 @@ def _example(text: str) -> str:
 
 def _row(c: Code) -> str:
     lenient = "raises" if c.fatal else "loads, warns"
+    if c.fatal and c.kinematic_only:
+        lenient = "raises in a kinematic element; elsewhere loads, warns (element kept)"
     return (f"| `{c.code}` | {c.severity.value} | {lenient} | raises | "
             f"{_cell(c.summary)} | {_example(c.example)} |")
 

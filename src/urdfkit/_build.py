@@ -79,26 +79,47 @@ class _Parser(_PartBuilder):
                 self.report("empty-name", el, "link name is empty (expected a non-empty "
                             "name)", "name")
         inertial: Inertial | None = None
+        inertial_seen = False
         visuals: list[Visual] = []
         collisions: list[Collision] = []
         extras: list[RawElement] = []
-        for c in el.getchildren():
+        kept: list[Any] = []  # children that could not be typed, kept as written
+        stray = self.stray_in
+        for c in self.children(el):
             tag = c.tag
-            if tag == "visual":
-                visuals.append(fast.visual(self, c, False)  # type: ignore[arg-type]
-                               or self.visual(c, False))
-            elif tag == "collision":
-                collisions.append(fast.visual(self, c, True)  # type: ignore[arg-type]
-                                  or self.visual(c, True))
-            elif tag == "inertial" and inertial is None:
-                inertial = fast.inertial(self, c) or self.inertial(c)
+            # A link's parts are not needed by the kinematics: one that cannot be typed is
+            # kept as written (an error, not fatal) and the rest of the link is read on.
+            if tag == "visual" or tag == "collision":
+                coll = tag == "collision"
+                n = len(self.diags)
+                try:
+                    v = (None if stray and c in stray else fast.visual(self, c, coll)) \
+                        or self.visual(c, coll)
+                except _Fatal:
+                    extras.append(self.kept(n, c))
+                    kept.append(c)
+                    continue
+                if coll:
+                    collisions.append(v)  # type: ignore[arg-type]
+                else:
+                    visuals.append(v)  # type: ignore[arg-type]
+            elif tag == "inertial" and not inertial_seen:
+                inertial_seen = True
+                n = len(self.diags)
+                try:
+                    inertial = (None if stray and c in stray else fast.inertial(self, c)) \
+                        or self.inertial(c)
+                except _Fatal:
+                    extras.append(self.kept(n, c))
+                    kept.append(c)
             else:
                 if tag == "inertial":
                     self.first_only(c, "inertial")
                 extras.append(self.raw(c))
         return _Link(name, inertial, tuple(visuals), tuple(collisions), tuple(extras),
                          self.extra_attrib(el, _NAME_ATTRS) if len(it) > 1 else (),
-                         layout(el, _LINK_LETTERS, "vc") if extras else None,
+                         layout(el, _LINK_LETTERS, "vc", self.stray.get(el), kept)
+                         if extras else None,
                          el.sourceline)
 
     def joint(self, el: Any) -> Joint:
@@ -109,21 +130,32 @@ class _Parser(_PartBuilder):
         if name == "":
             self.report("empty-name", el, "joint name is empty (expected a non-empty name)",
                         "name")
+        # What the kinematics need (type, origin, axis, the limit of a movable joint, mimic)
+        # is fatal when it cannot be read; the joint is then built with a stand-in so that
+        # its other problems, and the document's, are still found (self.failed).
         tname = el.get("type")
+        jtype: JointType | None = None
         if tname is None:
-            raise self.fatal("missing-attribute", el, f"joint {name!r} has no type (expected "
-                             "one of revolute, continuous, prismatic, fixed, floating, planar)",
-                             "type")
-        jtype = _JOINT_TYPES.get(tname)
+            self.report("missing-attribute", el, f"joint {name!r} has no type (expected "
+                        "one of revolute, continuous, prismatic, fixed, floating, planar)",
+                        "type")
+        else:
+            jtype = _JOINT_TYPES.get(tname)
+            if jtype is None:
+                low = _JOINT_TYPES.get(tname.strip().lower())
+                if low is None:
+                    self.report("unknown-joint-type", el, f"joint type {tname!r} is unknown "
+                                "(expected one of revolute, continuous, prismatic, fixed, "
+                                "floating, planar)", "type")
+                else:
+                    self.report("joint-type-case", el, f"joint type {tname!r} is written in "
+                                f"the wrong case (expected {low.value!r}); urdfdom rejects it",
+                                "type")
+                    jtype = low
+        stand_in = jtype is None
         if jtype is None:
-            low = _JOINT_TYPES.get(tname.strip().lower())
-            if low is None:
-                raise self.fatal("unknown-joint-type", el, f"joint type {tname!r} is unknown "
-                                 "(expected one of revolute, continuous, prismatic, fixed, "
-                                 "floating, planar)", "type")
-            self.report("joint-type-case", el, f"joint type {tname!r} is written in the wrong "
-                        f"case (expected {low.value!r}); urdfdom rejects it", "type")
-            jtype = low
+            self.failed = True
+            jtype = JointType.FIXED
         origin: Origin | None = None
         parent: str | None = None
         child: str | None = None
@@ -133,17 +165,23 @@ class _Parser(_PartBuilder):
         annex: dict[str, Any] = {}  # what <parent>, <child>, <axis> hold besides their value
         limit = dynamics = calibration = mimic = safety = None
         extras: list[RawElement] = []
-        for c in el.getchildren():
+        kept: list[Any] = []  # non-kinematic children that could not be typed
+        tried: set[str] = set()
+        for c in self.children(el):
             tag = c.tag
             if tag == "origin" and origin is None:
-                origin = self.origin(c)
+                try:
+                    origin = self.origin(c)
+                except _Fatal:
+                    self.failed = True
+                    origin = Origin()
             elif (tag == "parent" and parent is None) or (tag == "child" and child is None):
                 ref = c.get("link")
                 if not ref:  # absent or empty
                     self.report(f"missing-{tag}", c, f"joint {name!r}: <{tag}> has no link "
                                 "(expected link=\"...\")", "link")
                     ref = ""
-                if len(c.attrib) > (ref != "") or len(c):
+                if len(c.attrib) > (ref != "") or len(c) or c in self.stray:
                     annex[f"{tag}_extra_attrib"] = self.extra_attrib(c, _LINK_ATTRS)
                     annex[f"{tag}_extras"] = self.kids(c)
                 if tag == "parent":
@@ -152,7 +190,11 @@ class _Parser(_PartBuilder):
                     child = ref
             elif tag == "axis" and not axis_seen:
                 axis_seen = True
-                axis = self.vec(c, "xyz", 3, _AXIS)
+                try:
+                    axis = self.vec(c, "xyz", 3, _AXIS)
+                except _Fatal:
+                    self.failed = True
+                    continue
                 if axis is None:
                     self.report("axis-missing-xyz", c, "<axis> has no xyz; urdfkit uses the "
                                 "spec default (1, 0, 0), urdfdom uses (0, 0, 0) (expected "
@@ -169,48 +211,43 @@ class _Parser(_PartBuilder):
                 if len(c.attrib) > (axis is not None):
                     axis_extra = self.extra_attrib(c, _XYZ_ATTRS)
                 annex["axis_extras"] = self.kids(c)
-            elif tag == "limit" and limit is None:
-                limit = self.limit(c, name)
-            elif tag == "dynamics" and dynamics is None:
-                d = self.num(c, "damping", "damping")
-                f = self.num(c, "friction", "friction")
-                if d is None and f is None:
-                    self.report("empty-dynamics", c, "<dynamics> gives neither damping nor "
-                                "friction; both default to 0 (urdfdom rejects this)")
-                dynamics = Dynamics(damping=d, friction=f, extras=self.kids(c),
-                                    extra_attrib=self.extra_attrib(c, _DYN_ATTRS)
-                                    if len(c.attrib) > (d is not None) + (f is not None) else (),
-                                    line=c.sourceline)
-            elif tag == "calibration" and calibration is None:
-                vals = [self.num(c, k, "a joint position") for k in _CALIB_ATTRS_T]
-                calibration = Calibration(rising=vals[0], falling=vals[1],
-                                          reference_position=vals[2], extras=self.kids(c),
-                                          extra_attrib=self.extra_attrib(c, _CALIB_ATTRS),
-                                          line=c.sourceline)
+            elif tag in _KEPT_IF_BAD and tag not in tried:
+                # dynamics, calibration, safety_controller, and the limit of a fixed joint:
+                # not needed by the kinematics, kept as written when they cannot be typed
+                tried.add(tag)
+                n = len(self.diags)
+                try:
+                    if tag == "limit":
+                        limit = self.limit(c, name)
+                    elif tag == "dynamics":
+                        dynamics = self._dynamics(c)
+                    elif tag == "calibration":
+                        calibration = self._calibration(c)
+                    else:
+                        safety = self._safety(c)
+                except _Fatal:
+                    if tag == "limit" and (jtype is not JointType.FIXED or stand_in):
+                        self.failed = True
+                    else:
+                        extras.append(self.kept(n, c))
+                        kept.append(c)
             elif tag == "mimic" and mimic is None:
                 target = c.get("joint")
                 if target is None:
-                    raise self.fatal("missing-attribute", c, f"joint {name!r}: <mimic> has no "
-                                     "joint (expected joint=\"name\")", "joint")
-                mult = self.num(c, "multiplier", "a multiplier")
-                off = self.num(c, "offset", "an offset, rad or m")
+                    self.report("missing-attribute", c, f"joint {name!r}: <mimic> has no "
+                                "joint (expected joint=\"name\")", "joint")
+                    self.failed = True
+                    target = ""
+                try:
+                    mult = self.num(c, "multiplier", "a multiplier")
+                    off = self.num(c, "offset", "an offset, rad or m")
+                except _Fatal:
+                    self.failed = True
+                    mult = off = None
                 mimic = Mimic(joint=target, multiplier=mult, offset=off, extras=self.kids(c),
                               extra_attrib=self.extra_attrib(c, _MIMIC_ATTRS)
                               if len(c.attrib) > 1 + (mult is not None) + (off is not None)
                               else (), line=c.sourceline)
-            elif tag == "safety_controller" and safety is None:
-                vals = [self.num(c, k, "a number") for k in _SAFETY_ATTRS_T]
-                if vals[3] is None:
-                    self.report("safety-k-velocity", c, "<safety_controller> has no k_velocity "
-                                "(expected k_velocity=\"...\"; urdfdom rejects the file)",
-                                "k_velocity")
-                known = 4 - vals.count(None)
-                safety = SafetyController(soft_lower_limit=vals[0], soft_upper_limit=vals[1],
-                                          k_position=vals[2], k_velocity=vals[3],
-                                          extras=self.kids(c),
-                                          extra_attrib=self.extra_attrib(c, _SAFETY_ATTRS)
-                                          if len(c.attrib) > known else (),
-                                          line=c.sourceline)
             else:
                 if isinstance(tag, str) and tag in _JOINT_CHILDREN:
                     self.first_only(c, tag)
@@ -230,7 +267,37 @@ class _Parser(_PartBuilder):
                      safety_controller=safety, extras=tuple(extras),
                      extra_attrib=self.extra_attrib(el, _JOINT_ATTRS) if len(el.attrib) > 2
                      else (), axis_extra_attrib=axis_extra, line=el.sourceline,
-                     layout=layout(el, _JOINT_LETTERS) if extras else None, **annex)
+                     layout=layout(el, _JOINT_LETTERS, "", self.stray.get(el), kept)
+                     if extras else None, **annex)
+
+    def _dynamics(self, c: Any) -> Dynamics:
+        d = self.num(c, "damping", "damping")
+        f = self.num(c, "friction", "friction")
+        if d is None and f is None:
+            self.report("empty-dynamics", c, "<dynamics> gives neither damping nor "
+                        "friction; both default to 0 (urdfdom rejects this)")
+        return Dynamics(damping=d, friction=f, extras=self.kids(c),
+                        extra_attrib=self.extra_attrib(c, _DYN_ATTRS)
+                        if len(c.attrib) > (d is not None) + (f is not None) else (),
+                        line=c.sourceline)
+
+    def _calibration(self, c: Any) -> Calibration:
+        vals = [self.num(c, k, "a joint position") for k in _CALIB_ATTRS_T]
+        return Calibration(rising=vals[0], falling=vals[1], reference_position=vals[2],
+                           extras=self.kids(c), extra_attrib=self.extra_attrib(c, _CALIB_ATTRS),
+                           line=c.sourceline)
+
+    def _safety(self, c: Any) -> SafetyController:
+        vals = [self.num(c, k, "a number") for k in _SAFETY_ATTRS_T]
+        if vals[3] is None:
+            self.report("safety-k-velocity", c, "<safety_controller> has no k_velocity "
+                        "(expected k_velocity=\"...\"; urdfdom rejects the file)",
+                        "k_velocity")
+        known = 4 - vals.count(None)
+        return SafetyController(soft_lower_limit=vals[0], soft_upper_limit=vals[1],
+                                k_position=vals[2], k_velocity=vals[3], extras=self.kids(c),
+                                extra_attrib=self.extra_attrib(c, _SAFETY_ATTRS)
+                                if len(c.attrib) > known else (), line=c.sourceline)
 
     def limit(self, c: Any, jname: str) -> Limit:
         get = c.get
@@ -285,7 +352,8 @@ class _Parser(_PartBuilder):
         actuators: list[Actuator] = []
         reduction: float | None = None
         extras: list[RawElement] = []
-        for c in el.getchildren():
+        kept: list[Any] = []
+        for c in self.children(el):
             tag = c.tag
             if tag == "type" and legacy_type is None and ttype is None and not len(c) \
                     and not c.attrib:
@@ -302,9 +370,15 @@ class _Parser(_PartBuilder):
                 for x in ex:
                     xe = x._el
                     if xe is not None and xe.tag == "mechanicalReduction" and red is None \
-                            and not len(xe) and not xe.attrib:
-                        red = self.to_float((xe.text or "").strip(), xe, None,
-                                            "a mechanical reduction")
+                            and not len(xe) and not xe.attrib and xe not in kept:
+                        # a transmission is not kinematics: a bad reduction is kept as written
+                        n = len(self.diags)
+                        try:
+                            red = self.to_float((xe.text or "").strip(), xe, None,
+                                                "a mechanical reduction")
+                        except _Fatal:
+                            rest.append(self.kept(n, xe))
+                            kept.append(xe)
                     else:
                         rest.append(x)
                 actuators.append(Actuator(name=c.get("name") or "", mechanical_reduction=red,
@@ -313,21 +387,28 @@ class _Parser(_PartBuilder):
                                           extra_attrib=self.extra_attrib(c, _NAME_ATTRS),
                                           line=c.sourceline))
             elif tag == "mechanicalReduction" and reduction is None and not len(c) \
-                    and not c.attrib:
-                reduction = self.to_float((c.text or "").strip(), c, None, "a mechanical reduction")
+                    and not c.attrib and not kept:
+                n = len(self.diags)
+                try:
+                    reduction = self.to_float((c.text or "").strip(), c, None,
+                                              "a mechanical reduction")
+                except _Fatal:
+                    extras.append(self.kept(n, c))
+                    kept.append(c)
             else:
                 extras.append(self.raw(c))
         return Transmission(name=name or "", type=ttype, legacy=legacy_type is not None,
                             joints=tuple(joints), actuators=tuple(actuators),
                             mechanical_reduction=reduction, extras=tuple(extras),
                             extra_attrib=self.extra_attrib(el, _TRANS_ATTRS), line=el.sourceline,
-                            layout=layout(el, _TRANSMISSION_LETTERS, "ja") if extras else None)
+                            layout=layout(el, _TRANSMISSION_LETTERS, "ja", self.stray.get(el),
+                                          kept) if extras else None)
 
     def _interfaces(self, el: Any, reduction: bool = False
                     ) -> tuple[tuple[str, ...], tuple[RawElement, ...]]:
         ifaces: list[str] = []
         extras: list[RawElement] = []
-        for c in el.getchildren():
+        for c in self.children(el):
             if c.tag == "hardwareInterface" and not len(c) and not c.attrib:
                 ifaces.append((c.text or "").strip())
             else:
@@ -359,7 +440,9 @@ class _Parser(_PartBuilder):
         joint_names: set[str] = set()
         material_names: set[str] = set()
         failed = False
-        for c in root.getchildren():
+        self.find_stray_text(root, _typed)
+        stray = self.stray_in
+        for c in self.children(root):
             tag = c.tag
             try:
                 if tag == "link":
@@ -368,7 +451,8 @@ class _Parser(_PartBuilder):
                     links.append(lk)
                     layout.append("l")
                 elif tag == "joint":
-                    jt = fast.joint(self, c) or self.joint(c)
+                    jt = (None if stray and c in stray else fast.joint(self, c)) \
+                        or self.joint(c)
                     failed |= self._duplicate("joint", jt.name, joint_names, c)
                     joints.append(jt)
                     layout.append("j")
@@ -382,7 +466,9 @@ class _Parser(_PartBuilder):
                     materials.append(m)
                     layout.append("m")
                 elif tag == "transmission":
-                    transmissions.append(fast.transmission(self, c) or self.transmission(c))
+                    transmissions.append((None if stray and c in stray
+                                          else fast.transmission(self, c))
+                                         or self.transmission(c))
                     layout.append("t")
                 else:
                     if tag == "robot":
@@ -392,8 +478,11 @@ class _Parser(_PartBuilder):
                     layout.append("x")
             except _Fatal:
                 failed = True
-        if failed:
-            raise _Fatal()
+        # A document with a fatal problem does not load, but the robot built from what
+        # could be read (with stand-ins, self.failed) is still checked as a whole.
+        self.failed |= failed
+        if self.stray_pending:  # stray text in elements kept whole (duplicates, say)
+            self.flush_stray()
         nsmap_d: dict[str | None, str] = dict(root.nsmap)
         for k, v in self.namespaces.items():
             nsmap_d.setdefault(k, v)
@@ -436,6 +525,39 @@ class _Parser(_PartBuilder):
 
 
 _LINK_ATTRS = frozenset({"link"})
+_LINK_PARTS = frozenset({"inertial", "visual", "collision"})
+_SHAPES = frozenset({"box", "cylinder", "sphere", "mesh", "capsule"})
+_TYPED_KIDS: dict[tuple[str, ...], frozenset[str]] = {
+    (): frozenset({"robot"}),
+    ("robot",): frozenset({"link", "joint", "material", "transmission"}),
+    ("robot", "link"): _LINK_PARTS,
+    ("robot", "link", "inertial"): frozenset({"origin", "mass", "inertia"}),
+    ("robot", "link", "visual"): frozenset({"origin", "geometry", "material"}),
+    ("robot", "link", "collision"): frozenset({"origin", "geometry"}),
+    ("robot", "link", "visual", "geometry"): _SHAPES,
+    ("robot", "link", "collision", "geometry"): _SHAPES,
+    ("robot", "link", "visual", "material"): frozenset({"color", "texture"}),
+    ("robot", "material"): frozenset({"color", "texture"}),
+    ("robot", "joint"): frozenset({"origin", "parent", "child", "axis", "limit", "dynamics",
+                                   "calibration", "mimic", "safety_controller"}),
+    ("robot", "transmission"): frozenset({"joint", *_ACTUATORS}),
+}
+
+
+def _typed(el: Any) -> bool:
+    """Whether ``el`` is an element the builders type (its text then is stray), rather
+    than content kept whole."""
+    tags: list[str] = []
+    cur = el
+    while cur is not None:
+        tag = cur.tag
+        if not isinstance(tag, str):
+            return False
+        tags.append(tag)
+        cur = cur.getparent()
+    tags.reverse()
+    kids = _TYPED_KIDS.get(tuple(tags[:-1]))
+    return kids is not None and tags[-1] in kids
 _XYZ_ATTRS = frozenset({"xyz"})
 _LIMIT_ATTRS = frozenset({"lower", "upper", "effort", "velocity", "acceleration",
                           "deceleration", "jerk"})
@@ -444,6 +566,7 @@ _CALIB_ATTRS = frozenset(_CALIB_ATTRS_T)
 _MIMIC_ATTRS = frozenset({"joint", "multiplier", "offset"})
 _SAFETY_ATTRS = frozenset(_SAFETY_ATTRS_T)
 _JOINT_ATTRS = frozenset({"name", "type"})
+_KEPT_IF_BAD = frozenset({"limit", "dynamics", "calibration", "safety_controller"})
 _JOINT_CHILDREN = frozenset({"origin", "parent", "child", "axis", "limit", "dynamics",
                              "calibration", "mimic", "safety_controller"})
 _TRANS_ATTRS = frozenset({"name", "type"})

@@ -81,7 +81,7 @@ class _PartBuilder(_Reader):
     def geometry(self, el: Any, owner: Any) -> tuple[Geometry | None, list[RawElement]]:
         shape: Geometry | None = None
         extras: list[RawElement] = []
-        for c in el.getchildren():
+        for c in self.children(el):
             tag = c.tag
             if not isinstance(tag, str) or tag[0] == "{":  # comment, PI, vendor tag
                 extras.append(self.raw(c))
@@ -156,13 +156,13 @@ class _PartBuilder(_Reader):
                         f"{_local(owner.tag)}")
         return shape, extras
 
-    def color_texture(self, el: Any, extras: list[RawElement], annex: dict[str, Any]
-                      ) -> tuple[Any, str | None]:
+    def color_texture(self, el: Any, extras: list[RawElement], annex: dict[str, Any],
+                      kept: list[Any]) -> tuple[Any, str | None]:
         """(rgba, texture) of a material; what <color> and <texture> hold besides the rgba
         or filename goes into ``annex`` (Material's color_* and texture_* fields)."""
         rgba: tuple[float, ...] | None = None
         texture: str | None = None
-        for c in el.getchildren():
+        for c in self.children(el):
             tag = c.tag
             if tag == "color" and rgba is None:
                 s = c.get("rgba")
@@ -171,25 +171,34 @@ class _PartBuilder(_Reader):
                                 "<color> has no rgba (expected rgba=\"r g b a\" in [0, 1])",
                                 "rgba")
                     extras.append(self.raw(c))
+                    kept.append(c)
                     continue
+                # A colour is not kinematics: one that cannot be read is kept as written.
+                n = len(self.diags)
                 try:
                     vals = tuple(map(float, s.split())) if s.isascii() and "_" not in s \
                         else _bad()
                 except ValueError:
-                    raise self.fatal("bad-number", c, f"{s!r} is not a colour (expected 4 "
-                                     "numbers r g b a in [0, 1])", "rgba") from None
+                    self.report("bad-number", c, f"{s!r} is not a colour (expected 4 "
+                                "numbers r g b a in [0, 1])", "rgba")
+                    extras.append(self.kept(n, c))
+                    kept.append(c)
+                    continue
                 if len(vals) == 3:
                     self.report("bad-rgba", c, f"rgba {s!r} has 3 values (expected 4: r g b a "
                                 "in [0, 1]); read with alpha 1, urdfdom makes it black", "rgba")
                     vals = (*vals, 1.0)
                 elif len(vals) != 4:
-                    raise self.fatal("bad-count", c, f"rgba {s!r} holds {len(vals)} values "
-                                     "(expected 4: r g b a in [0, 1])", "rgba")
+                    self.report("bad-count", c, f"rgba {s!r} holds {len(vals)} values "
+                                "(expected 4: r g b a in [0, 1])", "rgba")
+                    extras.append(self.kept(n, c))
+                    kept.append(c)
+                    continue
                 if not all(0.0 <= v <= 1.0 for v in vals):
                     self.report("bad-rgba", c, f"rgba {s!r} has a value outside [0, 1] "
                                 "(expected 4 numbers in [0, 1]; 0..255 colours must be "
                                 "divided by 255)", "rgba")
-                if len(c.attrib) > 1 or len(c):
+                if len(c.attrib) > 1 or len(c) or c in self.stray:
                     annex["color_extra_attrib"] = self.extra_attrib(c, _RGBA_ATTRS)
                     annex["color_extras"] = self.kids(c)
                 rgba = vals
@@ -201,7 +210,7 @@ class _PartBuilder(_Reader):
                     extras.append(self.raw(c))
                     continue
                 texture = fn
-                if len(c.attrib) > 1 or len(c):
+                if len(c.attrib) > 1 or len(c) or c in self.stray:
                     annex["texture_extra_attrib"] = self.extra_attrib(c, _FILENAME_ATTRS)
                     annex["texture_extras"] = self.kids(c)
             else:
@@ -212,7 +221,9 @@ class _PartBuilder(_Reader):
         name = el.get("name")
         extras: list[RawElement] = []
         annex: dict[str, Any] = {}
-        rgba, texture = self.color_texture(el, extras, annex) if len(el) else (None, None)
+        kept: list[Any] = []
+        rgba, texture = self.color_texture(el, extras, annex, kept) \
+            if len(el) or el in self.stray else (None, None)
         if name is None and top:  # a visual's unnamed material is validate_robot's to report
             self.report("material-unnamed", el,
                         "<material> has no name (expected name=\"...\"); urdfdom rejects it",
@@ -223,7 +234,8 @@ class _PartBuilder(_Reader):
         extra = self.extra_attrib(el, _NAME_ATTRS) if len(el.attrib) > (name is not None) else ()
         return Material(name=name, rgba=rgba, texture=texture,
                         extras=tuple(extras), extra_attrib=extra, line=el.sourceline,
-                        layout=layout(el, _MATERIAL_LETTERS) if extras else None, **annex)
+                        layout=layout(el, _MATERIAL_LETTERS, "", self.stray.get(el), kept)
+                        if extras else None, **annex)
 
     def inertial(self, el: Any) -> Inertial:
         origin: Origin | None = None
@@ -232,7 +244,7 @@ class _PartBuilder(_Reader):
         mass_attrib: Attrib = ()
         inertia: Inertia | None = None
         extras: list[RawElement] = []
-        for c in el.getchildren():
+        for c in self.children(el):
             tag = c.tag
             if tag == "origin" and origin is None:
                 origin = self.origin(c)
@@ -274,7 +286,8 @@ class _PartBuilder(_Reader):
                         extras=tuple(extras), extra_attrib=self.extra_attrib(el, _NONE)
                         if len(el.attrib) else (), mass_extras=mass_extras,
                         mass_extra_attrib=mass_attrib, line=el.sourceline,
-                        layout=layout(el, _INERTIAL_LETTERS) if extras else None)
+                        layout=layout(el, _INERTIAL_LETTERS, "", self.stray.get(el))
+                        if extras else None)
 
     def visual(self, el: Any, collision: bool) -> Visual | Collision:
         origin: Origin | None = None
@@ -285,7 +298,7 @@ class _PartBuilder(_Reader):
         geometry_layout: str | None = None
         material: Material | None = None
         extras: list[RawElement] = []
-        for c in el.getchildren():
+        for c in self.children(el):
             tag = c.tag
             if tag == "origin" and origin is None:
                 origin = self.origin(c)
@@ -294,7 +307,7 @@ class _PartBuilder(_Reader):
                 geometry, gx = self.geometry(c, el)
                 geometry_extras = tuple(gx)
                 if gx:
-                    geometry_layout = layout(c, _GEOMETRY_LETTERS)
+                    geometry_layout = layout(c, _GEOMETRY_LETTERS, "", self.stray.get(c))
                 if len(c.attrib):
                     geometry_attrib = self.extra_attrib(c, _NONE)
             elif tag == "material" and not collision and material is None:
@@ -308,8 +321,8 @@ class _PartBuilder(_Reader):
                         "shape); urdfdom drops it")
         name = el.get("name")
         extra = self.extra_attrib(el, _NAME_ATTRS) if len(el.attrib) > (name is not None) else ()
-        order = layout(el, _COLLISION_LETTERS if collision else _VISUAL_LETTERS) if extras \
-            else None
+        order = layout(el, _COLLISION_LETTERS if collision else _VISUAL_LETTERS, "",
+                       self.stray.get(el)) if extras else None
         if collision:
             return Collision(name=name, origin=origin or Origin(), geometry=geometry,
                              geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,

@@ -76,16 +76,22 @@ _AXIS = "3 numbers x y z"
 _INERTIA = "an inertia term, kg m^2"
 
 
-def layout(el: Any, letters: dict[str, str], repeat: str = "") -> str:
+def layout(el: Any, letters: dict[str, str], repeat: str = "", nodes: list[Any] | None = None,
+           kept: Any = ()) -> str:
     """The order of ``el``'s children, one letter each: a typed child's from ``letters``
     (the first of each kind, or every one for the letters in ``repeat``), ``x`` for a
-    kept node.  Both builders type and keep children by that rule."""
+    kept node.  Both builders type and keep children by that rule.  ``nodes`` are the
+    children with stray text where it sits (see ``_Reader.children``); the children in
+    ``kept`` could not be typed and are kept as written (``x``, counted as the first)."""
     out: list[str] = []
     seen: set[str] = set()
-    for c in el.getchildren():
+    for c in el.getchildren() if nodes is None else nodes:
         tag = c.tag
         k = letters.get(tag) if isinstance(tag, str) else None
         if k is None or (k in seen and k not in repeat):
+            out.append("x")
+        elif kept and c in kept:
+            seen.add(k)
             out.append("x")
         else:
             seen.add(k)

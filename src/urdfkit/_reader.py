@@ -9,6 +9,7 @@ problem with the file, the line and the element path
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Iterable
 from typing import Any
@@ -25,6 +26,23 @@ class _Fatal(Exception):
     """Internal: a value that cannot be represented; already reported."""
 
 
+class _Text:
+    """Stray text inside a typed element, standing in for a child node where it sits."""
+
+    __slots__ = ("line", "text")
+    tag = None  # matches no element name, so the builders keep it as unknown content
+
+    def __init__(self, text: str, line: int | None) -> None:
+        self.text = text
+        self.line = line
+
+
+def _escape_text(text: str) -> str:
+    """XML character data for ``text``, escaping only what must be (``&``, ``<``, ``]]>``),
+    so that text read from a file is written back as it was."""
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace("]]>", "]]&gt;")
+
+
 class _Reader:
     """Reads the values of one document's elements, reporting each problem where it is.
 
@@ -34,8 +52,8 @@ class _Reader:
     per-document caches of number text.
     """
 
-    __slots__ = ("diags", "fcache", "namespaces", "rgba_cache", "seen", "source", "v3cache",
-                 "vcache", "version")
+    __slots__ = ("diags", "failed", "fcache", "namespaces", "rgba_cache", "seen", "source",
+                 "stray", "stray_in", "stray_pending", "v3cache", "vcache", "version")
 
     def __init__(self, source: str) -> None:
         self.source = source
@@ -49,6 +67,14 @@ class _Reader:
         self.v3cache: dict[str, tuple[float, ...]] = {}  # 3-vectors
         self.vcache: dict[str, tuple[float, ...]] = {}  # other lengths
         self.rgba_cache: dict[str, tuple[float, ...]] = {}  # in-range colours
+        # A joint built with a stand-in for a value the kinematics need (already reported):
+        # the document does not load, but its other problems are still looked for.
+        self.failed = False
+        # Typed elements holding stray text -> their children with the text where it sits;
+        # and those elements with all their ancestors (which the fast builders leave alone).
+        self.stray: dict[Any, list[Any]] = {}
+        self.stray_in: set[Any] = set()
+        self.stray_pending: dict[Any, list[Diagnostic]] = {}  # reported when reached
 
     # -- reporting -------------------------------------------------------------
     def report(self, code: str, el: Any, message: str, attr: str | None = None) -> None:
@@ -63,6 +89,26 @@ class _Reader:
     def fatal(self, code: str, el: Any, message: str, attr: str | None = None) -> _Fatal:
         self.report(code, el, message, attr)
         return _Fatal()
+
+    def unreport(self, n: int) -> None:
+        """Forget the diagnostics reported since there were ``n`` (a fast builder's
+        attempt; the general builder reports them again, in its own context)."""
+        for d in self.diags[n:]:
+            self.seen.discard((d.code, d.line, d.path + d.message))
+        del self.diags[n:]
+
+    def kept(self, n: int, el: Any) -> RawElement:
+        """Element ``el`` could not be typed and is kept as written: the fatal diagnostics
+        reported since there were ``n`` become non-fatal errors that say so.  Only for
+        elements the kinematic structure does not need (see docs/errors.md)."""
+        what = _local(el.tag) if isinstance(el.tag, str) else "node"
+        for i in range(n, len(self.diags)):
+            d = self.diags[i]
+            if d.fatal:
+                self.diags[i] = dataclasses.replace(
+                    d, kept=True, message=f"{d.message}; this <{what}> is kept as written, "
+                    "untyped")
+        return RawElement(element=el)
 
     # -- attribute readers -----------------------------------------------------
     def req(self, el: Any, attr: str, what: str) -> str:
@@ -124,13 +170,24 @@ class _Reader:
 
     def float_miss(self, s: str, el: Any, attr: str | None, what: str) -> float | None:
         """The value of number text that missed the cache, or None when it is not clean
-        (then it has been reported, as :meth:`num` would)."""
-        self._parse_float(s, el, attr, what)
+        (then it has been reported, as :meth:`num` would, unless it is no number at all:
+        that the general builder reports, as fatal or as kept by where it is)."""
+        n = len(self.diags)
+        try:
+            self._parse_float(s, el, attr, what)
+        except _Fatal:
+            self.unreport(n)
+            return None
         return self.fcache.get(s)
 
     def vec3_miss(self, s: str, el: Any, attr: str, what: str) -> tuple[float, ...] | None:
         """Like :meth:`float_miss`, for three numbers."""
-        self.vec_s(s, el, attr, 3, what)
+        n = len(self.diags)
+        try:
+            self.vec_s(s, el, attr, 3, what)
+        except _Fatal:
+            self.unreport(n)
+            return None
         return self.v3cache.get(s)
 
     def vec_s(self, s: str, el: Any, attr: str, n: int, what: str) -> tuple[float, ...]:
@@ -196,12 +253,76 @@ class _Reader:
         return f"{prefix}:{local}"
 
     def raw(self, el: Any) -> RawElement:
+        if type(el) is _Text:
+            return RawElement(_escape_text(el.text))
         return RawElement(element=el)
 
     def kids(self, el: Any) -> tuple[RawElement, ...]:
-        """The child nodes (comments, vendor tags) of an element the spec gives none,
-        kept whole in its typed object."""
+        """The child nodes (comments, vendor tags, stray text) of an element the spec
+        gives none, kept whole in its typed object."""
+        if self.stray and el in self.stray:
+            self.flush_stray(el)
+            return tuple(self.raw(c) for c in self.stray[el])
         return tuple(RawElement(element=c) for c in el.getchildren()) if len(el) else ()
+
+    def children(self, el: Any) -> list[Any]:
+        """``el``'s child nodes, with its stray text (if any) where it sits."""
+        if self.stray and el in self.stray:
+            self.flush_stray(el)
+            return self.stray[el]
+        return el.getchildren()  # type: ignore[no-any-return]
+
+    def flush_stray(self, el: Any | None = None) -> None:
+        """Report the stray text of ``el`` (of every element not reached yet when None),
+        so that it comes in document order with the other diagnostics."""
+        for key in [el] if el is not None else list(self.stray_pending):
+            for d in self.stray_pending.pop(key, ()):
+                k = (d.code, d.line, d.path + d.message)
+                if k not in self.seen:
+                    self.seen.add(k)
+                    self.diags.append(d)
+
+    def find_stray_text(self, root: Any, typed: Any) -> None:
+        """Find and report the text in typed elements that hold only elements.
+
+        ``typed(el)`` says whether an element is read by a builder (rather than kept
+        whole, with its text, as unknown content).  Text of whitespace only is layout,
+        not stray.  One XPath query finds candidates, so a clean file costs one call.
+        """
+        found: dict[Any, list[tuple[Any, str]]] = {}
+        for t in root.xpath("//text()[normalize-space()]"):
+            owner = t.getparent()
+            container = owner if t.is_text else owner.getparent()
+            if container is None or not typed(container):
+                continue
+            found.setdefault(container, []).append((None if t.is_text else owner, str(t)))
+        for container, pieces in found.items():
+            after = dict(pieces)
+            kids: list[Any] = []
+            items = [None, *container.getchildren()]
+            for i, prev in enumerate(items):
+                if prev is not None:
+                    kids.append(prev)
+                text = after.get(prev)
+                if text is None:
+                    continue
+                nxt = items[i + 1] if i + 1 < len(items) else None
+                line = _text_line(container, prev, nxt, text)
+                kids.append(_Text(text.strip(), line))
+                shown = text.strip()
+                if len(shown) > 40:
+                    shown = shown[:37] + "..."
+                where = element_path(container)
+                self.stray_pending.setdefault(container, []).append(Diagnostic(
+                    "stray-text", CODES["stray-text"].severity,
+                    f"text {shown!r} inside <{_local(container.tag)}>, which holds only "
+                    "elements (expected elements or whitespace; a leftover of editing?); "
+                    "kept and written back in place", self.source, line, where + "/text()"))
+            self.stray[container] = kids
+            cur = container
+            while cur is not None:
+                self.stray_in.add(cur)
+                cur = cur.getparent()
 
     def first_only(self, el: Any, kind: str) -> None:
         self.report("duplicate-element", el, f"a second <{kind}> here; urdfdom and urdfkit use "
@@ -224,6 +345,24 @@ class _Reader:
         if what is not None:
             self.report("bad-inertia", el, f"inertia (ixx ixy ixz iyy iyz izz) = {_fmt(t)} "
                         f"{what} (expected a physical inertia matrix)")
+
+
+def _text_line(container: Any, prev: Any, nxt: Any, text: str) -> int | None:
+    """The line where the stray ``text`` (after child ``prev``, or first in ``container``
+    when ``prev`` is None; before child ``nxt``) begins."""
+    lead = len(text) - len(text.lstrip())
+    trail = len(text) - len(text.rstrip())
+    if nxt is not None and isinstance(nxt.sourceline, int):
+        # counted back from the next child: the text ends where that child begins
+        return nxt.sourceline - text[len(text) - trail:].count("\n") \
+            - text[lead:len(text) - trail].count("\n")
+    if prev is not None and isinstance(prev.sourceline, int):
+        from lxml import etree
+
+        own = etree.tostring(prev, encoding="unicode", with_tail=False).count("\n")
+        return prev.sourceline + own + text[:lead].count("\n")
+    line = container.sourceline
+    return line + text[:lead].count("\n") if isinstance(line, int) else None
 
 
 def _bad() -> tuple[float, ...]:

@@ -158,7 +158,25 @@ def _syntax_diag(err: etree.XMLSyntaxError, source: str) -> Diagnostic:
         code = "xml-entity"
     col = f" (column {err.position[1]})" if err.position and err.position[1] else ""
     line = err.lineno if err.lineno else None
-    return _diag(code, f"malformed XML: {msg}{col}", source, line)
+    return _diag(code, f"malformed XML: {_opened(msg)}{msg}{col}", source, line)
+
+
+_MISMATCH = re.compile(r"Opening and ending tag mismatch: (\S+) line (\d+) and (\S+)")
+_PREMATURE = re.compile(r"Premature end of data in tag (\S+) line (\d+)")
+
+
+def _opened(msg: str) -> str:
+    """For an element left open, where it was opened, in words, before libxml2's own
+    message (which is located where the problem was noticed, often much later)."""
+    m = _MISMATCH.search(msg)
+    if m is not None and m.group(2) != "0":
+        return (f"<{m.group(1)}> opened on line {m.group(2)} is not closed before "
+                f"</{m.group(3)}> (expected </{m.group(1)}> first); libxml2 says: ")
+    m = _PREMATURE.search(msg)
+    if m is not None and m.group(2) != "0":
+        return (f"<{m.group(1)}> opened on line {m.group(2)} is never closed (the document "
+                f"ends first; expected </{m.group(1)}>); libxml2 says: ")
+    return ""
 
 
 def _undeclared_prefixes(err: etree.XMLSyntaxError, entries: list[etree._LogEntry]

@@ -54,6 +54,9 @@ class Code:
             and must raise.
         summary: What the code means, in one sentence.
         example: A minimal input that triggers it.
+        kinematic_only: For a fatal code: fatal only in what the kinematic structure
+            needs (joint type, origin, axis, limit of a movable joint, mimic); elsewhere
+            the element is kept as written and loading goes on (see docs/errors.md).
     """
 
     code: str
@@ -61,6 +64,7 @@ class Code:
     fatal: bool
     summary: str
     example: str
+    kinematic_only: bool = False
 
 
 _E = Severity.ERROR
@@ -105,16 +109,18 @@ CODES: dict[str, Code] = {
              '<robot name="r"/>'),
         # --- attributes and numbers -----------------------------------------
         Code("missing-attribute", _E, True,
-             "A required attribute is missing and has no default.", '<cylinder radius="1"/>'),
+             "A required attribute is missing and has no default.", '<cylinder radius="1"/>',
+             True),
         Code("missing-name", _E, True,
              "An element that is looked up by name has no name.", "<link/>"),
         Code("empty-name", _W, False, "A name attribute is empty or missing where urdfdom "
              "does not need it.", '<link name=""/>'),
         Code("unnamed-robot", _E, False, "<robot> has no name; urdfdom rejects it.", "<robot>"),
         Code("bad-number", _E, True,
-             "An attribute that must hold numbers holds something else.", 'xyz="1,5 0 0"'),
+             "An attribute that must hold numbers holds something else.", 'xyz="1,5 0 0"',
+             True),
         Code("bad-count", _E, True,
-             "A vector attribute holds the wrong number of values.", 'xyz="1 0"'),
+             "A vector attribute holds the wrong number of values.", 'xyz="1 0"', True),
         Code("non-finite", _W, False, "A number is NaN or infinite.", 'radius="inf"'),
         Code("tab-separator", _W, False,
              "Numbers are separated by a tab or newline character reference; urdfdom splits "
@@ -133,6 +139,10 @@ CODES: dict[str, Code] = {
         Code("duplicate-material", _E, False,
              "Two top-level materials share a name; the first is used.",
              "two <material name=\"red\">"),
+        Code("stray-text", _W, False,
+             "Text inside an element that holds only elements (a leftover of hand editing); "
+             "it is kept and written back in place.",
+             '<link name="a">name="x"><visual>...'),
         Code("duplicate-element", _W, False,
              "An element that may appear once appears again; the first is used and the rest "
              "kept as unknown elements.",
@@ -258,6 +268,9 @@ class Diagnostic:
         file: The file name (``<string>`` for text input).
         line: The 1-based XML line, when known.
         path: The element path, e.g. ``/robot/joint[@name='q2']/origin/@xyz``.
+        kept: True when the element at fault was kept as written (its container's
+            unknown content) and loading went on, so a code that is fatal in what the
+            kinematics needs is not fatal here.
     """
 
     code: str
@@ -266,10 +279,13 @@ class Diagnostic:
     file: str = "<string>"
     line: int | None = None
     path: str = ""
+    kept: bool = False
 
     @property
     def fatal(self) -> bool:
         """Whether the lenient policy must raise on this diagnostic."""
+        if self.kept:
+            return False
         entry = CODES.get(self.code)
         return entry.fatal if entry is not None else self.severity is Severity.ERROR
 

@@ -99,7 +99,10 @@ class RawElement:
 
     @property
     def tag(self) -> str:
-        """The element's qualified tag (``{ns}local``), or ``"!comment"``/``"!pi"``."""
+        """The element's qualified tag (``{ns}local``), or ``"!comment"``/``"!pi"``
+        (``"!text"`` for text kept where the file had it)."""
+        if self._el is None and not self.xml.lstrip().startswith("<"):
+            return "!text"
         el = self._el if self._el is not None else self.element()
         tag = el.tag
         if isinstance(tag, str):
@@ -111,6 +114,8 @@ class RawElement:
     @property
     def attrib(self) -> dict[str, str]:
         """The element's attributes (a copy)."""
+        if self._el is None and not self.xml.lstrip().startswith("<"):
+            return {}  # text
         el = self._el if self._el is not None else self.element()
         if not isinstance(el.tag, str):
             return {}

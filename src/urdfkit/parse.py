@@ -47,6 +47,8 @@ def parse_element(root: etree._Element, source: str = "<string>") -> tuple[Robot
         p.report("xml-limit", root, "the document nests too deeply to read")
         return None, p.diags
     diags = p.diags + validate_robot(robot, source)
+    if p.failed:  # a fatal problem: the robot (with stand-ins) was built only to check it
+        return None, diags
     robot.diagnostics = tuple(diags)
     return robot, diags
 
