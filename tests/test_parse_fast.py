@@ -155,6 +155,21 @@ VARIANTS = [
         'izz="1"/></inertial>',
         '<inertial><!-- c --><mass value="1"/><inertia izz="1" ixx="1" ixy="0" ixz="0" iyy="1" '
         'iyz="0"/><mass value="2"/></inertial>',
+        # kept as written (not kinematics), and stray text, in each kind of element
+        '<visual><geometry><mesh filename="m.stl" scale="1 1 1 1"/></geometry></visual>'
+        '<visual><geometry><box size="1 1 1"/></geometry></visual>',
+        '<collision><origin xyz="1 0,5 0"/><geometry><box size="1 1 1"/></geometry></collision>',
+        '<visual><geometry><box/></geometry></visual><inertial><mass value="x"/></inertial>'
+        '<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" '
+        'izz="1"/></inertial>',
+        '<visual><geometry><box size="1 1 1"/></geometry><material name="m">'
+        '<color rgba="1 0 0 1 1"/><texture filename="t.png"/></material></visual>',
+        'name="a">  <visual><geometry><box size="1 1 1"/></geometry></visual>',
+        '<collision>x<origin xyz="0 0 1">y</origin><geometry>z<box size="1 1 1">w</box>'
+        '</geometry>v</collision>tail',
+        '<inertial><mass value="1">kg</mass><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" '
+        'izz="1"/>i</inertial><visual><geometry><box size="1 1 1"/></geometry>'
+        '<material name="m">q<color rgba="1 0 0 1">c</color></material></visual>',
     ]
 ] + [
     _JOINT.format(body) for body in [
@@ -193,6 +208,15 @@ VARIANTS = [
         '<dynamics damping="x"/></joint>',
         '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
         '<dynamics damping="1&#9;"/><limit effort="1" velocity="nan"/></joint>',
+        '<joint name="j" type="revolute"><parent link="a"/><child link="b"/>'
+        '<limit effort="1" velocity="1"/><calibration rising="r"/><safety_controller '
+        'k_velocity="1,0"/><dynamics friction="0" damping="-"/><dynamics damping="1"/></joint>',
+        '<joint name="j" type="fixed"><parent link="a"/><child link="b"/>'
+        '<limit effort="e" velocity="1"/></joint>',
+        '<joint name="j" type="fixed">j<parent link="a">p</parent><child link="b"/>'
+        '<axis xyz="1 0 0">a</axis>z</joint>',
+        'robot-level text<joint name="j" type="fixed"><parent link="a"/><child link="b"/>'
+        '</joint>',
     ]
 ]
 
@@ -228,6 +252,12 @@ VARIANTS += [
         'hw</hardwareInterface></joint><actuator name="m" x="1"/><joint name="j2" y="2"/>'
         '<vendor/><actuator name="m2"><mechanicalReduction a="b">3</mechanicalReduction>'
         '<mechanicalReduction>4</mechanicalReduction></actuator></transmission>',
+        '<transmission name="t"><type>x</type><joint name="j"/><actuator name="m">'
+        '<mechanicalReduction>reduction</mechanicalReduction><mechanicalReduction>2'
+        '</mechanicalReduction></actuator><mechanicalReduction>r</mechanicalReduction>'
+        '</transmission>',
+        '<transmission name="t">t<type>x</type>u<joint name="j">v<hardwareInterface>hw'
+        '</hardwareInterface>w</joint><actuator name="m">x</actuator></transmission>',
     ]
 ]
 
