@@ -481,7 +481,7 @@ class _Parser(_PartBuilder):
         # A document with a fatal problem does not load, but the robot built from what
         # could be read (with stand-ins, self.failed) is still checked as a whole.
         self.failed |= failed
-        if self.stray_pending:  # stray text in elements kept whole (duplicates, say)
+        if self.stray:  # stray text in elements kept whole (duplicates, say)
             self.flush_stray()
         nsmap_d: dict[str | None, str] = dict(root.nsmap)
         for k, v in self.namespaces.items():

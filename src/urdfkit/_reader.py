@@ -29,12 +29,13 @@ class _Fatal(Exception):
 class _Text:
     """Stray text inside a typed element, standing in for a child node where it sits."""
 
-    __slots__ = ("line", "text")
+    __slots__ = ("diag", "line", "text")
     tag = None  # matches no element name, so the builders keep it as unknown content
 
-    def __init__(self, text: str, line: int | None) -> None:
+    def __init__(self, text: str, line: int | None, diag: Diagnostic) -> None:
         self.text = text
         self.line = line
+        self.diag: Diagnostic | None = diag  # reported when a builder keeps the text
 
 
 def _escape_text(text: str) -> str:
@@ -53,7 +54,7 @@ class _Reader:
     """
 
     __slots__ = ("diags", "failed", "fcache", "namespaces", "rgba_cache", "seen", "source",
-                 "stray", "stray_in", "stray_pending", "v3cache", "vcache", "version")
+                 "stray", "stray_in", "v3cache", "vcache", "version")
 
     def __init__(self, source: str) -> None:
         self.source = source
@@ -74,7 +75,6 @@ class _Reader:
         # and those elements with all their ancestors (which the fast builders leave alone).
         self.stray: dict[Any, list[Any]] = {}
         self.stray_in: set[Any] = set()
-        self.stray_pending: dict[Any, list[Diagnostic]] = {}  # reported when reached
 
     # -- reporting -------------------------------------------------------------
     def report(self, code: str, el: Any, message: str, attr: str | None = None) -> None:
@@ -254,6 +254,7 @@ class _Reader:
 
     def raw(self, el: Any) -> RawElement:
         if type(el) is _Text:
+            self.flush_stray(el)  # reported here, in document order
             return RawElement(_escape_text(el.text))
         return RawElement(element=el)
 
@@ -261,26 +262,28 @@ class _Reader:
         """The child nodes (comments, vendor tags, stray text) of an element the spec
         gives none, kept whole in its typed object."""
         if self.stray and el in self.stray:
-            self.flush_stray(el)
             return tuple(self.raw(c) for c in self.stray[el])
         return tuple(RawElement(element=c) for c in el.getchildren()) if len(el) else ()
 
     def children(self, el: Any) -> list[Any]:
         """``el``'s child nodes, with its stray text (if any) where it sits."""
         if self.stray and el in self.stray:
-            self.flush_stray(el)
             return self.stray[el]
         return el.getchildren()  # type: ignore[no-any-return]
 
-    def flush_stray(self, el: Any | None = None) -> None:
-        """Report the stray text of ``el`` (of every element not reached yet when None),
-        so that it comes in document order with the other diagnostics."""
-        for key in [el] if el is not None else list(self.stray_pending):
-            for d in self.stray_pending.pop(key, ()):
-                k = (d.code, d.line, d.path + d.message)
-                if k not in self.seen:
-                    self.seen.add(k)
-                    self.diags.append(d)
+    def flush_stray(self, text: _Text | None = None) -> None:
+        """Report the stray ``text`` (when None, all not reported yet: text inside an
+        element that was kept whole)."""
+        for t in [text] if text is not None else [k for ks in self.stray.values() for k in ks
+                                                  if type(k) is _Text]:
+            d = t.diag
+            if d is None:
+                continue
+            t.diag = None
+            key = (d.code, d.line, d.path + d.message)
+            if key not in self.seen:
+                self.seen.add(key)
+                self.diags.append(d)
 
     def find_stray_text(self, root: Any, typed: Any) -> None:
         """Find and report the text in typed elements that hold only elements.
@@ -308,16 +311,15 @@ class _Reader:
                     continue
                 nxt = items[i + 1] if i + 1 < len(items) else None
                 line = _text_line(container, prev, nxt, text)
-                kids.append(_Text(text.strip(), line))
                 shown = text.strip()
                 if len(shown) > 40:
                     shown = shown[:37] + "..."
                 where = element_path(container)
-                self.stray_pending.setdefault(container, []).append(Diagnostic(
+                kids.append(_Text(text.strip(), line, Diagnostic(
                     "stray-text", CODES["stray-text"].severity,
                     f"text {shown!r} inside <{_local(container.tag)}>, which holds only "
                     "elements (expected elements or whitespace; a leftover of editing?); "
-                    "kept and written back in place", self.source, line, where + "/text()"))
+                    "kept and written back in place", self.source, line, where + "/text()")))
             self.stray[container] = kids
             cur = container
             while cur is not None:
