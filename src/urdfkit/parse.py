@@ -1,10 +1,13 @@
 """URDF text -> :class:`~urdfkit.model.Robot`: ``load`` and ``loads``.
 
 Parsing is lenient by default: whatever can be typed loads, and every problem
-becomes a located :class:`~urdfkit.errors.Diagnostic`.  Only what the model cannot
-represent (malformed XML, a root that is not ``<robot>``, a bad number, an unknown
-joint type, duplicate link or joint names, an unsupported version) raises
-:class:`~urdfkit.errors.URDFError`.  ``strict=True`` raises on any diagnostic.
+becomes a located :class:`~urdfkit.errors.Diagnostic`.  Only what the kinematic
+structure cannot do without (malformed XML, a root that is not ``<robot>``, an
+unknown joint type, a bad number in a joint's origin, axis, limit or mimic, duplicate
+link or joint names, an unsupported version) raises :class:`~urdfkit.errors.URDFError`,
+carrying every diagnostic of the document; a bad value elsewhere keeps its element
+as written (docs/errors.md, "What can be fatal").  ``strict=True`` raises on any
+diagnostic.
 
 The pipeline: :mod:`urdfkit._xml` (hardened lxml) turns the bytes into an element
 tree, :mod:`urdfkit._build` and :mod:`urdfkit._parse_fast` turn its elements into
