@@ -28,7 +28,7 @@ from ._parse_fast import (
     _TRANSMISSION_LETTERS,
     layout,
 )
-from ._reader import _Fatal, _fmt, _local
+from ._reader import _Fatal, _fmt, _local, has_text
 from .model import (
     Actuator,
     Attrib,
@@ -84,7 +84,6 @@ class _Parser(_PartBuilder):
         collisions: list[Collision] = []
         extras: list[RawElement] = []
         kept: list[Any] = []  # children that could not be typed, kept as written
-        stray = self.stray_in
         for c in self.children(el):
             tag = c.tag
             # A link's parts are not needed by the kinematics: one that cannot be typed is
@@ -93,8 +92,7 @@ class _Parser(_PartBuilder):
                 coll = tag == "collision"
                 n = len(self.diags)
                 try:
-                    v = (None if stray and c in stray else fast.visual(self, c, coll)) \
-                        or self.visual(c, coll)
+                    v = fast.visual(self, c, coll) or self.visual(c, coll)
                 except _Fatal:
                     extras.append(self.kept(n, c))
                     kept.append(c)
@@ -107,8 +105,7 @@ class _Parser(_PartBuilder):
                 inertial_seen = True
                 n = len(self.diags)
                 try:
-                    inertial = (None if stray and c in stray else fast.inertial(self, c)) \
-                        or self.inertial(c)
+                    inertial = fast.inertial(self, c) or self.inertial(c)
                 except _Fatal:
                     extras.append(self.kept(n, c))
                     kept.append(c)
@@ -181,7 +178,7 @@ class _Parser(_PartBuilder):
                     self.report(f"missing-{tag}", c, f"joint {name!r}: <{tag}> has no link "
                                 "(expected link=\"...\")", "link")
                     ref = ""
-                if len(c.attrib) > (ref != "") or len(c) or c in self.stray:
+                if len(c.attrib) > (ref != "") or len(c) or has_text(c):
                     annex[f"{tag}_extra_attrib"] = self.extra_attrib(c, _LINK_ATTRS)
                     annex[f"{tag}_extras"] = self.kids(c)
                 if tag == "parent":
@@ -440,8 +437,6 @@ class _Parser(_PartBuilder):
         joint_names: set[str] = set()
         material_names: set[str] = set()
         failed = False
-        self.find_stray_text(root, _typed)
-        stray = self.stray_in
         for c in self.children(root):
             tag = c.tag
             try:
@@ -451,8 +446,7 @@ class _Parser(_PartBuilder):
                     links.append(lk)
                     layout.append("l")
                 elif tag == "joint":
-                    jt = (None if stray and c in stray else fast.joint(self, c)) \
-                        or self.joint(c)
+                    jt = fast.joint(self, c) or self.joint(c)
                     failed |= self._duplicate("joint", jt.name, joint_names, c)
                     joints.append(jt)
                     layout.append("j")
@@ -466,9 +460,7 @@ class _Parser(_PartBuilder):
                     materials.append(m)
                     layout.append("m")
                 elif tag == "transmission":
-                    transmissions.append((None if stray and c in stray
-                                          else fast.transmission(self, c))
-                                         or self.transmission(c))
+                    transmissions.append(fast.transmission(self, c) or self.transmission(c))
                     layout.append("t")
                 else:
                     if tag == "robot":
@@ -481,8 +473,6 @@ class _Parser(_PartBuilder):
         # A document with a fatal problem does not load, but the robot built from what
         # could be read (with stand-ins, self.failed) is still checked as a whole.
         self.failed |= failed
-        if self.stray:  # stray text in elements kept whole (duplicates, say)
-            self.flush_stray()
         nsmap_d: dict[str | None, str] = dict(root.nsmap)
         for k, v in self.namespaces.items():
             nsmap_d.setdefault(k, v)
@@ -525,39 +515,7 @@ class _Parser(_PartBuilder):
 
 
 _LINK_ATTRS = frozenset({"link"})
-_LINK_PARTS = frozenset({"inertial", "visual", "collision"})
-_SHAPES = frozenset({"box", "cylinder", "sphere", "mesh", "capsule"})
-_TYPED_KIDS: dict[tuple[str, ...], frozenset[str]] = {
-    (): frozenset({"robot"}),
-    ("robot",): frozenset({"link", "joint", "material", "transmission"}),
-    ("robot", "link"): _LINK_PARTS,
-    ("robot", "link", "inertial"): frozenset({"origin", "mass", "inertia"}),
-    ("robot", "link", "visual"): frozenset({"origin", "geometry", "material"}),
-    ("robot", "link", "collision"): frozenset({"origin", "geometry"}),
-    ("robot", "link", "visual", "geometry"): _SHAPES,
-    ("robot", "link", "collision", "geometry"): _SHAPES,
-    ("robot", "link", "visual", "material"): frozenset({"color", "texture"}),
-    ("robot", "material"): frozenset({"color", "texture"}),
-    ("robot", "joint"): frozenset({"origin", "parent", "child", "axis", "limit", "dynamics",
-                                   "calibration", "mimic", "safety_controller"}),
-    ("robot", "transmission"): frozenset({"joint", *_ACTUATORS}),
-}
 
-
-def _typed(el: Any) -> bool:
-    """Whether ``el`` is an element the builders type (its text then is stray), rather
-    than content kept whole."""
-    tags: list[str] = []
-    cur = el
-    while cur is not None:
-        tag = cur.tag
-        if not isinstance(tag, str):
-            return False
-        tags.append(tag)
-        cur = cur.getparent()
-    tags.reverse()
-    kids = _TYPED_KIDS.get(tuple(tags[:-1]))
-    return kids is not None and tags[-1] in kids
 _XYZ_ATTRS = frozenset({"xyz"})
 _LIMIT_ATTRS = frozenset({"lower", "upper", "effort", "velocity", "acceleration",
                           "deceleration", "jerk"})

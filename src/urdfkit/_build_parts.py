@@ -23,7 +23,7 @@ from ._parse_fast import (
     _ZERO3,
     layout,
 )
-from ._reader import _bad, _fmt, _local, _Reader
+from ._reader import _bad, _fmt, _local, _Reader, has_text
 from .model import (
     Attrib,
     Box,
@@ -198,7 +198,7 @@ class _PartBuilder(_Reader):
                     self.report("bad-rgba", c, f"rgba {s!r} has a value outside [0, 1] "
                                 "(expected 4 numbers in [0, 1]; 0..255 colours must be "
                                 "divided by 255)", "rgba")
-                if len(c.attrib) > 1 or len(c) or c in self.stray:
+                if len(c.attrib) > 1 or len(c) or has_text(c):
                     annex["color_extra_attrib"] = self.extra_attrib(c, _RGBA_ATTRS)
                     annex["color_extras"] = self.kids(c)
                 rgba = vals
@@ -210,7 +210,7 @@ class _PartBuilder(_Reader):
                     extras.append(self.raw(c))
                     continue
                 texture = fn
-                if len(c.attrib) > 1 or len(c) or c in self.stray:
+                if len(c.attrib) > 1 or len(c) or has_text(c):
                     annex["texture_extra_attrib"] = self.extra_attrib(c, _FILENAME_ATTRS)
                     annex["texture_extras"] = self.kids(c)
             else:
@@ -223,7 +223,7 @@ class _PartBuilder(_Reader):
         annex: dict[str, Any] = {}
         kept: list[Any] = []
         rgba, texture = self.color_texture(el, extras, annex, kept) \
-            if len(el) or el in self.stray else (None, None)
+            if len(el) or has_text(el) else (None, None)
         if name is None and top:  # a visual's unnamed material is validate_robot's to report
             self.report("material-unnamed", el,
                         "<material> has no name (expected name=\"...\"); urdfdom rejects it",

@@ -54,7 +54,7 @@ class _Reader:
     """
 
     __slots__ = ("diags", "failed", "fcache", "namespaces", "rgba_cache", "seen", "source",
-                 "stray", "stray_in", "v3cache", "vcache", "version")
+                 "stray", "v3cache", "vcache", "version")
 
     def __init__(self, source: str) -> None:
         self.source = source
@@ -71,10 +71,9 @@ class _Reader:
         # A joint built with a stand-in for a value the kinematics need (already reported):
         # the document does not load, but its other problems are still looked for.
         self.failed = False
-        # Typed elements holding stray text -> their children with the text where it sits;
-        # and those elements with all their ancestors (which the fast builders leave alone).
+        # Typed elements holding stray text -> their children with the text where it sits
+        # (the fast builders leave such elements to the general ones, which fill this).
         self.stray: dict[Any, list[Any]] = {}
-        self.stray_in: set[Any] = set()
 
     # -- reporting -------------------------------------------------------------
     def report(self, code: str, el: Any, message: str, attr: str | None = None) -> None:
@@ -261,70 +260,53 @@ class _Reader:
     def kids(self, el: Any) -> tuple[RawElement, ...]:
         """The child nodes (comments, vendor tags, stray text) of an element the spec
         gives none, kept whole in its typed object."""
-        if self.stray and el in self.stray:
-            return tuple(self.raw(c) for c in self.stray[el])
-        return tuple(RawElement(element=c) for c in el.getchildren()) if len(el) else ()
+        if not len(el) and not has_text(el):
+            return ()
+        return tuple(self.raw(c) for c in self.children(el))
 
     def children(self, el: Any) -> list[Any]:
-        """``el``'s child nodes, with its stray text (if any) where it sits."""
-        if self.stray and el in self.stray:
-            return self.stray[el]
-        return el.getchildren()  # type: ignore[no-any-return]
-
-    def flush_stray(self, text: _Text | None = None) -> None:
-        """Report the stray ``text`` (when None, all not reported yet: text inside an
-        element that was kept whole)."""
-        for t in [text] if text is not None else [k for ks in self.stray.values() for k in ks
-                                                  if type(k) is _Text]:
-            d = t.diag
-            if d is None:
+        """``el``'s child nodes, with its stray text (if any) where it sits: text in an
+        element that holds only elements (whitespace is layout, not text)."""
+        kids = el.getchildren()
+        t = el.text
+        if t is None or t.isspace():
+            for c in kids:
+                t = c.tail
+                if t is not None and not t.isspace():
+                    break
+            else:
+                return kids  # type: ignore[no-any-return]
+        out: list[Any] = []
+        items = [None, *kids]
+        where = element_path(el)
+        for i, prev in enumerate(items):
+            if prev is not None:
+                out.append(prev)
+            t = el.text if prev is None else prev.tail
+            if t is None or t.isspace():
                 continue
-            t.diag = None
-            key = (d.code, d.line, d.path + d.message)
-            if key not in self.seen:
-                self.seen.add(key)
-                self.diags.append(d)
+            line = _text_line(el, prev, items[i + 1] if i + 1 < len(items) else None, t)
+            shown = t.strip()
+            if len(shown) > 40:
+                shown = shown[:37] + "..."
+            out.append(_Text(t.strip(), line, Diagnostic(
+                "stray-text", CODES["stray-text"].severity,
+                f"text {shown!r} inside <{_local(el.tag)}>, which holds only elements "
+                "(expected elements or whitespace; a leftover of editing?); kept and "
+                "written back in place", self.source, line, where + "/text()")))
+        self.stray[el] = out
+        return out
 
-    def find_stray_text(self, root: Any, typed: Any) -> None:
-        """Find and report the text in typed elements that hold only elements.
-
-        ``typed(el)`` says whether an element is read by a builder (rather than kept
-        whole, with its text, as unknown content).  Text of whitespace only is layout,
-        not stray.  One XPath query finds candidates, so a clean file costs one call.
-        """
-        found: dict[Any, list[tuple[Any, str]]] = {}
-        for t in root.xpath("//text()[normalize-space()]"):
-            owner = t.getparent()
-            container = owner if t.is_text else owner.getparent()
-            if container is None or not typed(container):
-                continue
-            found.setdefault(container, []).append((None if t.is_text else owner, str(t)))
-        for container, pieces in found.items():
-            after = dict(pieces)
-            kids: list[Any] = []
-            items = [None, *container.getchildren()]
-            for i, prev in enumerate(items):
-                if prev is not None:
-                    kids.append(prev)
-                text = after.get(prev)
-                if text is None:
-                    continue
-                nxt = items[i + 1] if i + 1 < len(items) else None
-                line = _text_line(container, prev, nxt, text)
-                shown = text.strip()
-                if len(shown) > 40:
-                    shown = shown[:37] + "..."
-                where = element_path(container)
-                kids.append(_Text(text.strip(), line, Diagnostic(
-                    "stray-text", CODES["stray-text"].severity,
-                    f"text {shown!r} inside <{_local(container.tag)}>, which holds only "
-                    "elements (expected elements or whitespace; a leftover of editing?); "
-                    "kept and written back in place", self.source, line, where + "/text()")))
-            self.stray[container] = kids
-            cur = container
-            while cur is not None:
-                self.stray_in.add(cur)
-                cur = cur.getparent()
+    def flush_stray(self, text: _Text) -> None:
+        """Report the stray ``text`` once, when a builder keeps it (in document order)."""
+        d = text.diag
+        if d is None:
+            return
+        text.diag = None
+        key = (d.code, d.line, d.path + d.message)
+        if key not in self.seen:
+            self.seen.add(key)
+            self.diags.append(d)
 
     def first_only(self, el: Any, kind: str) -> None:
         self.report("duplicate-element", el, f"a second <{kind}> here; urdfdom and urdfkit use "
@@ -347,6 +329,12 @@ class _Reader:
         if what is not None:
             self.report("bad-inertia", el, f"inertia (ixx ixy ixz iyy iyz izz) = {_fmt(t)} "
                         f"{what} (expected a physical inertia matrix)")
+
+
+def has_text(el: Any) -> bool:
+    """Whether ``el`` holds text besides whitespace (before its first child)."""
+    t = el.text
+    return t is not None and not t.isspace()
 
 
 def _text_line(container: Any, prev: Any, nxt: Any, text: str) -> int | None:
