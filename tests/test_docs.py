@@ -46,7 +46,10 @@ def test_code_table_equals_codes() -> None:
     for code, severity, lenient, strict, summary, example in rows:
         entry = CODES[_unquote(code)]
         assert severity == entry.severity.value
-        assert lenient == ("raises" if entry.fatal else "loads, warns")
+        expected = "raises" if entry.fatal else "loads, warns"
+        if entry.fatal and entry.kinematic_only:  # see "What can be fatal" in errors.md
+            expected = "raises in a kinematic element; elsewhere loads, warns (element kept)"
+        assert lenient == expected
         assert strict == "raises"
         assert summary == entry.summary
         assert _unquote(example) == entry.example

@@ -357,3 +357,16 @@ def test_document_ending_inside_an_element_names_its_opening_line() -> None:
     (d,) = urdfkit.check(text, text=True)
     assert d.code == "xml-syntax"
     assert "<link> opened on line 3 is never closed" in d.message
+
+
+def test_whitespace_in_a_leaf_is_not_stray_and_text_in_a_visual_material_is() -> None:
+    link = ('<visual><origin xyz="0 0 1">  </origin><geometry><box size="1 1 1"/></geometry>'
+            '<material name="m">junk<color rgba="1 0 0 1"/></material></visual>')
+    robot = lenient(doc(link=link))
+    (d,) = robot.diagnostics
+    assert (d.code, d.path) == ("stray-text",
+                              "/robot/link[@name='arm']/visual/material[@name='m']/text()")
+    v = robot.link("arm").visuals[0]
+    assert v.origin.extras == () and v.origin.xyz == (0.0, 0.0, 1.0)
+    assert v.material is not None and v.material.rgba == (1.0, 0.0, 0.0, 1.0)
+    assert [x.xml for x in v.material.extras] == ["junk"]

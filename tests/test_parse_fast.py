@@ -165,6 +165,8 @@ VARIANTS = [
         '<visual><geometry><box size="1 1 1"/></geometry><material name="m">'
         '<color rgba="1 0 0 1 1"/><texture filename="t.png"/></material></visual>',
         'name="a">  <visual><geometry><box size="1 1 1"/></geometry></visual>',
+        '<visual><origin xyz="1 2 3">  </origin><geometry><box size="1 1 1">\n</box>'
+        '</geometry><material name="m">junk</material></visual>',
         '<collision>x<origin xyz="0 0 1">y</origin><geometry>z<box size="1 1 1">w</box>'
         '</geometry>v</collision>tail',
         '<inertial><mass value="1">kg</mass><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" '
