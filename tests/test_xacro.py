@@ -227,8 +227,9 @@ def test_fatal_parse_error_after_expansion(tmp_path: Path) -> None:
     f = tmp_path / "num.urdf.xacro"
     f.write_text('<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">\n'
                  '  <xacro:property name="r" value="abc"/>\n'
-                 '  <link name="a"><visual><geometry><sphere radius="${r}"/></geometry>'
-                 '</visual></link>\n</robot>\n')
+                 '  <link name="a"/><link name="b"/>\n'
+                 '  <joint name="j" type="fixed"><origin xyz="${r} 0 0"/><parent link="a"/>'
+                 '<child link="b"/></joint>\n</robot>\n')
     with pytest.raises(URDFError) as err:
         urdfkit.load(f)
     assert not isinstance(err.value, XacroError)
