@@ -45,8 +45,6 @@ ALLOWED: dict[tuple[str, str], str] = {
                                  "time; no user input reaches it",
     ("parse._reader", "ValueError"): "caught a few lines below in the same function and reported "
                                "as bad-number",
-    ("parse._build", "_Fatal"): "internal signal that the problem was already reported (with its "
-                          "code) through the reader; parse turns it into a URDFError",
     ("parse._xacro", "_PackageNotFound"): "raised inside xacro's $(find) callback; _to_error turns "
                                     "it into a XacroError (xacro-error)",
     ("model", "FrozenInstanceError"): "RawElement refuses assignment as the frozen dataclasses "
