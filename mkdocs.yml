@@ -71,6 +71,10 @@ plugins:
             show_root_full_path: true
             show_signature_annotations: true
             separate_signature: true
+            signature_crossrefs: true
+            line_length: 88
+            show_symbol_type_heading: true
+            show_symbol_type_toc: true
             members_order: source
             merge_init_into_class: true
             filters: ["!^_"]

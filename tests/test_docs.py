@@ -88,16 +88,22 @@ def test_every_page_is_in_the_nav() -> None:
     assert set(pages) == on_disk
 
 
-@pytest.mark.slow
-def test_mkdocs_build_strict(tmp_path: Path) -> None:
-    site = tmp_path / "site"
+@pytest.fixture(scope="module")
+def site(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The site built once by ``mkdocs build --strict``, shared by the tests below."""
+    out = tmp_path_factory.mktemp("docs") / "site"
     env = {**os.environ, "NO_MKDOCS_2_WARNING": "1", "MPLBACKEND": "Agg"}
     res = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict",
-                          "-f", str(ROOT / "mkdocs.yml"), "-d", str(site)],
+                          "-f", str(ROOT / "mkdocs.yml"), "-d", str(out)],
                          cwd=ROOT, env=env, capture_output=True, text=True, timeout=300,
                          check=False)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "WARNING" not in res.stderr, res.stderr
+    return out
+
+
+@pytest.mark.slow
+def test_mkdocs_build_strict(site: Path) -> None:
     for name in ("planar2.png", "ur5.png"):
         png = site / "images" / "generated" / name
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -110,3 +116,49 @@ def test_mkdocs_build_strict(tmp_path: Path) -> None:
         assert f'id="{name}"' in api_html
     # nothing generated into the source tree
     assert not (DOCS / "images" / "generated").exists()
+
+
+# A Sphinx role left in a docstring, as mkdocstrings renders it: ``:class:`Robot` ``
+# becomes ``:class:<code>Robot</code>``.
+ROLE = re.compile(r":(?:class|func|meth|attr|data|mod|exc|obj):(?:`|<code>)")
+
+
+@pytest.mark.slow
+def test_no_raw_role_markers_in_built_pages(site: Path) -> None:
+    pages = sorted(site.rglob("*.html"))
+    assert site / "api" / "index.html" in pages
+    found = {p.relative_to(site).as_posix(): len(ROLE.findall(p.read_text(encoding="utf-8")))
+             for p in pages}
+    assert {page: n for page, n in found.items() if n} == {}
+
+
+def _prose_links(html: str, target: str) -> int:
+    """Links to ``#target`` written in docstring prose (``[`X`][target]``): autorefs
+    renders them as ``<a ... href="#target"><code>X</code></a>``, while the links in
+    signatures and parameter tables put the ``<code>`` outside the ``<a>``."""
+    pattern = rf'<a [^>]*href="#{re.escape(target)}"[^>]*><code>'
+    return len(re.findall(pattern, html))
+
+
+@pytest.mark.slow
+def test_api_docstrings_cross_reference_the_rendered_objects(site: Path) -> None:
+    html = (site / "api" / "index.html").read_text(encoding="utf-8")
+    for target in ("urdfkit.model.Robot", "urdfkit.errors.URDFError",
+                   "urdfkit.kinematics.fk", "urdfkit.dh.DHTable", "urdfkit.errors.CODES",
+                   "urdfkit.tree.KinematicTree", "urdfkit.plot.plot"):
+        assert f'id="{target}"' in html, target
+        assert _prose_links(html, target) > 0, target
+    # every prose link lands on an object the page renders
+    ids = set(re.findall(r'id="(urdfkit[^"]*)"', html))
+    targets = set(re.findall(r'<a [^>]*href="#(urdfkit[^"]*)"[^>]*><code>', html))
+    assert targets and targets <= ids, targets - ids
+
+
+def test_no_sphinx_roles_in_docstrings() -> None:
+    """The docstrings use Markdown cross-references (docs/api.md, "Docstrings")."""
+    role = re.compile(r":(?:class|func|meth|attr|data|mod|exc|obj):`")
+    hits = [f"{p.relative_to(ROOT).as_posix()}:{i}"
+            for p in sorted((ROOT / "src" / "urdfkit").rglob("*.py"))
+            for i, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1)
+            if role.search(line)]
+    assert hits == []

@@ -1,7 +1,7 @@
 """urdfkit: typed, lossless URDF parsing, batched forward kinematics and DH extraction.
 
-Load a robot with :func:`load` (or :func:`loads` for text), inspect the typed
-model, write it back with :func:`dumps`, and compute poses with ``robot.fk(q)``.
+Load a robot with [`load`][urdfkit.parse.load] (or [`loads`][urdfkit.parse.loads] for text), inspect the typed
+model, write it back with [`dumps`][urdfkit.write.dumps], and compute poses with ``robot.fk(q)``.
 """
 
 from __future__ import annotations

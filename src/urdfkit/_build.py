@@ -1,10 +1,10 @@
 """lxml elements -> model objects: the general builders, with located diagnostics.
 
-:class:`_Parser` walks one ``<robot>`` element and builds every kind of element the
+`_Parser` walks one ``<robot>`` element and builds every kind of element the
 URDF spec has, in every form a file can give it, reporting each problem where it is
 (file, line, element path): links, joints, transmissions and the document here, the
-parts of a link in :mod:`urdfkit._build_parts`.  Most elements of real files have one
-of a few everyday shapes; :mod:`urdfkit._parse_fast` builds those first and hands
+parts of a link in `urdfkit._build_parts`.  Most elements of real files have one
+of a few everyday shapes; `urdfkit._parse_fast` builds those first and hands
 anything else to the general builders, and both give the same model and diagnostics.
 """
 

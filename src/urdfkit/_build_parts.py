@@ -1,8 +1,8 @@
 """lxml elements -> model objects for the parts of a link: the general builders.
 
-:class:`_PartBuilder` builds origins, geometry, materials, inertials, visuals and
+`_PartBuilder` builds origins, geometry, materials, inertials, visuals and
 collisions in every form a file can give them, reporting each problem where it is.
-:mod:`urdfkit._parse_fast` builds their everyday shapes first; :mod:`urdfkit._build`
+`urdfkit._parse_fast` builds their everyday shapes first; `urdfkit._build`
 adds links, joints, transmissions and the document on top of this class.
 """
 

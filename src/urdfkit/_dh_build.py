@@ -1,9 +1,9 @@
-"""The machinery behind :mod:`urdfkit.dh`: the serial chain, its axis lines, the
+"""The machinery behind [`urdfkit.dh`][urdfkit.dh]: the serial chain, its axis lines, the
 common-normal construction of the DH frames (both conventions) and the FK used to
 prove a table.
 
 Everything here works on the document model directly and on plain numpy arrays;
-:mod:`urdfkit.dh` wraps the results in its public types.
+[`urdfkit.dh`][urdfkit.dh] wraps the results in its public types.
 """
 
 from __future__ import annotations
@@ -143,10 +143,10 @@ def _snap_axis(axis: tuple[float, float, float], eps: float) -> tuple[float, ...
 
 def build_chain(robot: Robot, base: str | None, tip: str | None,
                 snap: float | None = None) -> Chain:
-    """Walk the model from ``tip`` up to ``base`` and fold it into :class:`Chain` steps.
+    """Walk the model from ``tip`` up to ``base`` and fold it into `Chain` steps.
 
     Raises:
-        NotDHExpressible: the chain cannot be a DH table (see :mod:`urdfkit.dh`).
+        NotDHExpressible: the chain cannot be a DH table (see [`urdfkit.dh`][urdfkit.dh]).
         UnknownNameError: ``base`` or ``tip`` is not a link of the robot.
     """
     if base is None:
@@ -338,7 +338,7 @@ class _Pair:
     angle: float
     #: True when the axes are not parallel but their common normal lies so far away
     #: that treating them as parallel is predicted to be more accurate (see
-    #: :func:`_pair`); the FK check then decides.
+    #: `_pair`); the FK check then decides.
     far: bool = False
     foot: float = 0.0  # distance of the common normal's feet from the joint origins (m)
 
@@ -500,7 +500,7 @@ def construct(chain: Chain, convention: Convention, tol: float,
     """DH frames by the common-normal construction, in the base frame at q = 0.
 
     ``far`` lets a nearly parallel pair whose common normal is far away be treated as
-    parallel when that is predicted to be more accurate (see :func:`_pair`).
+    parallel when that is predicted to be more accurate (see `_pair`).
     """
     if convention == "standard":
         return _construct_standard(chain, tol, far)

@@ -1,4 +1,4 @@
-"""Text renderings of a :class:`urdfkit.dh.DHTable`: ETS string, plain text,
+"""Text renderings of a [`urdfkit.dh.DHTable`][urdfkit.dh.DHTable]: ETS string, plain text,
 Markdown, LaTeX and MATLAB."""
 
 from __future__ import annotations

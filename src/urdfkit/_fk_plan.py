@@ -1,6 +1,6 @@
 """Compiled forward-kinematics programs: the batched and single-configuration engines.
 
-A :class:`Plan` is compiled once per (tree, requested links) and cached on the tree.
+A `Plan` is compiled once per (tree, requested links) and cached on the tree.
 It lists only the joints that the requested links depend on.
 
 Batched engine.  Poses are kept as structure-of-arrays buffers of shape (4, 4n): for
@@ -9,7 +9,7 @@ configurations, each entry a contiguous vector (row 3 is the constant bottom row
 A revolute or prismatic joint about a coordinate axis e_k moves two columns (or
 one): Rot(e_k, q) mixes columns k+1 and k+2, Trans(q e_k) adds q times column k to
 column 3.  Any other axis ``a`` is first turned onto z by a constant rotation A
-(columns e1, e2, a; see :func:`urdfkit.tree.plane_basis`):
+(columns e1, e2, a; see [`urdfkit.tree.plane_basis`][urdfkit.tree.plane_basis]):
 
     X_WC = X_WP @ X_PJ @ Rot(a, q) = (X_WP @ X_PJ @ A) @ Rz(q) @ A^T
 
@@ -23,7 +23,7 @@ place in the parent's buffer, whose columns are then held permuted and negated
 multiple per nonzero entry.  Entries within 1e-15 of 0 or +-1 count as exact there,
 which moves a pose by about 1e-16; so do an axis's components within 1e-15 of 0 when
 deciding that it is a coordinate axis.  Batches run
-in chunks of :data:`CHUNK` configurations so the working set stays in cache, and
+in chunks of `CHUNK` configurations so the working set stays in cache, and
 each requested link's poses are copied out as one block per chunk.
 
 A requested link whose joint is revolute about e_z or e_x, or prismatic, and that
@@ -49,7 +49,7 @@ from .tree import KinematicTree, plane_basis
 F64 = NDArray[np.float64]
 
 #: Configurations per chunk in the batched engine, at most; a plan picks fewer when
-#: its buffers would not fit in :data:`_CACHE_BYTES`.
+#: its buffers would not fit in `_CACHE_BYTES`.
 CHUNK = 6144
 
 #: The working set a chunk aims at (about half of a 2 MB L2 cache).
@@ -194,7 +194,7 @@ def _signed_permutation(R: F64) -> tuple[list[int], list[float]] | None:
 
 def _chunk(n_slots: int, in_out: bool) -> int:
     """Configurations per chunk: the buffers and temporaries (and, when poses are
-    computed in the output, about three output blocks) fit in :data:`_CACHE_BYTES`."""
+    computed in the output, about three output blocks) fit in `_CACHE_BYTES`."""
     per_config = 8 * (16 * n_slots + 6) + (384 if in_out else 0)
     return max(1024, min(CHUNK, _CACHE_BYTES // per_config // 1024 * 1024))
 

@@ -5,7 +5,7 @@ Real files are mostly made of a few element shapes: ``<origin xyz rpy/>``, a
 origin, axis and limit.  The builders here read such an element with one
 ``items()`` call and return its model object; for anything else (an unknown
 attribute or child, a duplicate, a value that would need a diagnostic) they return
-None and the caller uses the general builder in :mod:`urdfkit._build`, which then
+None and the caller uses the general builder in `urdfkit._build`, which then
 reads the element from scratch.
 
 What keeps both paths equal: a builder here never reports anything itself.  The

@@ -1,10 +1,10 @@
 """Typed readers for one document's elements: values in, located diagnostics out.
 
-:class:`_Reader` parses attribute text into numbers and vectors (caching clean text
+`_Reader` parses attribute text into numbers and vectors (caching clean text
 per document), collects unknown attributes and child nodes, and reports every
 problem with the file, the line and the element path
 (``/robot/joint[@name='q2']/origin/@xyz``).  The element builders in
-:mod:`urdfkit._parse_fast` and :mod:`urdfkit._build` read through it.
+`urdfkit._parse_fast` and `urdfkit._build` read through it.
 """
 
 from __future__ import annotations
@@ -30,8 +30,8 @@ class _Fatal(Exception):
 class _Reader:
     """Reads the values of one document's elements, reporting each problem where it is.
 
-    The element builders (:class:`urdfkit._build._Parser` and the fast ones in
-    :mod:`urdfkit._parse_fast`) read every number, vector and unknown attribute
+    The element builders (`urdfkit._build._Parser` and the fast ones in
+    `urdfkit._parse_fast`) read every number, vector and unknown attribute
     through it; it keeps the diagnostics, in order and without repeats, and the
     per-document caches of number text.
     """
@@ -119,12 +119,12 @@ class _Reader:
 
     def float_miss(self, s: str, el: Any, attr: str | None, what: str) -> float | None:
         """The value of number text that missed the cache, or None when it is not clean
-        (then it has been reported, as :meth:`num` would)."""
+        (then it has been reported, as `num` would)."""
         self._parse_float(s, el, attr, what)
         return self.fcache.get(s)
 
     def vec3_miss(self, s: str, el: Any, attr: str, what: str) -> tuple[float, ...] | None:
-        """Like :meth:`float_miss`, for three numbers."""
+        """Like `float_miss`, for three numbers."""
         self.vec_s(s, el, attr, 3, what)
         return self.v3cache.get(s)
 

@@ -3,12 +3,12 @@
 The PyPI ``xacro`` package (the ``xacro`` extra) does the expansion; it is imported
 when a file is expanded, never at import time.  Its ``$(find pkg)`` asks ROS's
 ``ament_index_python``, which is not on PyPI, so for the duration of one expansion
-it is pointed at urdfkit's :class:`~urdfkit.resolve.PackageResolver` instead
+it is pointed at urdfkit's [`PackageResolver`][urdfkit.resolve.PackageResolver] instead
 (explicit mapping, ``ROS_PACKAGE_PATH``, ``AMENT_PREFIX_PATH``, a walk up to a
 folder with a ``package.xml``).  Everything else (``$(arg)``, includes,
 properties, macros, conditionals, ``${...}`` maths) is xacro's own.
 
-xacro keeps its state in module globals.  :func:`expand_xacro` saves every global
+xacro keeps its state in module globals.  `expand_xacro` saves every global
 it or xacro touches and restores it in a ``finally`` block, serializes expansions
 with a lock, and captures what xacro prints (warnings become ``xacro-warning``
 diagnostics).  xacro evaluates Python expressions from the file: only expand

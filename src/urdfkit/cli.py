@@ -59,7 +59,7 @@ def _load(path: str, args: argparse.Namespace, *, strict: bool = False) -> Any:
 
 
 def _load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
-    """``xacro_args`` and ``packages`` for :func:`load`, from ``NAME:=VALUE`` and --package."""
+    """``xacro_args`` and ``packages`` for `load`, from ``NAME:=VALUE`` and --package."""
     kwargs: dict[str, Any] = {}
     xacro_args = getattr(args, "xacro_arg", None)
     if xacro_args:
@@ -75,7 +75,7 @@ def _add_file_arguments(p: Any, *, many: bool = False) -> None:
     arguments of every command that reads a URDF or xacro file, read the same way.
 
     ``NAME:=VALUE`` items may stand anywhere on the line (before or after FILE, between
-    options); :func:`_gather_files` sorts them out after parsing.
+    options); `_gather_files` sorts them out after parsing.
     """
     if many:
         p.add_argument("files", nargs="+", metavar="FILE",
@@ -125,7 +125,7 @@ def _normalize_argv(argv: Sequence[str]) -> list[str]:
     """Rewrite the spellings argparse cannot read unaided.
 
     ``--q -pi/4,0`` becomes ``--q=-pi/4,0`` (argparse takes a value that starts with
-    ``-`` for an option), for the commands in :data:`_Q_COMMANDS`; ``tree --dot=OUT``
+    ``-`` for an option), for the commands in `_Q_COMMANDS`; ``tree --dot=OUT``
     becomes ``--dot -o OUT``.
     """
     out = list(argv)
@@ -375,7 +375,7 @@ _Q_HELP = ("configuration: values in joint order, or NAME=VALUE pairs (others st
 
 
 def _add_q_options(p: Any) -> None:
-    """--q and --q-name, read by :func:`urdfkit.configuration.parse_configuration`."""
+    """--q and --q-name, read by `urdfkit.configuration.parse_configuration`."""
     p.add_argument("--q", metavar="V1,V2,...", help=_Q_HELP)
     p.add_argument("--q-name", action="append", default=[], metavar="NAME=VALUE",
                    help="value of one joint by name (repeatable; overrides --q; planar and "
@@ -512,7 +512,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code.
 
     Exit 2 for a wrong command line (argparse's own errors, and every
-    :class:`~urdfkit.errors.BadArgumentError`: a bad --q, an unknown link or joint
+    [`BadArgumentError`][urdfkit.errors.BadArgumentError]: a bad --q, an unknown link or joint
     name, an option out of range), 1 for a file that is invalid or cannot do what was
     asked (not a tree, not DH-expressible).
     """

@@ -19,7 +19,7 @@ identity quaternion for a floating joint); a planar or floating joint takes its
 values as ``name=x`` followed by the rest, ``base=1,2,pi/2``.  Joint names cannot
 contain ``,`` or ``=``.
 
-Everything else is an error with a code from :data:`urdfkit.errors.CODES`, naming the
+Everything else is an error with a code from [`urdfkit.errors.CODES`][urdfkit.errors.CODES], naming the
 offending text, what was expected and the joint order: ``config-syntax`` (garbage,
 unbalanced parentheses, degrees on a length, values and pairs mixed),
 ``config-count`` (wrong number of values), ``config-value`` (NaN, infinity, overflow,

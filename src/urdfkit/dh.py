@@ -1,7 +1,7 @@
 """Denavit-Hartenberg tables of URDF serial chains, proven by forward kinematics.
 
-:func:`extract_dh` (also ``robot.dh(base, tip)``) turns the chain of revolute and
-prismatic joints from ``base`` to ``tip`` into a :class:`DHTable` in the standard
+[`extract_dh`][urdfkit.dh.extract_dh] (also ``robot.dh(base, tip)``) turns the chain of revolute and
+prismatic joints from ``base`` to ``tip`` into a [`DHTable`][urdfkit.dh.DHTable] in the standard
 (Spong/Hutchinson/Vidyasagar) or modified (Craig) convention, so that for every
 configuration ``q`` (URDF joint values, same sense)::
 
@@ -12,16 +12,16 @@ with, per row, ``A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`` (standard) or
 holds ``a_{i-1}`` and ``alpha_{i-1}`` in its ``a`` and ``alpha`` fields).  A revolute
 row's ``theta`` is ``q + offset`` and a prismatic row's ``d`` is ``q + offset``; the
 row stores the offset.  Every build checks this identity at q = 0, at the limits and
-at random configurations, and refuses (:class:`NotDHExpressible`, naming the
+at random configurations, and refuses ([`NotDHExpressible`][urdfkit.dh.NotDHExpressible], naming the
 nearly parallel axes to blame and a ``snap`` that fixes them) if it is off by more
 than 1e-9.
 
 The frames come from the geometric common-normal construction on the joint axes at
 q = 0 (each z along the URDF axis direction), handling skew, intersecting, parallel
 and coincident axes; fixed joints fold into the constants, ``base`` or ``tool``.
-Every non-unique choice is listed in :attr:`DHTable.notes`.
+Every non-unique choice is listed in [`DHTable.notes`][urdfkit.dh.DHTable].
 
-:func:`to_robot` goes back: a DH table to a URDF :class:`~urdfkit.model.Robot`.
+[`to_robot`][urdfkit.dh.to_robot] goes back: a DH table to a URDF [`Robot`][urdfkit.model.Robot].
 """
 
 from __future__ import annotations
@@ -68,9 +68,9 @@ F64 = NDArray[np.float64]
 Convention = Literal["standard", "modified"]
 JointKind = Literal["R", "P"]
 
-#: A table whose FK differs from the URDF's by more than this (max abs entry of the
-#: 4x4 pose, m or dimensionless) is refused: building it raises NotDHExpressible.
 MAX_ERROR = 1e-9
+"""A table whose FK differs from the URDF's by more than this (max abs entry of the
+4x4 pose, m or dimensionless) is refused: building it raises NotDHExpressible."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -127,10 +127,10 @@ def _is_identity(T: F64) -> bool:
 class DHTable:
     """A DH table with its base and tool transforms and how it was checked.
 
-    FK(q) = ``base`` · A_1(q_1) ... A_n(q_n) · ``tool`` (see :mod:`urdfkit.dh`).
+    FK(q) = ``base`` · A_1(q_1) ... A_n(q_n) · ``tool`` (see [`urdfkit.dh`][urdfkit.dh]).
 
     Attributes:
-        rows: One :class:`DHRow` per movable joint, base to tip.
+        rows: One [`DHRow`][urdfkit.dh.DHRow] per movable joint, base to tip.
         convention: ``"standard"`` or ``"modified"``.
         base: (4, 4) pose of DH frame 0 in the base link's frame.
         tool: (4, 4) pose of the tip link in the last DH frame.
@@ -287,7 +287,7 @@ class DHTable:
         }
 
     def to_json(self, indent: int | None = 2) -> str:
-        """:meth:`to_dict` as JSON text (one line per row and per matrix row)."""
+        """[`to_dict`][urdfkit.dh.DHTable.to_dict] as JSON text (one line per row and per matrix row)."""
         data = self.to_dict()
         if indent is None:
             return json.dumps(data)
@@ -302,7 +302,7 @@ class DHTable:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> DHTable:
-        """A table from :meth:`to_dict`'s form (``rows`` required; ``convention``,
+        """A table from [`to_dict`][urdfkit.dh.DHTable.to_dict]'s form (``rows`` required; ``convention``,
         ``base`` and ``tool`` optional).
 
         Raises:
@@ -330,7 +330,7 @@ class DHTable:
 
     @classmethod
     def from_json(cls, text: str) -> DHTable:
-        """A table from :meth:`to_json` text."""
+        """A table from [`to_json`][urdfkit.dh.DHTable.to_json] text."""
         try:
             data = json.loads(text)
         except json.JSONDecodeError as err:
@@ -391,7 +391,7 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
         snap: If given, round the chain's URDF origin angles within ``snap`` of a
             multiple of pi/2, and origin offsets and axis components within ``snap``
             of 0, before extracting (real files write pi/2 as 1.5708); the FK change
-            this causes is reported as :attr:`DHTable.snap_change`.
+            this causes is reported as [`DHTable.snap_change`][urdfkit.dh.DHTable].
         n_check: Number of random configurations in the FK check (at least 200).
         seed: Seed of those configurations.
 
@@ -399,7 +399,7 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
         NotDHExpressible: planar or floating or mimic joint in the chain, a zero axis,
             no movable joint, ``tip`` not below ``base``, or a branched robot without
             ``tip`` (the message lists the tips); or (code ``dh-ill-conditioned``) no
-            table passes the FK check (max error above :data:`MAX_ERROR`) because two
+            table passes the FK check (max error above [`MAX_ERROR`][urdfkit.dh.MAX_ERROR]) because two
             axes are nearly parallel: ``.joints``, ``.angle``, and the ``.snap`` that
             fixes it with its ``.fk_change``.
         UnknownNameError: ``base`` or ``tip`` is not a link.

@@ -1,17 +1,18 @@
 """Diagnostics, the error classes and the warning class of urdfkit.
 
-Every problem urdfkit finds in a document becomes a :class:`Diagnostic`: a stable
+Every problem urdfkit finds in a document becomes a [`Diagnostic`][urdfkit.errors.Diagnostic]: a stable
 code, a severity, the file, the XML line, the element path and a message that says
 what was found and what was expected.  Diagnostics are collected on the loaded
-robot (``robot.diagnostics``), issued through :mod:`warnings` as
-:class:`URDFWarning`, and carried by :class:`URDFError` when loading fails.
+robot (``robot.diagnostics``), issued through `warnings` as
+[`URDFWarning`][urdfkit.errors.URDFWarning], and carried by [`URDFError`][urdfkit.errors.URDFError]
+when loading fails.
 
-The table :data:`CODES` lists every code urdfkit can emit; the documentation's
+The table [`CODES`][urdfkit.errors.CODES] lists every code urdfkit can emit; the documentation's
 error table is generated from it.  Errors that are not about a document (a bad
 argument, a configuration that cannot be read, a chain that has no DH table) carry a
-code from the same table as ``.code``; bad arguments raise :class:`BadArgumentError`
-(a ``ValueError``) everywhere, and the codes raised by name are the module-level
-constants below (``CONFIG_COUNT``, ``UNKNOWN_NAME``, ...).
+code from the same table as ``.code``; bad arguments raise
+[`BadArgumentError`][urdfkit.errors.BadArgumentError] (a ``ValueError``) everywhere, and the codes
+raised by name are the module-level constants below (``CONFIG_COUNT``, ``UNKNOWN_NAME``, ...).
 """
 
 from __future__ import annotations
@@ -88,9 +89,10 @@ CONFIG_DUPLICATE = "config-duplicate"
 UNKNOWN_NAME = "unknown-name"
 NOT_DESCENDANT = "not-descendant"
 MIMIC_TYPE = "mimic-type"
-#: Code of :class:`NotDHExpressible` when the chain has no DH form at all.
+#: Code of [`NotDHExpressible`][urdfkit.errors.NotDHExpressible] when the chain has no DH form at all.
 DH_NOT_EXPRESSIBLE = "dh-not-expressible"
-#: Code of :class:`NotDHExpressible` when float64 cannot build a table that verifies.
+#: Code of [`NotDHExpressible`][urdfkit.errors.NotDHExpressible] when float64 cannot build a table
+#: that verifies.
 DH_ILL_CONDITIONED = "dh-ill-conditioned"
 BAD_DH_TABLE = "bad-dh-table"
 MISSING_EXTRA = "missing-extra"
@@ -102,7 +104,6 @@ MISSING_CHILD = "missing-child"
 UNRESOLVED_PATH = "unresolved-path"
 XACRO_ERROR = "xacro-error"
 
-#: Every diagnostic code urdfkit emits, keyed by code.
 CODES: dict[str, Code] = {
     c.code: c
     for c in (
@@ -335,15 +336,16 @@ CODES: dict[str, Code] = {
              "plot() without matplotlib"),
     )
 }
+"""Every diagnostic code urdfkit emits, keyed by code."""
 
-#: Codes of errors raised for an argument or a use of a robot (a configuration, a name,
-#: a DH chain, a missing extra); they are never collected as a document's diagnostics.
 RAISED_CODES: frozenset[str] = frozenset({
     BAD_ARGUMENT, BAD_ARGUMENT_TYPE, BAD_ASSIGNMENT, BAD_POSE, USAGE, CONFIG_SYNTAX,
     CONFIG_COUNT, CONFIG_VALUE, CONFIG_JOINT, CONFIG_DUPLICATE, UNKNOWN_NAME,
     NOT_DESCENDANT, MIMIC_TYPE, DH_NOT_EXPRESSIBLE, DH_ILL_CONDITIONED, BAD_DH_TABLE,
     MISSING_EXTRA,
 })
+"""Codes of errors raised for an argument or a use of a robot (a configuration, a name,
+a DH chain, a missing extra); they are never collected as a document's diagnostics."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -351,7 +353,7 @@ class Diagnostic:
     """One problem found in a document.
 
     Attributes:
-        code: Stable identifier from :data:`CODES`.
+        code: Stable identifier from [`CODES`][urdfkit.errors.CODES].
         severity: ``error`` or ``warning``.
         message: What was found and what was expected.
         file: The file name (``<string>`` for text input).
@@ -395,7 +397,7 @@ class URDFError(ValueError):
 
     Carries every diagnostic found (``.diagnostics``), not only the first; ``str()``
     lists them, one compiler-style line each, so the first line names file and line.
-    ``.code`` is the code from :data:`CODES`: the one given, else the first
+    ``.code`` is the code from [`CODES`][urdfkit.errors.CODES]: the one given, else the first
     diagnostic's, else the class's own (``UnknownNameError`` is ``unknown-name``).
     """
 
@@ -417,7 +419,7 @@ class URDFError(ValueError):
 
     @property
     def code(self) -> str | None:
-        """The code of this error in :data:`CODES` (None only for an uncoded error)."""
+        """The code of this error in [`CODES`][urdfkit.errors.CODES] (None only for an uncoded error)."""
         if self._code is not None:
             return self._code
         if self.diagnostics:
@@ -429,7 +431,7 @@ class BadArgumentError(URDFError):
     """An argument of a urdfkit function or command is wrong: a configuration that does
     not fit the robot, an unknown name, an option out of range.
 
-    A ``ValueError`` (through :class:`URDFError`); ``.code`` says which problem it is,
+    A ``ValueError`` (through [`URDFError`][urdfkit.errors.URDFError]); ``.code`` says which problem it is,
     e.g. ``config-count``.  The command line exits 2 on it.
     """
 

@@ -1,4 +1,4 @@
-"""Forward kinematics and geometric Jacobians on a :class:`~urdfkit.tree.KinematicTree`.
+"""Forward kinematics and geometric Jacobians on a [`KinematicTree`][urdfkit.tree.KinematicTree].
 
 Arrays in, arrays out (float64).  A configuration ``q`` is an array of shape
 ``(dof,)`` or ``(..., dof)`` in the tree's ``joint_order``, a ``{joint_name: value}``
@@ -285,7 +285,7 @@ def fk(tree: TreeLike, q: QLike = None, link: str | None = None, *,
 
     Args:
         tree: The kinematic tree (or a robot).
-        q: Configuration(s), see :func:`as_configuration`.
+        q: Configuration(s), see [`as_configuration`][urdfkit.kinematics.as_configuration].
         link: One link's name, or None for every link.
         base: Express poses in this link's frame instead of the root's.
 
@@ -302,7 +302,7 @@ def fk(tree: TreeLike, q: QLike = None, link: str | None = None, *,
 
 
 def fk_link(tree: TreeLike, q: QLike, link: str, *, base: str | None = None) -> F64:
-    """Pose (..., 4, 4) of one link; see :func:`fk`."""
+    """Pose (..., 4, 4) of one link; see [`fk`][urdfkit.kinematics.fk]."""
     return fk(tree, q, link, base=base)
 
 
@@ -332,7 +332,7 @@ class GeometryPose:
         link: The link's name.
         kind: ``"visual"`` or ``"collision"``.
         index: Position in ``link.visuals`` or ``link.collisions``.
-        element: The :class:`~urdfkit.Visual` or :class:`~urdfkit.Collision`.
+        element: The [`Visual`][urdfkit.model.Visual] or [`Collision`][urdfkit.model.Collision].
         pose: ``(..., 4, 4)`` link pose times the element's origin, in the root frame.
     """
 
@@ -385,7 +385,7 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
 
     Args:
         tree: The kinematic tree (or a robot).
-        q: Configuration(s), see :func:`as_configuration`.
+        q: Configuration(s), see [`as_configuration`][urdfkit.kinematics.as_configuration].
         link: The link whose origin's velocity is mapped.
         frame: ``"world"`` (root frame) or ``"local"`` (the link's frame).
 

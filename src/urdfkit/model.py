@@ -4,14 +4,14 @@ The model stores what the file says, not what a consumer derives from it: an ori
 keeps its ``xyz`` and ``rpy`` (or ``quat_xyzw``) as written, optional attributes are
 ``None`` when absent (spec defaults are applied by the kinematic tree), and anything
 urdfkit does not type (``<gazebo>``, vendor tags, comments) is kept as
-:class:`RawElement` in the ``extras`` of the element that holds it, so writing a
+[`RawElement`][urdfkit.model.RawElement] in the ``extras`` of the element that holds it, so writing a
 loaded robot loses nothing.
 
 Units are SI throughout: metres, radians, kilograms, kg·m².  The model is immutable:
 every class is a frozen dataclass and collections are tuples, so a model is cheap to
 compare and safe to share, and what a robot derives from it (name tables, the
 compiled kinematic tree) can be kept with it and never goes stale.  Edit with
-:func:`dataclasses.replace`, which returns new objects.
+`dataclasses.replace`, which returns new objects.
 """
 
 from __future__ import annotations
@@ -69,8 +69,8 @@ class RawElement:
 
     ``xml`` is its serialization (without tail text); two raw elements are equal when
     their serializations are.  The lxml element is built on demand by
-    :meth:`element`, so keeping unknown content costs almost nothing at load time.
-    Like the rest of the model it is immutable, and it pickles as its XML text (the
+    [`element`][urdfkit.model.RawElement.element], so keeping unknown content costs almost nothing at
+    load time. Like the rest of the model it is immutable, and it pickles as its XML text (the
     source line is not kept).
     """
 
@@ -358,7 +358,7 @@ class Visual:
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Collision:
     """Collision geometry of a link, placed by ``origin`` in the link frame (``geometry_*``
-    as for :class:`Visual`)."""
+    as for [`Visual`][urdfkit.model.Visual])."""
 
     name: str | None = None
     origin: Origin = field(default_factory=Origin)
@@ -460,7 +460,7 @@ class Mimic:
     """This joint's value is ``multiplier * value(joint) + offset``.
 
     ``multiplier`` and ``offset`` are None when absent (defaults 1 and 0); use
-    :attr:`factor` and :attr:`shift` for the effective values.
+    [`factor`][urdfkit.model.Mimic.factor] and [`shift`][urdfkit.model.Mimic.shift] for the effective values.
     """
 
     joint: str
@@ -586,9 +586,9 @@ TopLevel = Union[Material, Link, Joint, Transmission, RawElement]
 
 
 class _Derived:
-    """The slot a :class:`Robot` keeps derived data in (name tables, independent joints,
+    """The slot a [`Robot`][urdfkit.model.Robot] keeps derived data in (name tables, independent joints,
     compiled trees): not a dataclass field, so it is never compared, copied by
-    :func:`dataclasses.replace` or pickled, and never stale, since the robot is frozen."""
+    `dataclasses.replace` or pickled, and never stale, since the robot is frozen."""
 
     __slots__ = ("_cache",)
     _cache: dict[Any, Any]
@@ -596,7 +596,7 @@ class _Derived:
 
 @dataclass(slots=True, frozen=True, kw_only=True, repr=False)
 class Robot(_Derived):
-    """A URDF robot: the document model, immutable (edit with :func:`dataclasses.replace`).
+    """A URDF robot: the document model, immutable (edit with `dataclasses.replace`).
 
     ``materials``, ``links``, ``joints`` and ``transmissions`` keep document order;
     ``extras`` holds every other top-level node (``<gazebo>``, ``ros2_control``,
@@ -604,12 +604,13 @@ class Robot(_Derived):
     reproduces it; it is optional and ignored in comparisons.  ``name`` is None when
     the ``<robot>`` has none.
 
-    Look elements up by name with :meth:`link`, :meth:`joint` and :meth:`material`
+    Look elements up by name with [`link`][urdfkit.model.Robot.link],
+    [`joint`][urdfkit.model.Robot.joint] and [`material`][urdfkit.model.Robot.material]
     (O(1)).  Where the robot came from is kept, not compared, and carried over by
-    :func:`dataclasses.replace`: ``diagnostics`` (what the parser found), ``source``
+    `dataclasses.replace`: ``diagnostics`` (what the parser found), ``source``
     (the file), ``packages`` (the ``{package: directory}`` map it was loaded with, as
-    pairs; see :attr:`package_map`) and ``display_source`` (the name diagnostics give
-    for xacro-expanded text, whose lines are not the file's).
+    pairs; see [`package_map`][urdfkit.model.Robot.package_map]) and ``display_source`` (the name
+    diagnostics give for xacro-expanded text, whose lines are not the file's).
     """
 
     name: str | None
@@ -670,7 +671,10 @@ class Robot(_Derived):
         return table
 
     def link(self, name: str) -> Link:
-        """The link called ``name``; raises :class:`UnknownNameError` (a KeyError)."""
+        """The link called ``name``.
+
+        Raises [`UnknownNameError`][urdfkit.errors.UnknownNameError] (a KeyError) if there is none.
+        """
         try:
             found: Link = self._lookup("link", self.links)[name]
         except KeyError:
@@ -678,7 +682,10 @@ class Robot(_Derived):
         return found
 
     def joint(self, name: str) -> Joint:
-        """The joint called ``name``; raises :class:`UnknownNameError` (a KeyError)."""
+        """The joint called ``name``.
+
+        Raises [`UnknownNameError`][urdfkit.errors.UnknownNameError] (a KeyError) if there is none.
+        """
         try:
             found: Joint = self._lookup("joint", self.joints)[name]
         except KeyError:
@@ -686,7 +693,10 @@ class Robot(_Derived):
         return found
 
     def material(self, name: str) -> Material:
-        """The top-level material called ``name``; raises :class:`UnknownNameError`."""
+        """The top-level material called ``name``.
+
+        Raises [`UnknownNameError`][urdfkit.errors.UnknownNameError] if there is none.
+        """
         try:
             found: Material = self._lookup("material", self.materials)[name]
         except KeyError:
@@ -733,7 +743,7 @@ class Robot(_Derived):
 
     @property
     def actuated_joints(self) -> tuple[Joint, ...]:
-        """The joints that take configuration values, in :attr:`joint_order`."""
+        """The joints that take configuration values, in [`joint_order`][urdfkit.model.Robot.joint_order]."""
         own = self._independent()
         return tuple(j for j in self.joints if j.name in own)
 
@@ -769,13 +779,13 @@ class Robot(_Derived):
 
     # -- writing, paths, kinematics (thin wrappers over later pipeline steps) ------
     def to_xml(self) -> str:
-        """The robot as URDF text (see :func:`urdfkit.dumps`)."""
+        """The robot as URDF text (see [`urdfkit.dumps`][urdfkit.write.dumps])."""
         from .write import dumps
 
         return dumps(self)
 
     def resolve(self, filename: str, **kwargs: Any) -> Any:
-        """Resolve a mesh or texture filename to a path (see :mod:`urdfkit.resolve`)."""
+        """Resolve a mesh or texture filename to a path (see [`urdfkit.resolve`][urdfkit.resolve])."""
         from .resolve import resolve_for_robot
 
         return resolve_for_robot(self, filename, **kwargs)
@@ -791,20 +801,20 @@ class Robot(_Derived):
         return tree
 
     def fk(self, q: Any = None, link: str | None = None, **kwargs: Any) -> Any:
-        """Forward kinematics; see :func:`urdfkit.kinematics.fk`."""
+        """Forward kinematics; see [`urdfkit.kinematics.fk`][urdfkit.kinematics.fk]."""
         from .kinematics import fk
 
         return fk(self.tree(), q, link=link, **kwargs)
 
     def dh(self, base: str | None = None, tip: str | None = None, **kwargs: Any) -> Any:
-        """Denavit-Hartenberg table of the chain from ``base`` to ``tip``; see :mod:`urdfkit.dh`."""
+        """Denavit-Hartenberg table of the chain from ``base`` to ``tip``; see [`urdfkit.dh`][urdfkit.dh]."""
         from .dh import extract_dh
 
         return extract_dh(self, base=base, tip=tip, **kwargs)
 
 
 def _unpickle_robot(values: dict[str, Any]) -> Robot:
-    """A pickled :class:`Robot` from its fields (see ``Robot.__reduce__``)."""
+    """A pickled [`Robot`][urdfkit.model.Robot] from its fields (see ``Robot.__reduce__``)."""
     return Robot(**values)
 
 

@@ -1,15 +1,15 @@
-"""URDF text -> :class:`~urdfkit.model.Robot`: ``load`` and ``loads``.
+"""URDF text -> [`Robot`][urdfkit.model.Robot]: ``load`` and ``loads``.
 
 Parsing is lenient by default: whatever can be typed loads, and every problem
-becomes a located :class:`~urdfkit.errors.Diagnostic`.  Only what the model cannot
+becomes a located [`Diagnostic`][urdfkit.errors.Diagnostic].  Only what the model cannot
 represent (malformed XML, a root that is not ``<robot>``, a bad number, an unknown
 joint type, duplicate link or joint names, an unsupported version) raises
-:class:`~urdfkit.errors.URDFError`.  ``strict=True`` raises on any diagnostic.
+[`URDFError`][urdfkit.errors.URDFError].  ``strict=True`` raises on any diagnostic.
 
-The pipeline: :mod:`urdfkit._xml` (hardened lxml) turns the bytes into an element
-tree, :mod:`urdfkit._build` and :mod:`urdfkit._parse_fast` turn its elements into
-model objects, reading every value through :mod:`urdfkit._reader` (which reports
-where each problem is), :mod:`urdfkit.validate` checks the whole document, and this module
+The pipeline: `urdfkit._xml` (hardened lxml) turns the bytes into an element
+tree, `urdfkit._build` and `urdfkit._parse_fast` turn its elements into
+model objects, reading every value through `urdfkit._reader` (which reports
+where each problem is), `urdfkit.validate` checks the whole document, and this module
 applies the policy (warn, or raise).
 """
 
@@ -101,7 +101,7 @@ def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None
 
 def loads(text: str | bytes, *, strict: bool = False, source: str = "<string>",
           max_bytes: int = _xml.MAX_BYTES) -> Robot:
-    """Parse URDF text (``str`` or ``bytes``) into a :class:`~urdfkit.model.Robot`.
+    """Parse URDF text (``str`` or ``bytes``) into a [`Robot`][urdfkit.model.Robot].
 
     Args:
         text: The document.  ``bytes`` honour the XML encoding declaration and BOM.
@@ -176,7 +176,7 @@ def _read_source(source: PathLike | IO[Any], max_bytes: int = _xml.MAX_BYTES
 def load(source: PathLike | IO[Any], *, strict: bool = False, xacro: bool | None = None,
          xacro_args: dict[str, str] | None = None, packages: dict[str, PathLike] | None = None,
          max_bytes: int = _xml.MAX_BYTES) -> Robot:
-    """Load a URDF (or xacro) file into a :class:`~urdfkit.model.Robot`.
+    """Load a URDF (or xacro) file into a [`Robot`][urdfkit.model.Robot].
 
     Args:
         source: A path or an open file (text or binary).
@@ -221,7 +221,7 @@ def check(source: PathLike | IO[Any] | str | bytes, *, text: bool = False,
     """Every diagnostic of a document, never raising for content problems.
 
     ``source`` is a path or open file; with ``text=True`` it is the document itself.
-    Keyword arguments go to :func:`load`.
+    Keyword arguments go to [`load`][urdfkit.parse.load].
     """
     try:
         with warnings.catch_warnings():

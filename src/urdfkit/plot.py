@@ -1,14 +1,14 @@
 """Draw a robot in 3-D with matplotlib (the ``plot`` extra).
 
-:func:`plot` draws a robot at a configuration: each link frame as three short axes
+[`plot`][urdfkit.plot.plot] draws a robot at a configuration: each link frame as three short axes
 (x red, y green, z blue), each joint as a marker at its frame, each joint's
 parent-to-child offset as a grey line, and the visual (or collision) geometry as
 surfaces in the material colours.  Boxes, cylinders, spheres and capsules are drawn
 exactly; meshes are drawn through trimesh when it is installed (the ``mesh`` extra)
 and can read the file, else as a marker at the mesh origin (listed in
-:attr:`PlotResult.skipped`).  The axes are scaled equally.
+[`PlotResult.skipped`][urdfkit.plot.PlotResult]).  The axes are scaled equally.
 
-matplotlib is imported only when :func:`plot` runs.  Without a display (and when
+matplotlib is imported only when [`plot`][urdfkit.plot.plot] runs.  Without a display (and when
 pyplot is not in use) the figure is drawn on an Agg canvas, so no GUI is needed.
 """
 
@@ -73,7 +73,7 @@ class GeometryArtist:
 
 @dataclass(slots=True, kw_only=True)
 class PlotResult:
-    """What :func:`plot` drew.
+    """What [`plot`][urdfkit.plot.plot] drew.
 
     Attributes:
         fig: The matplotlib figure.
@@ -115,7 +115,7 @@ class PlotResult:
 
 def parse_q(text: str) -> list[float]:
     """Read a configuration written as ``"0, pi/4, -0.5"``: the grammar of
-    :mod:`urdfkit.configuration` (``pi`` expressions such as ``pi/2``, ``2*pi``,
+    [`urdfkit.configuration`][urdfkit.configuration] (``pi`` expressions such as ``pi/2``, ``2*pi``,
     ``pi*2``, degrees ``90deg``), comma-separated, without a robot to check the count
     against; angles in rad, lengths in m.
 
@@ -357,7 +357,7 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
         figsize: Size of a new figure, inches.
 
     Returns:
-        The figure, the axes and every artist (see :class:`PlotResult`).
+        The figure, the axes and every artist (see [`PlotResult`][urdfkit.plot.PlotResult]).
 
     Raises:
         URDFError: The robot does not form a kinematic tree, or ``q`` is invalid.

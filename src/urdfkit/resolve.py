@@ -87,7 +87,7 @@ class PackageResolver:
                 yield folder / name
 
     def tried(self, name: str) -> list[str]:
-        """Where :meth:`find` looks for ``name`` (for error messages)."""
+        """Where [`find`][urdfkit.resolve.PackageResolver.find] looks for ``name`` (for error messages)."""
         return [str(p) for p in self.candidates(name)]
 
     def find(self, name: str) -> Path | None:
@@ -117,7 +117,8 @@ class PackageResolver:
 
 def find_package(name: str, *, packages: Mapping[str, str | os.PathLike[str]] | None = None,
                  search_from: str | os.PathLike[str] | None = None) -> Path | None:
-    """The directory of ROS package ``name`` (see :class:`PackageResolver`), or None."""
+    """The directory of ROS package ``name`` (see
+    [`PackageResolver`][urdfkit.resolve.PackageResolver]), or None."""
     return PackageResolver(packages=dict(packages or {}), search_from=search_from).find(name)
 
 

@@ -61,7 +61,7 @@ def as_matrix(x: Any) -> F64:
 
 def fk_se3(tree: TreeLike, q: QLike = None, link: str | None = None, *,
            base: str | None = None) -> Any:
-    """:func:`urdfkit.kinematics.fk` returned as ``SE3``.
+    """[`urdfkit.kinematics.fk`][urdfkit.kinematics.fk] returned as ``SE3``.
 
     With ``link`` the result holds one pose per configuration; without it, a dict
     mapping each link name to such an ``SE3``.

@@ -10,10 +10,10 @@ Drop these into the tests of the repository that holds your URDF files::
     def test_arm_meshes_exist():
         assert_meshes_resolve("urdf/arm.urdf", packages={"arm_description": "."})
 
-Each helper raises :class:`AssertionError` with a multi-line message whose first
+Each helper raises `AssertionError` with a multi-line message whose first
 line says what failed and whose next lines list every problem, one per line, in
 the ``FILE:LINE: severity: [code] message`` form editors can jump to.  The helpers
-never let a :class:`~urdfkit.errors.URDFWarning` escape, so they work under
+never let a [`URDFWarning`][urdfkit.errors.URDFWarning] escape, so they work under
 ``filterwarnings = error``.
 """
 
@@ -94,12 +94,12 @@ def assert_valid(source: Source, *, strict: bool = True, allow: Iterable[str] = 
     warning fails too.  The message lists all of them, not only the first.
 
     Args:
-        source: A path, or a :class:`~urdfkit.model.Robot` (its ``diagnostics``
+        source: A path, or a [`Robot`][urdfkit.model.Robot] (its ``diagnostics``
             are checked).
         strict: Also fail on warnings.
         allow: Diagnostic codes to accept (e.g. ``{"material-undefined"}``).
         meshes: Also check that every mesh and texture file resolves.
-        **load_kwargs: Passed to :func:`urdfkit.load` (``packages``, ``xacro_args``).
+        **load_kwargs: Passed to [`urdfkit.load`][urdfkit.parse.load] (``packages``, ``xacro_args``).
 
     Returns:
         The loaded robot, for further checks.
@@ -125,7 +125,7 @@ def assert_valid(source: Source, *, strict: bool = True, allow: Iterable[str] = 
 
 @contextmanager
 def no_urdf_warnings() -> Iterator[list[Diagnostic]]:
-    """A ``with`` block that fails if any :class:`~urdfkit.errors.URDFWarning` is issued in it.
+    """A ``with`` block that fails if any [`URDFWarning`][urdfkit.errors.URDFWarning] is issued in it.
 
     Yields the list the block's diagnostics are collected into (empty on success).
 
@@ -150,16 +150,17 @@ def no_urdf_warnings() -> Iterator[list[Diagnostic]]:
 
 def assert_no_warnings(source: Source, *, allow: Iterable[str] = (),
                        **load_kwargs: Any) -> Robot:
-    """Assert that loading ``source`` issues no :class:`~urdfkit.errors.URDFWarning`.
+    """Assert that loading ``source`` issues no [`URDFWarning`][urdfkit.errors.URDFWarning].
 
     Every diagnostic of a document that loads is issued as a warning (errors that
     the lenient policy can represent included), so this asserts that the file is
-    clean.  To check a block of your own code instead, use :func:`no_urdf_warnings`.
+    clean.  To check a block of your own code instead, use
+    [`no_urdf_warnings`][urdfkit.testing.no_urdf_warnings].
 
     Args:
         source: A path, or a loaded robot (its ``diagnostics`` are checked).
         allow: Diagnostic codes to accept.
-        **load_kwargs: Passed to :func:`urdfkit.load`.
+        **load_kwargs: Passed to [`urdfkit.load`][urdfkit.parse.load].
 
     Returns:
         The loaded robot.
@@ -271,7 +272,7 @@ def assert_joint_limits_sane(source: Source, *, max_revolute_range: float | None
             (None: unchecked).
         max_velocity: Largest velocity limit, rad/s or m/s (None: unchecked).
         max_effort: Largest effort limit, N·m or N (None: unchecked).
-        **load_kwargs: Passed to :func:`urdfkit.load`.
+        **load_kwargs: Passed to [`urdfkit.load`][urdfkit.parse.load].
 
     Returns:
         The loaded robot.
@@ -334,14 +335,14 @@ def assert_meshes_resolve(source: Source, *,
                           **load_kwargs: Any) -> Robot:
     """Assert that every mesh and texture filename resolves to an existing file.
 
-    ``package://`` names are found as :class:`~urdfkit.resolve.PackageResolver`
+    ``package://`` names are found as [`PackageResolver`][urdfkit.resolve.PackageResolver]
     does: ``packages`` first, then ``ROS_PACKAGE_PATH``, ``AMENT_PREFIX_PATH`` and a
     walk up from the URDF's folder.
 
     Args:
         source: A path or a loaded robot.
         packages: ``{package: directory}`` for ``package://`` names.
-        **load_kwargs: Passed to :func:`urdfkit.load`.
+        **load_kwargs: Passed to [`urdfkit.load`][urdfkit.parse.load].
 
     Returns:
         The loaded robot.

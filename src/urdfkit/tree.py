@@ -1,14 +1,14 @@
 """The kinematic tree: a robot's links and joints compiled into read-only arrays.
 
-:meth:`KinematicTree.from_robot` checks the topology (one root, every joint naming
-known links, no cycles), applies the spec defaults the document model leaves out
+[`KinematicTree.from_robot`][urdfkit.tree.KinematicTree.from_robot] checks the topology (one root,
+every joint naming known links, no cycles), applies the spec defaults the document model leaves out
 (axis (1, 0, 0), mimic multiplier 1 and offset 0, limits) and stores what forward
 kinematics needs as index-aligned numpy arrays, in the style of pinocchio's model:
 
 * links are indexed in document order (``link_names``), joints too (``joint_names``);
-* ``q`` holds the actuated joints (:attr:`KinematicTree.joint_order`, the same as
-  :attr:`urdfkit.Robot.joint_order`): 1 value per revolute, continuous or prismatic
-  joint, 3 per planar joint (x, y, angle) and 7 per floating joint (x, y, z, qx, qy,
+* ``q`` holds the actuated joints ([`KinematicTree.joint_order`][urdfkit.tree.KinematicTree], the same as
+  [`urdfkit.Robot.joint_order`][urdfkit.model.Robot.joint_order]): 1 value per revolute, continuous or
+  prismatic joint, 3 per planar joint (x, y, angle) and 7 per floating joint (x, y, z, qx, qy,
   qz, qw);
 * a mimic joint follows ``multiplier * source + offset``; chains of mimics are folded
   into one multiplier and offset on the independent joint at the end of the chain.
@@ -51,7 +51,6 @@ __all__ = ["JOINT_CODES", "KinematicTree", "plane_basis"]
 F64 = NDArray[np.float64]
 I64 = NDArray[np.int64]
 
-#: Integer codes of the joint types in :attr:`KinematicTree.jtype`.
 JOINT_CODES: dict[JointType, int] = {
     JointType.FIXED: 0,
     JointType.REVOLUTE: 1,
@@ -60,6 +59,7 @@ JOINT_CODES: dict[JointType, int] = {
     JointType.PLANAR: 4,
     JointType.FLOATING: 5,
 }
+"""Integer codes of the joint types in [`KinematicTree.jtype`][urdfkit.tree.KinematicTree]."""
 
 #: Diagnostic codes that concern the tree (the others, e.g. materials, do not).
 _TREE_CODES = frozenset({
@@ -109,13 +109,14 @@ def _frozen(a: Any, dtype: Any = np.float64) -> Any:
 class KinematicTree:
     """A robot compiled for kinematics: names, topology and per-joint constant arrays.
 
-    Build it with :meth:`from_robot` (or ``robot.tree()``).  Index-aligned fields:
+    Build it with [`from_robot`][urdfkit.tree.KinematicTree.from_robot] (or ``robot.tree()``).
+    Index-aligned fields:
 
     Attributes:
         name: The robot's name (None when it has none).
         link_names: Link names in document order; index ``i`` of every per-link array.
         joint_names: Joint names in document order; index of every per-joint array.
-        joint_types: The :class:`~urdfkit.JointType` of each joint.
+        joint_types: The [`JointType`][urdfkit.model.JointType] of each joint.
         joint_order: Names of the actuated joints, the order of ``q``.
         dof: Length of ``q`` (sum of the actuated joints' ``nq``).
         nv: Number of velocity coordinates (``dof`` minus one per floating joint):
@@ -135,7 +136,7 @@ class KinematicTree:
             zero motion (the ``<origin>``).
         axis: (n_joints, 3) unit axis in the joint frame; zero for a zero axis (the
             joint then does not move), for fixed and for floating joints.
-        jtype: (n_joints,) int8 type codes, see :data:`JOINT_CODES`.
+        jtype: (n_joints,) int8 type codes, see [`JOINT_CODES`][urdfkit.tree.JOINT_CODES].
         q_index: (n_joints,) first index in ``q`` of each actuated joint, else -1.
         v_index: (n_joints,) first Jacobian column of each actuated joint, else -1.
         mimic_src: (n_joints,) for a mimic joint the index of the independent joint it
@@ -219,14 +220,14 @@ class KinematicTree:
         return len(self.joint_names)
 
     def link_index(self, name: str) -> int:
-        """Index of link ``name`` in :attr:`link_names`; raises UnknownNameError."""
+        """Index of link ``name`` in [`link_names`][urdfkit.tree.KinematicTree]; raises UnknownNameError."""
         try:
             return self._link_idx[name]
         except KeyError:
             raise UnknownNameError("link", name, self.link_names) from None
 
     def joint_index(self, name: str) -> int:
-        """Index of joint ``name`` in :attr:`joint_names`; raises UnknownNameError."""
+        """Index of joint ``name`` in [`joint_names`][urdfkit.tree.KinematicTree]; raises UnknownNameError."""
         try:
             return self._joint_idx[name]
         except KeyError:

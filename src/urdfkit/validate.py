@@ -1,9 +1,9 @@
-"""Whole-document checks on a :class:`~urdfkit.model.Robot`: references and topology.
+"""Whole-document checks on a [`Robot`][urdfkit.model.Robot]: references and topology.
 
 These run after parsing (and again when a kinematic tree is built from a robot
 made in code).  They need the whole document: which links joints name, whether
 the links form a single tree, which joints mimics name, which materials visuals
-name.  Each problem is a :class:`~urdfkit.errors.Diagnostic` located by the
+name.  Each problem is a [`Diagnostic`][urdfkit.errors.Diagnostic] located by the
 element's line and a name-based path.
 """
 

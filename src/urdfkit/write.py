@@ -1,7 +1,7 @@
-""":class:`~urdfkit.model.Robot` -> URDF text: ``dumps`` and ``dump``.
+"""[`Robot`][urdfkit.model.Robot] -> URDF text: ``dumps`` and ``dump``.
 
 The writer is lossless: every typed element is written back with exactly the
-attributes the model holds, floats are written with :func:`repr` (so they read
+attributes the model holds, floats are written with `repr` (so they read
 back bit-identical), unknown elements and comments go back verbatim, and the
 top-level document order recorded at load time is kept.  Reading what
 ``dumps`` writes gives a model equal to the one written.
@@ -401,5 +401,5 @@ def dumps(robot: Robot, *, indent: str = "  ", xml_declaration: bool = True) -> 
 
 
 def dump(robot: Robot, path: str | os.PathLike[str], **kwargs: object) -> None:
-    """Write the robot as a UTF-8 URDF file at ``path`` (see :func:`dumps`)."""
+    """Write the robot as a UTF-8 URDF file at ``path`` (see [`dumps`][urdfkit.write.dumps])."""
     Path(path).write_text(dumps(robot, **kwargs), encoding="utf-8")  # type: ignore[arg-type]
