@@ -130,6 +130,9 @@ def test_no_raw_role_markers_in_built_pages(site: Path) -> None:
     found = {p.relative_to(site).as_posix(): len(ROLE.findall(p.read_text(encoding="utf-8")))
              for p in pages}
     assert {page: n for page, n in found.items() if n} == {}
+    # nor reST literal-block markers: ``text::`` + indented block is a fenced block in Markdown
+    literal = [page for page in found if "::</p>" in (site / page).read_text(encoding="utf-8")]
+    assert literal == []
 
 
 def _prose_links(html: str, target: str) -> int:

@@ -3,9 +3,11 @@
 [`extract_dh`][urdfkit.dh.extract_dh] (also ``robot.dh(base, tip)``) turns the chain of revolute and
 prismatic joints from ``base`` to ``tip`` into a [`DHTable`][urdfkit.dh.DHTable] in the standard
 (Spong/Hutchinson/Vidyasagar) or modified (Craig) convention, so that for every
-configuration ``q`` (URDF joint values, same sense)::
+configuration ``q`` (URDF joint values, same sense):
 
-    pose of tip in base  ==  base · A_1(q_1) ... A_n(q_n) · tool
+```text
+pose of tip in base  ==  base · A_1(q_1) ... A_n(q_n) · tool
+```
 
 with, per row, ``A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`` (standard) or
 ``A_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)`` (modified, where the row

@@ -1,14 +1,16 @@
 """Assertions for testing robot descriptions with pytest (or any test runner).
 
-Drop these into the tests of the repository that holds your URDF files::
+Drop these into the tests of the repository that holds your URDF files:
 
-    from urdfkit.testing import assert_valid, assert_meshes_resolve
+```python
+from urdfkit.testing import assert_valid, assert_meshes_resolve
 
-    def test_arm_is_valid():
-        assert_valid("urdf/arm.urdf")
+def test_arm_is_valid():
+    assert_valid("urdf/arm.urdf")
 
-    def test_arm_meshes_exist():
-        assert_meshes_resolve("urdf/arm.urdf", packages={"arm_description": "."})
+def test_arm_meshes_exist():
+    assert_meshes_resolve("urdf/arm.urdf", packages={"arm_description": "."})
+```
 
 Each helper raises `AssertionError` with a multi-line message whose first
 line says what failed and whose next lines list every problem, one per line, in
