@@ -336,7 +336,8 @@ CODES: dict[str, Code] = {
              "plot() without matplotlib"),
     )
 }
-"""Every diagnostic code urdfkit emits, keyed by code."""
+"""Every diagnostic code urdfkit emits, keyed by code (the table on the "Errors and
+policies" page lists them)."""
 
 RAISED_CODES: frozenset[str] = frozenset({
     BAD_ARGUMENT, BAD_ARGUMENT_TYPE, BAD_ASSIGNMENT, BAD_POSE, USAGE, CONFIG_SYNTAX,
