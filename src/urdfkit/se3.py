@@ -1,4 +1,4 @@
-"""spatialmath ``SE3`` conversions under their 0.1 name: :mod:`urdfkit.kinematics.se3`
+"""spatialmath ``SE3`` conversions under their 0.1 name: [`urdfkit.kinematics.se3`][urdfkit.kinematics.se3]
 is their home now.
 
 Kept so that ``from urdfkit.se3 import to_se3`` goes on working.

@@ -1,4 +1,5 @@
-"""The kinematic tree under its 0.1 name: :mod:`urdfkit.kinematics.tree` is its home now.
+"""The kinematic tree under its 0.1 name:
+[`urdfkit.kinematics.tree`][urdfkit.kinematics.tree] is its home now.
 
 Kept so that ``from urdfkit.tree import KinematicTree`` goes on working.
 """

@@ -1,11 +1,13 @@
 """Denavit-Hartenberg tables of URDF serial chains, proven by forward kinematics.
 
-:func:`extract_dh` (also ``robot.dh(base, tip)``) turns the chain of revolute and
-prismatic joints from ``base`` to ``tip`` into a :class:`DHTable` in the standard
+[`extract_dh`][urdfkit.dh.extract_dh] (also ``robot.dh(base, tip)``) turns the chain of revolute and
+prismatic joints from ``base`` to ``tip`` into a [`DHTable`][urdfkit.dh.DHTable] in the standard
 (Spong/Hutchinson/Vidyasagar) or modified (Craig) convention, so that for every
-configuration ``q`` within the joint limits (URDF joint values, same sense)::
+configuration ``q`` within the joint limits (URDF joint values, same sense):
 
-    pose of tip in base  ==  base · A_1(q_1) ... A_n(q_n) · tool
+```text
+pose of tip in base  ==  base · A_1(q_1) ... A_n(q_n) · tool
+```
 
 with, per row, ``A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`` (standard) or
 ``A_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)`` (modified, where the row
@@ -15,16 +17,16 @@ row stores the offset.  Every build checks this identity at q = 0, at the ends o
 each joint's range (revolute joints over at most one turn, the table being periodic in
 them; prismatic limits clipped to +-10 times the chain's length scale) and at random
 configurations, reports the same check over full turns as ``max_error_full``, and
-refuses (:class:`NotDHExpressible`, naming the
+refuses ([`NotDHExpressible`][urdfkit.dh.NotDHExpressible], naming the
 nearly parallel axes to blame and a ``snap`` that fixes them) if it is off by more
 than 1e-9.
 
 The frames come from the geometric common-normal construction on the joint axes at
 q = 0 (each z along the URDF axis direction), handling skew, intersecting, parallel
 and coincident axes; fixed joints fold into the constants, ``base`` or ``tool``.
-Every non-unique choice is listed in :attr:`DHTable.notes`.
+Every non-unique choice is listed in [`DHTable.notes`][urdfkit.dh.DHTable].
 
-:func:`to_robot` goes back: a DH table to a URDF :class:`~urdfkit.model.Robot`.
+[`to_robot`][urdfkit.dh.to_robot] goes back: a DH table to a URDF [`Robot`][urdfkit.model.Robot].
 """
 
 from __future__ import annotations
@@ -72,9 +74,9 @@ F64 = NDArray[np.float64]
 Convention = Literal["standard", "modified"]
 JointKind = Literal["R", "P"]
 
-#: A table whose FK differs from the URDF's by more than this (max abs entry of the
-#: 4x4 pose, m or dimensionless) is refused: building it raises NotDHExpressible.
 MAX_ERROR = 1e-9
+"""A table whose FK differs from the URDF's by more than this (max abs entry of the
+4x4 pose, m or dimensionless) is refused: building it raises NotDHExpressible."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -91,7 +93,7 @@ class DHRow:
         qlim: (lower, upper) joint limits (rad or m), None when unbounded.
         mimic: For a coupled mimic row, ``(leader, multiplier, offset)``: the row's
             joint value is ``multiplier * q[leader] + offset`` (rad or m), where
-            ``leader`` is one of :attr:`DHTable.variables`; None for a row with a
+            ``leader`` is one of [`DHTable.variables`][urdfkit.dh.DHTable]; None for a row with a
             variable of its own.
     """
 
@@ -136,10 +138,10 @@ def _is_identity(T: F64) -> bool:
 class DHTable:
     """A DH table with its base and tool transforms and how it was checked.
 
-    FK(q) = ``base`` · A_1(q_1) ... A_n(q_n) · ``tool`` (see :mod:`urdfkit.dh`).
+    FK(q) = ``base`` · A_1(q_1) ... A_n(q_n) · ``tool`` (see [`urdfkit.dh`][urdfkit.dh]).
 
     Attributes:
-        rows: One :class:`DHRow` per movable joint, base to tip.
+        rows: One [`DHRow`][urdfkit.dh.DHRow] per movable joint, base to tip.
         convention: ``"standard"`` or ``"modified"``.
         base: (4, 4) pose of DH frame 0 in the base link's frame.
         tool: (4, 4) pose of the tip link in the last DH frame.
@@ -147,14 +149,14 @@ class DHTable:
         max_error: Max abs difference of FK(q) and the URDF pose over the checked
             configurations within the joint ranges (revolute limits, at most one
             turn; prismatic limits clipped, see docs/dh.md), NaN when the table was
-            not extracted from a URDF.  Building refuses above :data:`MAX_ERROR`.
+            not extracted from a URDF.  Building refuses above [`MAX_ERROR`][urdfkit.dh.MAX_ERROR].
         n_checked: Number of configurations checked.
         robot: The robot's name, base_link and tip_link the chain's end links.
         snap: The snapping epsilon used, or None.
         snap_change: With ``snap``, the max FK difference from the unsnapped URDF.
         snapped_joints: Joints whose origin or axis snapping changed.
         max_error_full: The same maximum with every revolute joint over a full turn
-            (it may exceed :data:`MAX_ERROR`: it is reported, not required).
+            (it may exceed [`MAX_ERROR`][urdfkit.dh.MAX_ERROR]: it is reported, not required).
         variables: The names of q's entries, in order: the joints of the rows
             without ``mimic``, then leaders outside the chain that coupled rows
             follow.  Default: one per row.
@@ -217,7 +219,7 @@ class DHTable:
     @property
     def joint_names(self) -> tuple[str, ...]:
         """The rows' joints, base to tip (the order of ``q`` unless rows are coupled:
-        see :attr:`variables`)."""
+        see `variables`)."""
         return tuple(r.joint for r in self.rows)
 
     @property
@@ -350,7 +352,7 @@ class DHTable:
         }
 
     def to_json(self, indent: int | None = 2) -> str:
-        """:meth:`to_dict` as JSON text (one line per row and per matrix row)."""
+        """[`to_dict`][urdfkit.dh.DHTable.to_dict] as JSON text (one line per row and per matrix row)."""
         data = self.to_dict()
         if indent is None:
             return json.dumps(data)
@@ -365,7 +367,7 @@ class DHTable:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> DHTable:
-        """A table from :meth:`to_dict`'s form (``rows`` required; ``convention``,
+        """A table from [`to_dict`][urdfkit.dh.DHTable.to_dict]'s form (``rows`` required; ``convention``,
         ``base`` and ``tool`` optional).
 
         Raises:
@@ -398,7 +400,7 @@ class DHTable:
 
     @classmethod
     def from_json(cls, text: str) -> DHTable:
-        """A table from :meth:`to_json` text."""
+        """A table from [`to_json`][urdfkit.dh.DHTable.to_json] text."""
         try:
             data = json.loads(text)
         except json.JSONDecodeError as err:
@@ -411,7 +413,7 @@ class DHTable:
         """A robotics-toolbox-python ``DHRobot`` (``RevoluteDH``/``PrismaticDH`` or the
         ``...MDH`` classes) with offsets, limits, base and tool.
 
-        A ``DHRobot`` has one variable per link, so a coupled table (:attr:`coupled`)
+        A ``DHRobot`` has one variable per link, so a coupled table (`coupled`)
         exports every row as a joint of its own, with a ``UserWarning`` naming the rows
         to drive by hand: pass ``table.row_values(q)`` to its ``fkine``.
 
@@ -472,7 +474,7 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
         snap: If given, round the chain's URDF origin angles within ``snap`` of a
             multiple of pi/2, and origin offsets and axis components within ``snap``
             of 0, before extracting (real files write pi/2 as 1.5708); the FK change
-            this causes is reported as :attr:`DHTable.snap_change`.
+            this causes is reported as [`DHTable.snap_change`][urdfkit.dh.DHTable].
         n_check: Number of random configurations in the FK check (at least 200), run
             once within the joint ranges and, when some revolute joint's limits span
             less than a turn, once more over full turns.
@@ -482,14 +484,14 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
             (a variable of its own, as if it were not a mimic; a note says what it
             follows) or ``"coupled"`` (its row is driven by the leader's variable,
             ``multiplier * q[leader] + offset``; a leader outside the chain becomes a
-            variable without a row, see :attr:`DHTable.variables`).
+            variable without a row, see [`DHTable.variables`][urdfkit.dh.DHTable]).
 
     Raises:
         NotDHExpressible: planar or floating joint in the chain, a mimic joint (with
             ``mimic="refuse"``) or one following a fixed joint, a zero axis,
             no movable joint, ``tip`` not below ``base``, or a branched robot without
             ``tip`` (the message lists the tips); or (code ``dh-ill-conditioned``) no
-            table passes the FK check (max error above :data:`MAX_ERROR`) because two
+            table passes the FK check (max error above [`MAX_ERROR`][urdfkit.dh.MAX_ERROR]) because two
             axes are nearly parallel: ``.joints``, ``.angle``, and the ``.snap`` that
             fixes it with its ``.fk_change``.
         UnknownNameError: ``base`` or ``tip`` is not a link.

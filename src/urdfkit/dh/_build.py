@@ -1,9 +1,9 @@
-"""The machinery behind :mod:`urdfkit.dh`: the serial chain, its axis lines, the
+"""The machinery behind [`urdfkit.dh`][urdfkit.dh]: the serial chain, its axis lines, the
 common-normal construction of the DH frames (both conventions) and the FK used to
 prove a table.
 
 Everything here works on the document model directly and on plain numpy arrays;
-:mod:`urdfkit.dh` wraps the results in its public types.
+[`urdfkit.dh`][urdfkit.dh] wraps the results in its public types.
 """
 
 from __future__ import annotations
@@ -201,14 +201,14 @@ def _mimic_note(name: str, leader: str, m: float, o: float, mode: str) -> str:
 
 def build_chain(robot: Robot, base: str | None, tip: str | None,
                 snap: float | None = None, mimic: MimicMode = "refuse") -> Chain:
-    """Walk the model from ``tip`` up to ``base`` and fold it into :class:`Chain` steps.
+    """Walk the model from ``tip`` up to ``base`` and fold it into `Chain` steps.
 
     ``mimic`` says what a mimic joint in the chain becomes: an error (``"refuse"``),
     a variable of its own (``"independent"``), or a row driven by its leader's
     variable (``"coupled"``).
 
     Raises:
-        NotDHExpressible: the chain cannot be a DH table (see :mod:`urdfkit.dh`).
+        NotDHExpressible: the chain cannot be a DH table (see [`urdfkit.dh`][urdfkit.dh]).
         UnknownNameError: ``base`` or ``tip`` is not a link of the robot.
     """
     if base is None:
@@ -381,7 +381,7 @@ def _range(lim: tuple[float, float] | None, kind: Kind, scale: float,
 def check_configurations(qlims: list[tuple[float, float] | None], kinds: tuple[Kind, ...],
                         scale: float, n_random: int = 200, seed: int = 0,
                         full: bool = False) -> F64:
-    """q = 0, the lower and upper ends of each joint's range (see :func:`_range`; with
+    """q = 0, the lower and upper ends of each joint's range (see `_range`; with
     ``full``, revolute joints over a whole turn), both alternations, and ``n_random``
     draws."""
     n = len(kinds)
@@ -458,7 +458,7 @@ class _Pair:
     angle: float
     #: True when the axes are not parallel but their common normal lies so far away
     #: that treating them as parallel is predicted to be more accurate (see
-    #: :func:`_pair`); the FK check then decides.
+    #: `_pair`); the FK check then decides.
     far: bool = False
     foot: float = 0.0  # distance of the common normal's feet from the joint origins (m)
 
@@ -620,7 +620,7 @@ def construct(chain: Chain, convention: Convention, tol: float,
     """DH frames by the common-normal construction, in the base frame at q = 0.
 
     ``far`` lets a nearly parallel pair whose common normal is far away be treated as
-    parallel when that is predicted to be more accurate (see :func:`_pair`).
+    parallel when that is predicted to be more accurate (see `_pair`).
     """
     if convention == "standard":
         return _construct_standard(chain, tol, far)

@@ -1,10 +1,10 @@
 """Kinematics: the compiled tree, configurations, forward kinematics, Jacobians, SE3.
 
-The step after the document model.  :class:`KinematicTree` compiles a
-:class:`~urdfkit.model.Robot` into arrays (:mod:`urdfkit.kinematics.tree`);
-:mod:`urdfkit.kinematics.configuration` reads a configuration written as text;
-:mod:`urdfkit.kinematics.forward` computes poses and Jacobians for one configuration
-or a batch; :mod:`urdfkit.kinematics.se3` converts poses to spatialmath ``SE3``.
+The step after the document model.  [`KinematicTree`][urdfkit.kinematics.tree.KinematicTree] compiles a
+[`Robot`][urdfkit.model.Robot] into arrays ([`urdfkit.kinematics.tree`][urdfkit.kinematics.tree]);
+[`urdfkit.kinematics.configuration`][urdfkit.kinematics.configuration] reads a configuration written as text;
+[`urdfkit.kinematics.forward`][urdfkit.kinematics.forward] computes poses and Jacobians for one configuration
+or a batch; [`urdfkit.kinematics.se3`][urdfkit.kinematics.se3] converts poses to spatialmath ``SE3``.
 Lengths are in metres, angles in radians.
 """
 
