@@ -150,8 +150,8 @@ def _prose_links(html: str, target: str) -> int:
 def test_api_docstrings_cross_reference_the_rendered_objects(site: Path) -> None:
     html = (site / "api" / "index.html").read_text(encoding="utf-8")
     for target in ("urdfkit.model.Robot", "urdfkit.errors.URDFError",
-                   "urdfkit.kinematics.fk", "urdfkit.dh.DHTable", "urdfkit.errors.CODES",
-                   "urdfkit.tree.KinematicTree", "urdfkit.plot.plot"):
+                   "urdfkit.kinematics.forward.fk", "urdfkit.dh.DHTable", "urdfkit.errors.CODES",
+                   "urdfkit.kinematics.tree.KinematicTree", "urdfkit.plot.plot"):
         assert f'id="{target}"' in html, target
         assert _prose_links(html, target) > 0, target
     # every prose link lands on an object the page renders
