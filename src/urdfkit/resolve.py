@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING
 from urllib.parse import unquote, urlsplit
 
 from .errors import CODES, Diagnostic, ResolveError
+from .model._services import provide
 
 if TYPE_CHECKING:
     from .model import Robot
@@ -232,3 +233,7 @@ def missing_files(robot: Robot, *, packages: Mapping[str, str | os.PathLike[str]
             out.append(Diagnostic("unresolved-path", CODES["unresolved-path"].severity,
                                   f"{err}{where}", src, line, path))
     return out
+
+
+# The Robot method of the same name calls this (urdfkit.model._services).
+provide("resolve", resolve_for_robot)

@@ -40,6 +40,7 @@ from .model import (
     Transmission,
     Visual,
 )
+from .model._services import provide
 
 __all__ = ["dump", "dumps", "format_float"]
 
@@ -403,3 +404,7 @@ def dumps(robot: Robot, *, indent: str = "  ", xml_declaration: bool = True) -> 
 def dump(robot: Robot, path: str | os.PathLike[str], **kwargs: object) -> None:
     """Write the robot as a UTF-8 URDF file at ``path`` (see [`dumps`][urdfkit.write.dumps])."""
     Path(path).write_text(dumps(robot, **kwargs), encoding="utf-8")  # type: ignore[arg-type]
+
+
+# The Robot method of the same name calls this (urdfkit.model._services).
+provide("dumps", dumps)

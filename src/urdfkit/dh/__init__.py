@@ -65,6 +65,7 @@ from ..model import (
     Robot,
     Visual,
 )
+from ..model._services import provide
 from . import _build as _b
 from . import _format as _f
 
@@ -800,3 +801,7 @@ def to_robot(table: DHTable, name: str = "dh_robot", *, visuals: bool = True) ->
     materials = (Material(name="dh_joint", rgba=(0.9, 0.45, 0.1, 1.0)),
                  Material(name="dh_link", rgba=(0.6, 0.6, 0.65, 1.0))) if visuals else ()
     return Robot(name=name, materials=materials, links=tuple(links), joints=tuple(joints))
+
+
+# The Robot method of the same name calls this (urdfkit.model._services).
+provide("dh", extract_dh)

@@ -36,6 +36,7 @@ from ..errors import (
     UnknownNameError,
 )
 from ..model import Collision, JointType, Robot, Visual
+from ..model._services import provide
 from ._plan import get_plan, run_batch, run_single
 from .tree import KinematicTree, plane_basis
 
@@ -452,3 +453,8 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
         J[..., :3, :] = Rt @ J[..., :3, :]
         J[..., 3:, :] = Rt @ J[..., 3:, :]
     return J
+
+
+# The Robot method of the same name calls this (urdfkit.model._services).
+provide("fk", fk)
+provide("jacobian", jacobian)

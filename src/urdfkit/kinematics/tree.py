@@ -45,6 +45,7 @@ from ..errors import (
     URDFError,
 )
 from ..model import Joint, JointType, Robot, independent_joints
+from ..model._services import provide
 from ..parse.validate import validate_robot
 
 __all__ = ["JOINT_CODES", "KinematicTree", "plane_basis"]
@@ -507,3 +508,7 @@ def _limits(j: Joint) -> tuple[list[float], list[float]]:
         return [-inf], [inf]
     n = j.type.nq
     return [-inf] * n, [inf] * n
+
+
+# The Robot method of the same name calls this (urdfkit.model._services).
+provide("tree", KinematicTree.from_robot)
