@@ -20,8 +20,10 @@ from urdfkit.errors import URDFWarning
 from urdfkit.resolve import missing_files
 
 MODEL_CLASSES = sorted((obj for _, obj in inspect.getmembers(model, inspect.isclass)
-                        if dataclasses.is_dataclass(obj) and obj.__module__ == model.__name__
-                        and obj.__name__ in model.__all__), key=lambda c: c.__name__)
+                        if dataclasses.is_dataclass(obj)
+                        and obj.__module__.startswith(model.__name__ + ".")
+                        and obj.__name__ in model.__all__
+                        and obj.__name__ not in ("ShapeSpec", "ShapeAttr")), key=lambda c: c.__name__)
 
 # One valid instance of each class (required fields filled in).
 REQUIRED: dict[str, dict[str, Any]] = {

@@ -235,7 +235,9 @@ def test_byte_mutations(data: bytes) -> None:
 
 @pytest.mark.parametrize("cls", [c for c in vars(urdfkit.model).values()
                                  if dataclasses.is_dataclass(c) and isinstance(c, type)
-                                 and c.__module__ == "urdfkit.model" and c is not urdfkit.model.Robot],
+                                 and c.__module__.startswith("urdfkit.model.")
+                                 and c not in (urdfkit.model.Robot, urdfkit.model.ShapeSpec,
+                                               urdfkit.model.ShapeAttr)],
                          ids=lambda c: c.__name__)
 def test_positional_constructor_sets_every_field(cls: type) -> None:
     fields = dataclasses.fields(cls)

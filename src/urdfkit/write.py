@@ -18,11 +18,8 @@ from pathlib import Path
 from .model import (
     Actuator,
     Attrib,
-    Box,
     Calibration,
-    Capsule,
     Collision,
-    Cylinder,
     Dynamics,
     Geometry,
     Inertial,
@@ -36,11 +33,11 @@ from .model import (
     RawElement,
     Robot,
     SafetyController,
-    Sphere,
     Transmission,
     Visual,
 )
 from .model._services import provide
+from .model.geometry import SHAPES
 
 __all__ = ["dump", "dumps", "format_float"]
 
@@ -155,17 +152,11 @@ class _Writer:
         d = depth + 1
         chunks: list[tuple[str, list[str]]] | None = None if layout is None else []
         start = len(self.out)
-        if isinstance(g, Box):
-            self.leaf(d, "box", f"{_attr('size', _nums(g.size))}{_extra(g.extra_attrib)}",
-                      g.extras)
-        elif isinstance(g, Cylinder | Capsule):
-            tag = "cylinder" if isinstance(g, Cylinder) else "capsule"
-            self.leaf(d, tag, f"{_attr('radius', format_float(g.radius))}"
-                              f"{_attr('length', format_float(g.length))}"
-                              f"{_extra(g.extra_attrib)}", g.extras)
-        elif isinstance(g, Sphere):
-            self.leaf(d, "sphere", f"{_attr('radius', format_float(g.radius))}"
-                                   f"{_extra(g.extra_attrib)}", g.extras)
+        spec = next((s for s in SHAPES.values() if type(g) is s.cls), None)
+        if spec is not None:
+            attrs = "".join(_attr(a.name, _nums(getattr(g, a.name)) if a.count == 3
+                                  else format_float(getattr(g, a.name))) for a in spec.attrs)
+            self.leaf(d, spec.tag, f"{attrs}{_extra(g.extra_attrib)}", g.extras)  # type: ignore[union-attr]
         elif isinstance(g, Mesh):
             scale = _attr("scale", _nums(g.scale)) if g.scale is not None else ""
             self.leaf(d, "mesh", f"{_attr('filename', g.filename)}{scale}"

@@ -17,7 +17,7 @@ compiled kinematic tree) can be kept with it and never goes stale.  Edit with
 from __future__ import annotations
 
 from ._common import Attrib
-from .geometry import Box, Capsule, Cylinder, Geometry, Mesh, Sphere
+from .geometry import SHAPES, Box, Capsule, Cylinder, Geometry, Mesh, ShapeAttr, ShapeSpec, Sphere
 from .joint import (
     Calibration,
     Dynamics,
@@ -36,6 +36,7 @@ from .robot import TopLevel as TopLevel
 from .transmission import Actuator, Transmission, TransmissionJoint
 
 __all__ = [
+    "SHAPES",
     "Actuator",
     "Attrib",
     "Box",
@@ -58,6 +59,8 @@ __all__ = [
     "RawElement",
     "Robot",
     "SafetyController",
+    "ShapeAttr",
+    "ShapeSpec",
     "Sphere",
     "Transmission",
     "TransmissionJoint",

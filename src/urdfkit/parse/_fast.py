@@ -25,6 +25,7 @@ from lxml import etree
 
 from .. import model
 from ..model import JointType
+from ..model.geometry import GEOMETRY_TAGS
 from ._construct import (
     _Actuator,
     _Box,
@@ -61,7 +62,7 @@ _JOINT_LETTERS = {"origin": "o", "parent": "p", "child": "h", "axis": "a", "cali
 _INERTIAL_LETTERS = {"origin": "o", "mass": "m", "inertia": "i"}
 _VISUAL_LETTERS = {"origin": "o", "geometry": "g", "material": "m"}
 _COLLISION_LETTERS = {"origin": "o", "geometry": "g"}
-_GEOMETRY_LETTERS = dict.fromkeys(("box", "cylinder", "sphere", "mesh", "capsule"), "s")
+_GEOMETRY_LETTERS = dict.fromkeys(GEOMETRY_TAGS, "s")
 _MATERIAL_LETTERS = {"color": "c", "texture": "t"}
 _TRANSMISSION_LETTERS = {"type": "t", "joint": "j", "actuator": "a", "leftActuator": "a",
                          "rightActuator": "a", "mechanicalReduction": "r"}

@@ -12,10 +12,7 @@ from typing import Any
 
 from ..model import (
     Attrib,
-    Box,
-    Capsule,
     Collision,
-    Cylinder,
     Geometry,
     Inertia,
     Inertial,
@@ -23,9 +20,9 @@ from ..model import (
     Mesh,
     Origin,
     RawElement,
-    Sphere,
     Visual,
 )
+from ..model.geometry import GEOMETRY_TAGS, SHAPES, ShapeSpec
 from ._fast import (
     _COLLISION_LETTERS,
     _GEOMETRY_LETTERS,
@@ -105,56 +102,38 @@ class _PartBuilder(_Reader):
                              extras=self.kids(c),
                              extra_attrib=self.extra_attrib(c, _MESH_ATTRS) if n_attr > k else (),
                              line=c.sourceline)
-            elif tag == "box":
-                size = self.vec(c, "size", 3, _XYZ)
-                if size is None:
-                    raise self.fatal("missing-attribute", c, "<box> has no size (expected "
-                                     "size=\"x y z\", metres)", "size")
-                if min(size) <= 0:
-                    self.report("bad-size", c, f"box size {_fmt(size)} is zero or negative "
-                                "(expected positive lengths)", "size")
-                shape = Box(size=size,  # type: ignore[arg-type]
-                            extras=self.kids(c),
-                            extra_attrib=self.extra_attrib(c, _BOX_ATTRS) if n_attr > 1 else (),
-                            line=c.sourceline)
-            elif tag == "cylinder" or tag == "capsule":
-                r = self.num(c, "radius", "radius, metres")
-                ln = self.num(c, "length", "length, metres")
-                if r is None or ln is None:
-                    missing = "radius" if r is None else "length"
-                    raise self.fatal("missing-attribute", c, f"<{tag}> has no {missing} "
-                                     "(expected radius and length, metres)", missing)
-                if r <= 0 or ln <= 0:
-                    self.report("bad-size", c, f"{tag} radius {r!r}, length {ln!r}: zero or "
-                                "negative (expected positive sizes)")
-                extra = self.extra_attrib(c, _CYL_ATTRS) if n_attr > 2 else ()
-                if tag == "cylinder":
-                    shape = Cylinder(radius=r, length=ln, extras=self.kids(c), extra_attrib=extra,
-                                     line=c.sourceline)
-                else:
-                    self.needs_version(c, 1, "<capsule>")
-                    shape = Capsule(radius=r, length=ln, extras=self.kids(c), extra_attrib=extra,
-                                    line=c.sourceline)
-            elif tag == "sphere":
-                r = self.num(c, "radius", "radius, metres")
-                if r is None:
-                    raise self.fatal("missing-attribute", c, "<sphere> has no radius (expected "
-                                     "radius, metres)", "radius")
-                if r <= 0:
-                    self.report("bad-size", c, f"sphere radius {r!r} is zero or negative "
-                                "(expected a positive radius)", "radius")
-                shape = Sphere(radius=r, extras=self.kids(c),
-                               extra_attrib=self.extra_attrib(c, _SPHERE_ATTRS) if n_attr > 1
-                               else (), line=c.sourceline)
+            elif tag in SHAPES:
+                shape = self.shape(c, SHAPES[tag], n_attr)
             else:
                 self.report("unknown-geometry", c, f"<{_local(tag)}> is not a URDF shape "
-                            "(expected box, cylinder, sphere, mesh or capsule); kept as unknown")
+                            f"(expected one of {', '.join(GEOMETRY_TAGS)}); kept as unknown")
                 extras.append(self.raw(c))
         if shape is None and all(x.tag[0] in "!{" for x in extras):
-            self.report("empty-geometry", el, "<geometry> holds no shape (expected one of box, "
-                        "cylinder, sphere, mesh, capsule); urdfdom drops this "
-                        f"{_local(owner.tag)}")
+            self.report("empty-geometry", el, "<geometry> holds no shape (expected one of "
+                        f"{', '.join(GEOMETRY_TAGS)}); urdfdom drops this {_local(owner.tag)}")
         return shape, extras
+
+    def shape(self, c: Any, spec: ShapeSpec, n_attr: int) -> Geometry:
+        """A primitive shape read through its entry in the shape table: every attribute
+        required (fatal when missing), positive (``bad-size`` otherwise)."""
+        values: dict[str, Any] = {}
+        for a in spec.attrs:
+            v: Any = self.vec(c, a.name, 3, a.what) if a.count == 3 else self.num(c, a.name, a.what)
+            if v is None:
+                raise self.fatal("missing-attribute", c, f"<{spec.tag}> has no {a.name} "
+                                 f"(expected {spec.expected})", a.name)
+            if (min(v) if a.count == 3 else v) <= 0:
+                shown = _fmt(v) if a.count == 3 else repr(v)
+                self.report("bad-size", c, f"{spec.tag} {a.name} {shown} is zero or negative "
+                            f"(expected {a.positive})", a.name)
+            values[a.name] = v
+        if spec.since_minor:
+            self.needs_version(c, spec.since_minor, f"<{spec.tag}>")
+        extra = (self.extra_attrib(c, frozenset(a.name for a in spec.attrs))
+                 if n_attr > len(spec.attrs) else ())
+        made: Geometry = spec.cls(**values, extras=self.kids(c), extra_attrib=extra,
+                                  line=c.sourceline)
+        return made
 
     def color_texture(self, el: Any, extras: list[RawElement], annex: dict[str, Any],
                       kept: list[Any]) -> tuple[Any, str | None]:
@@ -336,9 +315,6 @@ class _PartBuilder(_Reader):
 
 _ORIGIN_ATTRS = frozenset({"xyz", "rpy", "quat_xyzw"})
 _MESH_ATTRS = frozenset({"filename", "scale"})
-_BOX_ATTRS = frozenset({"size"})
-_CYL_ATTRS = frozenset({"radius", "length"})
-_SPHERE_ATTRS = frozenset({"radius"})
 _NAME_ATTRS = frozenset({"name"})
 _VALUE_ATTRS = frozenset({"value"})
 _RGBA_ATTRS = frozenset({"rgba"})
