@@ -47,7 +47,7 @@ ALLOWED: dict[tuple[str, str], str] = {
                                "as bad-number",
     ("parse._xacro", "_PackageNotFound"): "raised inside xacro's $(find) callback; _to_error turns "
                                     "it into a XacroError (xacro-error)",
-    ("model", "FrozenInstanceError"): "RawElement refuses assignment as the frozen dataclasses "
+    ("model.raw", "FrozenInstanceError"): "RawElement refuses assignment as the frozen dataclasses "
                                       "do: the same class, so one except clause catches both",
 }
 
