@@ -6,6 +6,7 @@ model, write it back with [`dumps`][urdfkit.write.dumps], and compute poses with
 
 from __future__ import annotations
 
+from ._version import __version__
 from .dh import DHRow, DHTable, extract_dh
 from .errors import (
     CODES,
@@ -53,8 +54,6 @@ from .parse._xacro import XacroResult, expand_xacro
 from .plot import PlotResult, plot
 from .resolve import PackageResolver, find_package
 from .write import dump, dumps
-
-__version__ = "0.1.0"
 
 __all__ = [
     "CODES",
