@@ -103,3 +103,19 @@ _Actuator = positional(model.Actuator, "name", "mechanical_reduction", "hardware
                        "tag", "extras", "extra_attrib", "line")
 _Transmission = positional(model.Transmission, "name", "type", "legacy", "joints", "actuators",
                            "mechanical_reduction", "extras", "extra_attrib", "layout", "line")
+
+
+_RawDraft = _draft(model.RawElement)
+_RawElement = model.RawElement
+
+
+def _Raw(element: Any) -> model.RawElement:
+    """``RawElement(element=element)`` the way the constructors above build (about 0.6x
+    the cost of the class's own keyword ``__init__``): a real file keeps hundreds of
+    comments and vendor elements."""
+    o: Any = object.__new__(_RawDraft)
+    o._xml = None
+    o._el = element
+    o.__class__ = _RawElement
+    made: model.RawElement = o
+    return made

@@ -40,6 +40,7 @@ from ._construct import (
     _Mesh,
     _Mimic,
     _Origin,
+    _Raw,
     _SafetyController,
     _Sphere,
     _Transmission,
@@ -66,7 +67,6 @@ _MATERIAL_LETTERS = {"color": "c", "texture": "t"}
 _TRANSMISSION_LETTERS = {"type": "t", "joint": "j", "actuator": "a", "leftActuator": "a",
                          "rightActuator": "a", "mechanicalReduction": "r"}
 _COMMENT = etree.Comment  # the .tag of a comment node
-_Raw = model.RawElement
 _FIXED = JointType.FIXED
 _FLOATING = JointType.FLOATING
 _NEEDS_LIMIT = (JointType.REVOLUTE, JointType.PRISMATIC)
@@ -148,7 +148,7 @@ def _geometry(p: _Reader, el: Any
         if (t := c.tail) is not None and not t.isspace():
             return None
         if c.tag is _COMMENT:
-            extras += (_Raw(element=c),)
+            extras += (_Raw(c),)
         elif shape_el is None:
             shape_el = c
         else:
@@ -303,7 +303,7 @@ def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collisi
             if material is None:
                 return None
         elif tag is _COMMENT or (tag == "material" and collision):  # kept as unknown
-            extras += (_Raw(element=c),)
+            extras += (_Raw(c),)
         else:
             return None
     if geometry is None:
@@ -328,7 +328,7 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
             return None
         tag = c.tag
         if tag is _COMMENT:
-            extras += (_Raw(element=c),)
+            extras += (_Raw(c),)
         elif tag == "origin" and org is None:
             org = origin(p, c)
             if org is None:
@@ -501,7 +501,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
             return None
         tag = c.tag
         if tag is _COMMENT:
-            extras += (_Raw(element=c),)
+            extras += (_Raw(c),)
         elif tag == "origin" and org is None:
             org = origin(p, c)
             if org is None:
@@ -628,7 +628,7 @@ def transmission(p: _Reader, el: Any) -> model.Transmission | None:
             return None
         tag = c.tag
         if tag is _COMMENT:
-            extras += (_Raw(element=c),)
+            extras += (_Raw(c),)
         elif tag == "type" and ttype is None and _text_only(c):
             ttype = (c.text or "").strip()
         elif tag == "joint" or tag in _ACTUATORS:
@@ -650,7 +650,7 @@ def transmission(p: _Reader, el: Any) -> model.Transmission | None:
                     if red is None:
                         return None
                 else:  # kept as unknown, like <offset>
-                    rest += (_Raw(element=x),)
+                    rest += (_Raw(x),)
             name = ci[0][1] if ci else ""
             if tag == "joint":
                 joints.append(_TransmissionJoint(name, tuple(ifaces), rest, (), c.sourceline))
@@ -662,7 +662,7 @@ def transmission(p: _Reader, el: Any) -> model.Transmission | None:
             if reduction is None:
                 return None
         else:  # kept as unknown
-            extras += (_Raw(element=c),)
+            extras += (_Raw(c),)
     return _Transmission(it[0][1], ttype, False, tuple(joints), tuple(actuators), reduction,
                          extras, (), layout(el, _TRANSMISSION_LETTERS, "ja") if extras else None,
                          el.sourceline)

@@ -18,6 +18,7 @@ import numpy as np
 
 from ..errors import CODES, Diagnostic
 from ..model import Attrib, RawElement
+from ._construct import _Raw
 
 __all__ = ["element_path"]
 
@@ -109,7 +110,7 @@ class _Reader:
                 self.diags[i] = dataclasses.replace(
                     d, kept=True, message=f"{d.message}; this <{what}> is kept as written, "
                     "untyped")
-        return RawElement(element=el)
+        return _Raw(el)
 
     # -- attribute readers -----------------------------------------------------
     def num(self, el: Any, attr: str, what: str = "a number") -> float | None:
@@ -250,7 +251,7 @@ class _Reader:
         if type(el) is _Text:
             self.flush_stray(el)  # reported here, in document order
             return RawElement(_escape_text(el.text))
-        return RawElement(element=el)
+        return _Raw(el)
 
     def kids(self, el: Any) -> tuple[RawElement, ...]:
         """The child nodes (comments, vendor tags, stray text) of an element the spec
