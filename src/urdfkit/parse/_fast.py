@@ -309,10 +309,10 @@ def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collisi
     if geometry is None:
         return None
     if collision:
-        return _Collision(name, org or model.Origin(), geometry[0], geometry[1], extras,
+        return _Collision(name, org or _Origin(_ZERO3, _ZERO3, None), geometry[0], geometry[1], extras,
                           layout(el, _COLLISION_LETTERS) if extras else None, geometry[2],
                           el.sourceline)
-    return _Visual(name, org or model.Origin(), geometry[0], material, geometry[1], extras,
+    return _Visual(name, org or _Origin(_ZERO3, _ZERO3, None), geometry[0], material, geometry[1], extras,
                    layout(el, _VISUAL_LETTERS) if extras else None, geometry[2], el.sourceline)
 
 
@@ -373,7 +373,7 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
             return None
     if mass is None or inertia is None:
         return None
-    return _Inertial(org or model.Origin(), mass or 0.0, inertia, extras,
+    return _Inertial(org or _Origin(_ZERO3, _ZERO3, None), mass or 0.0, inertia, extras,
                      layout(el, _INERTIAL_LETTERS) if extras else None, el.sourceline)
 
 
@@ -558,7 +558,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
             return None
     if parent is None or child is None or (limit is None and jtype in _NEEDS_LIMIT):
         return None
-    return _Joint(name, jtype, parent, child, org or model.Origin(), axis, limit, dynamics,
+    return _Joint(name, jtype, parent, child, org or _Origin(_ZERO3, _ZERO3, None), axis, limit, dynamics,
                   calibration, mimic, safety, extras,
                   layout(el, _JOINT_LETTERS) if extras else None, el.sourceline)
 
