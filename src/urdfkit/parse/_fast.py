@@ -41,6 +41,7 @@ from ._construct import (
     _Mesh,
     _Mimic,
     _Origin,
+    _Raw,
     _SafetyController,
     _Sphere,
     _Transmission,
@@ -67,7 +68,6 @@ _MATERIAL_LETTERS = {"color": "c", "texture": "t"}
 _TRANSMISSION_LETTERS = {"type": "t", "joint": "j", "actuator": "a", "leftActuator": "a",
                          "rightActuator": "a", "mechanicalReduction": "r"}
 _COMMENT = etree.Comment  # the .tag of a comment node
-_Raw = model.RawElement
 _FIXED = JointType.FIXED
 _FLOATING = JointType.FLOATING
 _NEEDS_LIMIT = (JointType.REVOLUTE, JointType.PRISMATIC)
@@ -149,7 +149,7 @@ def _geometry(p: _Reader, el: Any
         if (t := c.tail) is not None and not t.isspace():
             return None
         if c.tag is _COMMENT:
-            extras += (_Raw(element=c),)
+            extras += (_Raw(c),)
         elif shape_el is None:
             shape_el = c
         else:
@@ -304,16 +304,16 @@ def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collisi
             if material is None:
                 return None
         elif tag is _COMMENT or (tag == "material" and collision):  # kept as unknown
-            extras += (_Raw(element=c),)
+            extras += (_Raw(c),)
         else:
             return None
     if geometry is None:
         return None
     if collision:
-        return _Collision(name, org or model.Origin(), geometry[0], geometry[1], extras,
+        return _Collision(name, org or _Origin(_ZERO3, _ZERO3, None), geometry[0], geometry[1], extras,
                           layout(el, _COLLISION_LETTERS) if extras else None, geometry[2],
                           el.sourceline)
-    return _Visual(name, org or model.Origin(), geometry[0], material, geometry[1], extras,
+    return _Visual(name, org or _Origin(_ZERO3, _ZERO3, None), geometry[0], material, geometry[1], extras,
                    layout(el, _VISUAL_LETTERS) if extras else None, geometry[2], el.sourceline)
 
 
@@ -329,7 +329,7 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
             return None
         tag = c.tag
         if tag is _COMMENT:
-            extras += (_Raw(element=c),)
+            extras += (_Raw(c),)
         elif tag == "origin" and org is None:
             org = origin(p, c)
             if org is None:
@@ -374,7 +374,7 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
             return None
     if mass is None or inertia is None:
         return None
-    return _Inertial(org or model.Origin(), mass or 0.0, inertia, extras,
+    return _Inertial(org or _Origin(_ZERO3, _ZERO3, None), mass or 0.0, inertia, extras,
                      layout(el, _INERTIAL_LETTERS) if extras else None, el.sourceline)
 
 
@@ -502,7 +502,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
             return None
         tag = c.tag
         if tag is _COMMENT:
-            extras += (_Raw(element=c),)
+            extras += (_Raw(c),)
         elif tag == "origin" and org is None:
             org = origin(p, c)
             if org is None:
@@ -559,7 +559,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
             return None
     if parent is None or child is None or (limit is None and jtype in _NEEDS_LIMIT):
         return None
-    return _Joint(name, jtype, parent, child, org or model.Origin(), axis, limit, dynamics,
+    return _Joint(name, jtype, parent, child, org or _Origin(_ZERO3, _ZERO3, None), axis, limit, dynamics,
                   calibration, mimic, safety, extras,
                   layout(el, _JOINT_LETTERS) if extras else None, el.sourceline)
 
@@ -629,7 +629,7 @@ def transmission(p: _Reader, el: Any) -> model.Transmission | None:
             return None
         tag = c.tag
         if tag is _COMMENT:
-            extras += (_Raw(element=c),)
+            extras += (_Raw(c),)
         elif tag == "type" and ttype is None and _text_only(c):
             ttype = (c.text or "").strip()
         elif tag == "joint" or tag in _ACTUATORS:
@@ -651,7 +651,7 @@ def transmission(p: _Reader, el: Any) -> model.Transmission | None:
                     if red is None:
                         return None
                 else:  # kept as unknown, like <offset>
-                    rest += (_Raw(element=x),)
+                    rest += (_Raw(x),)
             name = ci[0][1] if ci else ""
             if tag == "joint":
                 joints.append(_TransmissionJoint(name, tuple(ifaces), rest, (), c.sourceline))
@@ -663,7 +663,7 @@ def transmission(p: _Reader, el: Any) -> model.Transmission | None:
             if reduction is None:
                 return None
         else:  # kept as unknown
-            extras += (_Raw(element=c),)
+            extras += (_Raw(c),)
     return _Transmission(it[0][1], ttype, False, tuple(joints), tuple(actuators), reduction,
                          extras, (), layout(el, _TRANSMISSION_LETTERS, "ja") if extras else None,
                          el.sourceline)
