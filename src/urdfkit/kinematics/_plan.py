@@ -44,6 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ..model.joint_types import JointKind, JointSpec, joint_spec
 from .tree import KinematicTree, plane_basis
 
 F64 = NDArray[np.float64]
@@ -55,19 +56,21 @@ CHUNK = 6144
 #: The working set a chunk aims at (about half of a 2 MB L2 cache).
 _CACHE_BYTES = 5 << 18
 
-_REV, _PRI, _PLA, _FLO = 0, 1, 2, 3
-_KIND = {1: _REV, 2: _REV, 3: _PRI, 4: _PLA, 5: _FLO}
+# The fast paths, keyed by the joint spec's kind: a rotation or translation about an
+# axis mixes or adds buffer columns; a compound joint (planar, floating) applies its
+# spec's transform, (n, nq) -> (n, 4, 4), to the columns.
+_REV, _PRI, _GEN = JointKind.ROTATION, JointKind.TRANSLATION, JointKind.COMPOUND
 _EYE4 = np.eye(4)
 
 
 @dataclass(frozen=True, slots=True)
 class _Op:
-    kind: int      # _REV, _PRI, _PLA, _FLO
+    kind: JointKind  # _REV, _PRI or _GEN
     src: int       # parent buffer slot, -1 for the identity (root)
     dst: int       # buffer slot written
     CT: F64        # (4, 4) C^T for the GEMM, or the (4, 3, 1) initial rows when src == -1
-    row: int       # first row in the value table (revolute/prismatic: 1; planar: 3; floating: 7)
-    trig: int      # row in the cos/sin tables (revolute, planar), else -1
+    row: int       # first row in the value table (prismatic: 1 row; compound: nq rows)
+    trig: int      # row in the cos/sin tables (revolute), else -1
     cols: tuple[int, int, int]  # (i, j, k): the motion is about/along column k, mixing i, j
     C: F64         # (4, 4) the constant itself (for poses held in the output)
     out_src: int   # the parent pose is held in the output at this position, else -1
@@ -75,6 +78,8 @@ class _Op:
     inplace: bool  # no GEMM: dst is the parent's slot, whose columns CT only permutes
     flip: bool     # in place: the turn (or the slide) has the opposite sign
     fma: tuple[tuple[int, float], ...]  # in place: column 3 += value * column c
+    spec: JointSpec | None  # compound: the joint's spec (its transform), else None
+    axis: F64      # compound: the joint's unit axis
 
 
 @dataclass(frozen=True, slots=True)
@@ -135,13 +140,15 @@ class _Table:
 
 @dataclass(frozen=True, slots=True)
 class _RawOp:
-    kind: int
+    kind: JointKind
     src: int       # parent node, -1 for the identity
     node: int
     C: F64
     row: int
     trig: int
     cols: tuple[int, int, int]
+    spec: JointSpec | None
+    axis: F64
 
 
 @dataclass(frozen=True, slots=True)
@@ -160,8 +167,8 @@ class Plan:
     n_slots: int
     chunk: int                # configurations per chunk
     n_cplx: int               # revolute joints turned as complex pairs in the output
-    lin: _Table               # values used linearly (prismatic, planar x y, floating)
-    half: _Table              # half angles (revolute, planar angle)
+    lin: _Table               # values used linearly (prismatic) or by a transform (compound)
+    half: _Table              # half angles (revolute)
     single: _Table            # every value, for the single-configuration engine
     # single-configuration engine
     s_P: F64                        # (n, 3, 16) local transform = c0 P0 + c1 P1 + c2 P2
@@ -170,7 +177,7 @@ class Plan:
     s_rev_row: NDArray[np.int64]    # their value rows
     s_pri: NDArray[np.int64]        # positions of prismatic joints
     s_pri_row: NDArray[np.int64]
-    s_gen: tuple[tuple[int, int, int, int], ...]  # (position, joint, kind, row): planar, floating
+    s_gen: tuple[tuple[int, int, int, JointSpec], ...]  # (position, joint, row, spec): compound
     s_steps: tuple[NDArray[np.int64], ...]   # ancestor index of each pointer-jumping step
     s_all: bool                     # the targets are every link in order
     s_out: NDArray[np.int64]        # link index of each target
@@ -236,24 +243,23 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
         j = int(tree.parent_joint_index[link])
         if j >= 0:
             node_p, K_p = rep[int(tree.parent[link])]
-            code = int(tree.jtype[j])
+            spec = joint_spec(tree.joint_types[j])
             a = tree.axis[j]
-            moving = code == 5 or (code != 0 and bool(a.any()))
-            if not moving:
+            if not spec.moves(a):
                 rep[link] = (node_p, K_p @ tree.X_PJ[j])
             else:
-                kind = _KIND[code]
+                kind = spec.kind
                 sign = 1.0
                 A = np.eye(4)
                 cols = (0, 1, 2)
-                if kind != _FLO:
+                if kind is not _GEN:
                     n = np.array(a)
                     k = int(np.argmax(np.abs(n)))
-                    if kind != _PLA and n[k] < 0:
+                    if n[k] < 0:
                         n, sign = -n, -1.0     # Rot(-n, q) = Rot(n, -q)
                     if n[k] > 0.0 and float(np.abs(n).sum() - n[k]) <= _SNAP:
                         # A coordinate axis e_k: the motion mixes the other two columns
-                        # directly (for a plane, e_(k+1), e_(k+2) is plane_basis's pair).
+                        # directly.
                         # The test is on the other components (the 1e-15 rule), not on
                         # n[k] == 1: normalizing (1e-8, -1, 0) gives y = -1 exactly.
                         cols = ((k + 1) % 3, (k + 2) % 3, k)
@@ -261,19 +267,16 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
                         A[:3, :3] = plane_basis(n)
                 C = K_p @ tree.X_PJ[j] @ A
                 t_row = row = -1
-                if kind == _REV:
+                if kind is _REV:
                     t_row = half.add(j, 0, 0.5 * sign)
-                elif kind == _PRI:
+                elif kind is _PRI:
                     row = lin.add(j, 0, sign)
-                elif kind == _PLA:
-                    row = lin.add(j, 0)
-                    lin.add(j, 1)
-                    t_row = half.add(j, 2, 0.5)
                 else:
                     row = lin.add(j, 0)
-                    for k in range(1, 7):
+                    for k in range(1, spec.nq):
                         lin.add(j, k)
-                raw.append(_RawOp(kind, node_p, n_nodes, C, row, t_row, cols))
+                raw.append(_RawOp(kind, node_p, n_nodes, C, row, t_row, cols,
+                                  spec if kind is _GEN else None, np.array(a)))
                 rep[link] = (n_nodes, A.T.copy())
                 n_nodes += 1
         for pos in want.get(link, ()):
@@ -288,7 +291,7 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
         if isinstance(r, _RawOut) and r.src >= 0 and r.src not in in_out:
             op = kinds[r.src]
             if (np.array_equal(r.K, _EYE4)
-                    and (op.kind == _PRI or (op.kind == _REV and op.cols[0] < 2))):
+                    and (op.kind is _PRI or (op.kind is _REV and op.cols[0] < 2))):
                 in_out[r.src] = r.target
 
     # Buffer slots: a node's slot is reused once its last reader has run.  A buffer
@@ -327,7 +330,7 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
                 pi_of[r.node] = Pi
                 ci, cj, ck = r.cols
                 cols = (order[ci], order[cj], order[ck])
-                flip = sgn[ci] * sgn[cj] < 0 if r.kind == _REV else sgn[ck] < 0
+                flip = sgn[ci] * sgn[cj] < 0 if r.kind is _REV else sgn[ck] < 0
                 fma = tuple((c, float(G[c, 3])) for c in range(3) if G[c, 3] != 0.0)
             elif o_dst >= 0:
                 slot = -1
@@ -342,7 +345,8 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
             C = r.C if G is None else G
             CT = np.ascontiguousarray(C[:3, :].T[:, :, None] if r.src < 0 else C.T)
             steps.append(_Op(r.kind, slot_of[r.src], slot, CT, r.row, r.trig, cols,
-                             C.copy(), o_src, o_dst, perm is not None, flip, fma))
+                             C.copy(), o_src, o_dst, perm is not None, flip, fma,
+                             r.spec, r.axis))
             if perm is not None:
                 continue          # the parent's slot now belongs to this node
         elif o_src != r.target:
@@ -362,7 +366,7 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
         n_slots=n_slots,
         chunk=_chunk(n_slots, bool(in_out)),
         n_cplx=sum(1 for st in steps if isinstance(st, _Op) and st.out_dst >= 0
-                   and st.kind == _REV),
+                   and st.kind is _REV),
         lin=lin.table(),
         half=half.table(),
         single=srows.table(),
@@ -392,7 +396,7 @@ def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], rows_: _Rows,
     rev_row: list[int] = []
     pri: list[int] = []
     pri_row: list[int] = []
-    gen: list[tuple[int, int, int, int]] = []
+    gen: list[tuple[int, int, int, JointSpec]] = []
     root = int(tree.topo_order[0])
     anc = np.empty(n, dtype=np.int64)
     for i, lk in enumerate(links):
@@ -404,12 +408,12 @@ def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], rows_: _Rows,
         anc[i] = local[int(tree.parent[lk])]
         X = tree.X_PJ[j]
         P[i, 0] = X
-        code = int(tree.jtype[j])
+        spec = joint_spec(tree.joint_types[j])
         a = tree.axis[j]
-        if code == 0 or (code != 5 and not a.any()):
+        if not spec.moves(a):
             continue
-        kind = _KIND[code]
-        if kind == _REV:
+        kind = spec.kind
+        if kind is _REV:
             K = np.zeros((4, 4))
             K[:3, :3] = [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]]
             K2 = K @ K
@@ -418,7 +422,7 @@ def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], rows_: _Rows,
             P[i, 2] = -(X @ K2)
             rev.append(i)
             rev_row.append(rows_.add(j))
-        elif kind == _PRI:
+        elif kind is _PRI:
             T = np.zeros((4, 4))
             T[:3, 3] = a
             P[i, 1] = X @ T
@@ -426,9 +430,9 @@ def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], rows_: _Rows,
             pri_row.append(rows_.add(j))
         else:
             row = rows_.add(j)
-            for k in range(1, 7 if kind == _FLO else 3):
+            for k in range(1, spec.nq):
                 rows_.add(j, k)
-            gen.append((i, j, kind, row))
+            gen.append((i, j, row, spec))
     steps: list[NDArray[np.int64]] = []
     r = local[root]
     while (anc != r).any():
@@ -445,19 +449,6 @@ def _single_tables(tree: KinematicTree, needed: NDArray[np.bool_], rows_: _Rows,
         "s_steps": tuple(steps),
         "s_out": np.array([local[t] for t in targets], dtype=np.int64),
     }
-
-
-def _quat_rows(V: F64, row: int) -> tuple[F64, ...]:
-    """Rotation-matrix entries (row-major, each (n,)) of the unit quaternions at rows 3..6."""
-    x, y, z, w = V[row + 3], V[row + 4], V[row + 5], V[row + 6]
-    n2 = x * x + y * y + z * z + w * w
-    zero = n2 == 0.0
-    s = 2.0 / np.where(zero, 1.0, n2)
-    w = np.where(zero, 1.0, w)
-    xs, ys, zs = x * s, y * s, z * s
-    return (1 - (y * ys + z * zs), x * ys - z * w * s, x * zs + y * w * s,
-            x * ys + z * w * s, 1 - (x * xs + z * zs), y * zs - x * w * s,
-            x * zs - y * w * s, y * zs + x * w * s, 1 - (x * xs + y * ys))
 
 
 def _buffers(n_slots: int, n: int) -> tuple[F64, F64, F64, F64]:
@@ -530,7 +521,7 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int | None = None) -> None:
                         Ysrc = bufs[st.src].reshape(4, 4, n)
                         for r in range(4):
                             matmul(Ysrc[:, r, :].T, st.C, out=D[:, r, :])
-                    if kind == _REV:
+                    if kind is _REV:
                         # Columns (0, 1) or (1, 2) seen as complex numbers, per row.
                         Z = D.reshape(n, 16)[:, ci:ci + 14].view(cplx)
                         e = EXP[st.trig]
@@ -560,13 +551,7 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int | None = None) -> None:
                 else:
                     matmul(st.CT, bufs[st.src][:, :m3], out=Y)
                 Y0, Y1 = Y[ci].reshape(3, n), Y[cj].reshape(3, n)
-                if kind in (_REV, _PLA):
-                    if kind == _PLA:
-                        Y3 = Y[3].reshape(3, n)
-                        multiply(Y0, V[st.row], out=t1)
-                        Y3 += t1
-                        multiply(Y1, V[st.row + 1], out=t1)
-                        Y3 += t1
+                if kind is _REV:
                     c, s = COS[st.trig], SIN[st.trig]
                     multiply(Y1, s, out=t1)
                     multiply(Y0, s, out=t2)
@@ -578,24 +563,25 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int | None = None) -> None:
                     else:
                         Y0 += t1
                         Y1 -= t2
-                elif kind == _PRI:
+                elif kind is _PRI:
                     multiply(Y[ck].reshape(3, n), V[st.row], out=t1)
                     if st.flip:
                         Y[3].reshape(3, n).__isub__(t1)
                     else:
                         Y[3].reshape(3, n).__iadd__(t1)
-                else:
+                else:  # compound: Y <- Y @ M, M from the spec's transform
+                    assert st.spec is not None
                     r = st.row
+                    M = st.spec.transform_fn(V[r:r + st.spec.nq].T, st.axis)
                     Yc = [Y[k].reshape(3, n) for k in range(4)]
                     for k in range(3):
-                        multiply(Yc[k], V[r + k], out=t1)
+                        multiply(Yc[k], M[:, k, 3], out=t1)
                         Yc[3] += t1
-                    R = _quat_rows(V, r)
                     T = tmp[:, :m3].reshape(4, 3, n)
                     for col in range(3):
-                        multiply(Yc[0], R[col], out=T[col])
+                        multiply(Yc[0], M[:, 0, col], out=T[col])
                         for k in (1, 2):
-                            multiply(Yc[k], R[3 * k + col], out=t1)
+                            multiply(Yc[k], M[:, k, col], out=t1)
                             T[col] += t1
                     Y[:3] = tmp[:3, :m3]
             else:
@@ -633,19 +619,8 @@ def run_single(tree: KinematicTree, plan: Plan, q: F64) -> F64:
     if len(plan.s_pri):
         coef[plan.s_pri, 1] = V[plan.s_pri_row]
     X: F64 = np.matmul(coef[:, None, :], plan.s_P).reshape(-1, 4, 4)
-    for pos, j, kind, r in plan.s_gen:
-        M = np.eye(4)
-        if kind == _PLA:
-            B = plane_basis(tree.axis[j])
-            th = V[r + 2]
-            c, s = np.cos(th), np.sin(th)
-            Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-            M[:3, :3] = B @ Rz @ B.T
-            M[:3, 3] = B[:, 0] * V[r] + B[:, 1] * V[r + 1]
-        else:
-            M[:3, :3] = np.array(_quat_rows(V[:, None], r))[:, 0].reshape(3, 3)
-            M[:3, 3] = V[r:r + 3]
-        X[pos] = tree.X_PJ[j] @ M
+    for pos, j, r, spec in plan.s_gen:
+        X[pos] = tree.X_PJ[j] @ spec.transform_fn(V[r:r + spec.nq], tree.axis[j])
     for anc in plan.s_steps:
         X = np.matmul(X[anc], X)
     if plan.s_all:

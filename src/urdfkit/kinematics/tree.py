@@ -46,6 +46,7 @@ from ..errors import (
 )
 from ..model import Joint, JointType, Robot, independent_joints
 from ..model._services import provide
+from ..model.joint_types import JointKind, joint_spec, plane_basis
 from ..parse.validate import validate_robot
 
 __all__ = ["JOINT_CODES", "KinematicTree", "plane_basis"]
@@ -53,14 +54,7 @@ __all__ = ["JOINT_CODES", "KinematicTree", "plane_basis"]
 F64 = NDArray[np.float64]
 I64 = NDArray[np.int64]
 
-JOINT_CODES: dict[JointType, int] = {
-    JointType.FIXED: 0,
-    JointType.REVOLUTE: 1,
-    JointType.CONTINUOUS: 2,
-    JointType.PRISMATIC: 3,
-    JointType.PLANAR: 4,
-    JointType.FLOATING: 5,
-}
+JOINT_CODES: dict[JointType, int] = {t: joint_spec(t).code for t in JointType}
 """Integer codes of the joint types in [`KinematicTree.jtype`][urdfkit.kinematics.tree.KinematicTree]."""
 
 #: Diagnostic codes that concern the tree (the others, e.g. materials, do not).
@@ -69,36 +63,6 @@ _TREE_CODES = frozenset({
     "self-loop", "mimic-missing", "mimic-self", "mimic-cycle", "mimic-fixed",
     "missing-parent", "missing-child",
 })
-
-
-def plane_basis(normal: F64) -> F64:
-    """The rotation whose columns are the in-plane basis (e1, e2) and the unit ``normal``.
-
-    Planar joints translate along e1 and e2 and rotate about the normal; revolute and
-    prismatic joints use the same rotation to move their axis onto z.  Rule: let k be
-    the index of the largest ``|normal[i]|`` (the first on ties) and m = (k + 1) mod 3;
-    e1 is the unit projection of the coordinate axis m onto the plane and e2 =
-    normal x e1.  So a normal along +z gives e1 = x, e2 = y (the identity); +x gives
-    (y, z); +y gives (z, x).
-
-    Args:
-        normal: A unit 3-vector.
-
-    Returns:
-        A (3, 3) rotation matrix [e1 e2 normal].
-    """
-    n = np.asarray(normal, dtype=np.float64)
-    k = int(np.argmax(np.abs(n)))
-    m = (k + 1) % 3
-    e = np.zeros(3)
-    e[m] = 1.0
-    e1 = e - n[m] * n
-    e1 /= math.sqrt(float(e1 @ e1))
-    e2 = np.cross(n, e1)
-    # Exact zeros where the normal is a coordinate axis (keeps constants sparse).
-    for v in (e1, e2):
-        v[np.abs(v) < 1e-17] = 0.0
-    return np.column_stack([e1, e2, n])
 
 
 def _frozen(a: Any, dtype: Any = np.float64) -> Any:
@@ -246,7 +210,8 @@ class KinematicTree:
         j = self.joint_index(joint)
         start = int(self.q_index[j])
         if start < 0:
-            why = "is fixed" if self.jtype[j] == 0 else "mimics another joint"
+            fixed = joint_spec(self.joint_types[j]).kind is JointKind.FIXED
+            why = "is fixed" if fixed else "mimics another joint"
             raise BadArgumentError(f"joint {joint!r} {why} and has no entry in q; "
                                    f"q holds: {', '.join(self.joint_order)}",
                                    code=CONFIG_JOINT)
@@ -401,8 +366,9 @@ def _compile(robot: Robot, diags: list[Diagnostic]) -> KinematicTree:
     for i, j in enumerate(joints):
         o = j.origin
         X_PJ[i] = origin_matrix(o.xyz, o.rpy, o.quat_xyzw)
-        jtype[i] = JOINT_CODES[j.type]
-        if j.type is not JointType.FIXED and j.type is not JointType.FLOATING:
+        spec = joint_spec(j.type)
+        jtype[i] = spec.code
+        if spec.has_axis:
             a = np.array(j.axis_or_default, dtype=np.float64)
             n2 = float(a @ a)
             if n2 > 0.0:
@@ -417,7 +383,7 @@ def _compile(robot: Robot, diags: list[Diagnostic]) -> KinematicTree:
     order: list[str] = []
     nq = nv = 0
     for i, j in enumerate(joints):
-        if j.name not in own or j.type is JointType.FIXED:
+        if j.name not in own or joint_spec(j.type).kind is JointKind.FIXED:
             continue
         order.append(j.name)
         q_index[i] = nq
@@ -433,7 +399,7 @@ def _compile(robot: Robot, diags: list[Diagnostic]) -> KinematicTree:
     mimic_mult = np.ones(nj)
     mimic_off = np.zeros(nj)
     for i, j in enumerate(joints):
-        if j.type is JointType.FIXED or j.name in own:
+        if joint_spec(j.type).kind is JointKind.FIXED or j.name in own:
             continue
         mult, off = 1.0, 0.0
         cur: Joint = j
@@ -445,13 +411,13 @@ def _compile(robot: Robot, diags: list[Diagnostic]) -> KinematicTree:
             mult *= m.factor
             nxt = joint_idx[m.joint]
             cur = joints[nxt]
-            if cur.type is JointType.FIXED:
+            if joint_spec(cur.type).kind is JointKind.FIXED:
                 break
             if cur.name in own:
                 src = nxt
                 break
         for who in (j, cur):
-            if who.type.nq != 1 and who.type is not JointType.FIXED:
+            if joint_spec(who.type).kind is JointKind.COMPOUND:
                 raise URDFError(
                     f"{robot.source or '<robot>'}:{j.line or '?'}: error: mimic joint "
                     f"{j.name!r} follows {cur.name!r}, but {who.name!r} is a {who.type} joint "
@@ -496,18 +462,16 @@ def _compile(robot: Robot, diags: list[Diagnostic]) -> KinematicTree:
 def _limits(j: Joint) -> tuple[list[float], list[float]]:
     """Position limits of an actuated joint's coordinates (spec defaults applied)."""
     inf = math.inf
-    if j.type in (JointType.REVOLUTE, JointType.PRISMATIC):
-        lim = j.limit
-        if lim is None:  # urdfdom rejects this; unlimited is the lenient reading
-            return [-inf], [inf]
+    spec = joint_spec(j.type)
+    lim = j.limit
+    if spec.limited and lim is not None:
         # urdfdom: lower and upper default to 0 when <limit> omits them.
         lo = 0.0 if lim.lower is None else lim.lower
         hi = 0.0 if lim.upper is None else lim.upper
         return [lo], [hi]
-    if j.type is JointType.CONTINUOUS:
-        return [-inf], [inf]
-    n = j.type.nq
-    return [-inf] * n, [inf] * n
+    # Unlimited: by type (continuous, planar, floating), or a limited type without
+    # <limit>, which urdfdom rejects and the lenient reading takes as unlimited.
+    return [-inf] * spec.nq, [inf] * spec.nq
 
 
 # The Robot method of the same name calls this (urdfkit.model._services).

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 
 from ._common import _LAYOUT, _LINE, Attrib, Vec3
+from .joint_types import JointKind, JointSpec, joint_spec
 from .origin import Origin
 from .raw import RawElement
 
@@ -26,22 +27,20 @@ class JointType(str, Enum):
     @property
     def nq(self) -> int:
         """Number of configuration values: 1, 0, 3 (planar x, y, angle) or 7 (floating)."""
-        return _NQ[self]
+        return joint_spec(self).nq
 
     @property
     def nv(self) -> int:
         """Number of velocity values (degrees of freedom): 1, 0, 3 or 6."""
-        return _NV[self]
+        return joint_spec(self).nv
 
     def __str__(self) -> str:
         return self.value
 
 
-_NQ = {JointType.REVOLUTE: 1, JointType.CONTINUOUS: 1, JointType.PRISMATIC: 1,
-       JointType.FIXED: 0, JointType.FLOATING: 7, JointType.PLANAR: 3}
-
-
-_NV = {**_NQ, JointType.FLOATING: 6}
+def _fixed(t: JointType) -> bool:
+    spec: JointSpec = joint_spec(t)
+    return spec.kind is JointKind.FIXED
 
 
 @dataclass(slots=True, frozen=True, kw_only=True)
@@ -163,7 +162,7 @@ class Joint:
     @property
     def is_actuated(self) -> bool:
         """True when the joint moves and does not mimic another joint."""
-        return self.type is not JointType.FIXED and self.mimic is None
+        return not _fixed(self.type) and self.mimic is None
 
 
 def independent_joints(joints: tuple[Joint, ...]) -> frozenset[str]:
@@ -178,7 +177,7 @@ def independent_joints(joints: tuple[Joint, ...]) -> frozenset[str]:
         by_name.setdefault(j.name, j)
     own: set[str] = set()
     for j in joints:
-        if j.type is JointType.FIXED:
+        if _fixed(j.type):
             continue
         m = j.mimic
         if m is None or m.joint not in by_name or m.joint == j.name:
@@ -187,7 +186,7 @@ def independent_joints(joints: tuple[Joint, ...]) -> frozenset[str]:
     # member in document order.
     order = {j.name: i for i, j in reversed(list(enumerate(joints)))}
     for j in joints:
-        if j.name in own or j.type is JointType.FIXED:
+        if j.name in own or _fixed(j.type):
             continue
         seen: list[str] = []
         cur: Joint | None = j
@@ -198,6 +197,6 @@ def independent_joints(joints: tuple[Joint, ...]) -> frozenset[str]:
                 break
             seen.append(cur.name)
             cur = by_name.get(cur.mimic.joint)
-            if cur is not None and cur.type is JointType.FIXED:
+            if cur is not None and _fixed(cur.type):
                 break
     return frozenset(own)
