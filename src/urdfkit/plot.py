@@ -27,6 +27,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import CONFIG_COUNT, BadArgumentError, MissingExtraError
 from .model import Box, Capsule, Collision, Cylinder, Geometry, Mesh, Robot, Sphere, Visual
+from .model.joint_types import JointKind, joint_spec
 
 if TYPE_CHECKING:
     from matplotlib.artist import Artist
@@ -468,7 +469,7 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
             if child not in poses:
                 continue
             p = poses[child][:3, 3]
-            fixed = j.type.value == "fixed"
+            fixed = joint_spec(j.type).kind is JointKind.FIXED
             marker = ax.plot([p[0]], [p[1]], [p[2]], linestyle="",
                              marker="s" if fixed else "o", markersize=4 if fixed else 6,
                              color=_JOINT_COLOR, markerfacecolor="white" if fixed

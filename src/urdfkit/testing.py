@@ -32,7 +32,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import BAD_POSE, BadArgumentTypeError, Diagnostic, Severity, URDFError, URDFWarning
-from .model import JointType, Robot
+from .model import Robot
+from .model.joint_types import JointKind, joint_spec
 
 __all__ = [
     "assert_joint_limits_sane",
@@ -286,16 +287,17 @@ def assert_joint_limits_sane(source: Source, *, max_revolute_range: float | None
     problems: list[str] = []
     src = robot.source or "<robot>"
     for j in robot.joints:
-        if j.type in (JointType.FIXED, JointType.FLOATING, JointType.PLANAR):
-            continue
+        spec = joint_spec(j.type)
+        if spec.kind not in (JointKind.ROTATION, JointKind.TRANSLATION):
+            continue  # one coordinate along an axis is what <limit> describes
         lim = j.limit
         where = f"{src}:{(lim.line if lim is not None and lim.line else j.line) or '?'}: " \
                 f"joint {j.name!r} ({j.type.value})"
         if lim is None:
-            if j.type is not JointType.CONTINUOUS:
+            if spec.limited:
                 problems.append(f"{where}: no <limit> (required for {j.type.value} joints)")
             continue
-        bounded = j.type is not JointType.CONTINUOUS
+        bounded = spec.limited
         lo = lim.lower if lim.lower is not None else 0.0
         hi = lim.upper if lim.upper is not None else 0.0
         if bounded:
@@ -306,7 +308,7 @@ def assert_joint_limits_sane(source: Source, *, max_revolute_range: float | None
             elif lo == hi:
                 problems.append(f"{where}: lower and upper limits are both {lo!r}, "
                                 "so the joint cannot move")
-            elif (j.type is JointType.REVOLUTE and max_revolute_range is not None
+            elif (spec.kind is JointKind.ROTATION and max_revolute_range is not None
                   and hi - lo > max_revolute_range + 1e-12):
                 problems.append(f"{where}: range {hi - lo:.6g} rad exceeds "
                                 f"{max_revolute_range:.6g} rad")

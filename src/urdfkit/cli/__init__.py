@@ -381,8 +381,17 @@ def _add_q_options(p: Any) -> None:
     """--q and --q-name, read by `urdfkit.kinematics.configuration.parse_configuration`."""
     p.add_argument("--q", metavar="V1,V2,...", help=_Q_HELP)
     p.add_argument("--q-name", action="append", default=[], metavar="NAME=VALUE",
-                   help="value of one joint by name (repeatable; overrides --q; planar and "
-                   "floating joints: NAME=V1,V2,...)")
+                   help="value of one joint by name (repeatable; overrides --q; "
+                   + _multi_value_help() + ")")
+
+
+def _multi_value_help() -> str:
+    """The joint types that take several values, with their entries, from the table."""
+    from ..model.joint_types import JOINT_SPECS
+
+    multi = [f"{s.name} NAME={','.join(s.coordinates)}" for s in JOINT_SPECS.values()
+             if s.nq > 1]
+    return "; ".join(multi)
 
 
 def _configuration(tree: Any, args: argparse.Namespace) -> Any:

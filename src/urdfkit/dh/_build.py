@@ -18,7 +18,8 @@ from numpy.typing import NDArray
 
 from .._so3 import axis_angle_matrix, inverse_transform, origin_matrix
 from ..errors import NotDHExpressible
-from ..model import Joint, JointType, Origin, Robot
+from ..model import Joint, Origin, Robot
+from ..model.joint_types import JointKind, joint_spec
 
 F64 = NDArray[np.float64]
 Kind = Literal["R", "P"]
@@ -172,6 +173,11 @@ def _snap_axis(axis: tuple[float, float, float], eps: float) -> tuple[float, ...
     return tuple(0.0 if abs(v) <= eps else float(v) for v in a)
 
 
+def _dh_kind(kind: JointKind) -> Kind:
+    """The DH row type of a joint kind that DH expresses: R (rotation), P (translation)."""
+    return "P" if kind is JointKind.TRANSLATION else "R"
+
+
 def _leader(robot: Robot, j: Joint, own: set[str]) -> tuple[Joint, float, float]:
     """The joint that ``j`` (a mimic) finally follows, with the composed multiplier and
     offset: value(j) = m * value(leader) + o."""
@@ -185,7 +191,7 @@ def _leader(robot: Robot, j: Joint, own: set[str]) -> tuple[Joint, float, float]
         if cur.name in seen:  # pragma: no cover - independent_joints breaks cycles
             break
         seen.add(cur.name)
-    if cur.type is JointType.FIXED or cur.name not in own:
+    if joint_spec(cur.type).kind is JointKind.FIXED or cur.name not in own:
         raise NotDHExpressible(f"a mimic joint that follows {cur.name!r}, which does not "
                                "move on its own", j.name)
     return cur, m, o
@@ -255,9 +261,10 @@ def build_chain(robot: Robot, base: str | None, tip: str | None,
         X = origin_matrix(origin.xyz, origin.rpy, origin.quat_xyzw)
         reach += float(np.linalg.norm(X[:3, 3]))
         T = T @ X
-        if j.type is JointType.FIXED:
+        spec = joint_spec(j.type)
+        if spec.kind is JointKind.FIXED:
             continue
-        if j.type in (JointType.PLANAR, JointType.FLOATING):
+        if not spec.dh:
             raise NotDHExpressible(f"a {j.type.value} joint has more than one degree of "
                                    "freedom", j.name)
         follows: tuple[str, float, float] | None = None
@@ -280,10 +287,10 @@ def build_chain(robot: Robot, base: str | None, tip: str | None,
             snapped.append(j.name)
         axis = np.asarray(axis_t, dtype=np.float64)
         axis = axis / np.linalg.norm(axis)
-        kind: Kind = "P" if j.type is JointType.PRISMATIC else "R"
+        kind = _dh_kind(spec.kind)
         qlim: tuple[float, float] | None = None
         lim = j.limit
-        if j.type is not JointType.CONTINUOUS and lim is not None \
+        if spec.limited and lim is not None \
                 and lim.lower is not None and lim.upper is not None:
             qlim = (float(lim.lower), float(lim.upper))
         steps.append(Step(j.name, kind, T, axis, qlim, follows))
@@ -297,11 +304,11 @@ def build_chain(robot: Robot, base: str | None, tip: str | None,
             lead = robot.joint(s.follows[0])
             names.add(lead.name)
             lim = lead.limit
-            qlim = None if lead.type is JointType.CONTINUOUS or lim is None \
+            lspec = joint_spec(lead.type)
+            qlim = None if not lspec.limited or lim is None \
                 or lim.lower is None or lim.upper is None \
                 else (float(lim.lower), float(lim.upper))
-            variables.append(Variable(lead.name, "P" if lead.type is JointType.PRISMATIC
-                                      else "R", qlim, in_chain=False))
+            variables.append(Variable(lead.name, _dh_kind(lspec.kind), qlim, in_chain=False))
     return Chain(base, tip, tuple(steps), T, tuple(dict.fromkeys(snapped)),
                  scale=max(1.0, reach), path=tuple(j.name for j in path),
                  variables=tuple(variables), notes=tuple(notes))

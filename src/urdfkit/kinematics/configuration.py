@@ -48,6 +48,7 @@ from ..errors import (
     UnknownNameError,
 )
 from ..model import JointType
+from ..model.joint_types import JointKind, joint_spec
 from .tree import KinematicTree
 
 __all__ = ["parse_configuration", "parse_value", "parse_values"]
@@ -227,15 +228,13 @@ def parse_values(text: str) -> list[float]:
 
 # -- with a robot ---------------------------------------------------------------------
 
+#: What a configuration value is, by the unit its joint spec gives it.
+_KIND_OF_UNIT = {"rad": "angle", "m": "length", "": "number"}
+
+
 def _kinds(jt: JointType) -> tuple[str, ...]:
     """What each configuration value of a joint type is: angle, length or number."""
-    if jt is JointType.PRISMATIC:
-        return ("length",)
-    if jt is JointType.PLANAR:
-        return ("length", "length", "angle")
-    if jt is JointType.FLOATING:
-        return ("length",) * 3 + ("number",) * 4
-    return ("angle",)
+    return tuple(_KIND_OF_UNIT[u] for u in joint_spec(jt).units)
 
 
 def _order_hint(tree: KinematicTree) -> str:
@@ -317,7 +316,8 @@ def _named_slot(tree: KinematicTree, item: _Item, option: str) -> tuple[slice, l
             raise UnknownNameError("joint", name, tree.joint_order,
                                    f"{option} {item.text!r} ({_order_hint(tree)})")
         jt = tree.joint_types[tree.joint_index(name)]
-        why = "is fixed" if jt is JointType.FIXED else "is a mimic joint (it follows another)"
+        why = ("is fixed" if joint_spec(jt).kind is JointKind.FIXED
+               else "is a mimic joint (it follows another)")
         raise BadArgumentError(f"{option} {item.text!r}: joint {name!r} {why} and takes no "
                                f"value ({_order_hint(tree)})", code=CONFIG_JOINT)
     sl = tree.q_slice(name)

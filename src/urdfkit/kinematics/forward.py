@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any, Literal, Union
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._so3 import inverse_transform, quat_to_matrix
+from .._so3 import inverse_transform
 from ..errors import (
     BAD_ARGUMENT,
     BAD_ARGUMENT_TYPE,
@@ -35,10 +35,11 @@ from ..errors import (
     BadArgumentTypeError,
     UnknownNameError,
 )
-from ..model import Collision, JointType, Robot, Visual
+from ..model import Collision, Robot, Visual
 from ..model._services import provide
+from ..model.joint_types import JointKind, joint_spec
 from ._plan import get_plan, run_batch, run_single
-from .tree import KinematicTree, plane_basis
+from .tree import KinematicTree
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
@@ -75,16 +76,18 @@ def _tree(obj: TreeLike) -> KinematicTree:
 # -- configurations ------------------------------------------------------------------
 
 def neutral(tree: TreeLike) -> F64:
-    """The neutral configuration (dof,): zeros, and the identity quaternion (0, 0, 0, 1)
-    for floating joints."""
+    """The neutral configuration (dof,): each joint's neutral block from its spec (zeros,
+    and the identity quaternion (0, 0, 0, 1) for floating joints)."""
     t = _tree(tree)
     key = "neutral"
     q = t._cache.get(key)
     if q is None:
         q = np.zeros(t.dof)
         for j, jt in enumerate(t.joint_types):
-            if jt is JointType.FLOATING and t.q_index[j] >= 0:
-                q[int(t.q_index[j]) + 6] = 1.0
+            s = int(t.q_index[j])
+            if s >= 0:
+                spec = joint_spec(jt)
+                q[s:s + spec.nq] = spec.neutral
         q.flags.writeable = False
         t._cache[key] = q
     out: F64 = np.array(q)
@@ -140,7 +143,7 @@ def _from_mapping(t: KinematicTree, q: Mapping[str, Any]) -> F64:
             raise UnknownNameError("joint", str(name), t.joint_order)
         j = t._joint_idx[name]
         if t.q_index[j] < 0:
-            if t.joint_types[j] is JointType.FIXED:
+            if joint_spec(t.joint_types[j]).kind is JointKind.FIXED:
                 raise BadArgumentError(f"joint {name!r} is fixed and takes no value; q "
                                        f"holds: {_names_hint(t.joint_order)}",
                                        code=CONFIG_JOINT)
@@ -196,11 +199,10 @@ def random_configuration(tree: TreeLike, n: int | tuple[int, ...] | None = None,
     lo, hi = _sampling_bounds(t)
     q = g.uniform(lo, hi, size=batch + (t.dof,))
     for j, jt in enumerate(t.joint_types):
-        if jt is JointType.FLOATING and t.q_index[j] >= 0:
-            s = int(t.q_index[j]) + 3
-            u = g.standard_normal(batch + (4,))
-            u /= np.linalg.norm(u, axis=-1, keepdims=True)
-            q[..., s:s + 4] = u
+        spec = joint_spec(jt)
+        if spec.quaternion is not None and t.q_index[j] >= 0:
+            s = int(t.q_index[j]) + spec.quaternion
+            q[..., s:s + 4] = spec.random_quaternions(g, batch)
     return q
 
 
@@ -212,18 +214,16 @@ _HUGE = 1e9
 def _sampling_bounds(t: KinematicTree) -> tuple[F64, F64]:
     lo = np.array(t.lower)
     hi = np.array(t.upper)
-    angular = np.zeros(t.dof, dtype=bool)
+    free_lo = np.zeros(t.dof)
+    free_hi = np.zeros(t.dof)
     for j, jt in enumerate(t.joint_types):
         s = int(t.q_index[j])
         if s < 0:
             continue
-        if jt in (JointType.REVOLUTE, JointType.CONTINUOUS):
-            angular[s] = True
-        elif jt is JointType.PLANAR:
-            angular[s + 2] = True
-    bound = np.where(angular, np.pi, 1.0)
-    lo = np.where(np.abs(lo) < _HUGE, lo, -bound)
-    hi = np.where(np.abs(hi) < _HUGE, hi, bound)
+        spec = joint_spec(jt)
+        free_lo[s:s + spec.nq], free_hi[s:s + spec.nq] = spec.unlimited()
+    lo = np.where(np.abs(lo) < _HUGE, lo, free_lo)
+    hi = np.where(np.abs(hi) < _HUGE, hi, free_hi)
     return lo, hi
 
 
@@ -245,11 +245,10 @@ def clamp(tree: TreeLike, q: QLike) -> F64:
     t = _tree(tree)
     a = np.clip(as_configuration(t, q), t.lower, t.upper)
     for j, jt in enumerate(t.joint_types):
-        if jt is JointType.FLOATING and t.q_index[j] >= 0:
-            s = int(t.q_index[j]) + 3
-            n = np.linalg.norm(a[..., s:s + 4], axis=-1, keepdims=True)
-            a[..., s:s + 4] = np.where(n > 0, a[..., s:s + 4] / np.where(n > 0, n, 1.0),
-                                       [0.0, 0.0, 0.0, 1.0])
+        spec = joint_spec(jt)
+        if spec.quaternion is not None and t.q_index[j] >= 0:
+            s = int(t.q_index[j])
+            a[..., s:s + spec.nq] = spec.normalize(a[..., s:s + spec.nq])
     return a
 
 
@@ -406,8 +405,8 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
     J = np.zeros(batch + (6, t.nv))
     p_tip = X[..., -1, :3, 3]
     for k, j in enumerate(path):
-        code = int(t.jtype[j])
-        if code == 0 or (code != 5 and not t.axis[j].any()):
+        spec = joint_spec(t.joint_types[j])
+        if not spec.moves(t.axis[j]):
             continue  # fixed, or a zero axis: the joint does not move
         if t.q_index[j] >= 0:
             col, scale = int(t.v_index[j]), 1.0
@@ -416,38 +415,18 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
             if src < 0:
                 continue
             col, scale = int(t.v_index[src]), float(t.mimic_mult[j])
-        X_WJ = X[..., k, :, :]
+        # The joint frame (before the motion): the parent link's pose times <origin>;
+        # path[0]'s parent is the root, whose pose is the identity.
+        X_WJ = t.X_PJ[j] if k == 0 else X[..., k - 1, :, :] @ t.X_PJ[j]
         R = X_WJ[..., :3, :3]
-        p = X_WJ[..., :3, 3]
-        if code in (1, 2, 3):
-            w = R @ t.axis[j]            # the axis is invariant under its own motion
-            if code == 3:
-                J[..., :3, col] += scale * w
-            else:
-                J[..., :3, col] += scale * np.cross(w, p_tip - p)
-                J[..., 3:, col] += scale * w
-            continue
-        qs = a[..., int(t.q_index[j]):int(t.q_index[j]) + t.joint_types[j].nq]
-        if code == 4:  # planar: R_WF = R_WJ @ Rot(n, -theta)
-            B = plane_basis(t.axis[j])
-            th = qs[..., 2]
-            c, s = np.cos(th)[..., None], np.sin(th)[..., None]
-            # In the joint frame, e1 and e2 rotated back by -theta about n.
-            e1 = c * B[:, 0] - s * B[:, 1]
-            e2 = s * B[:, 0] + c * B[:, 1]
-            J[..., :3, col] = np.einsum("...ij,...j->...i", R, e1)
-            J[..., :3, col + 1] = np.einsum("...ij,...j->...i", R, e2)
-            w = R @ t.axis[j]
-            J[..., :3, col + 2] = np.cross(w, p_tip - p)
-            J[..., 3:, col + 2] = w
-        else:  # floating: R_WF = R_WJ @ R(quat)^T
-            R_WF = R @ np.swapaxes(quat_to_matrix(qs[..., 3:7]), -1, -2)
-            J[..., :3, col:col + 3] = R_WF
-            J[..., 3:, col + 3:col + 6] = R_WF
-            r = p_tip - p
-            # linear part of rotation columns: omega_k x r for omega_k = R_WF e_k
-            J[..., :3, col + 3:col + 6] = np.cross(
-                np.swapaxes(R_WF, -1, -2), r[..., None, :]).swapaxes(-1, -2)
+        S = spec.motion_subspace(t.axis[j])       # (6, nv) in the joint frame
+        w = R @ S[3:]                              # (..., 3, nv) angular velocities
+        v = R @ S[:3]                              # velocity of the child's origin
+        # ... moved to the tip: v + w x (p_tip - p_child).
+        r = (p_tip - X[..., k, :3, 3])[..., :, None]
+        v = v + np.cross(w, r, axis=-2)
+        J[..., :3, col:col + spec.nv] += scale * v
+        J[..., 3:, col:col + spec.nv] += scale * w
     if frame == "local":
         Rt = np.swapaxes(X[..., -1, :3, :3], -1, -2)
         J[..., :3, :] = Rt @ J[..., :3, :]
