@@ -42,6 +42,7 @@ nav:
   - Differences from urdfdom: urdfdom.md
   - Comparison with other libraries: comparison.md
   - Benchmarks: benchmarks.md
+  - Architecture: architecture.md
   - API reference: api.md
 
 markdown_extensions:

@@ -35,6 +35,11 @@ That avoids the strided copy out of the buffers, which costs more than the joint
 Single-configuration engine.  Each joint's local transform is linear in
 (1, sin q, cos q) or (1, q), so all of them come from one batched product with
 constant bases; they are then composed level by level down the tree.
+
+Both engines pick a path by the joint spec's kind
+([`urdfkit.model.joint_types`][urdfkit.model.joint_types]): rotations and
+translations take the paths above; a compound joint (planar, floating) applies its
+spec's transform M(q), computed for the whole chunk, as Y <- Y @ M.
 """
 
 from __future__ import annotations
