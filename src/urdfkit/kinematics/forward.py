@@ -368,6 +368,26 @@ def geometry_poses(tree: TreeLike, q: QLike = None, *,
 
 # -- Jacobians ----------------------------------------------------------------------
 
+_Column = tuple[int, "F64 | None", "F64 | None"]
+
+
+def _subspace(t: KinematicTree, j: int) -> tuple[bool, tuple[_Column, ...]]:
+    """Whether joint ``j`` is compound, and its motion subspace as columns (k, linear,
+    angular) in the joint frame, a zero part given as None; no columns when the joint
+    does not move.  Cached on the tree."""
+    key = ("subspace", j)
+    got = t._cache.get(key)
+    if got is None:
+        spec = joint_spec(t.joint_types[j])
+        S = spec.motion_subspace(t.axis[j]) if spec.moves(t.axis[j]) else np.zeros((6, 0))
+        cols = tuple((k, S[:3, k].copy() if S[:3, k].any() else None,
+                      S[3:, k].copy() if S[3:, k].any() else None) for k in range(S.shape[1]))
+        got = (spec.kind is JointKind.COMPOUND, cols)
+        t._cache[key] = got
+    out: tuple[bool, tuple[_Column, ...]] = got
+    return out
+
+
 def jacobian(tree: TreeLike, q: QLike, link: str, *,
              frame: Literal["world", "local"] = "world") -> F64:
     """Geometric Jacobian (..., 6, nv) of a link's origin: rows (v; omega).
@@ -405,8 +425,8 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
     J = np.zeros(batch + (6, t.nv))
     p_tip = X[..., -1, :3, 3]
     for k, j in enumerate(path):
-        spec = joint_spec(t.joint_types[j])
-        if not spec.moves(t.axis[j]):
+        compound, columns = _subspace(t, j)
+        if not columns:
             continue  # fixed, or a zero axis: the joint does not move
         if t.q_index[j] >= 0:
             col, scale = int(t.v_index[j]), 1.0
@@ -415,18 +435,23 @@ def jacobian(tree: TreeLike, q: QLike, link: str, *,
             if src < 0:
                 continue
             col, scale = int(t.v_index[src]), float(t.mimic_mult[j])
-        # The joint frame (before the motion): the parent link's pose times <origin>;
-        # path[0]'s parent is the root, whose pose is the identity.
-        X_WJ = t.X_PJ[j] if k == 0 else X[..., k - 1, :, :] @ t.X_PJ[j]
-        R = X_WJ[..., :3, :3]
-        S = spec.motion_subspace(t.axis[j])       # (6, nv) in the joint frame
-        w = R @ S[3:]                              # (..., 3, nv) angular velocities
-        v = R @ S[:3]                              # velocity of the child's origin
-        # ... moved to the tip: v + w x (p_tip - p_child).
-        r = (p_tip - X[..., k, :3, 3])[..., :, None]
-        v = v + np.cross(w, r, axis=-2)
-        J[..., :3, col:col + spec.nv] += scale * v
-        J[..., 3:, col:col + spec.nv] += scale * w
+        if compound:
+            # The joint frame (before the motion): the parent link's pose times
+            # <origin>; path[0]'s parent is the root, whose pose is the identity.
+            X_WJ = t.X_PJ[j] if k == 0 else X[..., k - 1, :, :] @ t.X_PJ[j]
+            R = X_WJ[..., :3, :3]
+        else:
+            # A rotation about the axis or a translation leaves the subspace fixed, so
+            # the child's rotation maps it as the joint frame's would.
+            R = X[..., k, :3, :3]
+        for c, lin, ang in columns:
+            if ang is not None:
+                w = R @ ang                          # the angular velocity
+                J[..., 3:, col + c] += scale * w
+                # The child origin's velocity moved to the tip: w x (p_tip - p_child).
+                J[..., :3, col + c] += scale * np.cross(w, p_tip - X[..., k, :3, 3])
+            if lin is not None:
+                J[..., :3, col + c] += scale * (R @ lin)
     if frame == "local":
         Rt = np.swapaxes(X[..., -1, :3, :3], -1, -2)
         J[..., :3, :] = Rt @ J[..., :3, :]
