@@ -578,15 +578,17 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int | None = None) -> None:
                     assert st.spec is not None
                     r = st.row
                     M = st.spec.transform_fn(V[r:r + st.spec.nq].T, st.axis)
+                    # Entry (k, c) of every configuration's M as one contiguous row.
+                    Mt = np.ascontiguousarray(M[:, :3, :].transpose(1, 2, 0))
                     Yc = [Y[k].reshape(3, n) for k in range(4)]
                     for k in range(3):
-                        multiply(Yc[k], M[:, k, 3], out=t1)
+                        multiply(Yc[k], Mt[k, 3], out=t1)
                         Yc[3] += t1
                     T = tmp[:, :m3].reshape(4, 3, n)
                     for col in range(3):
-                        multiply(Yc[0], M[:, 0, col], out=T[col])
+                        multiply(Yc[0], Mt[0, col], out=T[col])
                         for k in (1, 2):
-                            multiply(Yc[k], M[:, k, col], out=t1)
+                            multiply(Yc[k], Mt[k, col], out=t1)
                             T[col] += t1
                     Y[:3] = tmp[:3, :m3]
             else:

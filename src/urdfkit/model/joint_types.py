@@ -113,14 +113,7 @@ def _translation(values: F64, axis: F64) -> F64:
 def _planar(values: F64, axis: F64) -> F64:
     """Trans(x e1 + y e2) @ Rot(n, angle), (e1, e2, n) from `plane_basis`."""
     B = plane_basis(axis)
-    c, s = np.cos(values[..., 2]), np.sin(values[..., 2])
-    Rz = np.zeros(values.shape[:-1] + (3, 3))
-    Rz[..., 0, 0] = Rz[..., 1, 1] = c
-    Rz[..., 0, 1] = -s
-    Rz[..., 1, 0] = s
-    Rz[..., 2, 2] = 1.0
-    out = _identity(values)
-    out[..., :3, :3] = B @ Rz @ B.T
+    out = _rotation(values[..., 2:3], axis)  # B Rz(angle) B^T = Rot(n, angle)
     out[..., :3, 3] = values[..., 0, None] * B[:, 0] + values[..., 1, None] * B[:, 1]
     return out
 
