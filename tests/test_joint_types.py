@@ -374,3 +374,15 @@ def test_a_new_spec_needs_only_its_own_entries() -> None:
     assert np.abs(screw.motion_subspace(axis)
                   - _finite_difference_subspace(screw, v, axis)).max() < 1e-8
     assert screw.unlimited() == ((-math.pi,), (math.pi,))
+
+
+@pytest.mark.parametrize("spec", SPECS, ids=lambda s: s.name)
+def test_rows_layout_is_the_same_motion(spec: JointSpec) -> None:
+    # The batched engine's layout (3, 4, n) holds the top rows of the same matrices.
+    for axis in _axes():
+        v = _values(spec, (50,))
+        rows = spec.transform_rows(np.ascontiguousarray(v.T), axis)
+        assert rows.shape == (3, 4, 50)
+        for i in range(50):
+            want = _reference(spec.name, v[i], axis)[:3]
+            assert np.abs(rows[..., i] - want).max() < 1e-12

@@ -577,9 +577,8 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int | None = None) -> None:
                 else:  # compound: Y <- Y @ M, M from the spec's transform
                     assert st.spec is not None
                     r = st.row
-                    M = st.spec.transform_fn(V[r:r + st.spec.nq].T, st.axis)
                     # Entry (k, c) of every configuration's M as one contiguous row.
-                    Mt = np.ascontiguousarray(M[:, :3, :].transpose(1, 2, 0))
+                    Mt = st.spec.transform_rows(V[r:r + st.spec.nq], st.axis)
                     Yc = [Y[k].reshape(3, n) for k in range(4)]
                     for k in range(3):
                         multiply(Yc[k], Mt[k, 3], out=t1)

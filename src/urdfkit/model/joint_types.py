@@ -126,6 +126,45 @@ def _floating(values: F64, axis: F64) -> F64:
     return out
 
 
+# -- the same motions as rows (3, 4, n) over n configurations, for the batched engine --
+
+def _planar_rows(values: F64, axis: F64) -> F64:
+    """`_planar` with values (3, n): Rot(n, angle) = I + s K + (1 - c) K^2 entrywise."""
+    B = plane_basis(axis)
+    a = axis
+    K = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+    K2 = K @ K
+    s, c1 = np.sin(values[2]), 1.0 - np.cos(values[2])
+    out = np.empty((3, 4, values.shape[1]))
+    for i in range(3):
+        for k in range(3):
+            out[i, k] = (i == k) + K[i, k] * s + K2[i, k] * c1
+        out[i, 3] = B[i, 0] * values[0] + B[i, 1] * values[1]
+    return out
+
+
+def _floating_rows(values: F64, axis: F64) -> F64:
+    """`_floating` with values (7, n); the quaternion normalized (zero: identity)."""
+    x, y, z, w = values[3], values[4], values[5], values[6]
+    n2 = x * x + y * y + z * z + w * w
+    zero = n2 == 0.0
+    s = 2.0 / np.where(zero, 1.0, n2)
+    w = np.where(zero, 1.0, w)
+    xs, ys, zs = x * s, y * s, z * s
+    out = np.empty((3, 4, values.shape[1]))
+    out[0, 0] = 1 - (y * ys + z * zs)
+    out[0, 1] = x * ys - w * zs
+    out[0, 2] = x * zs + w * ys
+    out[1, 0] = x * ys + w * zs
+    out[1, 1] = 1 - (x * xs + z * zs)
+    out[1, 2] = y * zs - w * xs
+    out[2, 0] = x * zs - w * ys
+    out[2, 1] = y * zs + w * xs
+    out[2, 2] = 1 - (x * xs + y * ys)
+    out[:, 3] = values[:3]
+    return out
+
+
 # -- motion subspaces S: (3,) axis -> (6, nv), rows (v; omega) ---------------------------
 
 def _s_fixed(axis: F64) -> F64:
@@ -183,6 +222,9 @@ class JointSpec:
             its axis).
         transform_fn: M(values (..., nq), unit axis (3,)) -> (..., 4, 4).
         subspace_fn: S(unit axis (3,)) -> (6, nv).
+        rows_fn: The same motion for values as rows (nq, n): its top three rows
+            (3, 4, n), entry (i, k) over the n configurations (the batched engine's
+            layout); None: taken from ``transform_fn``.
     """
 
     name: str
@@ -198,6 +240,7 @@ class JointSpec:
     dh: bool
     transform_fn: Callable[[F64, F64], F64]
     subspace_fn: Callable[[F64], F64]
+    rows_fn: Callable[[F64, F64], F64] | None = None
 
     @property
     def nq(self) -> int:
@@ -211,6 +254,13 @@ class JointSpec:
         """
         v = np.asarray(values, dtype=np.float64)
         return self.transform_fn(v, np.asarray(axis, dtype=np.float64))
+
+    def transform_rows(self, values: F64, axis: F64) -> F64:
+        """The motion's top rows (3, 4, n) for values given as rows (nq, n)."""
+        if self.rows_fn is not None:
+            return self.rows_fn(values, axis)
+        M = self.transform_fn(values.T, axis)
+        return np.ascontiguousarray(M[:, :3, :].transpose(1, 2, 0))
 
     def motion_subspace(self, axis: ArrayLike = (1.0, 0.0, 0.0)) -> F64:
         """S (6, nv) in the joint frame, rows (v; omega) of the child frame's origin."""
@@ -260,11 +310,11 @@ _SPECS = (
               transform_fn=_translation, subspace_fn=_s_translation),
     JointSpec("planar", 4, JointKind.COMPOUND, ("x", "y", "angle"), ("m", "m", "rad"), 3,
               (0.0, 0.0, 0.0), has_axis=True, limited=False, quaternion=None, dh=False,
-              transform_fn=_planar, subspace_fn=_s_planar),
+              transform_fn=_planar, subspace_fn=_s_planar, rows_fn=_planar_rows),
     JointSpec("floating", 5, JointKind.COMPOUND, ("x", "y", "z", "qx", "qy", "qz", "qw"),
               ("m", "m", "m", "", "", "", ""), 6, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0),
               has_axis=False, limited=False, quaternion=3, dh=False,
-              transform_fn=_floating, subspace_fn=_s_floating),
+              transform_fn=_floating, subspace_fn=_s_floating, rows_fn=_floating_rows),
 )
 
 JOINT_SPECS: Mapping[str, JointSpec] = MappingProxyType({s.name: s for s in _SPECS})
