@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from ..errors import BAD_ASSIGNMENT, USAGE, BadArgumentError, Diagnostic, URDFWarning
+from ..model.joint_types import JOINT_SPECS
 
 __all__ = [
     "EXIT_INVALID",
@@ -188,8 +189,15 @@ def add_q_options(p: Any) -> None:
     """--q and --q-name, read by `urdfkit.kinematics.configuration.parse_configuration`."""
     p.add_argument("--q", metavar="V1,V2,...", help=_Q_HELP)
     p.add_argument("--q-name", action="append", default=[], metavar="NAME=VALUE",
-                   help="value of one joint by name (repeatable; overrides --q; planar and "
-                   "floating joints: NAME=V1,V2,...)")
+                   help="value of one joint by name (repeatable; overrides --q; "
+                   + multi_value_help() + ")")
+
+
+def multi_value_help() -> str:
+    """The joint types that take several values, with their entries, from the table."""
+    multi = [f"{s.name} NAME={','.join(s.coordinates)}" for s in JOINT_SPECS.values()
+             if s.nq > 1]
+    return "; ".join(multi)
 
 
 def configuration(tree: Any, args: argparse.Namespace) -> Any:
