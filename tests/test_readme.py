@@ -22,7 +22,9 @@ def test_first_look_example_runs() -> None:
     assert out[0] == "base_link ('q1', 'q2') 2"
     assert out[1].split() == ["[1.70710678", "0.70710678", "0.", "]"] or \
         out[1].startswith("[1.70710678 0.70710678 0.")
-    assert out[-1] == "Rz(q1) Tx(1) Rz(q2) Tx(1)"
+    assert out[-2] == "Rz(q1) Tx(1) Rz(q2) Tx(1)"
+    # The edit moves q2 from 1 m to 2 m along link1's x; the tool adds its 1 m.
+    assert out[-1] == "[3. 0. 0.]"
 
 
 def test_quick_start_holds_two_commands() -> None:
