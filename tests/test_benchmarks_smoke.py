@@ -53,7 +53,9 @@ def test_bench_parse_quick_prints_table() -> None:
         else:
             assert cell == "not installed", cell
     walk = panda[header.index("lxml+walk ms (x lxml)")]
-    assert walk.endswith("x)") and float(walk.split("(")[1].rstrip("x)")) > 1.0, walk
+    # A ratio is printed; its size is a timing, which a loaded machine can invert, so
+    # only its form is checked here (the benchmark itself reports the numbers).
+    assert walk.endswith("x)") and float(walk.split("(")[1].rstrip("x)")) > 0, walk
     assert _row(out, "generated 200 links")[1] == "200"
 
 
