@@ -257,7 +257,10 @@ def _compile(tree: KinematicTree, targets: tuple[int, ...]) -> Plan:
                 sign = 1.0
                 A = np.eye(4)
                 cols = (0, 1, 2)
-                if kind is not _GEN:
+                if kind is _GEN:
+                    if spec.kernel_fn is not None and spec.frame_fn is not None:
+                        A[:3, :3] = spec.frame_fn(np.asarray(a, dtype=np.float64))
+                else:
                     n = np.array(a)
                     k = int(np.argmax(np.abs(n)))
                     if n[k] < 0:
@@ -577,6 +580,11 @@ def run_batch(plan: Plan, q: F64, out: F64, chunk: int | None = None) -> None:
                 else:  # compound: Y <- Y @ M, M from the spec's transform
                     assert st.spec is not None
                     r = st.row
+                    kernel = st.spec.kernel_fn
+                    if kernel is not None:  # in place, in the spec's frame (in C)
+                        kernel(Y.reshape(4, 3, n), V[r:r + st.spec.nq],
+                               tmp[:, :m3].reshape(4, 3, n), t1, t2)
+                        continue
                     # Entry (k, c) of every configuration's M as one contiguous row.
                     Mt = st.spec.transform_rows(V[r:r + st.spec.nq], st.axis)
                     Yc = [Y[k].reshape(3, n) for k in range(4)]

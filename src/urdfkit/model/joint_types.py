@@ -165,6 +165,55 @@ def _floating_rows(values: F64, axis: F64) -> F64:
     return out
 
 
+# -- the same motions applied in place to pose columns, for the batched engine ---------
+# Y (4, 3, n): rows 0..2 of the four columns of a pose over n configurations, in the
+# joint frame turned by the spec's constant `frame_fn` rotation A (the engine folds A
+# into the pose before and A^T after); values (nq, n); work (4, 3, n) and t1, t2 (3, n)
+# are scratch.  The kernel sets Y <- Y @ (A^T M A) without forming M.
+
+def _planar_kernel(Y: F64, values: F64, work: F64, t1: F64, t2: F64) -> None:
+    """In the plane basis M = Trans(x, y, 0) @ Rz(angle): two column updates, one turn."""
+    Y0, Y1, Y3 = Y[0], Y[1], Y[3]
+    np.multiply(Y0, values[0], out=t1)
+    Y3 += t1
+    np.multiply(Y1, values[1], out=t1)
+    Y3 += t1
+    c, s = np.cos(values[2]), np.sin(values[2])
+    np.multiply(Y1, s, out=t1)
+    np.multiply(Y0, s, out=t2)
+    Y0 *= c
+    Y1 *= c
+    Y0 += t1                  # column 0: c Y0 + s Y1
+    Y1 -= t2                  # column 1: c Y1 - s Y0
+
+
+def _floating_kernel(Y: F64, values: F64, work: F64, t1: F64, t2: F64) -> None:
+    """M = Trans(x, y, z) @ R(quaternion): three column updates, one 3x3 product."""
+    Y3 = Y[3]
+    for k in range(3):
+        np.multiply(Y[k], values[k], out=t1)
+        Y3 += t1
+    x, y, z, w = values[3], values[4], values[5], values[6]
+    n2 = x * x + y * y + z * z + w * w
+    zero = n2 == 0.0
+    s = 2.0 / np.where(zero, 1.0, n2)
+    w = np.where(zero, 1.0, w)
+    xs, ys, zs = x * s, y * s, z * s
+    xx, yy, zz = x * xs, y * ys, z * zs
+    xy, xz, yz = x * ys, x * zs, y * zs
+    wx, wy, wz = w * xs, w * ys, w * zs
+    R = ((1.0 - (yy + zz), xy - wz, xz + wy),
+         (xy + wz, 1.0 - (xx + zz), yz - wx),
+         (xz - wy, yz + wx, 1.0 - (xx + yy)))
+    for col in range(3):
+        T = work[col]
+        np.multiply(Y[0], R[0][col], out=T)
+        for k in (1, 2):
+            np.multiply(Y[k], R[k][col], out=t1)
+            T += t1
+    Y[:3] = work[:3]
+
+
 # -- motion subspaces S: (3,) axis -> (6, nv), rows (v; omega) ---------------------------
 
 def _s_fixed(axis: F64) -> F64:
@@ -225,6 +274,11 @@ class JointSpec:
         rows_fn: The same motion for values as rows (nq, n): its top three rows
             (3, 4, n), entry (i, k) over the n configurations (the batched engine's
             layout); None: taken from ``transform_fn``.
+        frame_fn: The constant rotation A (3, 3) of the unit axis in whose frame
+            ``kernel_fn`` works (planar: `plane_basis`); None: the identity.
+        kernel_fn: The batched engine's in-place update Y <- Y @ (A^T M A) of pose
+            columns Y (4, 3, n) for values (nq, n), with scratch (4, 3, n), (3, n),
+            (3, n); None: the engine applies ``transform_rows`` as a 3x3 product.
     """
 
     name: str
@@ -241,6 +295,8 @@ class JointSpec:
     transform_fn: Callable[[F64, F64], F64]
     subspace_fn: Callable[[F64], F64]
     rows_fn: Callable[[F64, F64], F64] | None = None
+    frame_fn: Callable[[F64], F64] | None = None
+    kernel_fn: Callable[[F64, F64, F64, F64, F64], None] | None = None
 
     @property
     def nq(self) -> int:
@@ -310,11 +366,13 @@ _SPECS = (
               transform_fn=_translation, subspace_fn=_s_translation),
     JointSpec("planar", 4, JointKind.COMPOUND, ("x", "y", "angle"), ("m", "m", "rad"), 3,
               (0.0, 0.0, 0.0), has_axis=True, limited=False, quaternion=None, dh=False,
-              transform_fn=_planar, subspace_fn=_s_planar, rows_fn=_planar_rows),
+              transform_fn=_planar, subspace_fn=_s_planar, rows_fn=_planar_rows,
+              frame_fn=plane_basis, kernel_fn=_planar_kernel),
     JointSpec("floating", 5, JointKind.COMPOUND, ("x", "y", "z", "qx", "qy", "qz", "qw"),
               ("m", "m", "m", "", "", "", ""), 6, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0),
               has_axis=False, limited=False, quaternion=3, dh=False,
-              transform_fn=_floating, subspace_fn=_s_floating, rows_fn=_floating_rows),
+              transform_fn=_floating, subspace_fn=_s_floating, rows_fn=_floating_rows,
+              kernel_fn=_floating_kernel),
 )
 
 JOINT_SPECS: Mapping[str, JointSpec] = MappingProxyType({s.name: s for s in _SPECS})
