@@ -386,3 +386,29 @@ def test_rows_layout_is_the_same_motion(spec: JointSpec) -> None:
         for i in range(50):
             want = _reference(spec.name, v[i], axis)[:3]
             assert np.abs(rows[..., i] - want).max() < 1e-12
+
+
+@pytest.mark.parametrize("spec", [s for s in SPECS if s.kernel_fn is not None],
+                         ids=lambda s: s.name)
+def test_in_place_kernel_is_the_same_motion(spec: JointSpec) -> None:
+    # The batched engine holds P @ A (A the spec's frame) as columns Y (4, 3, n) and the
+    # kernel must leave P @ M @ A there, M from the hand formulas.
+    assert spec.kernel_fn is not None
+    rng = np.random.default_rng(3)
+    n = 40
+    for axis in _axes():
+        v = _values(spec, (n,))
+        if spec.name == "planar":  # the half-angle tangent at and near a half turn
+            v[:4, 2] = [math.pi, -math.pi, math.pi - 1e-9, 0.0]
+        A = np.eye(4)
+        if spec.frame_fn is not None:
+            A[:3, :3] = spec.frame_fn(axis)
+        P = np.zeros((n, 4, 4))
+        P[:, :3, :] = rng.standard_normal((n, 3, 4))
+        P[:, 3, 3] = 1.0
+        Y = np.ascontiguousarray((P @ A)[:, :3, :].transpose(2, 1, 0))
+        spec.kernel_fn(Y, np.ascontiguousarray(v.T), np.empty((4, 3, n)),
+                       np.empty((3, n)), np.empty((3, n)))
+        for i in range(n):
+            want = (P[i] @ _reference(spec.name, v[i], axis) @ A)[:3]
+            assert np.abs(Y[..., i].T - want).max() < 1e-12
