@@ -38,8 +38,11 @@ constant bases; they are then composed level by level down the tree.
 
 Both engines pick a path by the joint spec's kind
 ([`urdfkit.model.joint_types`][urdfkit.model.joint_types]): rotations and
-translations take the paths above; a compound joint (planar, floating) applies its
-spec's transform M(q), computed for the whole chunk, as Y <- Y @ M.
+translations take the paths above; a compound joint (planar, floating) runs its
+spec's in-place kernel on the buffer's columns, Y <- Y @ (A^T M(q) A), with the spec's
+constant frame A folded into the constant before it and A^T into the one after (a
+planar joint in its plane basis is two column updates and one turn).  A compound
+spec without a kernel has its transform's rows applied as a 3x3 product.
 """
 
 from __future__ import annotations
