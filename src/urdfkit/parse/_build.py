@@ -36,7 +36,7 @@ from ..model import (
     Visual,
 )
 from . import _fast as fast
-from ._construct import _Link
+from ._construct import _Link, _Origin
 from ._fast import (
     _ACTUATORS,
     _AXIS,
@@ -46,6 +46,7 @@ from ._fast import (
     _LINK_LETTERS,
     _SAFETY_ATTRS_T,
     _TRANSMISSION_LETTERS,
+    _ZERO3,
     layout,
 )
 from ._parts import _NAME_ATTRS, _PartBuilder
@@ -171,7 +172,7 @@ class _Parser(_PartBuilder):
                     origin = self.origin(c)
                 except _Fatal:
                     self.failed = True
-                    origin = Origin()
+                    origin = _Origin(_ZERO3, _ZERO3, None)
             elif (tag == "parent" and parent is None) or (tag == "child" and child is None):
                 ref = c.get("link")
                 if not ref:  # absent or empty
@@ -259,7 +260,8 @@ class _Parser(_PartBuilder):
             self.report("missing-limit", el, f"{jtype.value} joint {name!r} has no <limit> "
                         "(expected <limit lower upper effort velocity/>; urdfdom rejects it)")
         return Joint(name=name, type=jtype, parent=parent or "", child=child or "",
-                     origin=origin or Origin(), axis=axis,  # type: ignore[arg-type]
+                     origin=origin or _Origin(_ZERO3, _ZERO3, None),
+                     axis=axis,  # type: ignore[arg-type]
                      limit=limit, dynamics=dynamics, calibration=calibration, mimic=mimic,
                      safety_controller=safety, extras=tuple(extras),
                      extra_attrib=self.extra_attrib(el, _JOINT_ATTRS) if len(el.attrib) > 2

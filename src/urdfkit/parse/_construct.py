@@ -74,6 +74,9 @@ def _draft(cls: type[Any]) -> type[Any]:
 
 
 _Origin = positional(model.Origin, "xyz", "rpy", "line")
+#: every field, for the general builders (a generated function takes keywords cheaply,
+#: unlike the frozen class's own ``__init__``: about 1 us against 3.8 us)
+_OriginAll = positional(model.Origin)
 _Box = positional(model.Box, "size", "line")
 _Cylinder = positional(model.Cylinder, "radius", "length", "line")
 _Sphere = positional(model.Sphere, "radius", "line")

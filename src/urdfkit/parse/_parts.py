@@ -23,6 +23,7 @@ from ..model import (
     Visual,
 )
 from ..model.geometry import GEOMETRY_TAGS, SHAPES, ShapeSpec
+from ._construct import _Origin, _OriginAll
 from ._fast import (
     _COLLISION_LETTERS,
     _GEOMETRY_LETTERS,
@@ -59,8 +60,8 @@ class _PartBuilder(_Reader):
         n_attr = len(el.attrib)
         kids = self.kids(el)
         if n_attr == (xs is not None) + (rs is not None):  # the common case: xyz and/or rpy
-            return Origin(xyz=xyz or _ZERO3, rpy=rpy or _ZERO3,  # type: ignore[arg-type]
-                          extras=kids, line=el.sourceline)
+            return _OriginAll(xyz=xyz or _ZERO3, rpy=rpy or _ZERO3, quat_xyzw=None,
+                              extras=kids, extra_attrib=(), line=el.sourceline)
         quat = el.get("quat_xyzw")
         q4: tuple[float, ...] | None = None
         n = (xyz is not None) + (rpy is not None)
@@ -72,8 +73,8 @@ class _PartBuilder(_Reader):
                 self.report("rpy-and-quat", el, "both rpy and quat_xyzw are given; urdfdom "
                             "rejects this, urdfkit uses quat_xyzw (expected one of them)")
         extra = self.extra_attrib(el, _ORIGIN_ATTRS) if n_attr != n else ()
-        return Origin(xyz=xyz or _ZERO3, rpy=rpy or _ZERO3, quat_xyzw=q4,  # type: ignore[arg-type]
-                      extras=kids, extra_attrib=extra, line=el.sourceline)
+        return _OriginAll(xyz=xyz or _ZERO3, rpy=rpy or _ZERO3, quat_xyzw=q4, extras=kids,
+                          extra_attrib=extra, line=el.sourceline)
 
     def geometry(self, el: Any, owner: Any) -> tuple[Geometry | None, list[RawElement]]:
         shape: Geometry | None = None
@@ -261,7 +262,8 @@ class _PartBuilder(_Reader):
                                  if v is None)
             self.report("incomplete-inertial", el, f"<inertial> lacks {lacks} (expected both; "
                         "urdfdom rejects it and drops the link's visuals and collisions)")
-        return Inertial(origin=origin or Origin(), mass=mass or 0.0, inertia=inertia or Inertia(),
+        return Inertial(origin=origin or _Origin(_ZERO3, _ZERO3, None), mass=mass or 0.0,
+                        inertia=inertia or Inertia(),
                         extras=tuple(extras), extra_attrib=self.extra_attrib(el, _NONE)
                         if len(el.attrib) else (), mass_extras=mass_extras,
                         mass_extra_attrib=mass_attrib, line=el.sourceline,
@@ -303,11 +305,13 @@ class _PartBuilder(_Reader):
         order = layout(el, _COLLISION_LETTERS if collision else _VISUAL_LETTERS, "",
                        self.stray.get(el)) if extras else None
         if collision:
-            return Collision(name=name, origin=origin or Origin(), geometry=geometry,
+            return Collision(name=name, origin=origin or _Origin(_ZERO3, _ZERO3, None),
+                             geometry=geometry,
                              geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
                              extras=tuple(extras), extra_attrib=extra, line=el.sourceline,
                              layout=order, geometry_layout=geometry_layout)
-        return Visual(name=name, origin=origin or Origin(), geometry=geometry, material=material,
+        return Visual(name=name, origin=origin or _Origin(_ZERO3, _ZERO3, None),
+                      geometry=geometry, material=material,
                       geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
                       extras=tuple(extras), extra_attrib=extra, line=el.sourceline,
                       layout=order, geometry_layout=geometry_layout)
