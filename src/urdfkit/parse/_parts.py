@@ -23,7 +23,7 @@ from ..model import (
     Visual,
 )
 from ..model.geometry import GEOMETRY_TAGS, SHAPES, ShapeSpec
-from ._construct import _Origin, _OriginAll
+from ._construct import _CollisionAll, _InertialAll, _Origin, _OriginAll, _VisualAll
 from ._fast import (
     _COLLISION_LETTERS,
     _GEOMETRY_LETTERS,
@@ -262,13 +262,13 @@ class _PartBuilder(_Reader):
                                  if v is None)
             self.report("incomplete-inertial", el, f"<inertial> lacks {lacks} (expected both; "
                         "urdfdom rejects it and drops the link's visuals and collisions)")
-        return Inertial(origin=origin or _Origin(_ZERO3, _ZERO3, None), mass=mass or 0.0,
-                        inertia=inertia or Inertia(),
-                        extras=tuple(extras), extra_attrib=self.extra_attrib(el, _NONE)
-                        if len(el.attrib) else (), mass_extras=mass_extras,
-                        mass_extra_attrib=mass_attrib, line=el.sourceline,
-                        layout=layout(el, _INERTIAL_LETTERS, "", self.stray.get(el))
-                        if extras else None)
+        return _InertialAll(origin=origin or _Origin(_ZERO3, _ZERO3, None), mass=mass or 0.0,
+                            inertia=inertia or Inertia(),
+                            extras=tuple(extras), extra_attrib=self.extra_attrib(el, _NONE)
+                            if len(el.attrib) else (), mass_extras=mass_extras,
+                            mass_extra_attrib=mass_attrib, line=el.sourceline,
+                            layout=layout(el, _INERTIAL_LETTERS, "", self.stray.get(el))
+                            if extras else None)
 
     def visual(self, el: Any, collision: bool) -> Visual | Collision:
         origin: Origin | None = None
@@ -305,16 +305,16 @@ class _PartBuilder(_Reader):
         order = layout(el, _COLLISION_LETTERS if collision else _VISUAL_LETTERS, "",
                        self.stray.get(el)) if extras else None
         if collision:
-            return Collision(name=name, origin=origin or _Origin(_ZERO3, _ZERO3, None),
-                             geometry=geometry,
-                             geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
-                             extras=tuple(extras), extra_attrib=extra, line=el.sourceline,
-                             layout=order, geometry_layout=geometry_layout)
-        return Visual(name=name, origin=origin or _Origin(_ZERO3, _ZERO3, None),
-                      geometry=geometry, material=material,
-                      geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
-                      extras=tuple(extras), extra_attrib=extra, line=el.sourceline,
-                      layout=order, geometry_layout=geometry_layout)
+            return _CollisionAll(name=name, origin=origin or _Origin(_ZERO3, _ZERO3, None),
+                                 geometry=geometry,
+                                 geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
+                                 extras=tuple(extras), extra_attrib=extra, line=el.sourceline,
+                                 layout=order, geometry_layout=geometry_layout)
+        return _VisualAll(name=name, origin=origin or _Origin(_ZERO3, _ZERO3, None),
+                          geometry=geometry, material=material,
+                          geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
+                          extras=tuple(extras), extra_attrib=extra, line=el.sourceline,
+                          layout=order, geometry_layout=geometry_layout)
 
 
 _ORIGIN_ATTRS = frozenset({"xyz", "rpy", "quat_xyzw"})
