@@ -87,6 +87,36 @@ def test_loaded_objects_are_frozen_too() -> None:
     assert q2.origin.xyz == (1.0, 0.0, 0.0)
 
 
+def test_general_builders_objects_are_frozen_and_complete() -> None:
+    # A second <geometry>, <mass> or <origin> sends an element past the fast builders to
+    # the general ones, which make their objects through generated constructors as well.
+    text = """<robot name="r">
+      <link name="a">
+        <inertial><mass value="2"/><mass value="3"/>
+          <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+        <visual><origin xyz="1 2 3"/><origin xyz="9 9 9"/>
+          <geometry><box size="1 1 1"/></geometry></visual>
+        <collision><geometry><sphere radius="0.5"/></geometry><geometry/></collision>
+      </link></robot>"""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", URDFWarning)  # the duplicates are reported
+        link = urdfkit.loads(text).link("a")
+    assert link.inertial is not None
+    inertial, visual, collision = link.inertial, link.visuals[0], link.collisions[0]
+    for obj, cls in ((inertial, model.Inertial), (visual, model.Visual),
+                     (collision, model.Collision), (inertial.origin, model.Origin),
+                     (visual.origin, model.Origin), (collision.origin, model.Origin)):
+        assert type(obj) is cls
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            obj.line = 1  # type: ignore[misc]
+    # the first of each is used (urdfdom's rule); absent origins are the identity
+    assert inertial.mass == 2.0 and inertial.origin == model.Origin()
+    assert visual.origin == model.Origin(xyz=(1.0, 2.0, 3.0)) and visual.origin.line == 5
+    assert collision.origin == model.Origin() and collision.origin.quat_xyzw is None
+    assert collision.geometry == model.Sphere(radius=0.5)
+    assert len(collision.extras) == 1  # the second <geometry>, kept as written
+
+
 def test_raw_element_is_immutable() -> None:
     raw = model.RawElement('<gazebo reference="a"><x>1</x></gazebo>')
     for name in ("xml", "_xml", "_el", "tag", "anything"):
