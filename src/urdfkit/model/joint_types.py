@@ -145,24 +145,29 @@ def _planar_rows(values: F64, axis: F64) -> F64:
 
 def _floating_rows(values: F64, axis: F64) -> F64:
     """`_floating` with values (7, n); the quaternion normalized (zero: identity)."""
-    x, y, z, w = values[3], values[4], values[5], values[6]
+    R = _quat_rows(values[3], values[4], values[5], values[6])
+    out = np.empty((3, 4, values.shape[1]))
+    for r in range(3):
+        for c in range(3):
+            out[r, c] = R[r][c]
+    out[:, 3] = values[:3]
+    return out
+
+
+def _quat_rows(x: F64, y: F64, z: F64, w: F64) -> tuple[tuple[F64, F64, F64], ...]:
+    """The rotation of quaternions (x, y, z, w), each of shape (n,), as rows of entries;
+    normalized through 2 / |q|^2, a zero quaternion giving the identity."""
     n2 = x * x + y * y + z * z + w * w
     zero = n2 == 0.0
     s = 2.0 / np.where(zero, 1.0, n2)
     w = np.where(zero, 1.0, w)
     xs, ys, zs = x * s, y * s, z * s
-    out = np.empty((3, 4, values.shape[1]))
-    out[0, 0] = 1 - (y * ys + z * zs)
-    out[0, 1] = x * ys - w * zs
-    out[0, 2] = x * zs + w * ys
-    out[1, 0] = x * ys + w * zs
-    out[1, 1] = 1 - (x * xs + z * zs)
-    out[1, 2] = y * zs - w * xs
-    out[2, 0] = x * zs - w * ys
-    out[2, 1] = y * zs + w * xs
-    out[2, 2] = 1 - (x * xs + y * ys)
-    out[:, 3] = values[:3]
-    return out
+    xx, yy, zz = x * xs, y * ys, z * zs
+    xy, xz, yz = x * ys, x * zs, y * zs
+    wx, wy, wz = w * xs, w * ys, w * zs
+    return ((1.0 - (yy + zz), xy - wz, xz + wy),
+            (xy + wz, 1.0 - (xx + zz), yz - wx),
+            (xz - wy, yz + wx, 1.0 - (xx + yy)))
 
 
 # -- the same motions applied in place to pose columns, for the batched engine ---------
@@ -201,18 +206,7 @@ def _floating_kernel(Y: F64, values: F64, work: F64, t1: F64, t2: F64) -> None:
     for k in range(3):
         np.multiply(Y[k], values[k], out=t1)
         Y3 += t1
-    x, y, z, w = values[3], values[4], values[5], values[6]
-    n2 = x * x + y * y + z * z + w * w
-    zero = n2 == 0.0
-    s = 2.0 / np.where(zero, 1.0, n2)
-    w = np.where(zero, 1.0, w)
-    xs, ys, zs = x * s, y * s, z * s
-    xx, yy, zz = x * xs, y * ys, z * zs
-    xy, xz, yz = x * ys, x * zs, y * zs
-    wx, wy, wz = w * xs, w * ys, w * zs
-    R = ((1.0 - (yy + zz), xy - wz, xz + wy),
-         (xy + wz, 1.0 - (xx + zz), yz - wx),
-         (xz - wy, yz + wx, 1.0 - (xx + yy)))
+    R = _quat_rows(values[3], values[4], values[5], values[6])
     for col in range(3):
         T = work[col]
         np.multiply(Y[0], R[0][col], out=T)
