@@ -107,6 +107,9 @@ MISSING_PARENT = "missing-parent"
 MISSING_CHILD = "missing-child"
 UNRESOLVED_PATH = "unresolved-path"
 XACRO_ERROR = "xacro-error"
+XACRO_TIMEOUT = "xacro-timeout"
+XACRO_MEMORY = "xacro-memory"
+XACRO_CRASH = "xacro-crash"
 
 CODES: dict[str, Code] = {
     c.code: c
@@ -297,6 +300,18 @@ CODES: dict[str, Code] = {
              "A mesh or texture filename does not resolve to an existing file.",
              'filename="package://pkg/missing.stl"'),
         Code("xacro-error", _E, True, "xacro failed to expand the file.", "<xacro:undefined/>"),
+        Code(XACRO_TIMEOUT, _E, True,
+             "xacro expansion ran longer than its wall-clock limit (xacro_timeout=, "
+             "default 30 s) and its worker process was killed.",
+             "${10**10**10}, or an include of a named pipe"),
+        Code(XACRO_MEMORY, _E, True,
+             "xacro expansion needed more memory than its limit (xacro_memory=, default "
+             "1 GiB of address space) and was stopped.",
+             "${'x' * 10**10}"),
+        Code(XACRO_CRASH, _E, True,
+             "The worker process expanding a xacro file died (killed, or the interpreter "
+             "crashed).",
+             "$(eval __import__('os').abort())"),
         Code("xacro-warning", _W, False,
              "xacro printed a warning or message while expanding the file.",
              '<xacro:property name="pi" value="3"/> (redefines a global symbol)'),

@@ -18,16 +18,21 @@ applies the policy (warn, or raise).
 
 from __future__ import annotations
 
+import contextlib
 import gc
 import os
 import re
+import threading
 import warnings
+from collections.abc import Iterator
 from typing import IO, Any
 
 from lxml import etree
 
 from ..errors import (
+    BAD_ARGUMENT,
     BAD_ARGUMENT_TYPE,
+    BadArgumentError,
     BadArgumentTypeError,
     Diagnostic,
     Severity,
@@ -38,6 +43,7 @@ from ..model import Robot
 from . import _xml
 from ._build import SUPPORTED_VERSIONS, _Parser
 from ._reader import _Fatal
+from ._xacro import DEFAULT_MEMORY, DEFAULT_TIMEOUT, expand_xacro
 from .validate import validate_robot
 
 __all__ = ["SUPPORTED_VERSIONS", "check", "load", "loads", "parse_element"]
@@ -84,6 +90,33 @@ def _finish(robot: Robot | None, diags: list[Diagnostic], strict: bool,
     return robot
 
 
+_GC_LOCK = threading.Lock()
+_GC_HOLDERS = 0  # parses running with the collector paused
+_GC_WAS_ENABLED = False
+
+
+@contextlib.contextmanager
+def _gc_paused() -> Iterator[None]:
+    """Pause the cyclic garbage collector while at least one parse runs.
+
+    The collector's switch is process-wide: the first parse in turns it off, the last
+    out turns it back on if it was on, so concurrent parses never leave it off.
+    """
+    global _GC_HOLDERS, _GC_WAS_ENABLED
+    with _GC_LOCK:
+        if _GC_HOLDERS == 0:
+            _GC_WAS_ENABLED = gc.isenabled()
+            gc.disable()
+        _GC_HOLDERS += 1
+    try:
+        yield
+    finally:
+        with _GC_LOCK:
+            _GC_HOLDERS -= 1
+            if _GC_HOLDERS == 0 and _GC_WAS_ENABLED:
+                gc.enable()
+
+
 def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None,
                                                                    list[Diagnostic]]:
     root, diags = _xml.parse_xml(data, source, max_bytes=max_bytes)
@@ -91,13 +124,8 @@ def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None
         return None, diags
     # Building the model allocates many small objects and no reference cycles, so the
     # cyclic garbage collector's passes over them would find nothing: pause it meanwhile.
-    collecting = gc.isenabled()
-    gc.disable()
-    try:
+    with _gc_paused():
         robot, more = parse_element(root, source)
-    finally:
-        if collecting:
-            gc.enable()
     all_diags = diags + more
     if robot is not None and diags:
         _settle(robot, diagnostics=tuple(all_diags))
@@ -180,33 +208,52 @@ def _read_source(source: PathLike | IO[Any], max_bytes: int = _xml.MAX_BYTES
 
 def load(source: PathLike | IO[Any], *, strict: bool = False, xacro: bool | None = None,
          xacro_args: dict[str, str] | None = None, packages: dict[str, PathLike] | None = None,
-         max_bytes: int = _xml.MAX_BYTES) -> Robot:
+         max_bytes: int = _xml.MAX_BYTES, xacro_timeout: float = DEFAULT_TIMEOUT,
+         xacro_memory: int | None = DEFAULT_MEMORY) -> Robot:
     """Load a URDF (or xacro) file into a [`Robot`][urdfkit.model.Robot].
 
     Args:
         source: A path or an open file (text or binary).
         strict: Raise on any diagnostic, warnings included.
         xacro: Expand with xacro first; by default chosen by a ``.xacro`` suffix.
-        xacro_args: ``name: value`` arguments for xacro's ``$(arg name)``.
+        xacro_args: ``name: value`` arguments for xacro's ``$(arg name)``; only for a file
+            that is expanded (a ``.xacro`` file, or ``xacro=True``).
         packages: ``{package: directory}`` for ``package://`` and ``$(find pkg)``.
         max_bytes: Refuse documents larger than this.
+        xacro_timeout: Wall-clock seconds xacro may take (default 30; docs/trust.md).
+        xacro_memory: Bytes of address space the xacro worker may use (default 1 GiB).
 
     Raises:
         URDFError: The document cannot be represented (or, with ``strict``, has any
-            diagnostic); XacroError when xacro fails.
+            diagnostic); XacroError when xacro fails, runs out of time or memory, or
+            crashes.
+        BadArgumentError: ``xacro_args`` for a file that is not expanded.
     """
+    robot, diags = _load(source, xacro=xacro, xacro_args=xacro_args, packages=packages,
+                         max_bytes=max_bytes, xacro_timeout=xacro_timeout,
+                         xacro_memory=xacro_memory)
+    return _finish(robot, diags, strict)
+
+
+def _load(source: PathLike | IO[Any], *, xacro: bool | None, xacro_args: dict[str, str] | None,
+          packages: dict[str, PathLike] | None, max_bytes: int, xacro_timeout: float,
+          xacro_memory: int | None) -> tuple[Robot | None, list[Diagnostic]]:
+    """`load` without its policy: the robot (or None) and every diagnostic."""
     is_path = not hasattr(source, "read")
     name = str(source) if is_path else str(getattr(source, "name", "<stream>"))
     if xacro is None:
-        xacro = name.endswith(".xacro") or bool(xacro_args)
+        xacro = name.endswith(".xacro")
+        if xacro_args and not xacro:
+            raise BadArgumentError(f"xacro arguments given for {name!r}, which is not a "
+                                   ".xacro file (pass xacro=True to expand it with xacro)",
+                                   code=BAD_ARGUMENT)
     if xacro:
-        from ._xacro import expand_xacro
-
         if not is_path:
             raise BadArgumentTypeError("xacro expansion needs a path, not an open file",
                                        code=BAD_ARGUMENT_TYPE)
         expanded = expand_xacro(os.fspath(source), xacro_args,  # type: ignore[arg-type]
-                                packages=packages)
+                                packages=packages, timeout=xacro_timeout,
+                                memory=xacro_memory)
         robot, diags = _parse_bytes(expanded.text.encode("utf-8"), expanded.source, max_bytes)
         diags = [*expanded.diagnostics, *diags]  # what xacro printed, then the URDF's own
         if robot is not None:  # lines refer to the expanded text
@@ -218,7 +265,7 @@ def load(source: PathLike | IO[Any], *, strict: bool = False, xacro: bool | None
         _settle(robot, source=str(source))
         if packages:
             _settle(robot, packages=tuple((str(k), os.fspath(v)) for k, v in packages.items()))
-    return _finish(robot, diags, strict)
+    return robot, diags
 
 
 def check(source: PathLike | IO[Any] | str | bytes, *, text: bool = False,
@@ -228,10 +275,25 @@ def check(source: PathLike | IO[Any] | str | bytes, *, text: bool = False,
     ``source`` is a path or open file; with ``text=True`` it is the document itself.
     Keyword arguments go to [`load`][urdfkit.parse.load].
     """
+    # Nothing is issued through `warnings`, so nothing needs filtering (the filters are
+    # process-wide, and `warnings.catch_warnings` is not thread-safe).
+    strict = bool(kwargs.pop("strict", False))
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", URDFWarning)
-            robot = loads(source, **kwargs) if text else load(source, **kwargs)  # type: ignore[arg-type]
+        if text:
+            max_bytes = kwargs.pop("max_bytes", _xml.MAX_BYTES)
+            robot, diags = _parse_bytes(_to_bytes(source), kwargs.pop("source", "<string>"),
+                                        max_bytes, **kwargs)
+        else:
+            robot, diags = _load(source, **{**_LOAD_DEFAULTS, **kwargs})  # type: ignore[arg-type]
+        robot = _finish(robot, diags, strict, emit=False)
+    except BadArgumentError:
+        raise
     except URDFError as err:
         return list(err.diagnostics)
     return list(robot.diagnostics)
+
+
+#: `_load`'s keyword arguments as `load` defaults them.
+_LOAD_DEFAULTS: dict[str, Any] = {
+    "xacro": None, "xacro_args": None, "packages": None, "max_bytes": _xml.MAX_BYTES,
+    "xacro_timeout": DEFAULT_TIMEOUT, "xacro_memory": DEFAULT_MEMORY}

@@ -1,46 +1,84 @@
-"""xacro -> URDF text, without ROS: the front step of the pipeline.
+"""xacro -> URDF text, without ROS, in a child process: the front step of the pipeline.
 
-The PyPI ``xacro`` package (the ``xacro`` extra) does the expansion; it is imported
-when a file is expanded, never at import time.  Its ``$(find pkg)`` asks ROS's
-``ament_index_python``, which is not on PyPI, so for the duration of one expansion
-it is pointed at urdfkit's [`PackageResolver`][urdfkit.resolve.PackageResolver] instead
-(explicit mapping, ``ROS_PACKAGE_PATH``, ``AMENT_PREFIX_PATH``, a walk up to a
-folder with a ``package.xml``).  Everything else (``$(arg)``, includes,
-properties, macros, conditionals, ``${...}`` maths) is xacro's own.
+The PyPI ``xacro`` package (the ``xacro`` extra) does the expansion, in a worker
+process (`urdfkit.parse._xacro_child`, a fresh interpreter that imports only the
+standard library and xacro), never in the calling process.  Each expansion has a
+wall-clock timeout (`DEFAULT_TIMEOUT`, 30 s) and an address-space limit
+(`DEFAULT_MEMORY`, 1 GiB, ``RLIMIT_AS`` in the worker); a runaway expression, a macro
+bomb, an include of a named pipe or a crash of the worker ends in a located
+`XacroError` (``xacro-timeout``, ``xacro-memory``, ``xacro-crash``) and the worker is
+killed.  What xacro prints is captured in the worker, so nothing in the calling process
+(its ``sys.stdout``, its other threads, xacro's module globals, ``yaml.SafeLoader``)
+changes.
 
-xacro keeps its state in module globals.  `expand_xacro` saves every global
-it or xacro touches and restores it in a ``finally`` block, serializes expansions
-with a lock, and captures what xacro prints (warnings become ``xacro-warning``
-diagnostics).  xacro evaluates Python expressions from the file: only expand
-trusted input.
+Workers are kept for reuse (a fresh interpreter costs about a third of a second; a
+reused worker expands a small file in a few milliseconds), up to `_IDLE` idle ones;
+concurrent expansions each get their own.  Xacro's globals are reset in the worker after
+every expansion.
+
+``$(find pkg)`` asks back: the worker sends the package name to this process, which
+answers through urdfkit's [`PackageResolver`][urdfkit.resolve.PackageResolver]
+(explicit mapping, a ``hook``, ``ROS_PACKAGE_PATH``, ``AMENT_PREFIX_PATH``, a walk up to
+a folder with a ``package.xml``).  Everything else (``$(arg)``, includes, properties,
+macros, conditionals, ``${...}`` maths) is xacro's own.  The worker is a limit, not a
+sandbox: xacro evaluates Python from the file with this process's rights (see
+docs/trust.md); only expand trusted input.
 """
 
 from __future__ import annotations
 
-import contextlib
-import importlib
-import io
+import atexit
+import importlib.util
+import json
+import math
 import os
-import re
+import select
+import signal
+import subprocess
+import sys
+import tempfile
 import threading
-import xml.parsers.expat
-from collections.abc import Iterator, Mapping
+import time
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
-from ..errors import CODES, Diagnostic, XacroError
+from ..errors import (
+    BAD_ARGUMENT,
+    CODES,
+    XACRO_CRASH,
+    XACRO_MEMORY,
+    XACRO_TIMEOUT,
+    BadArgumentError,
+    Diagnostic,
+    XacroError,
+)
 from ..resolve import PackageHook, PackageResolver
+from . import _xacro_child as _child
 
-__all__ = ["INSTALL_HINT", "XacroResult", "expand_xacro"]
+__all__ = ["DEFAULT_MEMORY", "DEFAULT_TIMEOUT", "INSTALL_HINT", "XacroResult", "expand_xacro"]
 
 #: The command that installs xacro support.
 INSTALL_HINT = 'pip install "urdfkit[xacro]"'
 
-# xacro's globals are process-wide, so two expansions must not overlap.
-_LOCK = threading.RLock()
+#: Wall-clock seconds one expansion may take before its worker is killed.
+DEFAULT_TIMEOUT = 30.0
+#: Bytes of address space (``RLIMIT_AS``) the worker may use while expanding.
+DEFAULT_MEMORY = 1 << 30
+
+# Idle workers kept for the next expansion; a reply larger than _MAX_REPLY bytes is
+# refused (the parser would refuse the text anyway, at 64 MiB by default).
+_IDLE = 4
+_MAX_REPLY = 1 << 28
 
 _PathLike = str | os.PathLike[str]
+
+# Run the worker file as a script without the working directory on sys.path (a file
+# there named like a module xacro imports must not be picked up).
+_BOOT = ("import sys\n"
+         "if not getattr(sys.flags, 'safe_path', False): del sys.path[0]\n"
+         "import runpy; runpy.run_path(sys.argv[1], run_name='__main__')")
 
 
 @dataclass(frozen=True, slots=True)
@@ -62,301 +100,332 @@ class XacroResult:
     files: tuple[str, ...] = ()
 
 
-class _PackageNotFound(LookupError):
-    def __init__(self, name: str, tried: list[str]) -> None:
-        self.name = name
-        self.tried = tried
-        where = f"; looked in {', '.join(tried[:6])}" + (" ..." if len(tried) > 6 else "") \
-            if tried else ""
-        super().__init__(f"$(find {name}): package {name!r} not found (give packages="
-                         f"{{{name!r}: DIR}}, or set ROS_PACKAGE_PATH){where}")
+def _error(message: str, file: str, line: int | None, code: str = "xacro-error"
+           ) -> Diagnostic:
+    return Diagnostic(code, CODES[code].severity, message, file, line, "")
 
 
-def _import_xacro(path: Path) -> tuple[Any, Any]:
+def _have_xacro() -> bool:
+    if "xacro" in sys.modules:  # a None entry means "cannot be imported"
+        return sys.modules["xacro"] is not None
     try:
-        xacro = importlib.import_module("xacro")
-        subst = importlib.import_module("xacro.substitution_args")
-    except ImportError as err:
-        msg = (f"expanding a xacro file needs the 'xacro' package ({err}); install it with: "
-               f"{INSTALL_HINT}")
-        raise XacroError(msg, (_error(msg, str(path), None),)) from None
-    return xacro, subst
+        return importlib.util.find_spec("xacro") is not None
+    except (ImportError, ValueError):
+        return False
 
 
-def _error(message: str, file: str, line: int | None) -> Diagnostic:
-    return Diagnostic("xacro-error", CODES["xacro-error"].severity, message, file, line, "")
+def _missing(detail: str, shown: str) -> XacroError:
+    msg = (f"expanding a xacro file needs the 'xacro' package ({detail}); install it with: "
+           f"{INSTALL_HINT}")
+    return XacroError(msg, (_error(msg, shown, None),))
 
 
 # -- the one expansion entry point --------------------------------------------------------
 
 def expand_xacro(path: _PathLike, args: Mapping[str, str] | None = None, *,
                  packages: Mapping[str, _PathLike] | None = None,
-                 hook: PackageHook | None = None, use_env: bool = True) -> XacroResult:
-    """Expand a xacro file into URDF text.
+                 hook: PackageHook | None = None, use_env: bool = True,
+                 timeout: float = DEFAULT_TIMEOUT, memory: int | None = DEFAULT_MEMORY
+                 ) -> XacroResult:
+    """Expand a xacro file into URDF text, in a worker process.
 
     Args:
         path: The ``.xacro`` file.
         args: Values for ``$(arg name)`` (like ``name:=value`` on xacro's command line);
             they override the files' ``<xacro:arg default=...>``.
         packages: ``{package: directory}`` for ``$(find package)``; wins over everything.
-        hook: Called with a package name the mapping lacks; returns a directory or None.
+        hook: Called (in this process) with a package name the mapping lacks; returns a
+            directory or None.
         use_env: Also look in ``ROS_PACKAGE_PATH`` and ``AMENT_PREFIX_PATH``.
+        timeout: Wall-clock seconds the expansion may take (default 30).
+        memory: Bytes of address space the worker may use (default 1 GiB; None: no
+            limit).  It counts the worker's whole interpreter, about 20 MB before xacro
+            runs.
 
     Returns:
         The expanded text with its diagnostics.
 
     Raises:
-        XacroError: The ``xacro`` extra is missing, or xacro failed; the diagnostic
-            (code ``xacro-error``) names the ``.xacro`` file and, where it can be
-            found, the line.
+        XacroError: The ``xacro`` extra is missing, or xacro failed (``xacro-error``,
+            naming the ``.xacro`` file and, where it can be found, the line), or the
+            expansion ran out of time (``xacro-timeout``) or memory (``xacro-memory``),
+            or the worker died (``xacro-crash``).
+        BadArgumentError: ``timeout`` or ``memory`` is not a positive number.
     """
+    if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) \
+            or not math.isfinite(timeout) or timeout <= 0:
+        raise BadArgumentError(f"xacro timeout must be a positive number of seconds, got "
+                               f"{timeout!r}", code=BAD_ARGUMENT)
+    if memory is not None and (isinstance(memory, bool) or not isinstance(memory, int)
+                               or memory <= 0):
+        raise BadArgumentError(f"xacro memory limit must be a positive number of bytes (or "
+                               f"None), got {memory!r}", code=BAD_ARGUMENT)
     src = Path(os.fspath(path))
     shown = str(path)
     if not src.is_file():
         msg = "cannot read the file: " + ("it is a directory" if src.is_dir() else
                                           "no such file")
         raise XacroError(None, (_error(msg, shown, None),))
-    xacro, subst = _import_xacro(src)
+    if not _have_xacro():
+        raise _missing("No module named 'xacro'", shown)
     top = str(src.resolve())
     resolver = PackageResolver(packages=dict(packages or {}), hook=hook, use_env=use_env,
                                search_from=src.parent)
-    mappings = {str(k): str(v) for k, v in (args or {}).items()}
-    with _LOCK, _xacro_state(xacro, subst, resolver) as files:
-        out, err = io.StringIO(), io.StringIO()
-        try:
-            with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-                doc = xacro.process_file(top, mappings=mappings, verbosity=1)
-                text: str = doc.toprettyxml(indent="  ")
-        except Exception as exc:  # xacro raises many kinds; all become XacroError
-            raise _to_error(exc, xacro, top, shown, err.getvalue()) from exc
-        finally:
-            _detach_shared_node(xacro)
-        read = [top, *(str(f) for f in files)]
-    diags = _printed_diagnostics(err.getvalue() + out.getvalue(), top, shown)
-    return XacroResult(text, f"{shown} (expanded)", tuple(diags), tuple(dict.fromkeys(read)))
+    try:
+        cwd = os.getcwd()
+    except OSError:
+        cwd = str(src.parent)
+    request = {"op": "expand", "path": top, "shown": shown, "cwd": cwd,
+               "args": {str(k): str(v) for k, v in (args or {}).items()},
+               "env": dict(os.environ), "memory": memory}
+    reply = _run(request, timeout, memory, shown, lambda name, here: _find(resolver, name, here))
+    if reply.get("kind") == "missing":
+        raise _missing(str(reply.get("message")), shown)
+    if reply["op"] == "error":
+        line = reply.get("line")
+        raise XacroError(None, (_error(str(reply["message"]), str(reply["file"]),
+                                       line if isinstance(line, int) else None),))
+    text = str(reply["text"])
+    diags = _printed_diagnostics(str(reply.get("printed", "")), top, shown)
+    files = tuple(str(f) for f in reply.get("files", [top]))
+    return XacroResult(text, f"{shown} (expanded)", tuple(diags), files)
 
 
-# -- xacro's global state -----------------------------------------------------------------
+def _find(resolver: PackageResolver, name: str, here: str | None) -> dict[str, Any]:
+    """The answer to the worker's ``$(find name)``: a directory, or why there is none.
 
-@contextlib.contextmanager
-def _xacro_state(xacro: Any, subst: Any, resolver: PackageResolver) -> Iterator[list[str]]:
-    """Point ``$(find)`` at ``resolver`` and restore every xacro global afterwards.
-
-    Yields the list xacro appends the files it includes to.
+    What the caller names (mapping, then hook) is trusted as is; the rest must look like
+    the package (package.xml or folder name), as PackageResolver decides.
     """
-    saved = {name: getattr(xacro, name) for name in
-             ("filestack", "macrostack", "all_includes", "verbosity")}
-    saved_args = dict(xacro.substitution_args_context)
-    saved_find = subst._eval_find
-    saved_eval_find = subst._eval_dict.get("find")
-    saved_yaml = _yaml_constructors()
-
-    def find(name: str) -> str:
-        # What the caller names (mapping, then hook) is trusted as is; the rest must
-        # look like the package (package.xml or folder name), as PackageResolver decides.
+    try:
         given = resolver.packages.get(name)
         if given is None and resolver.hook is not None:
             given = resolver.hook(name)
         found = Path(given) if given is not None else resolver.find(name)
-        if found is None and xacro.filestack:
+        if found is None and here is not None:
             # A package next to an included file (the walk up starts from it too).
-            here = PackageResolver(packages={}, use_env=False,
-                                   search_from=Path(str(xacro.filestack[-1])).parent)
-            found = here.find(name)
-        if found is None:
-            raise _PackageNotFound(name, list(dict.fromkeys(resolver.tried(name))))
-        return str(found)
+            found = PackageResolver(packages={}, use_env=False,
+                                    search_from=Path(here)).find(name)
+        if found is not None:
+            return {"dir": str(found)}
+        tried = list(dict.fromkeys(resolver.tried(name)))
+    except Exception as exc:  # a hook or a path the OS refuses: the package is not found
+        return {"dir": None, "message": f"$(find {name}): {type(exc).__name__}: {exc}"}
+    where = f"; looked in {', '.join(tried[:6])}" + (" ..." if len(tried) > 6 else "") \
+        if tried else ""
+    return {"dir": None, "message": f"$(find {name}): package {name!r} not found (give "
+            f"packages={{{name!r}: DIR}}, or set ROS_PACKAGE_PATH){where}"}
 
-    includes: list[str] = []
-    xacro.all_includes = includes
-    subst._eval_find = find
-    subst._eval_dict["find"] = find
-    try:
-        yield includes
-    finally:
-        for name, value in saved.items():
-            setattr(xacro, name, value)
-        xacro.substitution_args_context.clear()
-        xacro.substitution_args_context.update(saved_args)
-        subst._eval_find = saved_find
-        if saved_eval_find is None:
-            subst._eval_dict.pop("find", None)
+
+# -- workers ------------------------------------------------------------------------------
+
+class _Timeout(Exception):
+    pass
+
+
+class _Died(Exception):
+    pass
+
+
+class _TooBig(Exception):
+    pass
+
+
+class _Worker:
+    """One child interpreter running `urdfkit.parse._xacro_child`."""
+
+    def __init__(self) -> None:
+        self.log: IO[bytes] = tempfile.TemporaryFile()  # noqa: SIM115 (closed in close())
+        env = dict(os.environ)
+        # The worker imports what this process can import (xacro may come from sys.path).
+        env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)
+        self.proc = subprocess.Popen(
+            [sys.executable, "-c", _BOOT, _child.__file__], stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE, stderr=self.log, env=env, close_fds=True)
+        self.buf = bytearray()
+        self.pid = os.getpid()
+
+    def send(self, message: dict[str, Any]) -> None:
+        stdin = self.proc.stdin
+        assert stdin is not None
+        try:
+            stdin.write(json.dumps(message).encode("utf-8") + b"\n")
+            stdin.flush()
+        except OSError as err:  # the worker is gone
+            raise _Died from err
+
+    def receive(self, deadline: float) -> dict[str, Any]:
+        """The next message, waiting until ``deadline`` (time.monotonic())."""
+        stdout = self.proc.stdout
+        assert stdout is not None
+        fd = stdout.fileno()
+        while True:
+            end = self.buf.find(b"\n")
+            if end >= 0:
+                line = bytes(self.buf[:end])
+                del self.buf[:end + 1]
+                try:
+                    message = json.loads(line)
+                except ValueError as err:
+                    raise _Died from err
+                if not isinstance(message, dict):
+                    raise _Died
+                return message
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                raise _Timeout
+            ready, _, _ = select.select([fd], [], [], remaining)
+            if not ready:
+                raise _Timeout
+            chunk = os.read(fd, 1 << 20)
+            if not chunk:
+                raise _Died
+            self.buf += chunk
+            if len(self.buf) > _MAX_REPLY:
+                raise _TooBig
+
+    def crash_report(self) -> str:
+        """How the worker ended, and the last lines it wrote to its stderr."""
+        self.kill()
+        rc = self.proc.returncode
+        if rc is not None and rc < 0:
+            try:
+                how = f"killed by signal {signal.Signals(-rc).name}"
+            except ValueError:
+                how = f"killed by signal {-rc}"
         else:
-            subst._eval_dict["find"] = saved_eval_find
-        _restore_yaml_constructors(saved_yaml)
+            how = f"exited with status {rc}"
+        try:
+            self.log.seek(0, os.SEEK_END)
+            size = self.log.tell()
+            self.log.seek(max(0, size - 2000))
+            tail = self.log.read().decode("utf-8", "replace")
+        except (OSError, ValueError):
+            tail = ""
+        lines = _child.clean_lines(tail)
+        return how + (f" ({' | '.join(lines[-3:])})" if lines else "")
+
+    def kill(self) -> None:
+        if self.proc.returncode is None:
+            try:
+                self.proc.kill()
+            except OSError:
+                pass
+            self.proc.wait()
+        self.close_files()
+
+    def close_files(self) -> None:
+        for f in (self.proc.stdin, self.proc.stdout):
+            if f is not None:
+                try:
+                    f.close()
+                except OSError:
+                    pass
+
+    def close(self) -> None:
+        """End an idle worker (closing its stdin ends its loop; it is killed anyway)."""
+        self.kill()
+        self.log.close()
 
 
-def _yaml_constructors() -> tuple[bool, dict[Any, Any]] | None:
-    # xacro's load_yaml registers !degrees, !radians, ... on yaml.SafeLoader for everyone.
+_POOL: list[_Worker] = []
+_POOL_LOCK = threading.Lock()
+
+
+def _take() -> _Worker:
+    with _POOL_LOCK:
+        while _POOL:
+            w = _POOL.pop()
+            if w.pid != os.getpid():
+                continue  # inherited through fork: the parent's, not ours to use or end
+            if w.proc.poll() is None:
+                return w
+            w.close()
+    return _Worker()
+
+
+def _give_back(w: _Worker) -> None:
+    with _POOL_LOCK:
+        if w.pid == os.getpid() and len(_POOL) < _IDLE and w.proc.poll() is None:
+            _POOL.append(w)
+            return
+    w.close()
+
+
+@atexit.register
+def _close_all() -> None:
+    with _POOL_LOCK:
+        workers = [w for w in _POOL if w.pid == os.getpid()]
+        _POOL.clear()
+    for w in workers:
+        w.close()
+
+
+def _run(request: dict[str, Any], timeout: float, memory: int | None, shown: str,
+         find: Any) -> dict[str, Any]:
+    """Send one request to a worker and serve its ``find`` questions until it replies."""
+    worker = _take()
     try:
-        yaml = importlib.import_module("yaml")
-    except ImportError:
-        return None
-    own = "yaml_constructors" in yaml.SafeLoader.__dict__
-    return own, dict(yaml.SafeLoader.yaml_constructors)
+        reply = _exchange(worker, request, timeout, find)
+    except _Timeout:
+        worker.kill()
+        worker.log.close()
+        raise XacroError(None, (_error(
+            f"expanding the file took longer than the limit of {timeout:g} s and was "
+            "stopped (a runaway ${...} expression, a macro that expands too often, or an "
+            "include of a named pipe or device); if the file is trusted and only slow, "
+            "raise the limit with xacro_timeout= (--xacro-timeout on the command line)",
+            shown, None, XACRO_TIMEOUT),)) from None
+    except _TooBig:
+        worker.close()
+        raise _memory_error(shown, memory, f"the expanded text is larger than "
+                            f"{_MAX_REPLY >> 20} MiB") from None
+    except _Died:
+        report = worker.crash_report()
+        worker.log.close()
+        if "MemoryError" in report or "Cannot allocate memory" in report:
+            raise _memory_error(shown, memory, report) from None
+        raise XacroError(None, (_error(
+            f"the xacro worker process died while expanding the file ({report}); the file, "
+            "or a Python module it runs, crashed the interpreter: expand it with the xacro "
+            "command to see more, and only expand files you trust", shown, None,
+            XACRO_CRASH),)) from None
+    except BaseException:  # KeyboardInterrupt, or a bug: the worker's state is unknown
+        worker.close()
+        raise
+    if reply.get("kind") == "memory":
+        worker.close()
+        raise _memory_error(shown, memory, "")
+    _give_back(worker)
+    return reply
 
 
-def _restore_yaml_constructors(saved: tuple[bool, dict[Any, Any]] | None) -> None:
-    if saved is None:
-        return
-    yaml = importlib.import_module("yaml")
-
-    own, table = saved
-    if own:
-        yaml.SafeLoader.yaml_constructors = table
-    elif "yaml_constructors" in yaml.SafeLoader.__dict__:
-        del yaml.SafeLoader.yaml_constructors
-
-
-def _detach_shared_node(xacro: Any) -> None:
-    # xacro moves one module-level text node into every document it processes;
-    # unlink it so the module does not keep the last document alive.
-    node = getattr(xacro, "_empty_text_node", None)
-    parent = getattr(node, "parentNode", None)
-    if parent is not None:
-        parent.removeChild(node)
+def _exchange(worker: _Worker, request: dict[str, Any], timeout: float, find: Any
+              ) -> dict[str, Any]:
+    deadline = time.monotonic() + timeout
+    worker.send(request)
+    while True:
+        message = worker.receive(deadline)
+        if message.get("op") == "find":
+            worker.send(find(str(message.get("name")), message.get("from")))
+            continue
+        if message.get("op") in ("done", "error"):
+            return message
+        raise _Died
 
 
-# -- errors and printed messages ----------------------------------------------------------
-
-_CALL_ERROR = re.compile(r"Invalid parameter|Undefined parameters|Not enough blocks|"
-                         r"Unused block")
-_EXPR_SUFFIX = re.compile(r"when evaluating expression '(.*)'\s*\Z", re.S)
-_PRINTED_PREFIX = re.compile(r"\A(warning|error): ", re.I)
-_LOCATION = re.compile(r"\A(when processing file|in file|included from): (.+)\Z")
-_MACRO_LOCATION = re.compile(r"\A(when instantiating macro|instantiated from): (\S+) \((.*)\)\Z")
-
-
-def _to_error(exc: BaseException, xacro: Any, top: str, shown: str, printed: str) -> XacroError:
-    """Turn whatever xacro raised into a located XacroError."""
-    filestack = [str(f) for f in (xacro.filestack or []) if f]
-    macros = [m for m in (xacro.macrostack or []) if getattr(m, "history", None)]
-    line: int | None = None
-    if isinstance(exc, xml.parsers.expat.ExpatError):
-        file = filestack[-1] if filestack else top
-        line = getattr(exc, "lineno", None)
-        col = getattr(exc, "offset", None)
-        code = xml.parsers.expat.ErrorString(exc.code) if getattr(exc, "code", None) else str(exc)
-        msg = f"XML syntax error: {code}" + (f" (column {col + 1})" if col is not None else "")
-    else:
-        msg = _message(exc)
-        callers = list(reversed(filestack)) or [top]
-        needles = _needles(exc)
-        if macros and _CALL_ERROR.search(str(exc)):
-            # A bad call: look for the call, in the files being processed.
-            candidates = callers
-            needles = [f"<xacro:{macros[-1].body.getAttribute('name')}"]
-        else:
-            # The macro body (in the file that defines it) first, then the callers.
-            last = macros[-1].history[-1] if macros else None
-            candidates = ([str(last[-1])] if last and last[-1] else []) + callers
-        file, line = _find_line(needles, candidates)
-        if macros:
-            names = " <- ".join(str(m.body.getAttribute("name")) for m in reversed(macros))
-            msg += f" (in macro {names})"
-    if len(filestack) > 1 or file != top:
-        chain = [f for f in reversed(filestack) if f != file]
-        if chain:
-            msg += f"; included from {' <- '.join(_show(f, top, shown) for f in chain)}"
-    extra = [s for s in _clean_lines(printed) if not _LOCATION.match(s)
-             and not _MACRO_LOCATION.match(s)]
-    if extra:
-        msg += "; xacro also said: " + " | ".join(extra[:5])
-    return XacroError(None, (_error(msg, _show(file, top, shown), line),))
+def _memory_error(shown: str, memory: int | None, detail: str) -> XacroError:
+    limit = "its memory limit" if memory is None else \
+        f"the memory limit of {memory / (1 << 20):g} MiB"
+    more = f" ({detail})" if detail else ""
+    return XacroError(None, (_error(
+        f"expanding the file needed more than {limit} and was stopped{more} (a huge "
+        "${...} value, or a macro that expands too often); if the file is trusted, raise "
+        "the limit with xacro_memory= (--xacro-memory on the command line)", shown, None,
+        XACRO_MEMORY),))
 
 
-def _message(exc: BaseException) -> str:
-    inner = getattr(exc, "exc", None)
-    if isinstance(inner, _PackageNotFound):
-        return str(inner)
-    if type(inner).__name__ == "ArgException" and inner is not None and inner.args:
-        name = inner.args[0]
-        return (f"undefined xacro argument {name!r} (give it as {name}:=VALUE, or declare "
-                f'<xacro:arg name="{name}" default="..."/>)')
-    if isinstance(inner, OSError) and inner.filename:
-        return f"cannot include {inner.filename!r}: {inner.strerror or inner}"
-    text = str(exc).strip() or type(exc).__name__
-    if type(exc).__name__ != "XacroException":
-        text = f"{type(exc).__name__}: {text}"
-    # xacro prefixes wrapped exceptions with their class: "<class 'NameError'>: ..."
-    text = re.sub(r"<class '(?:[\w.]+\.)?(\w+)'>: ", r"\1: ", text)
-    return re.sub(r"\s*\n\s*", "; ", text)
-
-
-def _needles(exc: BaseException) -> list[str]:
-    """Strings whose first occurrence in the source marks where ``exc`` happened."""
-    inner = getattr(exc, "exc", None)
-    text = str(exc)
-    out: list[str] = []
-    if isinstance(inner, _PackageNotFound):
-        out.append(f"$(find {inner.name})")
-    if isinstance(inner, OSError) and inner.filename:
-        out.append(os.path.basename(str(inner.filename)))
-    m = _EXPR_SUFFIX.search(text)
-    if m:
-        out.append("${" + m.group(1) + "}")
-    arg = getattr(inner, "args", None)
-    if type(inner).__name__ == "ArgException" and arg:
-        out.append(f"$(arg {arg[0]})")
-    m = re.search(r"unknown macro name: (\S+)", text)
-    if m:
-        out.append(f"<{m.group(1)}")
-    m = re.search(r"Undefined block \"(\w+)\"", text)
-    if m:
-        out.append(f'name="{m.group(1)}"')
-    return out
-
-
-def _find_line(needles: list[str], files: list[str]) -> tuple[str, int | None]:
-    """The first of ``files`` holding one of ``needles``, and the needle's first line."""
-    for f in files:
-        line = _line_of(f, needles) if needles else None
-        if line is not None:
-            return f, line
-    return files[0], None
-
-
-def _show(file: str, top: str, shown: str) -> str:
-    """A file name as the user gave it: relative to the top file's name where possible."""
-    if file == top:
-        return shown
-    try:
-        rel = Path(file).relative_to(Path(top).parent)
-    except ValueError:
-        return file
-    return str(Path(shown).parent / rel)
-
-
-def _clean_lines(printed: str) -> list[str]:
-    out = []
-    for raw in printed.splitlines():
-        s = re.sub(r"\x1b\[[0-9;]*m", "", raw).strip()
-        if s:
-            out.append(s)
-    return out
-
-
-def _warning_needles(text: str) -> list[str]:
-    m = re.search(r"redefining global symbol: (\w+)", text)
-    if m:
-        return [f'name="{m.group(1)}"', f"name='{m.group(1)}'"]
-    m = re.search(r"unknown attribute\(s\): ([\w:.-]+)", text)
-    if m:
-        return [f" {m.group(1)}="]
-    return [text] if len(text) >= 4 else []
-
-
-def _line_of(file: str, needles: list[str]) -> int | None:
-    try:
-        lines = Path(file).read_text(encoding="utf-8", errors="replace").splitlines()
-    except OSError:
-        return None
-    for needle in needles:
-        for i, line in enumerate(lines, 1):
-            if needle in line:
-                return i
-    return None
-
+# -- what xacro printed -------------------------------------------------------------------
 
 def _printed_diagnostics(printed: str, top: str, shown: str) -> list[Diagnostic]:
     """Group what xacro printed into one ``xacro-warning`` per message.
@@ -367,23 +436,23 @@ def _printed_diagnostics(printed: str, top: str, shown: str) -> list[Diagnostic]
     """
     sev = CODES["xacro-warning"].severity
     groups: list[tuple[str, str | None]] = []
-    for s in _clean_lines(printed):
-        loc = _LOCATION.match(s)
-        mloc = _MACRO_LOCATION.match(s)
+    for s in _child.clean_lines(printed):
+        loc = _child.LOCATION.match(s)
+        mloc = _child.MACRO_LOCATION.match(s)
         if loc or mloc:
             if groups and groups[-1][1] is None:
                 file = mloc.group(3) if mloc else loc.group(2) if loc else None
                 groups[-1] = (groups[-1][0], file)
             continue
-        groups.append((_PRINTED_PREFIX.sub("", s), None))
+        groups.append((_child.PRINTED_PREFIX.sub("", s), None))
     seen: set[tuple[str, str]] = set()
     out: list[Diagnostic] = []
     for text, file in groups:
         real = file if file and file != "???" else top
-        where = _show(real, top, shown)
+        where = _child.show(real, top, shown)
         if (text, where) in seen:
             continue
         seen.add((text, where))
-        line = _line_of(real, _warning_needles(text))
+        line = _child.line_of(real, _child.warning_needles(text))
         out.append(Diagnostic("xacro-warning", sev, text, where, line, ""))
     return out
