@@ -31,6 +31,9 @@ USAGE = {
            "--mimic", "FILE", "NAME:=VALUE"},
     "dh2urdf": {"-h", "-o", "--name", "--no-visuals", "TABLE.json"},
 }
+# Every command that reads a URDF or xacro file limits xacro expansion the same way.
+for _command in ("check", "info", "tree", "fk", "xacro", "plot", "dh"):
+    USAGE[_command] |= {"--xacro-timeout", "--xacro-memory"}
 LONG = {"check": {"--help", "--quiet"}, "tree": {"--output"}, "xacro": {"--output"},
         "plot": {"--output"}, "dh2urdf": {"--output"}}
 

@@ -488,13 +488,8 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
 
 def _load_quiet(path: str | os.PathLike[str],
                 packages: Mapping[str, str | os.PathLike[str]] | None) -> Robot:
-    import warnings
+    from .parse import _load_quiet as load_quiet
 
-    from .errors import URDFWarning
-    from .parse import load
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", URDFWarning)
-        return load(Path(path), packages=dict(packages) if packages else None)
+    return load_quiet(Path(path), packages=dict(packages) if packages else None)
 
 

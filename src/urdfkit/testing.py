@@ -72,12 +72,10 @@ def _load(source: Source, load_kwargs: Mapping[str, Any]) -> Robot:
     """The robot of ``source``, loaded leniently and quietly; AssertionError if it cannot."""
     if isinstance(source, Robot):
         return source
-    from .parse import load
+    from .parse import _load_quiet
 
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", URDFWarning)
-            return load(source, **load_kwargs)
+        return _load_quiet(source, **load_kwargs)
     except URDFError as err:
         diags = list(err.diagnostics)
         body = _listing(diags) if diags else f"  {err}"

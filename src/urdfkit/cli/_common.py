@@ -6,13 +6,13 @@ configuration options of ``fk`` and ``plot``, writing to ``-o``, and printing di
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
-import warnings
 from collections.abc import Sequence
 from typing import Any
 
-from ..errors import BAD_ASSIGNMENT, USAGE, BadArgumentError, Diagnostic, URDFWarning
+from ..errors import BAD_ASSIGNMENT, USAGE, BadArgumentError, Diagnostic
 from ..model.joint_types import JOINT_SPECS
 
 __all__ = [
@@ -48,12 +48,9 @@ def print_diags(diags: Sequence[Diagnostic]) -> None:
 
 def load_robot(path: str, args: argparse.Namespace, *, strict: bool = False) -> Any:
     """Load ``path`` quietly; diagnostics are the caller's to print."""
-    from ..parse import load
+    from ..parse import _load_quiet
 
-    kwargs = load_kwargs(args)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", URDFWarning)
-        return load(path, strict=strict, **kwargs)
+    return _load_quiet(path, strict=strict, **load_kwargs(args))
 
 
 def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
@@ -65,7 +62,36 @@ def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     packages = getattr(args, "package", None)
     if packages:
         kwargs["packages"] = parse_assignments(packages, "=")
+    timeout = getattr(args, "xacro_timeout", None)
+    if timeout is not None:
+        kwargs["xacro_timeout"] = timeout
+    memory = getattr(args, "xacro_memory", None)
+    if memory is not None:
+        kwargs["xacro_memory"] = memory << 20
     return kwargs
+
+
+def _seconds(text: str) -> float:
+    """--xacro-timeout: a positive, finite number of seconds."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
+    return value
+
+
+def _mebibytes(text: str) -> int:
+    """--xacro-memory: a positive whole number of MiB."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if not 0 < value <= 1 << 40:
+        raise argparse.ArgumentTypeError(f"expected a positive whole number of MiB, got "
+                                         f"{text!r}")
+    return value
 
 
 def add_file_arguments(p: Any, *, many: bool = False) -> None:
@@ -85,6 +111,10 @@ def add_file_arguments(p: Any, *, many: bool = False) -> None:
     p.add_argument("--package", action="append", default=[], metavar="NAME=DIR",
                    help="where ROS package NAME is, for $(find NAME) and package://NAME "
                    "(repeatable)")
+    p.add_argument("--xacro-timeout", type=_seconds, metavar="SECONDS",
+                   help="stop a xacro expansion after this many seconds (default 30)")
+    p.add_argument("--xacro-memory", type=_mebibytes, metavar="MIB",
+                   help="memory limit of a xacro expansion, in MiB (default 1024)")
     p.set_defaults(_file_command=True, _many_files=many)
 
 
@@ -116,6 +146,13 @@ def gather_files(args: argparse.Namespace, extra: Sequence[str]) -> list[str]:
                                    f"{', '.join(map(repr, files))} (xacro arguments are "
                                    f"written NAME:=VALUE{hint})", code=USAGE)
         args.file = files[0]
+    if args.xacro_arg:
+        plain = [w for w in files if not w.endswith(".xacro")]
+        if plain:
+            raise BadArgumentError(f"NAME:=VALUE arguments ({', '.join(args.xacro_arg)}) are "
+                                   f"for .xacro files; {plain[0]!r} is not one (expand it with "
+                                   f"xacro under a .xacro name, or drop the arguments)",
+                                   code=USAGE)
     return files
 
 

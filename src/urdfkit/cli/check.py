@@ -16,7 +16,11 @@ def register(sub: Any) -> None:
     p = sub.add_parser("check", help="validate URDF files and print their diagnostics",
                        description="Validate URDF files. Exit 0 when every file is a valid "
                        "robot (warnings are printed), 1 when one has an error (with --strict, "
-                       "also a warning).")
+                       "also a warning). A .xacro file is expanded with xacro first, in a "
+                       "worker process stopped after --xacro-timeout seconds or "
+                       "--xacro-memory MiB; that protects against hangs, memory bombs and "
+                       "crashes, not against the file itself: xacro can read files and run "
+                       "code, so only check .xacro files you trust.")
     add_file_arguments(p, many=True)
     p.add_argument("--strict", action="store_true", help="fail on warnings too")
     p.add_argument("--meshes", action="store_true",

@@ -293,6 +293,13 @@ def check(source: PathLike | IO[Any] | str | bytes, *, text: bool = False,
     return list(robot.diagnostics)
 
 
+def _load_quiet(source: PathLike, *, strict: bool = False, **kwargs: Any) -> Robot:
+    """`load` without issuing warnings (its diagnostics stay on the robot): for callers
+    that print diagnostics themselves, without touching the process's warning filters."""
+    robot, diags = _load(source, **{**_LOAD_DEFAULTS, **kwargs})
+    return _finish(robot, diags, strict, emit=False)
+
+
 #: `_load`'s keyword arguments as `load` defaults them.
 _LOAD_DEFAULTS: dict[str, Any] = {
     "xacro": None, "xacro_args": None, "packages": None, "max_bytes": _xml.MAX_BYTES,
