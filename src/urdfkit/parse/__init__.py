@@ -281,7 +281,8 @@ def check(source: PathLike | IO[Any] | str | bytes, *, text: bool = False,
     try:
         if text:
             max_bytes = kwargs.pop("max_bytes", _xml.MAX_BYTES)
-            robot, diags = _parse_bytes(_to_bytes(source), kwargs.pop("source", "<string>"),
+            robot, diags = _parse_bytes(_to_bytes(source),  # type: ignore[arg-type]
+                                        kwargs.pop("source", "<string>"),
                                         max_bytes, **kwargs)
         else:
             robot, diags = _load(source, **{**_LOAD_DEFAULTS, **kwargs})  # type: ignore[arg-type]

@@ -28,6 +28,7 @@ docs/trust.md); only expand trusted input.
 from __future__ import annotations
 
 import atexit
+import contextlib
 import importlib.util
 import json
 import math
@@ -244,6 +245,7 @@ class _Worker:
             stdout=subprocess.PIPE, stderr=self.log, env=env, close_fds=True)
         self.buf = bytearray()
         self.pid = os.getpid()
+        self.received = 0  # messages read (a reused worker that dies before any is retried)
 
     def send(self, message: dict[str, Any]) -> None:
         stdin = self.proc.stdin
@@ -270,6 +272,7 @@ class _Worker:
                     raise _Died from err
                 if not isinstance(message, dict):
                     raise _Died
+                self.received += 1
                 return message
             remaining = deadline - time.monotonic()
             if remaining <= 0:
@@ -307,20 +310,16 @@ class _Worker:
 
     def kill(self) -> None:
         if self.proc.returncode is None:
-            try:
+            with contextlib.suppress(OSError):
                 self.proc.kill()
-            except OSError:
-                pass
             self.proc.wait()
         self.close_files()
 
     def close_files(self) -> None:
         for f in (self.proc.stdin, self.proc.stdout):
             if f is not None:
-                try:
+                with contextlib.suppress(OSError):
                     f.close()
-                except OSError:
-                    pass
 
     def close(self) -> None:
         """End an idle worker (closing its stdin ends its loop; it is killed anyway)."""
@@ -332,7 +331,8 @@ _POOL: list[_Worker] = []
 _POOL_LOCK = threading.Lock()
 
 
-def _take() -> _Worker:
+def _take() -> _Worker | None:
+    """An idle worker of this process, or None."""
     with _POOL_LOCK:
         while _POOL:
             w = _POOL.pop()
@@ -341,7 +341,7 @@ def _take() -> _Worker:
             if w.proc.poll() is None:
                 return w
             w.close()
-    return _Worker()
+    return None
 
 
 def _give_back(w: _Worker) -> None:
@@ -365,44 +365,43 @@ def _run(request: dict[str, Any], timeout: float, memory: int | None, shown: str
          find: Any) -> dict[str, Any]:
     """Send one request to a worker and serve its ``find`` questions until it replies."""
     worker = _take()
-    try:
-        reply = _exchange(worker, request, timeout, find)
-    except _Timeout:
-        worker.kill()
-        worker.log.close()
-        raise XacroError(None, (_error(
-            f"expanding the file took longer than the limit of {timeout:g} s and was "
-            "stopped (a runaway ${...} expression, a macro that expands too often, or an "
-            "include of a named pipe or device); if the file is trusted and only slow, "
-            "raise the limit with xacro_timeout= (--xacro-timeout on the command line)",
-            shown, None, XACRO_TIMEOUT),)) from None
-    except _TooBig:
-        worker.close()
-        raise _memory_error(shown, memory, f"the expanded text is larger than "
-                            f"{_MAX_REPLY >> 20} MiB") from None
-    except _Died:
-        report = worker.crash_report()
-        worker.log.close()
-        if "MemoryError" in report or "Cannot allocate memory" in report:
-            raise _memory_error(shown, memory, report) from None
-        raise XacroError(None, (_error(
-            f"the xacro worker process died while expanding the file ({report}); the file, "
-            "or a Python module it runs, crashed the interpreter: expand it with the xacro "
-            "command to see more, and only expand files you trust", shown, None,
-            XACRO_CRASH),)) from None
-    except BaseException:  # KeyboardInterrupt, or a bug: the worker's state is unknown
-        worker.close()
-        raise
-    if reply.get("kind") == "memory":
-        worker.close()
-        raise _memory_error(shown, memory, "")
-    _give_back(worker)
-    return reply
+    fresh = worker is None
+    if worker is None:
+        worker = _Worker()
+    while True:
+        try:
+            reply = _exchange(worker, request, timeout, find)
+        except _Died:
+            if not fresh and not worker.received:
+                # An idle worker that died (killed from outside): start a fresh one.
+                worker.close()
+                worker, fresh = _Worker(), True
+                continue
+            diag = _crash_error(worker, shown)
+            worker.close()
+            raise XacroError(None, (diag,)) from None
+        except _Timeout:
+            worker.close()
+            raise XacroError(None, (_error(
+                f"expanding the file took longer than the limit of {timeout:g} s and was "
+                "stopped (a runaway ${...} expression, a macro that expands too often, or "
+                "an include of a named pipe or device); if the file is trusted and only "
+                "slow, raise the limit with xacro_timeout= (--xacro-timeout on the command "
+                "line)", shown, None, XACRO_TIMEOUT),)) from None
+        except _TooBig:
+            worker.close()
+            raise _memory_error(shown, memory, f"the expanded text is larger than "
+                                f"{_MAX_REPLY >> 20} MiB") from None
+        except BaseException:  # KeyboardInterrupt, or a bug: the worker's state is unknown
+            worker.close()
+            raise
+        return _settle_reply(worker, reply, memory, shown)
 
 
 def _exchange(worker: _Worker, request: dict[str, Any], timeout: float, find: Any
               ) -> dict[str, Any]:
     deadline = time.monotonic() + timeout
+    worker.received = 0
     worker.send(request)
     while True:
         message = worker.receive(deadline)
@@ -412,6 +411,28 @@ def _exchange(worker: _Worker, request: dict[str, Any], timeout: float, find: An
         if message.get("op") in ("done", "error"):
             return message
         raise _Died
+
+
+def _settle_reply(worker: _Worker, reply: dict[str, Any], memory: int | None, shown: str
+                  ) -> dict[str, Any]:
+    if reply.get("kind") == "memory":  # the worker exits after a memory error
+        worker.close()
+        raise _memory_error(shown, memory, "")
+    _give_back(worker)
+    return reply
+
+
+def _crash_error(worker: _Worker, shown: str) -> Diagnostic:
+    report = worker.crash_report()
+    if "MemoryError" in report or "Cannot allocate memory" in report:
+        return _error(f"the xacro worker ran out of memory while expanding the file "
+                      f"({report}); if the file is trusted, raise the limit with "
+                      "xacro_memory= (--xacro-memory on the command line)", shown, None,
+                      XACRO_MEMORY)
+    return _error(f"the xacro worker process died while expanding the file ({report}); the "
+                  "file, or a Python module it runs, crashed the interpreter: expand it with "
+                  "the xacro command to see more, and only expand files you trust", shown,
+                  None, XACRO_CRASH)
 
 
 def _memory_error(shown: str, memory: int | None, detail: str) -> XacroError:

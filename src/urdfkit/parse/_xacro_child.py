@@ -23,6 +23,7 @@ the source files; the parent uses the same helpers for printed messages.
 from __future__ import annotations
 
 import contextlib
+import importlib
 import io
 import json
 import os
@@ -184,7 +185,7 @@ def _xacro_state(xacro: Any, subst: Any, find: Any) -> Iterator[list[str]]:
 def _yaml_constructors() -> tuple[bool, dict[Any, Any]] | None:
     # xacro's load_yaml registers !degrees, !radians, ... on yaml.SafeLoader for everyone.
     try:
-        import yaml
+        yaml = importlib.import_module("yaml")
     except ImportError:
         return None
     own = "yaml_constructors" in yaml.SafeLoader.__dict__
@@ -194,11 +195,10 @@ def _yaml_constructors() -> tuple[bool, dict[Any, Any]] | None:
 def _restore_yaml_constructors(saved: tuple[bool, dict[Any, Any]] | None) -> None:
     if saved is None:
         return
-    import yaml
-
+    yaml = importlib.import_module("yaml")
     own, table = saved
     if own:
-        yaml.SafeLoader.yaml_constructors = table  # type: ignore[misc]
+        yaml.SafeLoader.yaml_constructors = table
     elif "yaml_constructors" in yaml.SafeLoader.__dict__:
         del yaml.SafeLoader.yaml_constructors
 
