@@ -70,7 +70,7 @@ DEFAULT_MEMORY = 1 << 30
 
 # Idle workers kept for the next expansion; a reply larger than _MAX_REPLY bytes is
 # refused (the parser would refuse the text anyway, at 64 MiB by default).
-_IDLE = 4
+_IDLE = 8
 _MAX_REPLY = 1 << 28
 
 _PathLike = str | os.PathLike[str]
