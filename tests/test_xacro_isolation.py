@@ -194,7 +194,7 @@ def test_environment_and_cwd_are_the_callers(tmp_path: Path,
 def test_xacro_args_on_a_plain_urdf_are_refused(tmp_path: Path) -> None:
     f = tmp_path / "plain.urdf"
     f.write_text('<robot name="r"><link name="a"/></robot>', encoding="utf-8")
-    with pytest.raises(BadArgumentError, match="not a .xacro file") as err:
+    with pytest.raises(BadArgumentError, match=r"not a \.xacro file") as err:
         urdfkit.load(f, xacro_args={"n": "1"})
     assert err.value.code == "bad-argument"
 

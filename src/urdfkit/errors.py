@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import Enum
+from typing import Any
 
 __all__ = [
     "CODES",
@@ -444,6 +445,12 @@ class URDFError(ValueError):
             message = "\n".join(str(d) for d in self.diagnostics) or "invalid URDF"
         super().__init__(message)
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Subclasses' __init__ take other arguments than ``args`` holds (UnknownNameError
+        # takes a kind, a name and the known names): rebuild without calling __init__, from
+        # the message and the attributes, so every subclass pickles as it is.
+        return (_rebuild_error, (type(self), self.args, dict(self.__dict__)))
+
     @property
     def diagnostic(self) -> Diagnostic | None:
         """The first diagnostic, if any."""
@@ -457,6 +464,15 @@ class URDFError(ValueError):
         if self.diagnostics:
             return self.diagnostics[0].code
         return self.default_code
+
+
+def _rebuild_error(cls: type[URDFError], args: tuple[Any, ...], state: dict[str, Any]
+                   ) -> URDFError:
+    """An unpickled urdfkit error (see ``URDFError.__reduce__``)."""
+    err = cls.__new__(cls, *args)
+    err.args = args
+    err.__dict__.update(state)
+    return err
 
 
 class BadArgumentError(URDFError):

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -63,6 +63,14 @@ _TREE_CODES = frozenset({
     "self-loop", "mimic-missing", "mimic-self", "mimic-cycle", "mimic-fixed",
     "missing-parent", "missing-child",
 })
+
+
+def _unpickle_tree(values: dict[str, Any]) -> KinematicTree:
+    """A pickled [`KinematicTree`][urdfkit.kinematics.tree.KinematicTree], read-only again."""
+    for v in values.values():
+        if isinstance(v, np.ndarray):
+            v.flags.writeable = False
+    return KinematicTree(**values)
 
 
 def _frozen(a: Any, dtype: Any = np.float64) -> Any:
@@ -143,6 +151,12 @@ class KinematicTree:
     _joint_idx: dict[str, int] = field(repr=False)
     _children: tuple[tuple[int, ...], ...] = field(repr=False)
     _cache: dict[Any, Any] = field(default_factory=dict, repr=False)
+
+    def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]:
+        # Arrays unpickle writeable, and the cache (FK plans) is derived: rebuild from the
+        # fields, every array read-only again, with an empty cache.
+        values = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "_cache"}
+        return (_unpickle_tree, (values,))
 
     # -- construction ---------------------------------------------------------------
     @classmethod

@@ -45,6 +45,9 @@ class _PackageNotFound(LookupError):
         self.name = name
         super().__init__(message)
 
+    def __reduce__(self) -> tuple[type[_PackageNotFound], tuple[str, str]]:
+        return (type(self), (self.name, str(self)))
+
 
 # -- the worker loop ----------------------------------------------------------------------
 
