@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from ..errors import USAGE, BadArgumentError
+from ..errors import BAD_DH_TABLE, USAGE, BadArgumentError, URDFError
 from ._common import EXIT_INVALID, EXIT_OK, add_file_arguments, load_robot, write_output
 
 __all__ = ["register"]
@@ -48,10 +48,14 @@ def register(sub: Any) -> None:
 
 
 def _cmd_dh(args: argparse.Namespace) -> int:
-    if args.snap is not None and not args.snap > 0:
-        raise BadArgumentError(f"--snap must be positive, got {args.snap!r}", code=USAGE)
-    if not args.tol > 0:
-        raise BadArgumentError(f"--tol must be positive, got {args.tol!r}", code=USAGE)
+    from ..dh import MAX_SNAP
+
+    if args.snap is not None and not 0 < args.snap <= MAX_SNAP:
+        raise BadArgumentError(f"--snap must be positive and at most {MAX_SNAP} (rad or m), "
+                               f"got {args.snap!r}", code=USAGE)
+    if not 0 < args.tol < 1:
+        raise BadArgumentError(f"--tol must be positive and below 1 (a relative "
+                               f"tolerance), got {args.tol!r}", code=USAGE)
     robot = load_robot(args.file, args)
     table = robot.dh(args.base, args.tip, convention=args.convention, tol=args.tol,
                      snap=args.snap, mimic=args.mimic)
@@ -73,7 +77,20 @@ def _cmd_dh2urdf(args: argparse.Namespace) -> int:
         print(f"urdfkit dh2urdf: error: cannot read {args.table!r}: {err.strerror or err}",
               file=sys.stderr)
         return EXIT_INVALID
-    table = DHTable.from_json(text)
-    name = args.name or table.robot or Path(args.table).stem
-    out = dumps(to_robot(table, name, visuals=not args.no_visuals))
+    except UnicodeDecodeError as err:
+        print(f"urdfkit dh2urdf: error: [{BAD_DH_TABLE}] {args.table}: not UTF-8 text (byte "
+              f"{err.start}: {err.reason}); expected the JSON that 'urdfkit dh --format "
+              "json' prints", file=sys.stderr)
+        return EXIT_INVALID
+    try:
+        table = DHTable.from_json(text)
+        name = args.name or table.robot or Path(args.table).stem
+        out = dumps(to_robot(table, name, visuals=not args.no_visuals))
+    except BadArgumentError:
+        raise
+    except URDFError as err:
+        if err.diagnostics:
+            raise
+        print(f"urdfkit dh2urdf: error: [{err.code}] {args.table}: {err}", file=sys.stderr)
+        return EXIT_INVALID
     return write_output("dh2urdf", args.output, out)

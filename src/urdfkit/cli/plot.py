@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from typing import Any
 
+from ..errors import USAGE, BadArgumentError
 from ._common import (
     EXIT_INVALID,
     EXIT_OK,
@@ -16,7 +18,10 @@ from ._common import (
     load_robot,
 )
 
-__all__ = ["register"]
+__all__ = ["MAX_DPI", "register"]
+
+#: The largest --dpi: the default 6.4 x 4.8 inch figure is then 15360 x 11520 pixels.
+MAX_DPI = 2400
 
 
 def register(sub: Any) -> None:
@@ -46,6 +51,13 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     from ..errors import MissingExtraError
     from ..plot import plot
 
+    if not 1 <= args.dpi <= MAX_DPI:
+        raise BadArgumentError(f"--dpi must be between 1 and {MAX_DPI}, got {args.dpi}",
+                               code=USAGE)
+    for option, value in (("--elev", args.elev), ("--azim", args.azim)):
+        if not math.isfinite(value):
+            raise BadArgumentError(f"{option} must be a finite angle in degrees, got "
+                                   f"{value!r}", code=USAGE)
     out = Path(args.output) if args.output else Path(Path(args.file).name.split(".")[0]
                                                       + ".png")
     robot = load_robot(args.file, args)
@@ -61,8 +73,9 @@ def _cmd_plot(args: argparse.Namespace) -> int:
         print(f"urdfkit plot: note: mesh drawn as a marker: {note}", file=sys.stderr)
     try:
         result.savefig(out, dpi=args.dpi)
-    except (OSError, ValueError) as err:
-        print(f"urdfkit plot: error: cannot write {str(out)!r}: {err}", file=sys.stderr)
+    except (OSError, ValueError, MemoryError) as err:
+        print(f"urdfkit plot: error: cannot write {str(out)!r}: {err or type(err).__name__}",
+              file=sys.stderr)
         return EXIT_INVALID
     print(f"wrote {out}")
     return EXIT_OK

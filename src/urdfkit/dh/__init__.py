@@ -135,6 +135,11 @@ def _is_identity(T: F64) -> bool:
     return bool(np.allclose(T, np.eye(4), rtol=0.0, atol=1e-12))
 
 
+#: The largest ``snap`` accepted (rad for angles, m for lengths): a larger one would round
+#: real geometry away, up to zeroing every component of a unit axis.
+MAX_SNAP = 0.1
+
+
 @dataclass(frozen=True, slots=True, eq=False)
 class DHTable:
     """A DH table with its base and tool transforms and how it was checked.
@@ -376,7 +381,13 @@ class DHTable:
         """
         try:
             rows = []
+            if not isinstance(data["rows"], list):
+                raise BadArgumentError("'rows' must be a list of row objects",
+                                       code=BAD_DH_TABLE)
             for i, r in enumerate(data["rows"], 1):
+                if not isinstance(r, Mapping):
+                    raise BadArgumentError(f"row {i}: expected an object with theta, d, a, "
+                                           f"alpha, got {r!r}", code=BAD_DH_TABLE)
                 kind = str(r.get("type", "R")).upper()
                 if kind not in ("R", "P"):
                     raise BadArgumentError(f"row {i}: type must be 'R' or 'P', not {kind!r}",
@@ -389,9 +400,20 @@ class DHTable:
                                   float(r.get("theta", 0.0)), float(r.get("d", 0.0)),
                                   float(r.get("a", 0.0)), float(r.get("alpha", 0.0)), qlim,
                                   follows))
+                last = rows[-1]
+                bad = [k for k, v in (("theta", last.theta), ("d", last.d), ("a", last.a),
+                                      ("alpha", last.alpha)) if not math.isfinite(v)]
+                if bad:
+                    raise BadArgumentError(f"row {i}: {', '.join(bad)} "
+                                           f"{'is' if len(bad) == 1 else 'are'} not finite "
+                                           "(expected numbers, rad or m)", code=BAD_DH_TABLE)
             conv = data.get("convention", "standard")
             base = np.array(data.get("base", np.eye(4)), dtype=np.float64)
             tool = np.array(data.get("tool", np.eye(4)), dtype=np.float64)
+            for key, pose in (("base", base), ("tool", tool)):
+                if pose.shape != (4, 4) or not np.isfinite(pose).all():
+                    raise BadArgumentError(f"{key!r} must be a 4x4 matrix of finite numbers",
+                                           code=BAD_DH_TABLE)
             variables = tuple(str(v) for v in data.get("variables") or ())
             return cls(tuple(rows), conv, base, tool, robot=data.get("robot"),
                        variables=variables)
@@ -500,10 +522,13 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
     if convention not in ("standard", "modified"):
         raise BadArgumentError(f"convention must be 'standard' or 'modified', not "
                                f"{convention!r}", code=BAD_ARGUMENT)
-    if not tol > 0:
-        raise BadArgumentError(f"tol must be positive, got {tol!r}", code=BAD_ARGUMENT)
-    if snap is not None and not snap > 0:
-        raise BadArgumentError(f"snap must be positive, got {snap!r}", code=BAD_ARGUMENT)
+    if not 0 < tol < 1:
+        raise BadArgumentError(f"tol must be positive and below 1 (a relative tolerance), "
+                               f"got {tol!r}", code=BAD_ARGUMENT)
+    if snap is not None and not 0 < snap <= MAX_SNAP:
+        raise BadArgumentError(f"snap must be positive and at most {MAX_SNAP} (it rounds "
+                               f"angles within snap of k*pi/2 and lengths and axis components "
+                               f"within snap of 0), got {snap!r}", code=BAD_ARGUMENT)
     if mimic not in ("refuse", "independent", "coupled"):
         raise BadArgumentError(f"mimic must be 'refuse', 'independent' or 'coupled', not "
                                f"{mimic!r}", code=BAD_ARGUMENT)

@@ -219,6 +219,9 @@ def build_chain(robot: Robot, base: str | None, tip: str | None,
     """
     if base is None:
         roots = robot.roots
+        if not robot.links:
+            raise NotDHExpressible("the robot has no links (expected at least a base link "
+                                   "and a chain of joints below it)")
         if not roots:
             raise NotDHExpressible("the robot has no root link (its links form a cycle)")
         base = roots[0]
