@@ -312,7 +312,7 @@ CODES: dict[str, Code] = {
         Code(XACRO_CRASH, _E, True,
              "The worker process expanding a xacro file died (killed, or the interpreter "
              "crashed).",
-             "$(eval __import__('os').abort())"),
+             "a ${...} that reaches os.abort()"),
         Code("xacro-warning", _W, False,
              "xacro printed a warning or message while expanding the file.",
              '<xacro:property name="pi" value="3"/> (redefines a global symbol)'),

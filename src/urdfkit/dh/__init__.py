@@ -69,7 +69,8 @@ from ..model._services import provide
 from . import _build as _b
 from . import _format as _f
 
-__all__ = ["MAX_ERROR", "DHRow", "DHTable", "NotDHExpressible", "extract_dh", "to_robot"]
+__all__ = ["MAX_ERROR", "MAX_SNAP", "DHRow", "DHTable", "NotDHExpressible", "extract_dh",
+           "to_robot"]
 
 F64 = NDArray[np.float64]
 Convention = Literal["standard", "modified"]
