@@ -64,7 +64,7 @@ def _bad_files(tmp: Path) -> dict[str, Path]:
 
 
 def test_every_command_is_listed() -> None:
-    assert DOCUMENTED <= set(COMMANDS)
+    assert set(COMMANDS) >= DOCUMENTED
 
 
 @pytest.mark.parametrize("kind", ["missing", "directory", "non-utf8", "empty", "binary"])

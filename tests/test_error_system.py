@@ -45,8 +45,12 @@ ALLOWED: dict[tuple[str, str], str] = {
                                  "time; no user input reaches it",
     ("parse._reader", "ValueError"): "caught a few lines below in the same function and reported "
                                "as bad-number",
-    ("parse._xacro", "_PackageNotFound"): "raised inside xacro's $(find) callback; _to_error turns "
-                                    "it into a XacroError (xacro-error)",
+    ("parse._xacro_child", "_PackageNotFound"): "raised inside xacro's $(find) callback in the "
+                                          "xacro worker process; reported as xacro-error",
+    ("parse._xacro", "_Died"): "signals between the worker's reader and _run, which turns each "
+                               "into a XacroError (xacro-crash)",
+    ("parse._xacro", "_Timeout"): "the same, turned into xacro-timeout",
+    ("parse._xacro", "_TooBig"): "the same, turned into xacro-memory",
     ("model.raw", "FrozenInstanceError"): "RawElement refuses assignment as the frozen dataclasses "
                                       "do: the same class, so one except clause catches both",
 }

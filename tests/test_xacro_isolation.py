@@ -125,9 +125,7 @@ def test_cli_check_reports_a_timeout(tmp_path: Path, capsys: pytest.CaptureFixtu
 def test_cli_timeout_must_be_positive(tmp_path: Path, value: str,
                                       capsys: pytest.CaptureFixture[str]) -> None:
     f = _write(tmp_path, "ok.urdf.xacro", "")
-    with pytest.raises(SystemExit) as exc:
-        main(["check", str(f), f"--xacro-timeout={value}"])
-    assert exc.value.code == 2
+    assert main(["check", str(f), f"--xacro-timeout={value}"]) == 2
     err = capsys.readouterr().err
     assert "--xacro-timeout" in err and "positive number of seconds" in err
 

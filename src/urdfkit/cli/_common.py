@@ -64,10 +64,10 @@ def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
         kwargs["packages"] = parse_assignments(packages, "=")
     timeout = getattr(args, "xacro_timeout", None)
     if timeout is not None:
-        kwargs["xacro_timeout"] = timeout
+        kwargs["xacro_timeout"] = _seconds(timeout)
     memory = getattr(args, "xacro_memory", None)
     if memory is not None:
-        kwargs["xacro_memory"] = memory << 20
+        kwargs["xacro_memory"] = _mebibytes(memory) << 20
     return kwargs
 
 
@@ -78,7 +78,8 @@ def _seconds(text: str) -> float:
     except ValueError:
         value = math.nan
     if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
+        raise BadArgumentError(f"--xacro-timeout: expected a positive number of seconds, got "
+                               f"{text!r}", code=USAGE)
     return value
 
 
@@ -89,8 +90,8 @@ def _mebibytes(text: str) -> int:
     except ValueError:
         value = 0
     if not 0 < value <= 1 << 40:
-        raise argparse.ArgumentTypeError(f"expected a positive whole number of MiB, got "
-                                         f"{text!r}")
+        raise BadArgumentError(f"--xacro-memory: expected a positive whole number of MiB, "
+                               f"got {text!r}", code=USAGE)
     return value
 
 
@@ -111,9 +112,9 @@ def add_file_arguments(p: Any, *, many: bool = False) -> None:
     p.add_argument("--package", action="append", default=[], metavar="NAME=DIR",
                    help="where ROS package NAME is, for $(find NAME) and package://NAME "
                    "(repeatable)")
-    p.add_argument("--xacro-timeout", type=_seconds, metavar="SECONDS",
+    p.add_argument("--xacro-timeout", metavar="SECONDS",
                    help="stop a xacro expansion after this many seconds (default 30)")
-    p.add_argument("--xacro-memory", type=_mebibytes, metavar="MIB",
+    p.add_argument("--xacro-memory", metavar="MIB",
                    help="memory limit of a xacro expansion, in MiB (default 1024)")
     p.set_defaults(_file_command=True, _many_files=many)
 
