@@ -121,6 +121,24 @@ def test_cli_check_reports_a_timeout(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert f"{f}: error: [xacro-" in err and "Traceback" not in err
 
 
+def test_check_help_says_what_the_limits_do(capsys: pytest.CaptureFixture[str],
+                                            monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("COLUMNS", "200")
+    with pytest.raises(SystemExit):
+        main(["check", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "hangs, memory bombs and crashes" in text
+    assert "only check .xacro files you trust" in text
+    assert "--xacro-timeout" in text and "default 30" in text
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="named pipes are POSIX")
+def test_a_named_pipe_as_the_file_is_refused_unopened(tmp_path: Path) -> None:
+    os.mkfifo(tmp_path / "pipe.urdf.xacro")
+    with pytest.raises(XacroError, match="not a regular file"):
+        expand_xacro(tmp_path / "pipe.urdf.xacro", timeout=TIMEOUT)
+
+
 @pytest.mark.parametrize("value", ["0", "-1", "nan", "inf", "soon"])
 def test_cli_timeout_must_be_positive(tmp_path: Path, value: str,
                                       capsys: pytest.CaptureFixture[str]) -> None:

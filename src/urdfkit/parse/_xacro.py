@@ -165,6 +165,7 @@ def expand_xacro(path: _PathLike, args: Mapping[str, str] | None = None, *,
     shown = str(path)
     if not src.is_file():
         msg = "cannot read the file: " + ("it is a directory" if src.is_dir() else
+                                          "not a regular file" if src.exists() else
                                           "no such file")
         raise XacroError(None, (_error(msg, shown, None),))
     if not _have_xacro():
