@@ -223,3 +223,44 @@ def test_cli_xacro_args_on_a_plain_urdf_are_a_usage_error(
     assert main([command, str(f), "n:=1"]) == 2
     err = capsys.readouterr().err
     assert "[usage]" in err and repr(str(f)) in err and "n:=1" in err
+
+
+# -- loads(text, xacro=True): the same worker and limits ----------------------------------
+
+X = Path(__file__).parent / "data" / "xacro"
+
+
+def test_loads_xacro_text_matches_the_file(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(X)  # relative includes of text start from the working directory
+    text = (X / "arm.urdf.xacro").read_text(encoding="utf-8")
+    from_text = urdfkit.loads(text, xacro=True, xacro_args={"prefix": "t_"})
+    from_file = urdfkit.load(X / "arm.urdf.xacro", xacro_args={"prefix": "t_"})
+    assert from_text == from_file
+    assert from_text.display_source == "<string> (expanded)"
+
+
+def test_loads_xacro_text_is_limited_and_located() -> None:
+    t0 = time.monotonic()
+    with pytest.raises(XacroError) as err:
+        urdfkit.loads(HEAD + '<link name="${10**10**10}"/></robot>', xacro=True,
+                      xacro_timeout=TIMEOUT, source="mine.xacro")
+    assert time.monotonic() - t0 < TIMEOUT + MARGIN
+    assert err.value.code in ("xacro-timeout", "xacro-memory")
+    assert err.value.diagnostic is not None and err.value.diagnostic.file == "mine.xacro"
+    # An error in text is located in the text: HEAD is two lines, 'height' is on line 4.
+    with pytest.raises(XacroError) as err2:
+        urdfkit.loads(HEAD + '<link name="l">\n<x v="${height}"/></link></robot>', xacro=True)
+    d = err2.value.diagnostic
+    assert d is not None and d.file == "<string>" and d.line == 4
+
+
+def test_check_xacro_text_locates_printed_warnings() -> None:
+    # The same lines as for the file (test_xacro: 3 and 5).
+    text = (X / "errors" / "warns.urdf.xacro").read_text(encoding="utf-8")
+    got = [(d.code, d.file, d.line) for d in urdfkit.check(text, text=True, xacro=True)]
+    assert got == [("xacro-warning", "<string>", 3), ("xacro-warning", "<string>", 5)]
+
+
+def test_loads_xacro_args_need_xacro() -> None:
+    with pytest.raises(BadArgumentError, match="xacro=True"):
+        urdfkit.loads('<robot name="r"><link name="a"/></robot>', xacro_args={"n": "1"})

@@ -43,7 +43,7 @@ from ..model import Robot
 from . import _xml
 from ._build import SUPPORTED_VERSIONS, _Parser
 from ._reader import _Fatal
-from ._xacro import DEFAULT_MEMORY, DEFAULT_TIMEOUT, expand_xacro
+from ._xacro import DEFAULT_MEMORY, DEFAULT_TIMEOUT, expand_xacro, expand_xacro_text
 from .validate import validate_robot
 
 __all__ = ["SUPPORTED_VERSIONS", "check", "load", "loads", "parse_element"]
@@ -133,7 +133,10 @@ def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None
 
 
 def loads(text: str | bytes, *, strict: bool = False, source: str = "<string>",
-          max_bytes: int = _xml.MAX_BYTES) -> Robot:
+          max_bytes: int = _xml.MAX_BYTES, xacro: bool = False,
+          xacro_args: dict[str, str] | None = None, packages: dict[str, PathLike] | None = None,
+          xacro_timeout: float = DEFAULT_TIMEOUT,
+          xacro_memory: int | None = DEFAULT_MEMORY) -> Robot:
     """Parse URDF text (``str`` or ``bytes``) into a [`Robot`][urdfkit.model.Robot].
 
     Args:
@@ -141,14 +144,50 @@ def loads(text: str | bytes, *, strict: bool = False, source: str = "<string>",
         strict: Raise on any diagnostic, warnings included.
         source: The name diagnostics give as the file.
         max_bytes: Refuse documents larger than this.
+        xacro: The text is xacro: expand it first (relative includes and ``package.xml``
+            search start from the working directory).
+        xacro_args: ``name: value`` arguments for ``$(arg name)``; only with ``xacro``.
+        packages: ``{package: directory}`` for ``$(find pkg)``; only with ``xacro``.
+        xacro_timeout: Wall-clock seconds xacro may take (default 30; docs/trust.md).
+        xacro_memory: Bytes of address space the xacro worker may use (default 1 GiB).
 
     Raises:
         URDFError: The document cannot be represented (or, with ``strict``, has any
-            diagnostic).  It carries every diagnostic found.
+            diagnostic).  It carries every diagnostic found.  XacroError when xacro
+            fails, runs out of time or memory, or crashes.
+        BadArgumentError: ``xacro_args`` or ``packages`` without ``xacro``.
     """
-    data = _to_bytes(text)
-    robot, diags = _parse_bytes(data, source, max_bytes)
+    robot, diags = _loads(text, source=source, max_bytes=max_bytes, xacro=xacro,
+                          xacro_args=xacro_args, packages=packages,
+                          xacro_timeout=xacro_timeout, xacro_memory=xacro_memory)
     return _finish(robot, diags, strict)
+
+
+def _loads(text: str | bytes, *, source: str = "<string>", max_bytes: int = _xml.MAX_BYTES,
+           xacro: bool = False, xacro_args: dict[str, str] | None = None,
+           packages: dict[str, PathLike] | None = None, xacro_timeout: float = DEFAULT_TIMEOUT,
+           xacro_memory: int | None = DEFAULT_MEMORY) -> tuple[Robot | None, list[Diagnostic]]:
+    """`loads` without its policy: the robot (or None) and every diagnostic."""
+    if not xacro:
+        if xacro_args or packages:
+            raise BadArgumentError("xacro_args and packages need xacro=True (the text is "
+                                   "parsed as URDF, not expanded)", code=BAD_ARGUMENT)
+        return _parse_bytes(_to_bytes(text), source, max_bytes)
+    if isinstance(text, bytes):
+        try:
+            text = text.decode("utf-8")
+        except UnicodeDecodeError as err:
+            raise BadArgumentError(f"xacro text given as bytes must be UTF-8 ({err})",
+                                   code=BAD_ARGUMENT) from None
+    expanded = expand_xacro_text(text, xacro_args, source=source, packages=packages,
+                                 timeout=xacro_timeout, memory=xacro_memory)
+    robot, diags = _parse_bytes(expanded.text.encode("utf-8"), expanded.source, max_bytes)
+    diags = [*expanded.diagnostics, *diags]
+    if robot is not None:
+        _settle(robot, diagnostics=tuple(diags), display_source=expanded.source)
+        if packages:
+            _settle(robot, packages=tuple((str(k), os.fspath(v)) for k, v in packages.items()))
+    return robot, diags
 
 
 def _to_bytes(text: str | bytes) -> bytes:
@@ -280,10 +319,7 @@ def check(source: PathLike | IO[Any] | str | bytes, *, text: bool = False,
     strict = bool(kwargs.pop("strict", False))
     try:
         if text:
-            max_bytes = kwargs.pop("max_bytes", _xml.MAX_BYTES)
-            robot, diags = _parse_bytes(_to_bytes(source),  # type: ignore[arg-type]
-                                        kwargs.pop("source", "<string>"),
-                                        max_bytes, **kwargs)
+            robot, diags = _loads(source, **kwargs)  # type: ignore[arg-type]
         else:
             robot, diags = _load(source, **{**_LOAD_DEFAULTS, **kwargs})  # type: ignore[arg-type]
         robot = _finish(robot, diags, strict, emit=False)

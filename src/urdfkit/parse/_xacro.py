@@ -47,18 +47,21 @@ from typing import IO, Any
 
 from ..errors import (
     BAD_ARGUMENT,
+    BAD_ARGUMENT_TYPE,
     CODES,
     XACRO_CRASH,
     XACRO_MEMORY,
     XACRO_TIMEOUT,
     BadArgumentError,
+    BadArgumentTypeError,
     Diagnostic,
     XacroError,
 )
 from ..resolve import PackageHook, PackageResolver
 from . import _xacro_child as _child
 
-__all__ = ["DEFAULT_MEMORY", "DEFAULT_TIMEOUT", "INSTALL_HINT", "XacroResult", "expand_xacro"]
+__all__ = ["DEFAULT_MEMORY", "DEFAULT_TIMEOUT", "INSTALL_HINT", "XacroResult", "expand_xacro",
+           "expand_xacro_text"]
 
 #: The command that installs xacro support.
 INSTALL_HINT = 'pip install "urdfkit[xacro]"'
@@ -153,6 +156,41 @@ def expand_xacro(path: _PathLike, args: Mapping[str, str] | None = None, *,
             or the worker died (``xacro-crash``).
         BadArgumentError: ``timeout`` or ``memory`` is not a positive number.
     """
+    _check_limits(timeout, memory)
+    src = Path(os.fspath(path))
+    shown = str(path)
+    if not src.is_file():
+        msg = "cannot read the file: " + ("it is a directory" if src.is_dir() else
+                                          "not a regular file" if src.exists() else
+                                          "no such file")
+        raise XacroError(None, (_error(msg, shown, None),))
+    return _expand(str(src.resolve()), shown, None, args, packages, hook, use_env, timeout,
+                   memory, src.parent)
+
+
+def expand_xacro_text(text: str, args: Mapping[str, str] | None = None, *,
+                      source: str = "<string>",
+                      packages: Mapping[str, _PathLike] | None = None,
+                      hook: PackageHook | None = None, use_env: bool = True,
+                      timeout: float = DEFAULT_TIMEOUT, memory: int | None = DEFAULT_MEMORY
+                      ) -> XacroResult:
+    """Expand xacro text (the content of a ``.xacro`` file) in a worker process.
+
+    As [`expand_xacro`][urdfkit.parse._xacro.expand_xacro], but relative includes and the
+    walk up to a ``package.xml`` start from the working directory; ``source`` is the name
+    errors give.
+    """
+    _check_limits(timeout, memory)
+    if not isinstance(text, str):
+        raise BadArgumentTypeError(f"xacro text must be str, got {type(text).__name__}",
+                                   code=BAD_ARGUMENT_TYPE)
+    if not _have_xacro():
+        raise _missing("No module named 'xacro'", source)
+    return _expand(source, source, text, args, packages, hook, use_env, timeout, memory,
+                   Path.cwd())
+
+
+def _check_limits(timeout: float, memory: int | None) -> None:
     if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) \
             or not math.isfinite(timeout) or timeout <= 0:
         raise BadArgumentError(f"xacro timeout must be a positive number of seconds, got "
@@ -161,23 +199,19 @@ def expand_xacro(path: _PathLike, args: Mapping[str, str] | None = None, *,
                                or memory <= 0):
         raise BadArgumentError(f"xacro memory limit must be a positive number of bytes (or "
                                f"None), got {memory!r}", code=BAD_ARGUMENT)
-    src = Path(os.fspath(path))
-    shown = str(path)
-    if not src.is_file():
-        msg = "cannot read the file: " + ("it is a directory" if src.is_dir() else
-                                          "not a regular file" if src.exists() else
-                                          "no such file")
-        raise XacroError(None, (_error(msg, shown, None),))
-    if not _have_xacro():
-        raise _missing("No module named 'xacro'", shown)
-    top = str(src.resolve())
+
+
+def _expand(top: str, shown: str, text: str | None, args: Mapping[str, str] | None,
+            packages: Mapping[str, _PathLike] | None, hook: PackageHook | None,
+            use_env: bool, timeout: float, memory: int | None, search_from: Path
+            ) -> XacroResult:
     resolver = PackageResolver(packages=dict(packages or {}), hook=hook, use_env=use_env,
-                               search_from=src.parent)
+                               search_from=search_from)
     try:
         cwd = os.getcwd()
     except OSError:
-        cwd = str(src.parent)
-    request = {"op": "expand", "path": top, "shown": shown, "cwd": cwd,
+        cwd = str(search_from)
+    request = {"op": "expand", "path": top, "shown": shown, "cwd": cwd, "text": text,
                "args": {str(k): str(v) for k, v in (args or {}).items()},
                "env": dict(os.environ), "memory": memory}
     reply = _run(request, timeout, memory, shown, lambda name, here: _find(resolver, name, here))
@@ -187,10 +221,9 @@ def expand_xacro(path: _PathLike, args: Mapping[str, str] | None = None, *,
         line = reply.get("line")
         raise XacroError(None, (_error(str(reply["message"]), str(reply["file"]),
                                        line if isinstance(line, int) else None),))
-    text = str(reply["text"])
-    diags = _printed_diagnostics(str(reply.get("printed", "")), top, shown)
-    files = tuple(str(f) for f in reply.get("files", [top]))
-    return XacroResult(text, f"{shown} (expanded)", tuple(diags), files)
+    diags = _printed_diagnostics(str(reply.get("printed", "")), top, shown, text)
+    files = tuple(str(f) for f in reply.get("files", []))
+    return XacroResult(str(reply["text"]), f"{shown} (expanded)", tuple(diags), files)
 
 
 def _find(resolver: PackageResolver, name: str, here: str | None) -> dict[str, Any]:
@@ -449,7 +482,8 @@ def _memory_error(shown: str, memory: int | None, detail: str) -> XacroError:
 
 # -- what xacro printed -------------------------------------------------------------------
 
-def _printed_diagnostics(printed: str, top: str, shown: str) -> list[Diagnostic]:
+def _printed_diagnostics(printed: str, top: str, shown: str, text: str | None = None
+                         ) -> list[Diagnostic]:
     """Group what xacro printed into one ``xacro-warning`` per message.
 
     xacro prints a message line, then where it was (``when processing file: F``,
@@ -469,12 +503,16 @@ def _printed_diagnostics(printed: str, top: str, shown: str) -> list[Diagnostic]
         groups.append((_child.PRINTED_PREFIX.sub("", s), None))
     seen: set[tuple[str, str]] = set()
     out: list[Diagnostic] = []
-    for text, file in groups:
-        real = file if file and file != "???" else top
+    for message, file in groups:
+        # xacro names text input "string" (its file stack holds None).
+        unnamed = file in (None, "???") or (text is not None and file == "string")
+        real = top if unnamed or file is None else file
         where = _child.show(real, top, shown)
-        if (text, where) in seen:
+        if (message, where) in seen:
             continue
-        seen.add((text, where))
-        line = _child.line_of(real, _child.warning_needles(text))
-        out.append(Diagnostic("xacro-warning", sev, text, where, line, ""))
+        seen.add((message, where))
+        needles = _child.warning_needles(message)
+        line = _child.line_in(text, needles) if text is not None and real == top else \
+            _child.line_of(real, needles)
+        out.append(Diagnostic("xacro-warning", sev, message, where, line, ""))
     return out

@@ -100,8 +100,14 @@ def _expand(req: dict[str, Any], requests: IO[bytes], replies: IO[str]
         try:
             with _memory_limit(req.get("memory")), contextlib.redirect_stdout(printed), \
                     contextlib.redirect_stderr(printed):
-                doc = xacro.process_file(top, mappings=dict(req.get("args") or {}),
-                                         verbosity=1)
+                mappings = dict(req.get("args") or {})
+                if req.get("text") is None:
+                    doc = xacro.process_file(top, mappings=mappings, verbosity=1)
+                else:  # text given directly: includes are relative to the working directory
+                    xacro.init_stacks(None)
+                    del xacro.all_includes[:]
+                    doc = xacro.parse(str(req["text"]))
+                    xacro.process_doc(doc, mappings=mappings, verbosity=1)
                 text: str = doc.toprettyxml(indent="  ")
                 del doc
         except MemoryError as exc:
@@ -109,14 +115,16 @@ def _expand(req: dict[str, Any], requests: IO[bytes], replies: IO[str]
         except Exception as exc:  # xacro raises many kinds; all become a located message
             error = exc
         else:
-            read = [top, *(str(f) for f in files)]
+            read = [top, *(str(f) for f in files)] if req.get("text") is None else \
+                [str(f) for f in files]
             return {"op": "done", "text": text, "printed": printed.getvalue(),
                     "files": list(dict.fromkeys(read))}, False
         if _is_memory_error(error):
             return {"op": "error", "kind": "memory", "message": "", "file": shown,
                     "line": None}, True
         # Located while xacro's file and macro stacks still say where it was.
-        message, file, line = _locate_error(error, xacro, top, shown, printed.getvalue())
+        message, file, line = _locate_error(error, xacro, top, shown, printed.getvalue(),
+                                            req.get("text"))
     return {"op": "error", "kind": "xacro", "message": message, "file": file,
             "line": line}, False
 
@@ -226,8 +234,11 @@ MACRO_LOCATION = re.compile(r"\A(when instantiating macro|instantiated from): (\
 
 
 def _locate_error(exc: BaseException, xacro: Any, top: str, shown: str,
-                  printed: str) -> tuple[str, str, int | None]:
-    """What xacro raised as (message, file as the user named it, line or None)."""
+                  printed: str, text: str | None = None) -> tuple[str, str, int | None]:
+    """What xacro raised as (message, file as the user named it, line or None).
+
+    ``text`` is the input when it was given as text (named ``top``), not as a file.
+    """
     filestack = [str(f) for f in (xacro.filestack or []) if f]
     macros = [m for m in (xacro.macrostack or []) if getattr(m, "history", None)]
     line: int | None = None
@@ -249,7 +260,7 @@ def _locate_error(exc: BaseException, xacro: Any, top: str, shown: str,
             # The macro body (in the file that defines it) first, then the callers.
             last = macros[-1].history[-1] if macros else None
             candidates = ([str(last[-1])] if last and last[-1] else []) + callers
-        file, line = _find_line(needles, candidates)
+        file, line = _find_line(needles, candidates, top, text)
         if macros:
             names = " <- ".join(str(m.body.getAttribute("name")) for m in reversed(macros))
             msg += f" (in macro {names})"
@@ -306,10 +317,17 @@ def _needles(exc: BaseException) -> list[str]:
     return out
 
 
-def _find_line(needles: list[str], files: list[str]) -> tuple[str, int | None]:
-    """The first of ``files`` holding one of ``needles``, and the needle's first line."""
+def _find_line(needles: list[str], files: list[str], top: str = "",
+               text: str | None = None) -> tuple[str, int | None]:
+    """The first of ``files`` holding one of ``needles``, and the needle's first line
+    (``top`` given as ``text`` is searched in the text)."""
     for f in files:
-        line = line_of(f, needles) if needles else None
+        if not needles:
+            line = None
+        elif f == top and text is not None:
+            line = line_in(text, needles)
+        else:
+            line = line_of(f, needles)
         if line is not None:
             return f, line
     return files[0], None
@@ -357,6 +375,12 @@ def line_of(file: str, needles: list[str]) -> int | None:
             lines = fh.read(1 << 26).decode("utf-8", "replace").splitlines()
     except OSError:
         return None
+    return line_in(lines, needles)
+
+
+def line_in(text: str | list[str], needles: list[str]) -> int | None:
+    """The first line of ``text`` (a string or its lines) holding one of ``needles``."""
+    lines = text.splitlines() if isinstance(text, str) else text
     for needle in needles:
         for i, line in enumerate(lines, 1):
             if needle in line:
