@@ -51,6 +51,7 @@ ALLOWED: dict[tuple[str, str], str] = {
                                "into a XacroError (xacro-crash)",
     ("parse._xacro", "_Timeout"): "the same, turned into xacro-timeout",
     ("parse._xacro", "_TooBig"): "the same, turned into xacro-memory",
+    ("parse._xacro", "_CannotStart"): "the same, turned into xacro-crash",
     ("model.raw", "FrozenInstanceError"): "RawElement refuses assignment as the frozen dataclasses "
                                       "do: the same class, so one except clause catches both",
 }

@@ -80,6 +80,7 @@ SAMPLES: dict[str, Any] = {
     "urdfkit.parse._xacro._Timeout": lambda m: m._Timeout(),
     "urdfkit.parse._xacro._Died": lambda m: m._Died(),
     "urdfkit.parse._xacro._TooBig": lambda m: m._TooBig(),
+    "urdfkit.parse._xacro._CannotStart": lambda m: m._CannotStart("no fds"),
 }
 
 

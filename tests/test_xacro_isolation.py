@@ -264,3 +264,14 @@ def test_check_xacro_text_locates_printed_warnings() -> None:
 def test_loads_xacro_args_need_xacro() -> None:
     with pytest.raises(BadArgumentError, match="xacro=True"):
         urdfkit.loads('<robot name="r"><link name="a"/></robot>', xacro_args={"n": "1"})
+
+
+def test_a_worker_that_cannot_start_is_a_coded_error(tmp_path: Path,
+                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    from urdfkit.parse import _xacro
+
+    _xacro._close_all()  # no idle worker to reuse
+    monkeypatch.setattr(_xacro.sys, "executable", str(tmp_path / "no-python-here"))
+    with pytest.raises(XacroError) as err:
+        expand_xacro(_write(tmp_path, "ok.urdf.xacro", ""))
+    assert err.value.code == "xacro-crash" and "cannot start the xacro worker" in str(err.value)

@@ -266,6 +266,10 @@ class _TooBig(Exception):
     pass
 
 
+class _CannotStart(Exception):
+    pass
+
+
 class _Worker:
     """One child interpreter running `urdfkit.parse._xacro_child`."""
 
@@ -274,9 +278,13 @@ class _Worker:
         env = dict(os.environ)
         # The worker imports what this process can import (xacro may come from sys.path).
         env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)
-        self.proc = subprocess.Popen(
-            [sys.executable, "-c", _BOOT, _child.__file__], stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE, stderr=self.log, env=env, close_fds=True)
+        try:
+            self.proc = subprocess.Popen(
+                [sys.executable, "-c", _BOOT, _child.__file__], stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE, stderr=self.log, env=env, close_fds=True)
+        except (OSError, ValueError) as err:  # no interpreter, no processes or fds left
+            self.log.close()
+            raise _CannotStart(str(err)) from err
         self.buf = bytearray()
         self.pid = os.getpid()
         self.received = 0  # messages read (a reused worker that dies before any is retried)
@@ -400,8 +408,11 @@ def _run(request: dict[str, Any], timeout: float, memory: int | None, shown: str
     """Send one request to a worker and serve its ``find`` questions until it replies."""
     worker = _take()
     fresh = worker is None
-    if worker is None:
-        worker = _Worker()
+    try:
+        if worker is None:
+            worker = _Worker()
+    except _CannotStart as err:
+        raise _start_error(shown, str(err)) from None
     while True:
         try:
             reply = _exchange(worker, request, timeout, find)
@@ -409,7 +420,10 @@ def _run(request: dict[str, Any], timeout: float, memory: int | None, shown: str
             if not fresh and not worker.received:
                 # An idle worker that died (killed from outside): start a fresh one.
                 worker.close()
-                worker, fresh = _Worker(), True
+                try:
+                    worker, fresh = _Worker(), True
+                except _CannotStart as err:
+                    raise _start_error(shown, str(err)) from None
                 continue
             diag = _crash_error(worker, shown)
             worker.close()
@@ -467,6 +481,13 @@ def _crash_error(worker: _Worker, shown: str) -> Diagnostic:
                   "file, or a Python module it runs, crashed the interpreter: expand it with "
                   "the xacro command to see more, and only expand files you trust", shown,
                   None, XACRO_CRASH)
+
+
+def _start_error(shown: str, detail: str) -> XacroError:
+    return XacroError(None, (_error(
+        f"cannot start the xacro worker process ({detail}); check that {sys.executable!r} "
+        "runs and that the system has processes and file descriptors to spare", shown, None,
+        XACRO_CRASH),))
 
 
 def _memory_error(shown: str, memory: int | None, detail: str) -> XacroError:
