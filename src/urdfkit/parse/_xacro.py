@@ -164,6 +164,8 @@ def expand_xacro(path: _PathLike, args: Mapping[str, str] | None = None, *,
                                           "not a regular file" if src.exists() else
                                           "no such file")
         raise XacroError(None, (_error(msg, shown, None),))
+    if not _have_xacro():
+        raise _missing("No module named 'xacro'", shown)
     return _expand(str(src.resolve()), shown, None, args, packages, hook, use_env, timeout,
                    memory, src.parent)
 
