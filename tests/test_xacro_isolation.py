@@ -113,6 +113,12 @@ def test_a_crashing_worker_is_reported(tmp_path: Path) -> None:
     _still_works()
 
 
+def test_eval_has_the_full_builtins_as_trust_md_says(tmp_path: Path) -> None:
+    # docs/trust.md: "$(eval ...) runs Python with the full builtins (open, exec)".
+    f = _write(tmp_path, "eval.urdf.xacro", '<link name="$(eval open)"/>\n')
+    assert '<link name="&lt;built-in function open&gt;"/>' in expand_xacro(f).text
+
+
 def test_cli_check_reports_a_timeout(tmp_path: Path, capsys: pytest.CaptureFixture[str]
                                      ) -> None:
     f = _write(tmp_path, "pow.urdf.xacro", '<link name="${10**10**10}"/>\n')
