@@ -17,6 +17,7 @@ raised by name are the module-level constants below (``CONFIG_COUNT``, ``UNKNOWN
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from enum import Enum
 
@@ -99,6 +100,8 @@ DH_NOT_EXPRESSIBLE = "dh-not-expressible"
 #: that verifies.
 DH_ILL_CONDITIONED = "dh-ill-conditioned"
 BAD_DH_TABLE = "bad-dh-table"
+#: Code of a transform string (ETS, ``urdfkit.dh.factor``) that cannot be read.
+ETS_SYNTAX = "ets-syntax"
 MISSING_EXTRA = "missing-extra"
 DUPLICATE_LINK = "duplicate-link"
 DUPLICATE_JOINT = "duplicate-joint"
@@ -319,6 +322,11 @@ CODES: dict[str, Code] = {
              "expression, unbalanced parentheses, deg on a length, values and "
              "name=value mixed).",
              "--q 0,pi**2"),
+        Code(ETS_SYNTAX, _E, True,
+             "An elementary-transform string (ETS, as dh.factor and dh --ets read it) "
+             "cannot be read: an unknown transform or name, a missing parenthesis, a "
+             "joint variable that is not a plain +-q or appears where it cannot.",
+             "Rz(q1) Tq(1)"),
         Code(CONFIG_COUNT, _E, True,
              "A configuration has the wrong number of values (or array shape) for the "
              "robot's joint order.", "--q 0 for a 2-DoF robot"),
@@ -353,7 +361,7 @@ RAISED_CODES: frozenset[str] = frozenset({
     BAD_ARGUMENT, BAD_ARGUMENT_TYPE, BAD_ASSIGNMENT, BAD_POSE, USAGE, CONFIG_SYNTAX,
     CONFIG_COUNT, CONFIG_VALUE, CONFIG_JOINT, CONFIG_DUPLICATE, UNKNOWN_NAME,
     NOT_DESCENDANT, MIMIC_TYPE, DH_NOT_EXPRESSIBLE, DH_ILL_CONDITIONED, BAD_DH_TABLE,
-    MISSING_EXTRA,
+    MISSING_EXTRA, ETS_SYNTAX,
 })
 """Codes of errors raised for an argument or a use of a robot (a configuration, a name,
 a DH chain, a missing extra); they are never collected as a document's diagnostics."""
@@ -474,6 +482,16 @@ class MissingExtraError(URDFError, ImportError):
         super().__init__(message, code=MISSING_EXTRA)
 
 
+def did_you_mean(name: str, known: Iterable[str]) -> str:
+    """``"; did you mean 'a', 'b'?"`` for the up to three names of ``known`` closest to
+    ``name`` (difflib's ratio, cutoff 0.6), or ``""``: the one suggestion helper that
+    lookups, diagnostics and the command line share."""
+    import difflib
+
+    close = difflib.get_close_matches(name, list(known), n=3)
+    return f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+
+
 class UnknownNameError(BadArgumentError, KeyError):
     """A link, joint or material name that the robot does not have."""
 
@@ -481,12 +499,9 @@ class UnknownNameError(BadArgumentError, KeyError):
 
     def __init__(self, kind: str, name: str, known: list[str] | tuple[str, ...],
                  context: str = "") -> None:
-        import difflib
-
         self.kind = kind
         self.name = name
-        close = difflib.get_close_matches(name, list(known), n=3)
-        hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+        hint = did_you_mean(name, known)
         where = f"{context}: " if context else ""
         super().__init__(f"{where}no {kind} named {name!r}{hint}", code=UNKNOWN_NAME)
 

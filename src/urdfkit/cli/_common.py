@@ -68,24 +68,26 @@ def load_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     return kwargs
 
 
-def add_file_arguments(p: Any, *, many: bool = False) -> None:
+def add_file_arguments(p: Any, *, many: bool = False, optional: bool = False) -> None:
     """FILE (or FILE...), ``NAME:=VALUE`` xacro arguments and ``--package NAME=DIR``: the
     arguments of every command that reads a URDF or xacro file, read the same way.
 
     ``NAME:=VALUE`` items may stand anywhere on the line (before or after FILE, between
-    options); `gather_files` sorts them out after parsing.
+    options); `gather_files` sorts them out after parsing.  With ``optional`` (one
+    file), FILE may be left out: ``args.file`` is then None (``dh --ets``).
     """
     if many:
         p.add_argument("files", nargs="+", metavar="FILE",
                        help="URDF or xacro files; NAME:=VALUE items are xacro arguments")
     else:
-        p.add_argument("file", metavar="FILE", help="URDF or xacro file")
+        p.add_argument("file", metavar="FILE", nargs="?" if optional else None,
+                       help="URDF or xacro file")
         p.add_argument("xacro_arg", nargs="*", metavar="NAME:=VALUE",
                        help="xacro argument, for .xacro files (like xacro's own command line)")
     p.add_argument("--package", action="append", default=[], metavar="NAME=DIR",
                    help="where ROS package NAME is, for $(find NAME) and package://NAME "
                    "(repeatable)")
-    p.set_defaults(_file_command=True, _many_files=many)
+    p.set_defaults(_file_command=True, _many_files=many, _file_optional=optional)
 
 
 def gather_files(args: argparse.Namespace, extra: Sequence[str]) -> list[str]:
@@ -93,6 +95,7 @@ def gather_files(args: argparse.Namespace, extra: Sequence[str]) -> list[str]:
     (``args.xacro_arg``); words argparse left over (``extra``) count too.  Anything left
     that is neither is a usage error, as is a single-file command given several files."""
     words = list(args.files) if args._many_files else [args.file, *args.xacro_arg]
+    words = [w for w in words if w is not None]
     words += extra
     args.xacro_arg = [w for w in words if ":=" in w]
     files = [w for w in words if ":=" not in w]
@@ -103,6 +106,9 @@ def gather_files(args: argparse.Namespace, extra: Sequence[str]) -> list[str]:
     stray = [w for w in files if w.startswith("-") and w != "-"]
     if stray:
         raise BadArgumentError(f"unrecognized arguments: {' '.join(stray)}", code=USAGE)
+    if not files and getattr(args, "_file_optional", False):
+        args.file = None
+        return files
     if not files:
         raise BadArgumentError("expected a FILE (NAME:=VALUE items are xacro arguments)",
                                code=USAGE)

@@ -16,9 +16,18 @@ def register(sub: Any) -> None:
     """Add ``dh`` and ``dh2urdf`` to the subcommands ``sub``."""
     p = sub.add_parser("dh", help="print the Denavit-Hartenberg table of a serial chain",
                        description="Extract the DH table (standard or modified) of the chain "
-                       "from --base to --tip, proven by forward kinematics. Exit 1 with a "
-                       "one-line reason when the chain is not DH-expressible.")
-    add_file_arguments(p)
+                       "from --base to --tip, proven by forward kinematics; or, with --ets "
+                       "and no FILE, of a chain written as elementary transforms (Corke's "
+                       "DHFactor). Exit 1 with a one-line reason when the chain is not "
+                       "DH-expressible.")
+    add_file_arguments(p, optional=True)
+    p.add_argument("--ets", metavar="'Rz(q1) Tx(L1) ...'",
+                   help="factor this transform string instead of reading FILE: Rx Ry Rz "
+                   "(rad, or 90deg) and Tx Ty Tz (m) of numbers, pi expressions, --let "
+                   "constants and joint variables q1, q2, ... (offsets like q2+pi/2)")
+    p.add_argument("--let", action="append", default=[], metavar="L1=1,L2=0.5",
+                   help="values of the named constants of --ets (repeatable); rows "
+                   "print a parameter equal to one by its name")
     p.add_argument("--base", help="base link (default: the root)")
     p.add_argument("--tip", help="tip link (default: the single leaf below the base)")
     p.add_argument("--convention", choices=("standard", "modified"), default="standard",
@@ -52,13 +61,44 @@ def _cmd_dh(args: argparse.Namespace) -> int:
         raise BadArgumentError(f"--snap must be positive, got {args.snap!r}", code=USAGE)
     if not args.tol > 0:
         raise BadArgumentError(f"--tol must be positive, got {args.tol!r}", code=USAGE)
-    robot = load_robot(args.file, args)
-    table = robot.dh(args.base, args.tip, convention=args.convention, tol=args.tol,
-                     snap=args.snap, mimic=args.mimic)
+    if args.ets is not None:
+        table = _factor(args)
+    else:
+        if args.file is None:
+            raise BadArgumentError("expected a FILE, or --ets 'Rz(q1) Tx(1) ...'", code=USAGE)
+        if args.let:
+            raise BadArgumentError("--let gives the constants of --ets; without --ets it "
+                                   "has nothing to do", code=USAGE)
+        robot = load_robot(args.file, args)
+        table = robot.dh(args.base, args.tip, convention=args.convention, tol=args.tol,
+                         snap=args.snap, mimic=args.mimic)
     render = {"text": table.to_text, "markdown": table.to_markdown, "latex": table.to_latex,
               "json": table.to_json, "matlab": table.to_matlab, "ets": table.to_ets}
     print(render[args.format]())
     return EXIT_OK
+
+
+def _factor(args: argparse.Namespace) -> Any:
+    """``dh --ets``: the table of the transform string, with the --let constants."""
+    from ..dh import factor
+    from ..dh._ets import parse_constants
+
+    clash = [opt for opt, given in (("FILE", args.file is not None),
+                                    ("--base", args.base is not None),
+                                    ("--tip", args.tip is not None),
+                                    ("--package", bool(args.package)),
+                                    ("NAME:=VALUE", bool(args.xacro_arg))) if given]
+    if clash:
+        raise BadArgumentError(f"--ets reads the chain from its string; {', '.join(clash)} "
+                               "cannot go with it", code=USAGE)
+    if args.mimic != "refuse":
+        raise BadArgumentError("--mimic is for a FILE's mimic joints; in --ets a variable "
+                               "that appears again is a coupled row already", code=USAGE)
+    constants: dict[str, float] = {}
+    for item in args.let:
+        constants.update(parse_constants(item))
+    return factor(args.ets, constants, convention=args.convention, tol=args.tol,
+                  snap=args.snap)
 
 
 def _cmd_dh2urdf(args: argparse.Namespace) -> int:

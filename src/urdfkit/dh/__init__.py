@@ -69,7 +69,8 @@ from ..model._services import provide
 from . import _build as _b
 from . import _format as _f
 
-__all__ = ["MAX_ERROR", "DHRow", "DHTable", "NotDHExpressible", "extract_dh", "to_robot"]
+__all__ = ["MAX_ERROR", "DHRow", "DHTable", "NotDHExpressible", "extract_dh", "factor",
+           "to_robot"]
 
 F64 = NDArray[np.float64]
 Convention = Literal["standard", "modified"]
@@ -161,6 +162,9 @@ class DHTable:
         variables: The names of q's entries, in order: the joints of the rows
             without ``mimic``, then leaders outside the chain that coupled rows
             follow.  Default: one per row.
+        constants: Named constants ``(name, value, unit)`` (unit ``"m"`` or
+            ``"rad"``) that the text renderings show in place of a parameter equal
+            to one of them (``a = L1``); [`factor`][urdfkit.dh.factor] fills it.
     """
 
     rows: tuple[DHRow, ...]
@@ -178,6 +182,7 @@ class DHTable:
     snapped_joints: tuple[str, ...] = ()
     max_error_full: float = math.nan
     variables: tuple[str, ...] = ()
+    constants: tuple[tuple[str, float, str], ...] = ()
 
     def __post_init__(self) -> None:
         if self.convention not in ("standard", "modified"):
@@ -350,6 +355,7 @@ class DHTable:
             "snap": self.snap,
             "snap_change": self.snap_change,
             "notes": list(self.notes),
+            **({"constants": [list(c) for c in self.constants]} if self.constants else {}),
         }
 
     def to_json(self, indent: int | None = 2) -> str:
@@ -393,8 +399,10 @@ class DHTable:
             base = np.array(data.get("base", np.eye(4)), dtype=np.float64)
             tool = np.array(data.get("tool", np.eye(4)), dtype=np.float64)
             variables = tuple(str(v) for v in data.get("variables") or ())
+            consts = tuple((str(c[0]), float(c[1]), str(c[2]))
+                           for c in data.get("constants") or ())
             return cls(tuple(rows), conv, base, tool, robot=data.get("robot"),
-                       variables=variables)
+                       variables=variables, constants=consts)
         except (KeyError, TypeError, ValueError, IndexError) as err:
             what = f"missing key {err}" if isinstance(err, KeyError) else str(err)
             raise URDFError(f"not a DH table: {what}", code=BAD_DH_TABLE) from None
@@ -671,6 +679,131 @@ def _refusal(robot: Robot, failed: _Failed, convention: Convention, tol: float,
         f"too little to place their common normal{where} accurately",
         joints=(a, b), angle=worst.off, snap=snap, fk_change=change,
         code=DH_ILL_CONDITIONED)
+
+
+# -- from an ETS string (Corke's DHFactor) ----------------------------------------------------
+
+def _elementary(kind: str, axis: int, value: float) -> F64:
+    """Rx/Ry/Rz (rad) or Tx/Ty/Tz (m) as a 4x4 transform."""
+    T = np.eye(4)
+    if kind == "T":
+        T[axis, 3] = value
+        return T
+    c, s = math.cos(value), math.sin(value)
+    i, j = (axis + 1) % 3, (axis + 2) % 3
+    T[i, i], T[i, j], T[j, i], T[j, j] = c, -s, s, c
+    return T
+
+
+def _ets_robot(text: str, constants: Mapping[str, float] | None,
+               name: str) -> tuple[Robot, dict[str, tuple[float, str]]]:
+    """A URDF robot (links ``base``, ``link_<joint>``..., ``tip``) whose chain is the
+    ETS string, and the named constants the string uses with their units."""
+    from ..errors import ETS_SYNTAX
+    from ._ets import parse_ets
+
+    elems = parse_ets(text, constants)
+    used: dict[str, tuple[float, str]] = {}
+    consts = dict(constants or {})
+    T = np.eye(4)
+    links = [Link(name="base")]
+    joints: list[Joint] = []
+    leaders: dict[str, str] = {}
+    parent = "base"
+    for e in elems:
+        for n in e.names:
+            used.setdefault(n, (float(consts[n]), "rad" if e.kind == "R" else "m"))
+        M = _elementary(e.kind, e.axis, e.const)
+        if e.var is None:
+            T = T @ M
+            continue
+        # The constant part of a joint's transform commutes with its motion.
+        T = T @ M
+        unit = [0.0, 0.0, 0.0]
+        unit[e.axis] = 1.0
+        mimic: Mimic | None = None
+        if e.var not in leaders:
+            if abs(abs(e.coef) - 1.0) > 1e-15:
+                raise BadArgumentError(
+                    f"ETS: column {e.pos + 1}: {e.var} first enters as {e.coef:g}*{e.var}; "
+                    f"expected {e.var} or -{e.var} (a multiple is allowed only where a "
+                    "variable appears again, as a coupled joint)\n  "
+                    f"{text}\n  {' ' * e.pos}^", code=ETS_SYNTAX)
+            jname = e.var
+            leaders[e.var] = jname
+            axis = tuple(math.copysign(v, e.coef) if v else 0.0 for v in unit)
+        else:
+            k = 2
+            while f"{e.var}_{k}" in {j.name for j in joints}:
+                k += 1
+            jname = f"{e.var}_{k}"
+            axis = tuple(unit)
+            mimic = Mimic(joint=leaders[e.var], multiplier=e.coef, offset=0.0)
+        child = f"link_{jname}"
+        jtype = JointType.CONTINUOUS if e.kind == "R" else JointType.PRISMATIC
+        joints.append(Joint(name=jname, type=jtype, parent=parent, child=child,
+                            origin=_origin_exact(T), axis=(axis[0], axis[1], axis[2]),
+                            mimic=mimic))
+        links.append(Link(name=child))
+        parent = child
+        T = np.eye(4)
+    joints.append(Joint(name="tip_joint", type=JointType.FIXED, parent=parent, child="tip",
+                        origin=_origin_exact(T)))
+    links.append(Link(name="tip"))
+    return Robot(name=name, links=tuple(links), joints=tuple(joints)), used
+
+
+def _origin_exact(T: F64) -> Origin:
+    """The URDF origin of a transform, every digit kept (no rounding)."""
+    r, p, y = (float(v) for v in matrix_to_rpy(T[:3, :3]))
+    return Origin(xyz=(float(T[0, 3]), float(T[1, 3]), float(T[2, 3])), rpy=(r, p, y))
+
+
+def factor(ets: str, constants: Mapping[str, float] | None = None, *,
+           convention: Convention = "standard", tol: float = 1e-9,
+           snap: float | None = None, n_check: int = 200, seed: int = 0,
+           name: str = "ets") -> DHTable:
+    """The DH table of a chain written as an elementary-transform string (Corke's
+    DHFactor): ``factor("Rz(q1) Tx(L1) Rz(q2) Tx(L2)", {"L1": 1, "L2": 1})``.
+
+    The string is Robotics Toolbox notation (see ``urdfkit.dh._ets``): ``Rx Ry Rz``
+    (rad) and ``Tx Ty Tz`` (m) with numbers, ``pi`` expressions, ``90deg``, the named
+    ``constants`` and joint variables ``q1, q2, ...``, each entering as ``+q`` or
+    ``-q`` plus a constant offset (``q2 + pi/2``); a variable that appears again makes
+    a coupled row (``2*q1``).  The chain becomes a URDF robot (a continuous joint per
+    rotation variable, a prismatic one per translation variable, the constants folded
+    into the joint origins) and goes through [`extract_dh`][urdfkit.dh.extract_dh], so
+    the table has base and tool transforms, is verified by FK, and a chain without a
+    DH form is refused the same way.  q's entries are the variables in order of first
+    appearance.  The text renderings show a parameter equal to a named constant by
+    its name (``a = L1``); `DHTable.constants` lists them.
+
+    Args:
+        ets: The transform string.
+        constants: Values of the names the string uses (m or rad).
+        convention: ``"standard"`` or ``"modified"``.
+        tol, snap, n_check, seed: As for [`extract_dh`][urdfkit.dh.extract_dh].
+        name: The table's robot name.
+
+    Raises:
+        BadArgumentError: (code ``ets-syntax``) the string cannot be read: the message
+            gives the column and what was expected.
+        NotDHExpressible: the chain has no DH table (no joint variable, or nearly
+            parallel axes; see [`extract_dh`][urdfkit.dh.extract_dh]).
+    """
+    if not isinstance(ets, str):
+        from ..errors import BAD_ARGUMENT_TYPE, BadArgumentTypeError
+
+        raise BadArgumentTypeError(f"ets must be a string, not {type(ets).__name__}",
+                                   code=BAD_ARGUMENT_TYPE)
+    robot, used = _ets_robot(ets, constants, name)
+    mode: _b.MimicMode = "coupled" if any(j.mimic for j in robot.joints) else "refuse"
+    table = extract_dh(robot, "base", "tip", convention=convention, tol=tol, snap=snap,
+                       n_check=n_check, seed=seed, mimic=mode)
+    import dataclasses
+
+    return dataclasses.replace(table, base_link=None, tip_link=None, constants=tuple(
+        (k, v, u) for k, (v, u) in used.items()))
 
 
 # -- and back --------------------------------------------------------------------------------

@@ -125,18 +125,42 @@ def ets(table: DHTable, digits: int = 12) -> str:
     return " ".join(parts)
 
 
+def named(x: float, table: DHTable, unit: str, default: str,
+          taken: set[str] | None = None) -> str:
+    """``default``, or the name of a constant of ``table`` (of that unit) that ``x``
+    equals to 1e-12 relative (``L1``, ``-L1``), as DHFactor prints its rows.  Of
+    several constants with that value, the first not yet in ``taken`` (the names
+    already printed, which this adds to) is chosen, so that equal lengths read
+    ``L1`` then ``L2`` down the table."""
+    hits = [prefix + name for name, value, u in table.constants
+            if u == unit and value != 0.0
+            for sign, prefix in ((1.0, ""), (-1.0, "-"))
+            if abs(x - sign * value) <= 1e-12 * max(1.0, abs(value))]
+    if not hits:
+        return default
+    if taken is None:
+        return hits[0]
+    pick = next((h for h in hits if h.lstrip("-") not in taken), hits[0])
+    taken.add(pick.lstrip("-"))
+    return pick
+
+
 def _columns(table: DHTable) -> tuple[list[str], list[list[str]]]:
     std = table.convention == "standard"
     head = (["i", "joint", "type", "theta", "d", "a", "alpha", "qlim"] if std else
             ["i", "joint", "type", "alpha(i-1)", "a(i-1)", "theta", "d", "qlim"])
     body: list[list[str]] = []
+    taken: set[str] = set()
     for i, r in enumerate(table.rows, 1):
         v = variable(table, i)
-        th = _var(v, angle(r.theta)) if r.type == "R" else angle(r.theta)
-        dd = _var(v, num(r.d)) if r.type == "P" else num(r.d)
+        th0 = named(r.theta, table, "rad", angle(r.theta), taken)
+        d0 = named(r.d, table, "m", num(r.d), taken)
+        th = _var(v, th0) if r.type == "R" else th0
+        dd = _var(v, d0) if r.type == "P" else d0
         lim = "-" if r.qlim is None else f"[{num(r.qlim[0], 4)}, {num(r.qlim[1], 4)}]"
-        al = angle(r.alpha)
-        vals = [th, dd, num(r.a), al] if std else [al, num(r.a), th, dd]
+        al = named(r.alpha, table, "rad", angle(r.alpha), taken)
+        a = named(r.a, table, "m", num(r.a), taken)
+        vals = [th, dd, a, al] if std else [al, a, th, dd]
         body.append([str(i), r.joint, r.type, *vals, lim])
     return head, body
 
@@ -191,6 +215,9 @@ def text(table: DHTable) -> str:
     var = _variables_text(table)
     if var:
         lines.append(f"variables: {var}")
+    if table.constants:
+        lines.append("constants: " + ", ".join(f"{n} = {num(v)} {u}"
+                                               for n, v, u in table.constants))
     lines.append(_check_text(table))
     if table.notes:
         lines.append("notes:")
