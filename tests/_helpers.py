@@ -57,6 +57,32 @@ def tx(v: float) -> np.ndarray:
     return T
 
 
+def serial_chains(robot: urdfkit.Robot) -> list[tuple[str, str]]:
+    """(base, tip) of each distinct serial chain of independent 1-DoF joints that ends at
+    a leaf: walk up from the leaf until the root or a planar, floating or mimic joint."""
+    from urdfkit.model import JointType
+
+    parent = {j.child: j for j in sorted(robot.joints, key=lambda j: j.name)}
+    own = set(robot.joint_order)
+    seen: set[tuple[str, ...]] = set()
+    out = []
+    for leaf in robot.leaves:
+        cur, moving = leaf, []
+        while cur in parent:
+            j = parent[cur]
+            if j.type in (JointType.PLANAR, JointType.FLOATING) or (
+                    j.type is not JointType.FIXED and j.name not in own):
+                break
+            if j.type is not JointType.FIXED:
+                moving.append(j.name)
+            cur = j.parent
+        key = tuple(moving)
+        if key and key not in seen:
+            seen.add(key)
+            out.append((cur, leaf))
+    return out
+
+
 def dh_reference(rows: list[tuple[float, float, float, float]], kinds: str, q: np.ndarray,
                  convention: str) -> np.ndarray:
     """FK of [theta d a alpha] rows by composing elementary transforms one at a time."""
