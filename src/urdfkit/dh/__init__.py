@@ -517,8 +517,92 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
                                f"{mimic!r}", code=BAD_ARGUMENT)
     out = _extract(robot, base, tip, convention, tol, snap, n_check, seed, mimic)
     if isinstance(out, DHTable):
+        if snap is None:
+            return _with_round_note(robot, out, convention, tol, n_check, seed, mimic)
         return out
     raise _refusal(robot, out, convention, tol, n_check, seed, mimic)
+
+
+#: Values this close to a multiple of pi/2 (rad) or to 0 (m), but not within the text
+#: forms' 1e-10, are near-round: a file wrote pi/2 as 1.5708, and the table shows it.
+NEAR_ROUND_ANGLE = 1e-4
+NEAR_ROUND_LENGTH = 1e-6
+_SHOWN = 1e-10
+
+
+def near_round(table: DHTable) -> list[tuple[str, float, float]]:
+    """The table's near-round values: ``(where, value, deviation)`` for each angle
+    within `NEAR_ROUND_ANGLE` of a multiple of pi/2 and each length within
+    `NEAR_ROUND_LENGTH` of 0, but not within 1e-10 (which the text forms already
+    show round); base and tool included (their translations and rpy angles)."""
+    out: list[tuple[str, float, float]] = []
+
+    def angle(where: str, x: float) -> None:
+        dev = x - round(x / (math.pi / 2)) * (math.pi / 2)
+        if _SHOWN < abs(dev) <= NEAR_ROUND_ANGLE:
+            out.append((where, x, dev))
+
+    def length(where: str, x: float) -> None:
+        if _SHOWN < abs(x) <= NEAR_ROUND_LENGTH:
+            out.append((where, x, x))
+
+    for i, r in enumerate(table.rows, 1):
+        angle(f"row {i} theta", r.theta)
+        length(f"row {i} d", r.d)
+        length(f"row {i} a", r.a)
+        angle(f"row {i} alpha", r.alpha)
+    for name, T in (("base", table.base), ("tool", table.tool)):
+        for axis, v in zip("xyz", T[:3, 3], strict=True):
+            length(f"{name} T{axis}", float(v))
+        for axis, v in zip("xyz", matrix_to_rpy(T[:3, :3]), strict=True):
+            angle(f"{name} R{axis}", float(v))
+    return out
+
+
+def _is_angle(where: str) -> bool:
+    """Whether a `near_round` entry is an angle (rad) rather than a length (m)."""
+    return where.endswith(("theta", "alpha")) or " R" in where
+
+
+def _with_round_note(robot: Robot, table: DHTable, convention: Convention, tol: float,
+                     n_check: int, seed: int, mimic: _b.MimicMode) -> DHTable:
+    """``table`` with a note on its near-round values, naming the smallest ``snap``
+    (tried among the chain's own deviations up to 1e-4) that cleans them and what it
+    changes in FK; unchanged when nothing is near-round."""
+    found = near_round(table)
+    if not found:
+        return table
+    import dataclasses
+
+    def shown(where: str, v: float, dev: float) -> str:
+        if not _is_angle(where):
+            return f"{v:.2g} m"
+        if v == dev:
+            return f"{dev:.2g} rad"
+        return f"{_f.angle(v - dev)} {'+' if dev > 0 else '-'} {abs(dev):.2g} rad"
+
+    what = ", ".join(f"{w} = {shown(w, v, d)}" for w, v, d in found[:6])
+    if len(found) > 6:
+        what += f" and {len(found) - 6} more"
+    chain = _b.build_chain(robot, table.base_link, table.tip_link, None, mimic)
+    # Angles off pi/2 cause the small lengths; a snap must reach the angles' deviation.
+    angles = [abs(d) for w, _, d in found if _is_angle(w)]
+    worst = max(angles or [abs(d) for _, _, d in found])
+    tries = [e for e in _snap_candidates(robot, chain)
+             if e <= 1.1 * NEAR_ROUND_ANGLE and e >= 0.5 * worst][:3]
+    advice = "no snap up to 1e-4 rounds them"
+    for eps in tries:
+        got = _extract(robot, table.base_link, table.tip_link, convention, tol, eps,
+                       n_check, seed, mimic)
+        if isinstance(got, DHTable) and not near_round(got):
+            change = got.snap_change if got.snap_change is not None else 0.0
+            advice = (f"snap {eps:g} (--snap {eps:g}; snap={eps:g} in Python) rounds them "
+                      f"and moves the FK by up to {change:.2g} (4x4 pose entries, m) from "
+                      "this table's, which reproduces the file as written")
+            break
+    note = (f"near-round values, probably pi/2 or 0 written in few digits: {what}; "
+            f"{advice}")
+    return dataclasses.replace(table, notes=(*table.notes, note))
 
 
 @dataclass(slots=True)
