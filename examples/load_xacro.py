@@ -1,7 +1,7 @@
 """Load xacro robots without ROS: arguments, $(find pkg), and the expanded text.
 
 Needs the ``xacro`` extra and the rtb-data package (real xacro files):
-``pip install "urdfkit[xacro]" rtb-data``.  Run: ``python examples/load_xacro.py``.
+``pip install xacro rtb-data``.  Run: ``python examples/load_xacro.py``.
 """
 
 from __future__ import annotations

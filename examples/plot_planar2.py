@@ -1,6 +1,6 @@
 """Draw the planar two-link arm at q = [0, pi/4] and write planar2.png.
 
-Needs the plot extra: pip install "urdfkit[plot]".  The same from the command line:
+Needs the plot extra: pip install matplotlib.  The same from the command line:
 urdfkit plot examples/planar2_visual.urdf --q 0,pi/4 -o planar2.png
 """
 

@@ -222,7 +222,7 @@ def test_meshes_without_trimesh(tmp_path: Path, monkeypatch: pytest.MonkeyPatch)
     res = plot(load_quiet(tmp_path / "m.urdf"))
     assert [g.vertices.shape for g in res.geometry] == [(1, 3), (1, 3)]
     np.testing.assert_allclose(res.geometry[0].vertices, [[0, 0, 1]])
-    assert "pip install 'urdfkit[mesh]'" in res.skipped[0]
+    assert "pip install trimesh pycollada" in res.skipped[0]
 
 
 def test_real_ur5_collision_meshes() -> None:

@@ -204,8 +204,10 @@ def test_missing_extra(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setitem(sys.modules, "xacro", None)
     with pytest.raises(XacroError) as err:
         urdfkit.load(X / "arm.urdf.xacro")
-    assert 'pip install "urdfkit[xacro]"' in str(err.value)
-    assert INSTALL_HINT == 'pip install "urdfkit[xacro]"'
+    # The real dependency first (the extra's name alone fails outside PyPI).
+    assert "pip install xacro (or, in a urdfkit source tree, pip install -e '.[xacro]')" \
+        in str(err.value)
+    assert INSTALL_HINT in str(err.value)
     assert first(err).file == str(X / "arm.urdf.xacro")
 
 

@@ -492,6 +492,23 @@ def did_you_mean(name: str, known: Iterable[str]) -> str:
     return f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
 
 
+#: The packages each optional extra of urdfkit installs (pyproject.toml's extras).
+EXTRA_PACKAGES: dict[str, str] = {
+    "xacro": "xacro",
+    "plot": "matplotlib",
+    "mesh": "trimesh pycollada",
+    "rtb": "roboticstoolbox-python",
+}
+
+
+def install_hint(extra: str) -> str:
+    """How to install an extra's packages, in a form that works both from PyPI and from
+    a source tree: ``pip install xacro (or, in a urdfkit source tree,
+    pip install -e '.[xacro]')``."""
+    return (f"pip install {EXTRA_PACKAGES[extra]} (or, in a urdfkit source tree, "
+            f"pip install -e '.[{extra}]')")
+
+
 class UnknownNameError(BadArgumentError, KeyError):
     """A link, joint or material name that the robot does not have."""
 

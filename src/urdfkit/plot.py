@@ -25,9 +25,13 @@ from typing import IO, TYPE_CHECKING, Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .errors import CONFIG_COUNT, BadArgumentError, MissingExtraError
+from .errors import CONFIG_COUNT, BadArgumentError, MissingExtraError, install_hint
 from .model import Box, Capsule, Collision, Cylinder, Geometry, Mesh, Robot, Sphere, Visual
 from .model.joint_types import JointKind, joint_spec
+
+#: Why a mesh is drawn as a marker when trimesh is missing (the same for every mesh, so
+#: the command line prints it once).
+NO_TRIMESH = f"trimesh is not installed: {install_hint('mesh')}"
 
 if TYPE_CHECKING:
     from matplotlib.artist import Artist
@@ -212,7 +216,7 @@ def _load_mesh(robot: Robot, geom: Mesh, packages: Mapping[str, Any] | None
     try:
         import trimesh
     except ImportError:
-        return "trimesh is not installed (pip install 'urdfkit[mesh]')"
+        return NO_TRIMESH
     try:
         mesh: Any = trimesh.load(str(path), force="mesh")
         verts = np.asarray(mesh.vertices, dtype=np.float64)
@@ -363,14 +367,14 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
 
     Raises:
         URDFError: The robot does not form a kinematic tree, or ``q`` is invalid.
-        MissingExtraError: matplotlib is not installed (``pip install 'urdfkit[plot]'``);
+        MissingExtraError: matplotlib is not installed (``pip install matplotlib``);
             an ImportError.
     """
     try:
         import matplotlib  # noqa: F401
     except ImportError:
-        raise MissingExtraError("urdfkit.plot needs matplotlib: pip install "
-                                "'urdfkit[plot]'") from None
+        raise MissingExtraError(f"urdfkit.plot needs matplotlib: {install_hint('plot')}") \
+            from None
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     from .kinematics.forward import fk

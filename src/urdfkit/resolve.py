@@ -157,7 +157,8 @@ def resolve_uri(uri: str, *, base_dir: str | os.PathLike[str] | None = None,
             else:
                 tried.append(str(cand))
         raise ResolveError(f"{uri!r}: package {pkg!r} not found or file missing (give "
-                           "packages={...}, or set ROS_PACKAGE_PATH)", tuple(tried))
+                           f"packages={{{pkg!r}: DIR}}, or set ROS_PACKAGE_PATH)",
+                           tuple(tried))
     if text.startswith(("http://", "https://", "model://")):
         raise ResolveError(f"{uri!r}: {text.split(':', 1)[0]}:// filenames are not resolved "
                            "(expected package://, file:// or a path)", ())

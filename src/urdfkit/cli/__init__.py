@@ -25,6 +25,7 @@ from ._common import (
     EXIT_INVALID,
     EXIT_OK,
     EXIT_USAGE,
+    cli_text,
     gather_files,
     normalize_argv,
     print_diags,
@@ -72,13 +73,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         code: int = args.func(args)
         return code
     except BadArgumentError as err:
-        print(f"urdfkit {args.command}: error: [{err.code}] {err}", file=sys.stderr)
+        print(f"urdfkit {args.command}: error: [{err.code}] {cli_text(str(err))}",
+              file=sys.stderr)
         return EXIT_USAGE
     except URDFError as err:
         if err.diagnostics:
             print_diags(err.diagnostics)
         else:
-            print(f"urdfkit {args.command}: error: [{err.code}] {err}", file=sys.stderr)
+            print(f"urdfkit {args.command}: error: [{err.code}] {cli_text(str(err))}",
+                  file=sys.stderr)
         return EXIT_INVALID
     except BrokenPipeError:
         return EXIT_OK

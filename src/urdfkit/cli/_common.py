@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 import warnings
 from collections.abc import Sequence
@@ -22,6 +23,7 @@ __all__ = [
     "Q_COMMANDS",
     "add_file_arguments",
     "add_q_options",
+    "cli_text",
     "configuration",
     "gather_files",
     "load_kwargs",
@@ -40,10 +42,19 @@ EXIT_USAGE = 2
 Q_COMMANDS = frozenset({"fk", "plot"})
 
 
+_PACKAGES_HINT = re.compile(r"packages=\{'([^'{}]*)': DIR\}")
+
+
+def cli_text(message: str) -> str:
+    """A message as the command line says it: the Python hint ``packages={'NAME': DIR}``
+    becomes the option ``--package NAME=DIR``."""
+    return _PACKAGES_HINT.sub(r"--package \1=DIR", message)
+
+
 def print_diags(diags: Sequence[Diagnostic]) -> None:
     """Each diagnostic on its own stderr line, ``FILE:LINE: severity: [code] message``."""
     for d in diags:
-        print(str(d), file=sys.stderr)
+        print(cli_text(str(d)), file=sys.stderr)
 
 
 def load_robot(path: str, args: argparse.Namespace, *, strict: bool = False) -> Any:

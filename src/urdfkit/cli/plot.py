@@ -24,7 +24,7 @@ def register(sub: Any) -> None:
     p = sub.add_parser("plot", help="draw the robot at a configuration to an image",
                        description="Draw the robot in 3-D (link frames, joints, visual "
                        "geometry) at a configuration and write an image (PNG, SVG, PDF by "
-                       "suffix). Needs matplotlib: pip install 'urdfkit[plot]'.")
+                       "suffix). Needs matplotlib: pip install matplotlib.")
     add_file_arguments(p)
     add_q_options(p)
     p.add_argument("-o", "--output", metavar="OUT",
@@ -44,7 +44,7 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from ..errors import MissingExtraError
-    from ..plot import plot
+    from ..plot import NO_TRIMESH, plot
 
     out = Path(args.output) if args.output else Path(Path(args.file).name.split(".")[0]
                                                       + ".png")
@@ -57,8 +57,13 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     except MissingExtraError as err:
         print(f"urdfkit plot: error: {err}", file=sys.stderr)
         return EXIT_INVALID
+    missing = [n for n in result.skipped if n.endswith(f"({NO_TRIMESH})")]
+    if missing:  # one note for the missing package, not one per mesh
+        print(f"urdfkit plot: note: {NO_TRIMESH}; {len(missing)} mesh"
+              f"{'es' * (len(missing) != 1)} drawn as markers", file=sys.stderr)
     for note in result.skipped:
-        print(f"urdfkit plot: note: mesh drawn as a marker: {note}", file=sys.stderr)
+        if note not in missing:
+            print(f"urdfkit plot: note: mesh drawn as a marker: {note}", file=sys.stderr)
     try:
         result.savefig(out, dpi=args.dpi)
     except (OSError, ValueError) as err:

@@ -51,6 +51,7 @@ from ..errors import (
     MissingExtraError,
     NotDHExpressible,
     URDFError,
+    install_hint,
 )
 from ..model import (
     Box,
@@ -432,8 +433,8 @@ class DHTable:
         try:
             import roboticstoolbox as rtb
         except ImportError as err:
-            raise MissingExtraError("to_rtb() needs roboticstoolbox-python: pip install "
-                                    "'urdfkit[rtb]'") from err
+            raise MissingExtraError("to_rtb() needs roboticstoolbox-python: "
+                                    f"{install_hint('rtb')}") from err
         from spatialmath import SE3
 
         mdh = self.convention == "modified"

@@ -29,13 +29,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import CODES, Diagnostic, XacroError
+from ..errors import CODES, Diagnostic, XacroError, install_hint
 from ..resolve import PackageHook, PackageResolver
 
 __all__ = ["INSTALL_HINT", "XacroResult", "expand_xacro"]
 
 #: The command that installs xacro support.
-INSTALL_HINT = 'pip install "urdfkit[xacro]"'
+INSTALL_HINT = install_hint("xacro")
 
 # xacro's globals are process-wide, so two expansions must not overlap.
 _LOCK = threading.RLock()
