@@ -43,11 +43,14 @@ from numpy.typing import ArrayLike, NDArray
 from .._so3 import inverse_transform, matrix_to_rpy
 from ..errors import (
     BAD_ARGUMENT,
+    BAD_ARGUMENT_TYPE,
     BAD_DH_TABLE,
     BAD_POSE,
     CONFIG_COUNT,
     DH_ILL_CONDITIONED,
+    ETS_SYNTAX,
     BadArgumentError,
+    BadArgumentTypeError,
     MissingExtraError,
     NotDHExpressible,
     URDFError,
@@ -784,7 +787,6 @@ def _ets_robot(text: str, constants: Mapping[str, float] | None,
                name: str) -> tuple[Robot, dict[str, tuple[float, str]]]:
     """A URDF robot (links ``base``, ``link_<joint>``..., ``tip``) whose chain is the
     ETS string, and the named constants the string uses with their units."""
-    from ..errors import ETS_SYNTAX
     from ._ets import parse_ets
 
     elems = parse_ets(text, constants)
@@ -877,8 +879,6 @@ def factor(ets: str, constants: Mapping[str, float] | None = None, *,
             parallel axes; see [`extract_dh`][urdfkit.dh.extract_dh]).
     """
     if not isinstance(ets, str):
-        from ..errors import BAD_ARGUMENT_TYPE, BadArgumentTypeError
-
         raise BadArgumentTypeError(f"ets must be a string, not {type(ets).__name__}",
                                    code=BAD_ARGUMENT_TYPE)
     robot, used = _ets_robot(ets, constants, name)

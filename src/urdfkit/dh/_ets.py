@@ -55,6 +55,14 @@ class Element:
     names: tuple[str, ...]
 
 
+def _fail(reader: _Reader, message: str, at: int | None = None) -> BadArgumentError:
+    """The located error: column (1-based), what was wrong, and the string with a caret."""
+    at = reader.i if at is None else at
+    caret = " " * at + "^"
+    return BadArgumentError(f"{reader.what}: column {at + 1}: {message}\n  {reader.text}\n"
+                            f"  {caret}", code=ETS_SYNTAX)
+
+
 class _Reader:
     """A recursive-descent reader over one string, raising located errors."""
 
@@ -64,12 +72,6 @@ class _Reader:
         self.constants = constants
         self.what = what
         self.names: list[str] = []
-
-    def fail(self, message: str, at: int | None = None) -> BadArgumentError:
-        at = self.i if at is None else at
-        caret = " " * at + "^"
-        return BadArgumentError(f"{self.what}: column {at + 1}: {message}\n  {self.text}\n  {caret}",
-                                code=ETS_SYNTAX)
 
     def skip(self) -> None:
         while self.i < len(self.text) and self.text[self.i].isspace():
@@ -82,7 +84,7 @@ class _Reader:
     def expect(self, ch: str, what: str) -> None:
         if self.peek() != ch:
             got = self.peek()
-            raise self.fail(f"expected {what}, found {got!r}" if got else
+            raise _fail(self, f"expected {what}, found {got!r}" if got else
                             f"expected {what}, found the end of the string")
         self.i += 1
 
@@ -100,7 +102,7 @@ class _Reader:
     def add(self, a: Linear, b: Linear, sign: float, at: int) -> Linear:
         if a.var is not None and b.var is not None:
             if a.var != b.var:
-                raise self.fail(f"two joint variables ({a.var}, {b.var}) in one transform; "
+                raise _fail(self, f"two joint variables ({a.var}, {b.var}) in one transform; "
                                 "expected at most one", at)
             coef = a.coef + sign * b.coef
             return Linear(a.const + sign * b.const, a.var, coef, a.deg or b.deg)
@@ -117,11 +119,11 @@ class _Reader:
             self.i += 1
             if op == "*" and not self._starts_operand():
                 # '*' separating two elements, as in Rz(q1)*Tx(1), is not ours to read.
-                raise self.fail("expected a number, a name or '(' after '*'")
+                raise _fail(self, "expected a number, a name or '(' after '*'")
             right = self.unary()
             if op == "*":
                 if left.var is not None and right.var is not None:
-                    raise self.fail("a product of joint variables; expected the variable "
+                    raise _fail(self, "a product of joint variables; expected the variable "
                                     "to enter linearly (like 2*q1)", at)
                 if left.var is None:
                     left, right = right, left
@@ -130,10 +132,10 @@ class _Reader:
                               left.deg or right.deg)
             else:
                 if right.var is not None:
-                    raise self.fail("a division by a joint variable; expected the variable "
+                    raise _fail(self, "a division by a joint variable; expected the variable "
                                     "to enter linearly", at)
                 if right.const == 0.0:
-                    raise self.fail("a division by zero", at)
+                    raise _fail(self, "a division by zero", at)
                 left = Linear(left.const / right.const, left.var, left.coef / right.const,
                               left.deg or right.deg)
         return left
@@ -186,10 +188,10 @@ class _Reader:
             hint = did_you_mean(name, known)
             given = (f"the constants given are {', '.join(self.constants)}"
                      if self.constants else "no constants were given")
-            raise self.fail(f"unknown name {name!r} ({given}; joint variables are "
+            raise _fail(self, f"unknown name {name!r} ({given}; joint variables are "
                             f"q1, q2, ...){hint}", at)
         got = self.peek()
-        raise self.fail(f"expected a number, pi, a named constant, a joint variable or "
+        raise _fail(self, f"expected a number, pi, a named constant, a joint variable or "
                         f"'(', found {got!r}" if got else
                         "expected a number, pi, a named constant, a joint variable or '(', "
                         "found the end of the string", at)
@@ -213,7 +215,7 @@ def parse_ets(text: str, constants: Mapping[str, float] | None = None) -> list[E
             r.i += 1
             r.skip()
             if r.i >= len(r.text):
-                raise r.fail("expected a transform after the separator, found the end of "
+                raise _fail(r, "expected a transform after the separator, found the end of "
                              "the string")
         at = r.i
         m = _NAME.match(r.text, r.i)
@@ -221,11 +223,11 @@ def parse_ets(text: str, constants: Mapping[str, float] | None = None) -> list[E
         name = word[:1].upper() + word[1:].lower() if m else word
         if name not in _TRANSFORMS:
             hint = did_you_mean(name, _TRANSFORMS) if m else ""
-            raise r.fail(f"expected a transform Rx, Ry, Rz, Tx, Ty or Tz, found {word!r}"
+            raise _fail(r, f"expected a transform Rx, Ry, Rz, Tx, Ty or Tz, found {word!r}"
                          f"{hint}", at)
         r.i = at + len(word)
         if r.peek() != "(":
-            raise r.fail(f"expected '(' after {word!r}")
+            raise _fail(r, f"expected '(' after {word!r}")
         open_at = r.i
         r.i += 1
         r.names = []
@@ -233,7 +235,7 @@ def parse_ets(text: str, constants: Mapping[str, float] | None = None) -> list[E
         r.expect(")", f"')' closing {word}( at column {open_at + 1}")
         kind, axis = name[0], "xyz".index(name[1])
         if value.deg and kind == "T":
-            raise r.fail(f"degrees in a translation {word}(...); expected metres", at)
+            raise _fail(r, f"degrees in a translation {word}(...); expected metres", at)
         if value.var is not None and value.coef == 0.0:
             value = Linear(value.const)
         out.append(Element(kind=kind, axis=axis, const=value.const, var=value.var,
@@ -281,7 +283,7 @@ def parse_constants(text: str) -> dict[str, float]:
         value = r.expr()
         r.skip()
         if r.i < len(expr):
-            raise r.fail(f"expected the end of the value, found {expr[r.i]!r}")
+            raise _fail(r, f"expected the end of the value, found {expr[r.i]!r}")
         if value.var is not None:
             raise BadArgumentError(f"constant {name.strip()}: a joint variable "
                                    f"({value.var}) in a constant", code=ETS_SYNTAX)

@@ -14,6 +14,7 @@ import math
 import re
 from typing import Any
 
+from ..errors import did_you_mean
 from ..model import (
     Actuator,
     Attrib,
@@ -144,7 +145,9 @@ class _Parser(_PartBuilder):
                 if low is None:
                     self.report("unknown-joint-type", el, f"joint type {tname!r} is unknown "
                                 "(expected one of revolute, continuous, prismatic, fixed, "
-                                "floating, planar)", "type")
+                                "floating, planar)" + did_you_mean(
+                                    tname.strip().lower(), [t.value for t in JointType]),
+                                "type")
                 else:
                     self.report("joint-type-case", el, f"joint type {tname!r} is written in "
                                 f"the wrong case (expected {low.value!r}); urdfdom rejects it",

@@ -9,10 +9,14 @@ element's line and a name-based path.
 
 from __future__ import annotations
 
-from ..errors import CODES, Diagnostic
+from ..errors import CODES, Diagnostic, did_you_mean
 from ..model import Joint, JointType, Robot
 
 __all__ = ["validate_robot"]
+
+#: Codes that follow from another problem (a misspelt child link leaves its link without
+#: a parent): listed after every other diagnostic, so the cause comes first.
+CASCADE = frozenset({"multiple-roots"})
 
 
 def _path(kind: str, name: str, rest: str = "") -> str:
@@ -39,6 +43,7 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
     parents_of: dict[str, list[Joint]] = {}
     parent_link: dict[str, str] = {}  # child link -> its first parent link, both defined
     mimics: list[Joint] = []
+    unknown_children: list[tuple[str, str]] = []  # (joint, the child link it names)
     for j in robot.joints:
         parent, child = j.parent, j.child
         if j.mimic is not None:
@@ -49,10 +54,12 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
         elif (parent and parent not in link_names) or (child and child not in link_names):
             for role, target in (("parent", parent), ("child", child)):
                 if target and target not in link_names:
+                    if role == "child":
+                        unknown_children.append((j.name, target))
                     add("unknown-link", j.line, _path("joint", j.name, f"/{role}/@link"),
                         f"joint {j.name!r} names {role} link {target!r}, which this document "
                         "does not define (expected a <link> of that name; a fragment of a "
-                        "larger robot?)")
+                        f"larger robot?){did_you_mean(target, sorted(link_names))}")
         if parent and parent == child:
             add("self-loop", j.line, _path("joint", j.name),
                 f"joint {j.name!r} connects link {parent!r} to itself (expected two "
@@ -75,9 +82,13 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
         roots = [lk for lk in robot.links if lk.name not in parents_of]
         if len(roots) > 1:
             names = ", ".join(repr(lk.name) for lk in roots)
+            cause = "".join(f"; probably because joint {jn!r} names child link {target!r} "
+                            f"(meant {lk.name!r}?)"
+                            for jn, target in unknown_children for lk in roots[1:]
+                            if did_you_mean(target, [lk.name]))
             add("multiple-roots", roots[1].line, _path("link", roots[1].name),
                 f"{len(roots)} links have no parent joint: {names} (expected exactly one root "
-                "link)")
+                f"link){cause}")
         elif not roots and all(j.parent in link_names for j in robot.joints if j.parent):
             # (a link hanging from a link defined elsewhere is a fragment, not a cycle)
             add("no-root", robot.links[0].line, "/robot",
@@ -118,7 +129,8 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
                 "joint); it moves on its own")
         elif m.joint not in joints_by_name:
             add("mimic-missing", m.line, where, f"joint {j.name!r} mimics {m.joint!r}, which this "
-                "document does not define (expected a joint of that name); it moves on its own")
+                "document does not define (expected a joint of that name); it moves on its own"
+                + did_you_mean(m.joint, sorted(joints_by_name)))
         elif joints_by_name[m.joint].type is JointType.FIXED:
             add("mimic-fixed", m.line, where, f"joint {j.name!r} mimics fixed joint "
                 f"{m.joint!r}, whose value is always 0 (expected a moving joint)")
@@ -166,7 +178,8 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
             if tj.name not in joints_by_name:
                 add("transmission-joint", tj.line, _path("transmission", t.name, "/joint"),
                     f"transmission {t.name!r} drives joint {tj.name!r}, which this document "
-                    "does not define (expected a joint of that name)")
+                    "does not define (expected a joint of that name)"
+                    + did_you_mean(tj.name, sorted(joints_by_name)))
     for extra in robot.extras:
         el = extra._el
         if (el.tag if el is not None else extra.tag) == "gazebo":
@@ -175,5 +188,6 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
                 add("gazebo-reference", extra.line,
                     f"/robot/gazebo[@reference={ref!r}]",
                     f"<gazebo reference={ref!r}> names neither a link nor a joint (expected "
-                    "the name of one)")
+                    "the name of one)" + did_you_mean(ref, sorted(link_names | set(joints_by_name))))
+    out.sort(key=lambda d: d.code in CASCADE)  # stable: causes first, in document order
     return out
