@@ -55,6 +55,24 @@ from .plot import PlotResult, plot
 from .resolve import PackageResolver, find_package
 from .write import dump, dumps
 
+#: Public submodules that importing urdfkit does not load (the command line, the test
+#: helpers and the 0.1 module names): ``urdfkit.cli`` and the others import on first use.
+_LAZY_SUBMODULES = frozenset({"cli", "testing", "tree", "se3"})
+
+
+def __getattr__(name: str) -> object:
+    """``urdfkit.cli``, ``urdfkit.testing``, ...: import a public submodule on first access
+    (a module ``__getattr__``, so ``import urdfkit`` stays as cheap as it was)."""
+    if name in _LAZY_SUBMODULES:
+        import importlib
+
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY_SUBMODULES})
+
 __all__ = [
     "CODES",
     "Actuator",
