@@ -58,6 +58,37 @@ def quat_to_matrix(quat_xyzw: ArrayLike) -> F64:
     return out
 
 
+def matrix_to_quat(R: ArrayLike) -> F64:
+    """Unit quaternions ``(..., 4)`` (x, y, z, w) of rotation matrices ``(..., 3, 3)``,
+    with w >= 0 (of the two signs, the one URDF files usually write).
+
+    Shepperd's method, vectorized: each quaternion comes from the largest of w², x², y²
+    and z² (from the trace and the diagonal), so no division is by a small number.
+    """
+    m = np.asarray(R, dtype=np.float64)
+    d0, d1, d2 = m[..., 0, 0], m[..., 1, 1], m[..., 2, 2]
+    cand = np.stack([1 + d0 + d1 + d2, 1 + d0 - d1 - d2, 1 - d0 + d1 - d2,
+                     1 - d0 - d1 + d2], axis=-1)  # 4 w², 4 x², 4 y², 4 z²
+    k = np.argmax(cand, axis=-1)
+    s = 2.0 * np.sqrt(np.maximum(np.take_along_axis(cand, k[..., None], -1)[..., 0], 0.0))
+    a = m[..., 2, 1] - m[..., 1, 2]  # 4 w x
+    b = m[..., 0, 2] - m[..., 2, 0]  # 4 w y
+    c = m[..., 1, 0] - m[..., 0, 1]  # 4 w z
+    e = m[..., 0, 1] + m[..., 1, 0]  # 4 x y
+    f = m[..., 0, 2] + m[..., 2, 0]  # 4 x z
+    g = m[..., 1, 2] + m[..., 2, 1]  # 4 y z
+    rows = np.stack([
+        np.stack([a, b, c, s * s / 4], -1),      # from w
+        np.stack([s * s / 4, e, f, a], -1),      # from x
+        np.stack([e, s * s / 4, g, b], -1),      # from y
+        np.stack([f, g, s * s / 4, c], -1),      # from z
+    ], -2)  # (..., 4 choices, 4 entries x y z w), each 4 * q_k * q
+    q = np.take_along_axis(rows, k[..., None, None], -2)[..., 0, :] / s[..., None]
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    out: F64 = np.where(q[..., 3:4] < 0.0, -q, q)
+    return out
+
+
 def matrix_to_rpy(R: ArrayLike) -> F64:
     """Roll, pitch, yaw ``(..., 3)`` with R = Rz(y) Ry(p) Rx(r); pitch in [-pi/2, pi/2].
 
