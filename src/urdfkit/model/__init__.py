@@ -16,6 +16,7 @@ compiled kinematic tree) can be kept with it and never goes stale.  Edit with
 
 from __future__ import annotations
 
+from . import _common
 from ._common import Attrib
 from .geometry import SHAPES, Box, Capsule, Cylinder, Geometry, Mesh, ShapeAttr, ShapeSpec, Sphere
 from .joint import (
@@ -34,6 +35,14 @@ from .raw import RawElement
 from .robot import Robot
 from .robot import TopLevel as TopLevel
 from .transmission import Actuator, Transmission, TransmissionJoint
+
+# Short reprs (only non-default fields) for every model class but Robot and RawElement,
+# which have their own.
+for _cls in (Box, Capsule, Cylinder, Mesh, Sphere, Calibration, Dynamics, Joint, Limit, Mimic,
+             SafetyController, Collision, Inertia, Inertial, Link, Material, Visual, Origin,
+             Actuator, Transmission, TransmissionJoint):
+    setattr(_cls, "__repr__", _common.short_repr)  # noqa: B010 - a method of the class
+del _cls
 
 __all__ = [
     "SHAPES",
