@@ -25,9 +25,18 @@ from typing import IO, TYPE_CHECKING, Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .errors import CONFIG_COUNT, BadArgumentError, MissingExtraError, install_hint
+from .errors import BAD_ARGUMENT, CONFIG_COUNT, BadArgumentError, MissingExtraError, install_hint
 from .model import Box, Capsule, Collision, Cylinder, Geometry, Mesh, Robot, Sphere, Visual
 from .model.joint_types import JointKind, joint_spec
+
+#: Camera presets of ``plot(view=...)``: (elevation, azimuth) in degrees, and the axis
+#: seen end-on (its ticks are dropped; None for the oblique iso view).
+VIEWS: dict[str, tuple[float, float, str | None]] = {
+    "top": (90.0, -90.0, "z"),
+    "front": (0.0, -90.0, "y"),
+    "side": (0.0, 0.0, "x"),
+    "iso": (35.264, -45.0, None),
+}
 
 #: Why a mesh is drawn as a marker when trimesh is missing (the same for every mesh, so
 #: the command line prints it once).
@@ -342,7 +351,8 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
          frame_size: float | None = None, resolution: int = 24,
          packages: Mapping[str, str | os.PathLike[str]] | None = None,
          elev: float = 25.0, azim: float = -60.0, title: str | None = None,
-         figsize: tuple[float, float] = (6.0, 6.0)) -> PlotResult:
+         figsize: tuple[float, float] = (6.0, 6.0),
+         view: Literal["top", "front", "side", "iso"] | None = None) -> PlotResult:
     """Draw ``robot`` in 3-D at configuration ``q``.
 
     Args:
@@ -357,6 +367,11 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
         frame_size: Length of the frame axes, m (default: 12 % of the robot's size).
         resolution: Segments around cylinders, spheres and capsules.
         packages: ``{package: directory}`` for ``package://`` meshes.
+        view: A camera preset instead of ``elev`` and ``azim`` (see `VIEWS`):
+            ``"top"`` (looking down z: a planar arm's angles show true), ``"front"``
+            (along +y), ``"side"`` (along -x) or ``"iso"``; the axis-aligned ones use an
+            orthographic projection and drop the tick labels of the axis seen end-on
+            (which would pile up on one spot).
         elev: Camera elevation, degrees.
         azim: Camera azimuth, degrees.
         title: Axes title (default: the robot's name).
@@ -482,10 +497,20 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
             result.artists.append(marker)
 
     _set_equal(ax, cloud if len(cloud) else np.zeros((1, 3)))
+    along: str | None = None
+    if view is not None:
+        if view not in VIEWS:
+            raise BadArgumentError(f"view must be one of {', '.join(VIEWS)}, not {view!r}",
+                                   code=BAD_ARGUMENT)
+        elev, azim, along = VIEWS[view]
     ax.view_init(elev=elev, azim=azim)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
+    if along is not None:  # the axis seen end-on: its ticks would pile up on one spot
+        ax.set_proj_type("ortho")
+        getattr(ax, f"set_{along}ticks")([])
+        getattr(ax, f"set_{along}label")("")
     ax.set_title((robot.name or "") if title is None else title)
     return result
 

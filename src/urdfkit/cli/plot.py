@@ -6,6 +6,7 @@ import argparse
 import sys
 from typing import Any
 
+from ..errors import USAGE, BadArgumentError
 from ._common import (
     EXIT_INVALID,
     EXIT_OK,
@@ -33,8 +34,13 @@ def register(sub: Any) -> None:
     p.add_argument("--geometry", choices=("visual", "collision", "none"), default="visual",
                    help="which geometry to draw (default: visual)")
     p.add_argument("--no-frames", action="store_true", help="do not draw link frames")
-    p.add_argument("--elev", type=float, default=25.0, help="camera elevation, degrees")
-    p.add_argument("--azim", type=float, default=-60.0, help="camera azimuth, degrees")
+    p.add_argument("--view", choices=("top", "front", "side", "iso"),
+                   help="camera preset: top (down z; a planar arm's angles show true), front "
+                   "(along +y), side (along -x), iso; instead of --elev/--azim")
+    p.add_argument("--elev", type=float, default=None,
+                   help="camera elevation, degrees (default 25)")
+    p.add_argument("--azim", type=float, default=None,
+                   help="camera azimuth, degrees (default -60)")
     p.add_argument("--dpi", type=int, default=150, help="image resolution (default 150)")
     p.add_argument("--title", help="title (default: the robot's name)")
     p.set_defaults(func=_cmd_plot)
@@ -46,14 +52,19 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     from ..errors import MissingExtraError
     from ..plot import NO_TRIMESH, plot
 
+    if args.view is not None and (args.elev is not None or args.azim is not None):
+        raise BadArgumentError(f"--view {args.view} sets the camera; --elev and --azim "
+                               "cannot go with it", code=USAGE)
     out = Path(args.output) if args.output else Path(Path(args.file).name.split(".")[0]
                                                       + ".png")
     robot = load_robot(args.file, args)
     q = configuration(robot.tree(), args)
     try:
         result = plot(robot, q, geometry=args.geometry, frames=not args.no_frames,
-                      packages=load_kwargs(args).get("packages"), elev=args.elev,
-                      azim=args.azim, title=args.title)
+                      packages=load_kwargs(args).get("packages"),
+                      elev=25.0 if args.elev is None else args.elev,
+                      azim=-60.0 if args.azim is None else args.azim, title=args.title,
+                      view=args.view)
     except MissingExtraError as err:
         print(f"urdfkit plot: error: {err}", file=sys.stderr)
         return EXIT_INVALID
