@@ -123,6 +123,7 @@ def test_puma560_gives_the_published_table() -> None:
     rows = cells(t.to_text())
     assert rows[0][4] == "L1" and rows[1][5] == "L3" and rows[2][5] == "L4"
     assert rows[3][4] == "L6"  # equal to L3 too; L3 is taken by then
+    assert rows[2][4] == "L2+L5"  # DHFactor's d3: the two y offsets add up
     # FK: the string composed one transform at a time.
     vals = [("Tz", L["L1"]), ("Rz", 0), ("Ty", L["L2"]), ("Ry", 1), ("Tz", L["L3"]),
             ("Ry", 2), ("Tx", L["L4"]), ("Ty", L["L5"]), ("Tz", L["L6"]), ("Rz", 3),

@@ -128,14 +128,25 @@ def ets(table: DHTable, digits: int = 12) -> str:
 def named(x: float, table: DHTable, unit: str, default: str,
           taken: set[str] | None = None) -> str:
     """``default``, or the name of a constant of ``table`` (of that unit) that ``x``
-    equals to 1e-12 relative (``L1``, ``-L1``), as DHFactor prints its rows.  Of
+    equals to 1e-12 relative (``L1``, ``-L1``), or of a sum or difference of two
+    (``L2+L5``), as DHFactor prints its rows.  Of
     several constants with that value, the first not yet in ``taken`` (the names
     already printed, which this adds to) is chosen, so that equal lengths read
     ``L1`` then ``L2`` down the table."""
-    hits = [prefix + name for name, value, u in table.constants
-            if u == unit and value != 0.0
-            for sign, prefix in ((1.0, ""), (-1.0, "-"))
-            if abs(x - sign * value) <= 1e-12 * max(1.0, abs(value))]
+    same = [(name, value) for name, value, u in table.constants if u == unit and value != 0.0]
+
+    def close(v: float) -> bool:
+        return abs(x - v) <= 1e-12 * max(1.0, abs(v))
+
+    hits = [prefix + name for name, value in same
+            for sign, prefix in ((1.0, ""), (-1.0, "-")) if close(sign * value)]
+    if not hits and x != 0.0:  # a sum of two, as DHFactor writes d3 = L2+L5
+        for i, (n1, v1) in enumerate(same):
+            for n2, v2 in same[i + 1:]:
+                for v, text in ((v1 + v2, f"{n1}+{n2}"), (v1 - v2, f"{n1}-{n2}"),
+                                (v2 - v1, f"{n2}-{n1}"), (-v1 - v2, f"-{n1}-{n2}")):
+                    if close(v):
+                        return text
     if not hits:
         return default
     if taken is None:
