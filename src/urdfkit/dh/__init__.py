@@ -74,7 +74,7 @@ from . import _build as _b
 from . import _format as _f
 
 __all__ = ["MAX_ERROR", "DHRow", "DHTable", "NotDHExpressible", "extract_dh", "factor",
-           "to_robot"]
+           "near_round", "to_robot"]
 
 F64 = NDArray[np.float64]
 Convention = Literal["standard", "modified"]
