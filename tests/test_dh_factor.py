@@ -14,10 +14,10 @@ import re
 import numpy as np
 import pytest
 import roboticstoolbox as rtb
-from _helpers import rx, rz, serial_chains, tx, tz
-from conftest import EXAMPLES, erd_urdfs, load_quiet
 
 import urdfkit
+from _helpers import rx, rz, serial_chains, tx, tz
+from conftest import EXAMPLES, erd_urdfs, load_quiet
 from urdfkit.cli import main
 from urdfkit.dh import DHRow, NotDHExpressible, factor
 from urdfkit.dh._ets import parse_constants, parse_ets

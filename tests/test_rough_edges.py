@@ -7,16 +7,16 @@ from __future__ import annotations
 import math
 import subprocess
 import sys
-import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import EXAMPLES, ROOT, erd_file, load_quiet, loads_quiet
+import tomllib
 from spatialmath import SE3, UnitQuaternion
 
 import urdfkit
-from urdfkit import model as M
+from conftest import EXAMPLES, ROOT, erd_file, load_quiet, loads_quiet
+from urdfkit import model as md
 from urdfkit.cli import main
 from urdfkit.dh import near_round
 from urdfkit.errors import EXTRA_PACKAGES, install_hint
@@ -242,20 +242,20 @@ def test_matrix_to_quat_round_trips_everywhere() -> None:
 
 def test_reprs_hide_defaults_and_read_back() -> None:
     robot = load_quiet(erd_file("ur5_robot.urdf"))
-    ns = {k: getattr(M, k) for k in M.__all__}
+    ns = {k: getattr(md, k) for k in md.__all__}
     for item in [*robot.links, *robot.joints]:
         text = repr(item)
         for noise in ("extras=()", "extra_attrib=()", "color_extras=()", "=None"):
             assert noise not in text, text
         if "RawElement" not in text:
-            assert eval(text, ns) == item  # noqa: S307 - our own repr
-    j = M.Joint(name="q", type=M.JointType.FIXED, parent="a", child="b")
+            assert eval(text, ns) == item
+    j = md.Joint(name="q", type=md.JointType.FIXED, parent="a", child="b")
     assert repr(j) == "Joint(name='q', type=JointType.FIXED, parent='a', child='b')"
-    assert repr(M.Origin()) == "Origin()"
-    assert repr(M.Origin(xyz=(1.0, 0.0, 0.0))) == "Origin(xyz=(1.0, 0.0, 0.0))"
+    assert repr(md.Origin()) == "Origin()"
+    assert repr(md.Origin(xyz=(1.0, 0.0, 0.0))) == "Origin(xyz=(1.0, 0.0, 0.0))"
     # Equality still compares every field, default or not.
-    assert M.Link(name="a") != M.Link(name="a", extra_attrib=(("k", "v"),))
-    assert hash(M.Origin()) == hash(M.Origin(xyz=(0.0, 0.0, 0.0)))
+    assert md.Link(name="a") != md.Link(name="a", extra_attrib=(("k", "v"),))
+    assert hash(md.Origin()) == hash(md.Origin(xyz=(0.0, 0.0, 0.0)))
 
 
 MESHES = """<robot name="m">

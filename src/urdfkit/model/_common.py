@@ -54,8 +54,7 @@ def short_repr(self: Any) -> str:
         if f.default is not _MISSING:
             if v == f.default and type(v) is type(f.default):
                 continue
-        elif f.default_factory is not _MISSING:
-            if v == f.default_factory():
-                continue
+        elif f.default_factory is not _MISSING and v == f.default_factory():
+            continue
         parts.append(f"{f.name}={_value_repr(v)}")
     return f"{type(self).__name__}({', '.join(parts)})"
