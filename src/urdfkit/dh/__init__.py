@@ -869,7 +869,11 @@ def factor(ets: str, constants: Mapping[str, float] | None = None, *,
         ets: The transform string.
         constants: Values of the names the string uses (m or rad).
         convention: ``"standard"`` or ``"modified"``.
-        tol, snap, n_check, seed: As for [`extract_dh`][urdfkit.dh.extract_dh].
+        tol: As for [`extract_dh`][urdfkit.dh.extract_dh].
+        snap: As for [`extract_dh`][urdfkit.dh.extract_dh] (origins and axes of the
+            chain the string becomes).
+        n_check: As for [`extract_dh`][urdfkit.dh.extract_dh].
+        seed: As for [`extract_dh`][urdfkit.dh.extract_dh].
         name: The table's robot name.
 
     Raises:
