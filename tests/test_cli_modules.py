@@ -23,12 +23,13 @@ USAGE = {
     "check": {"-h", "--package", "--strict", "--meshes", "-q", "FILE"},
     "info": {"-h", "--package", "--json", "FILE", "NAME:=VALUE"},
     "tree": {"-h", "--package", "--dot", "-o", "--strict", "FILE", "NAME:=VALUE"},
-    "fk": {"-h", "--package", "--q", "--q-name", "--link", "--json", "FILE", "NAME:=VALUE"},
+    "fk": {"-h", "--package", "--q", "--q-name", "--link", "--format", "--json", "FILE",
+           "NAME:=VALUE"},
     "xacro": {"-h", "--package", "-o", "FILE", "NAME:=VALUE"},
-    "plot": {"-h", "--package", "--q", "--q-name", "-o", "--geometry", "--no-frames", "--elev",
-             "--azim", "--dpi", "--title", "FILE", "NAME:=VALUE"},
-    "dh": {"-h", "--package", "--base", "--tip", "--convention", "--format", "--snap", "--tol",
-           "--mimic", "FILE", "NAME:=VALUE"},
+    "plot": {"-h", "--package", "--q", "--q-name", "-o", "--geometry", "--no-frames", "--view",
+             "--elev", "--azim", "--dpi", "--title", "FILE", "NAME:=VALUE"},
+    "dh": {"-h", "--package", "--ets", "--let", "--base", "--tip", "--convention", "--format",
+           "--snap", "--tol", "--mimic", "FILE", "NAME:=VALUE"},
     "dh2urdf": {"-h", "-o", "--name", "--no-visuals", "TABLE.json"},
 }
 LONG = {"check": {"--help", "--quiet"}, "tree": {"--output"}, "xacro": {"--output"},
@@ -93,7 +94,7 @@ def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str])
 # Lower layers a CLI module may import from (``from ..X import``); ``from .. import`` is the
 # top-level package, an upward import.
 _LOWER = {"errors", "model", "parse", "resolve", "write", "kinematics", "dh", "plot",
-          "_version"}
+          "_version", "_so3"}
 
 
 def _cli_modules() -> list[str]:
