@@ -34,7 +34,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 import numpy as np
@@ -576,7 +576,6 @@ def _with_round_note(robot: Robot, table: DHTable, convention: Convention, tol: 
     found = near_round(table)
     if not found:
         return table
-    import dataclasses
 
     def shown(where: str, v: float, dev: float) -> str:
         if not _is_angle(where):
@@ -596,8 +595,11 @@ def _with_round_note(robot: Robot, table: DHTable, convention: Convention, tol: 
              if e <= 1.1 * NEAR_ROUND_ANGLE and e >= 0.5 * worst][:3]
     advice = "no snap up to 1e-4 rounds them"
     for eps in tries:
-        got = _extract(robot, table.base_link, table.tip_link, convention, tol, eps,
-                       n_check, seed, mimic)
+        try:
+            got = _extract(robot, table.base_link, table.tip_link, convention, tol, eps,
+                           n_check, seed, mimic)
+        except NotDHExpressible:  # snapping made the chain inexpressible: try the next
+            continue
         if isinstance(got, DHTable) and not near_round(got):
             change = got.snap_change if got.snap_change is not None else 0.0
             advice = (f"snap {eps:g} (--snap {eps:g}; snap={eps:g} in Python) rounds them "
@@ -606,7 +608,7 @@ def _with_round_note(robot: Robot, table: DHTable, convention: Convention, tol: 
             break
     note = (f"near-round values, probably pi/2 or 0 written in few digits: {what}; "
             f"{advice}")
-    return dataclasses.replace(table, notes=(*table.notes, note))
+    return replace(table, notes=(*table.notes, note))
 
 
 @dataclass(slots=True)
@@ -889,9 +891,7 @@ def factor(ets: str, constants: Mapping[str, float] | None = None, *,
     mode: _b.MimicMode = "coupled" if any(j.mimic for j in robot.joints) else "refuse"
     table = extract_dh(robot, "base", "tip", convention=convention, tol=tol, snap=snap,
                        n_check=n_check, seed=seed, mimic=mode)
-    import dataclasses
-
-    return dataclasses.replace(table, base_link=None, tip_link=None, constants=tuple(
+    return replace(table, base_link=None, tip_link=None, constants=tuple(
         (k, v, u) for k, (v, u) in used.items()))
 
 
