@@ -293,6 +293,13 @@ def test_plot_view_presets(view: str, end_on: str) -> None:
         urdfkit.plot(load_quiet(EXAMPLES / "planar2.urdf"), view="under")  # type: ignore[arg-type]
 
 
+def test_straight_down_by_hand_drops_the_z_ticks_too() -> None:
+    res = urdfkit.plot(load_quiet(EXAMPLES / "planar2.urdf"), [0.5, 0.8], elev=90, azim=-90)
+    assert list(res.ax.get_zticks()) == [] and len(res.ax.get_xticks()) > 1
+    res = urdfkit.plot(load_quiet(EXAMPLES / "planar2.urdf"), [0.5, 0.8])
+    assert len(res.ax.get_zticks()) > 1  # the default oblique view keeps all three
+
+
 def test_plot_view_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "p.png"
     assert main(["plot", str(EXAMPLES / "planar2.urdf"), "--q", "0.5,0.8", "--view", "top",

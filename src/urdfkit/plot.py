@@ -503,6 +503,8 @@ def plot(robot: Robot | str | os.PathLike[str], q: ArrayLike | Mapping[str, floa
             raise BadArgumentError(f"view must be one of {', '.join(VIEWS)}, not {view!r}",
                                    code=BAD_ARGUMENT)
         elev, azim, along = VIEWS[view]
+    elif abs(abs(elev) - 90.0) < 1e-9:
+        along = "z"  # looking straight down (or up) by hand: z is seen end-on too
     ax.view_init(elev=elev, azim=azim)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
