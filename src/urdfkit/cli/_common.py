@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import re
 import sys
 from collections.abc import Sequence
 from typing import Any
@@ -22,6 +23,7 @@ __all__ = [
     "Q_COMMANDS",
     "add_file_arguments",
     "add_q_options",
+    "cli_text",
     "configuration",
     "gather_files",
     "load_kwargs",
@@ -40,10 +42,19 @@ EXIT_USAGE = 2
 Q_COMMANDS = frozenset({"fk", "plot"})
 
 
+_PACKAGES_HINT = re.compile(r"packages=\{'([^'{}]*)': DIR\}")
+
+
+def cli_text(message: str) -> str:
+    """A message as the command line says it: the Python hint ``packages={'NAME': DIR}``
+    becomes the option ``--package NAME=DIR``."""
+    return _PACKAGES_HINT.sub(r"--package \1=DIR", message)
+
+
 def print_diags(diags: Sequence[Diagnostic]) -> None:
     """Each diagnostic on its own stderr line, ``FILE:LINE: severity: [code] message``."""
     for d in diags:
-        print(str(d), file=sys.stderr)
+        print(cli_text(str(d)), file=sys.stderr)
 
 
 def load_robot(path: str, args: argparse.Namespace, *, strict: bool = False) -> Any:
@@ -95,18 +106,20 @@ def _mebibytes(text: str) -> int:
     return value
 
 
-def add_file_arguments(p: Any, *, many: bool = False) -> None:
+def add_file_arguments(p: Any, *, many: bool = False, optional: bool = False) -> None:
     """FILE (or FILE...), ``NAME:=VALUE`` xacro arguments and ``--package NAME=DIR``: the
     arguments of every command that reads a URDF or xacro file, read the same way.
 
     ``NAME:=VALUE`` items may stand anywhere on the line (before or after FILE, between
-    options); `gather_files` sorts them out after parsing.
+    options); `gather_files` sorts them out after parsing.  With ``optional`` (one
+    file), FILE may be left out: ``args.file`` is then None (``dh --ets``).
     """
     if many:
         p.add_argument("files", nargs="+", metavar="FILE",
                        help="URDF or xacro files; NAME:=VALUE items are xacro arguments")
     else:
-        p.add_argument("file", metavar="FILE", help="URDF or xacro file")
+        p.add_argument("file", metavar="FILE", nargs="?" if optional else None,
+                       help="URDF or xacro file")
         p.add_argument("xacro_arg", nargs="*", metavar="NAME:=VALUE",
                        help="xacro argument, for .xacro files (like xacro's own command line)")
     p.add_argument("--package", action="append", default=[], metavar="NAME=DIR",
@@ -116,7 +129,7 @@ def add_file_arguments(p: Any, *, many: bool = False) -> None:
                    help="stop a xacro expansion after this many seconds (default 30)")
     p.add_argument("--xacro-memory", metavar="MIB",
                    help="memory limit of a xacro expansion, in MiB (default 1024)")
-    p.set_defaults(_file_command=True, _many_files=many)
+    p.set_defaults(_file_command=True, _many_files=many, _file_optional=optional)
 
 
 def gather_files(args: argparse.Namespace, extra: Sequence[str]) -> list[str]:
@@ -124,6 +137,7 @@ def gather_files(args: argparse.Namespace, extra: Sequence[str]) -> list[str]:
     (``args.xacro_arg``); words argparse left over (``extra``) count too.  Anything left
     that is neither is a usage error, as is a single-file command given several files."""
     words = list(args.files) if args._many_files else [args.file, *args.xacro_arg]
+    words = [w for w in words if w is not None]
     words += extra
     args.xacro_arg = [w for w in words if ":=" in w]
     files = [w for w in words if ":=" not in w]
@@ -134,6 +148,9 @@ def gather_files(args: argparse.Namespace, extra: Sequence[str]) -> list[str]:
     stray = [w for w in files if w.startswith("-") and w != "-"]
     if stray:
         raise BadArgumentError(f"unrecognized arguments: {' '.join(stray)}", code=USAGE)
+    if not files and getattr(args, "_file_optional", False):
+        args.file = None
+        return files
     if not files:
         raise BadArgumentError("expected a FILE (NAME:=VALUE items are xacro arguments)",
                                code=USAGE)

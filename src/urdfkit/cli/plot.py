@@ -29,7 +29,7 @@ def register(sub: Any) -> None:
     p = sub.add_parser("plot", help="draw the robot at a configuration to an image",
                        description="Draw the robot in 3-D (link frames, joints, visual "
                        "geometry) at a configuration and write an image (PNG, SVG, PDF by "
-                       "suffix). Needs matplotlib: pip install 'urdfkit[plot]'.")
+                       "suffix). Needs matplotlib: pip install matplotlib.")
     add_file_arguments(p)
     add_q_options(p)
     p.add_argument("-o", "--output", metavar="OUT",
@@ -38,8 +38,13 @@ def register(sub: Any) -> None:
     p.add_argument("--geometry", choices=("visual", "collision", "none"), default="visual",
                    help="which geometry to draw (default: visual)")
     p.add_argument("--no-frames", action="store_true", help="do not draw link frames")
-    p.add_argument("--elev", type=float, default=25.0, help="camera elevation, degrees")
-    p.add_argument("--azim", type=float, default=-60.0, help="camera azimuth, degrees")
+    p.add_argument("--view", choices=("top", "front", "side", "iso"),
+                   help="camera preset: top (down z; a planar arm's angles show true), front "
+                   "(along +y), side (along -x), iso; instead of --elev/--azim")
+    p.add_argument("--elev", type=float, default=None,
+                   help="camera elevation, degrees (default 25)")
+    p.add_argument("--azim", type=float, default=None,
+                   help="camera azimuth, degrees (default -60)")
     p.add_argument("--dpi", type=int, default=150, help="image resolution (default 150)")
     p.add_argument("--title", help="title (default: the robot's name)")
     p.set_defaults(func=_cmd_plot)
@@ -49,28 +54,38 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from ..errors import MissingExtraError
-    from ..plot import plot
+    from ..plot import NO_TRIMESH, plot
 
     if not 1 <= args.dpi <= MAX_DPI:
         raise BadArgumentError(f"--dpi must be between 1 and {MAX_DPI}, got {args.dpi}",
                                code=USAGE)
     for option, value in (("--elev", args.elev), ("--azim", args.azim)):
-        if not math.isfinite(value):
+        if value is not None and not math.isfinite(value):
             raise BadArgumentError(f"{option} must be a finite angle in degrees, got "
                                    f"{value!r}", code=USAGE)
+    if args.view is not None and (args.elev is not None or args.azim is not None):
+        raise BadArgumentError(f"--view {args.view} sets the camera; --elev and --azim "
+                               "cannot go with it", code=USAGE)
     out = Path(args.output) if args.output else Path(Path(args.file).name.split(".")[0]
                                                       + ".png")
     robot = load_robot(args.file, args)
     q = configuration(robot.tree(), args)
     try:
         result = plot(robot, q, geometry=args.geometry, frames=not args.no_frames,
-                      packages=load_kwargs(args).get("packages"), elev=args.elev,
-                      azim=args.azim, title=args.title)
+                      packages=load_kwargs(args).get("packages"),
+                      elev=25.0 if args.elev is None else args.elev,
+                      azim=-60.0 if args.azim is None else args.azim, title=args.title,
+                      view=args.view)
     except MissingExtraError as err:
         print(f"urdfkit plot: error: {err}", file=sys.stderr)
         return EXIT_INVALID
+    missing = [n for n in result.skipped if n.endswith(f"({NO_TRIMESH})")]
+    if missing:  # one note for the missing package, not one per mesh
+        print(f"urdfkit plot: note: {NO_TRIMESH}; {len(missing)} mesh"
+              f"{'es' * (len(missing) != 1)} drawn as markers", file=sys.stderr)
     for note in result.skipped:
-        print(f"urdfkit plot: note: mesh drawn as a marker: {note}", file=sys.stderr)
+        if note not in missing:
+            print(f"urdfkit plot: note: mesh drawn as a marker: {note}", file=sys.stderr)
     try:
         result.savefig(out, dpi=args.dpi)
     except (OSError, ValueError, MemoryError) as err:

@@ -34,7 +34,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 import numpy as np
@@ -43,14 +43,18 @@ from numpy.typing import ArrayLike, NDArray
 from .._so3 import inverse_transform, matrix_to_rpy
 from ..errors import (
     BAD_ARGUMENT,
+    BAD_ARGUMENT_TYPE,
     BAD_DH_TABLE,
     BAD_POSE,
     CONFIG_COUNT,
     DH_ILL_CONDITIONED,
+    ETS_SYNTAX,
     BadArgumentError,
+    BadArgumentTypeError,
     MissingExtraError,
     NotDHExpressible,
     URDFError,
+    install_hint,
 )
 from ..model import (
     Box,
@@ -70,7 +74,7 @@ from . import _build as _b
 from . import _format as _f
 
 __all__ = ["MAX_ERROR", "MAX_SNAP", "DHRow", "DHTable", "NotDHExpressible", "extract_dh",
-           "to_robot"]
+           "factor", "near_round", "to_robot"]
 
 F64 = NDArray[np.float64]
 Convention = Literal["standard", "modified"]
@@ -167,6 +171,9 @@ class DHTable:
         variables: The names of q's entries, in order: the joints of the rows
             without ``mimic``, then leaders outside the chain that coupled rows
             follow.  Default: one per row.
+        constants: Named constants ``(name, value, unit)`` (unit ``"m"`` or
+            ``"rad"``) that the text renderings show in place of a parameter equal
+            to one of them (``a = L1``); [`factor`][urdfkit.dh.factor] fills it.
     """
 
     rows: tuple[DHRow, ...]
@@ -184,6 +191,7 @@ class DHTable:
     snapped_joints: tuple[str, ...] = ()
     max_error_full: float = math.nan
     variables: tuple[str, ...] = ()
+    constants: tuple[tuple[str, float, str], ...] = ()
 
     def __post_init__(self) -> None:
         if self.convention not in ("standard", "modified"):
@@ -356,6 +364,7 @@ class DHTable:
             "snap": self.snap,
             "snap_change": self.snap_change,
             "notes": list(self.notes),
+            **({"constants": [list(c) for c in self.constants]} if self.constants else {}),
         }
 
     def to_json(self, indent: int | None = 2) -> str:
@@ -416,8 +425,10 @@ class DHTable:
                     raise BadArgumentError(f"{key!r} must be a 4x4 matrix of finite numbers",
                                            code=BAD_DH_TABLE)
             variables = tuple(str(v) for v in data.get("variables") or ())
+            consts = tuple((str(c[0]), float(c[1]), str(c[2]))
+                           for c in data.get("constants") or ())
             return cls(tuple(rows), conv, base, tool, robot=data.get("robot"),
-                       variables=variables)
+                       variables=variables, constants=consts)
         except (KeyError, TypeError, ValueError, IndexError) as err:
             what = f"missing key {err}" if isinstance(err, KeyError) else str(err)
             raise URDFError(f"not a DH table: {what}", code=BAD_DH_TABLE) from None
@@ -447,8 +458,8 @@ class DHTable:
         try:
             import roboticstoolbox as rtb
         except ImportError as err:
-            raise MissingExtraError("to_rtb() needs roboticstoolbox-python: pip install "
-                                    "'urdfkit[rtb]'") from err
+            raise MissingExtraError("to_rtb() needs roboticstoolbox-python: "
+                                    f"{install_hint('rtb')}") from err
         from spatialmath import SE3
 
         mdh = self.convention == "modified"
@@ -535,8 +546,94 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
                                f"{mimic!r}", code=BAD_ARGUMENT)
     out = _extract(robot, base, tip, convention, tol, snap, n_check, seed, mimic)
     if isinstance(out, DHTable):
+        if snap is None:
+            return _with_round_note(robot, out, convention, tol, n_check, seed, mimic)
         return out
     raise _refusal(robot, out, convention, tol, n_check, seed, mimic)
+
+
+#: Values this close to a multiple of pi/2 (rad) or to 0 (m), but not within the text
+#: forms' 1e-10, are near-round: a file wrote pi/2 as 1.5708, and the table shows it.
+NEAR_ROUND_ANGLE = 1e-4
+NEAR_ROUND_LENGTH = 1e-6
+_SHOWN = 1e-10
+
+
+def near_round(table: DHTable) -> list[tuple[str, float, float]]:
+    """The table's near-round values: ``(where, value, deviation)`` for each angle
+    within `NEAR_ROUND_ANGLE` of a multiple of pi/2 and each length within
+    `NEAR_ROUND_LENGTH` of 0, but not within 1e-10 (which the text forms already
+    show round); base and tool included (their translations and rpy angles)."""
+    out: list[tuple[str, float, float]] = []
+
+    def angle(where: str, x: float) -> None:
+        dev = x - round(x / (math.pi / 2)) * (math.pi / 2)
+        if _SHOWN < abs(dev) <= NEAR_ROUND_ANGLE:
+            out.append((where, x, dev))
+
+    def length(where: str, x: float) -> None:
+        if _SHOWN < abs(x) <= NEAR_ROUND_LENGTH:
+            out.append((where, x, x))
+
+    for i, r in enumerate(table.rows, 1):
+        angle(f"row {i} theta", r.theta)
+        length(f"row {i} d", r.d)
+        length(f"row {i} a", r.a)
+        angle(f"row {i} alpha", r.alpha)
+    for name, T in (("base", table.base), ("tool", table.tool)):
+        for axis, v in zip("xyz", T[:3, 3], strict=True):
+            length(f"{name} T{axis}", float(v))
+        for axis, v in zip("xyz", matrix_to_rpy(T[:3, :3]), strict=True):
+            angle(f"{name} R{axis}", float(v))
+    return out
+
+
+def _is_angle(where: str) -> bool:
+    """Whether a `near_round` entry is an angle (rad) rather than a length (m)."""
+    return where.endswith(("theta", "alpha")) or " R" in where
+
+
+def _with_round_note(robot: Robot, table: DHTable, convention: Convention, tol: float,
+                     n_check: int, seed: int, mimic: _b.MimicMode) -> DHTable:
+    """``table`` with a note on its near-round values, naming the smallest ``snap``
+    (tried among the chain's own deviations up to 1e-4) that cleans them and what it
+    changes in FK; unchanged when nothing is near-round."""
+    found = near_round(table)
+    if not found:
+        return table
+
+    def shown(where: str, v: float, dev: float) -> str:
+        if not _is_angle(where):
+            return f"{v:.2g} m"
+        if v == dev:
+            return f"{dev:.2g} rad"
+        return f"{_f.angle(v - dev)} {'+' if dev > 0 else '-'} {abs(dev):.2g} rad"
+
+    what = ", ".join(f"{w} = {shown(w, v, d)}" for w, v, d in found[:6])
+    if len(found) > 6:
+        what += f" and {len(found) - 6} more"
+    chain = _b.build_chain(robot, table.base_link, table.tip_link, None, mimic)
+    # Angles off pi/2 cause the small lengths; a snap must reach the angles' deviation.
+    angles = [abs(d) for w, _, d in found if _is_angle(w)]
+    worst = max(angles or [abs(d) for _, _, d in found])
+    tries = [e for e in _snap_candidates(robot, chain)
+             if e <= 1.1 * NEAR_ROUND_ANGLE and e >= 0.5 * worst][:3]
+    advice = "no snap up to 1e-4 rounds them"
+    for eps in tries:
+        try:
+            got = _extract(robot, table.base_link, table.tip_link, convention, tol, eps,
+                           n_check, seed, mimic)
+        except NotDHExpressible:  # snapping made the chain inexpressible: try the next
+            continue
+        if isinstance(got, DHTable) and not near_round(got):
+            change = got.snap_change if got.snap_change is not None else 0.0
+            advice = (f"snap {eps:g} (--snap {eps:g}; snap={eps:g} in Python) rounds them "
+                      f"and moves the FK by up to {change:.2g} (4x4 pose entries, m) from "
+                      "this table's, which reproduces the file as written")
+            break
+    note = (f"near-round values, probably pi/2 or 0 written in few digits: {what}; "
+            f"{advice}")
+    return replace(table, notes=(*table.notes, note))
 
 
 @dataclass(slots=True)
@@ -697,6 +794,130 @@ def _refusal(robot: Robot, failed: _Failed, convention: Convention, tol: float,
         f"too little to place their common normal{where} accurately",
         joints=(a, b), angle=worst.off, snap=snap, fk_change=change,
         code=DH_ILL_CONDITIONED)
+
+
+# -- from an ETS string (Corke's DHFactor) ----------------------------------------------------
+
+def _elementary(kind: str, axis: int, value: float) -> F64:
+    """Rx/Ry/Rz (rad) or Tx/Ty/Tz (m) as a 4x4 transform."""
+    T = np.eye(4)
+    if kind == "T":
+        T[axis, 3] = value
+        return T
+    c, s = math.cos(value), math.sin(value)
+    i, j = (axis + 1) % 3, (axis + 2) % 3
+    T[i, i], T[i, j], T[j, i], T[j, j] = c, -s, s, c
+    return T
+
+
+def _ets_robot(text: str, constants: Mapping[str, float] | None,
+               name: str) -> tuple[Robot, dict[str, tuple[float, str]]]:
+    """A URDF robot (links ``base``, ``link_<joint>``..., ``tip``) whose chain is the
+    ETS string, and the named constants the string uses with their units."""
+    from ._ets import parse_ets
+
+    elems = parse_ets(text, constants)
+    used: dict[str, tuple[float, str]] = {}
+    consts = dict(constants or {})
+    T = np.eye(4)
+    links = [Link(name="base")]
+    joints: list[Joint] = []
+    leaders: dict[str, str] = {}
+    parent = "base"
+    for e in elems:
+        for n in e.names:
+            used.setdefault(n, (float(consts[n]), "rad" if e.kind == "R" else "m"))
+        M = _elementary(e.kind, e.axis, e.const)
+        if e.var is None:
+            T = T @ M
+            continue
+        # The constant part of a joint's transform commutes with its motion.
+        T = T @ M
+        unit = [0.0, 0.0, 0.0]
+        unit[e.axis] = 1.0
+        mimic: Mimic | None = None
+        if e.var not in leaders:
+            if abs(abs(e.coef) - 1.0) > 1e-15:
+                raise BadArgumentError(
+                    f"ETS: column {e.pos + 1}: {e.var} first enters as {e.coef:g}*{e.var}; "
+                    f"expected {e.var} or -{e.var} (a multiple is allowed only where a "
+                    "variable appears again, as a coupled joint)\n  "
+                    f"{text}\n  {' ' * e.pos}^", code=ETS_SYNTAX)
+            jname = e.var
+            leaders[e.var] = jname
+            axis = tuple(math.copysign(v, e.coef) if v else 0.0 for v in unit)
+        else:
+            k = 2
+            while f"{e.var}_{k}" in {j.name for j in joints}:
+                k += 1
+            jname = f"{e.var}_{k}"
+            axis = tuple(unit)
+            mimic = Mimic(joint=leaders[e.var], multiplier=e.coef, offset=0.0)
+        child = f"link_{jname}"
+        jtype = JointType.CONTINUOUS if e.kind == "R" else JointType.PRISMATIC
+        joints.append(Joint(name=jname, type=jtype, parent=parent, child=child,
+                            origin=_origin_exact(T), axis=(axis[0], axis[1], axis[2]),
+                            mimic=mimic))
+        links.append(Link(name=child))
+        parent = child
+        T = np.eye(4)
+    joints.append(Joint(name="tip_joint", type=JointType.FIXED, parent=parent, child="tip",
+                        origin=_origin_exact(T)))
+    links.append(Link(name="tip"))
+    return Robot(name=name, links=tuple(links), joints=tuple(joints)), used
+
+
+def _origin_exact(T: F64) -> Origin:
+    """The URDF origin of a transform, every digit kept (no rounding)."""
+    r, p, y = (float(v) for v in matrix_to_rpy(T[:3, :3]))
+    return Origin(xyz=(float(T[0, 3]), float(T[1, 3]), float(T[2, 3])), rpy=(r, p, y))
+
+
+def factor(ets: str, constants: Mapping[str, float] | None = None, *,
+           convention: Convention = "standard", tol: float = 1e-9,
+           snap: float | None = None, n_check: int = 200, seed: int = 0,
+           name: str = "ets") -> DHTable:
+    """The DH table of a chain written as an elementary-transform string (Corke's
+    DHFactor): ``factor("Rz(q1) Tx(L1) Rz(q2) Tx(L2)", {"L1": 1, "L2": 1})``.
+
+    The string is Robotics Toolbox notation (see ``urdfkit.dh._ets``): ``Rx Ry Rz``
+    (rad) and ``Tx Ty Tz`` (m) with numbers, ``pi`` expressions, ``90deg``, the named
+    ``constants`` and joint variables ``q1, q2, ...``, each entering as ``+q`` or
+    ``-q`` plus a constant offset (``q2 + pi/2``); a variable that appears again makes
+    a coupled row (``2*q1``).  The chain becomes a URDF robot (a continuous joint per
+    rotation variable, a prismatic one per translation variable, the constants folded
+    into the joint origins) and goes through [`extract_dh`][urdfkit.dh.extract_dh], so
+    the table has base and tool transforms, is verified by FK, and a chain without a
+    DH form is refused the same way.  q's entries are the variables in order of first
+    appearance.  The text renderings show a parameter equal to a named constant by
+    its name (``a = L1``); `DHTable.constants` lists them.
+
+    Args:
+        ets: The transform string.
+        constants: Values of the names the string uses (m or rad).
+        convention: ``"standard"`` or ``"modified"``.
+        tol: As for [`extract_dh`][urdfkit.dh.extract_dh].
+        snap: As for [`extract_dh`][urdfkit.dh.extract_dh] (origins and axes of the
+            chain the string becomes).
+        n_check: As for [`extract_dh`][urdfkit.dh.extract_dh].
+        seed: As for [`extract_dh`][urdfkit.dh.extract_dh].
+        name: The table's robot name.
+
+    Raises:
+        BadArgumentError: (code ``ets-syntax``) the string cannot be read: the message
+            gives the column and what was expected.
+        NotDHExpressible: the chain has no DH table (no joint variable, or nearly
+            parallel axes; see [`extract_dh`][urdfkit.dh.extract_dh]).
+    """
+    if not isinstance(ets, str):
+        raise BadArgumentTypeError(f"ets must be a string, not {type(ets).__name__}",
+                                   code=BAD_ARGUMENT_TYPE)
+    robot, used = _ets_robot(ets, constants, name)
+    mode: _b.MimicMode = "coupled" if any(j.mimic for j in robot.joints) else "refuse"
+    table = extract_dh(robot, "base", "tip", convention=convention, tol=tol, snap=snap,
+                       n_check=n_check, seed=seed, mimic=mode)
+    return replace(table, base_link=None, tip_link=None, constants=tuple(
+        (k, v, u) for k, (v, u) in used.items()))
 
 
 # -- and back --------------------------------------------------------------------------------

@@ -56,6 +56,7 @@ from ..errors import (
     BadArgumentTypeError,
     Diagnostic,
     XacroError,
+    install_hint,
 )
 from ..resolve import PackageHook, PackageResolver
 from . import _xacro_child as _child
@@ -64,7 +65,7 @@ __all__ = ["DEFAULT_MEMORY", "DEFAULT_TIMEOUT", "INSTALL_HINT", "XacroResult", "
            "expand_xacro_text"]
 
 #: The command that installs xacro support.
-INSTALL_HINT = 'pip install "urdfkit[xacro]"'
+INSTALL_HINT = install_hint("xacro")
 
 #: Wall-clock seconds one expansion may take before its worker is killed.
 DEFAULT_TIMEOUT = 30.0
