@@ -33,6 +33,7 @@ __all__ = [
     "URDFError",
     "URDFWarning",
     "UnknownNameError",
+    "WriteError",
     "XacroError",
 ]
 
@@ -107,6 +108,11 @@ MISSING_PARENT = "missing-parent"
 MISSING_CHILD = "missing-child"
 UNRESOLVED_PATH = "unresolved-path"
 XACRO_ERROR = "xacro-error"
+PATH_ESCAPE = "path-escape"
+BAD_PATH = "bad-path"
+WRITE_FAILED = "write-failed"
+UNENCODABLE = "unencodable"
+XML_CHAR = "xml-char"
 
 CODES: dict[str, Code] = {
     c.code: c
@@ -296,6 +302,14 @@ CODES: dict[str, Code] = {
         Code("unresolved-path", _E, False,
              "A mesh or texture filename does not resolve to an existing file.",
              'filename="package://pkg/missing.stl"'),
+        Code(PATH_ESCAPE, _E, False,
+             "A package:// filename resolves outside its package's folder (through .., "
+             "%2e%2e, an absolute rest or a symlink); it is not resolved.",
+             'filename="package://pkg/../../etc/passwd"'),
+        Code(BAD_PATH, _E, False,
+             "A mesh or texture filename cannot name a file (a component longer than 255 "
+             "bytes, a NUL character, an empty package name); it is not resolved.",
+             'filename="package://pkg/aaaa...(300 a).stl"'),
         Code("xacro-error", _E, True, "xacro failed to expand the file.", "<xacro:undefined/>"),
         Code("xacro-warning", _W, False,
              "xacro printed a warning or message while expanding the file.",
@@ -344,6 +358,18 @@ CODES: dict[str, Code] = {
         Code(MISSING_EXTRA, _E, True,
              "An optional dependency is not installed (also an ImportError).",
              "plot() without matplotlib"),
+        Code(WRITE_FAILED, _E, True,
+             "A file could not be written (disk full, file too large, no permission, no "
+             "such folder); the file that was there is left as it was (also an OSError).",
+             "dump(robot, '/full-disk/arm.urdf')"),
+        Code(UNENCODABLE, _E, True,
+             "Text to be written holds a character its encoding cannot hold (a lone "
+             "surrogate from a non-UTF-8 argument); nothing is written.",
+             "dump(robot with name '\\udcff', 'arm.urdf')"),
+        Code(XML_CHAR, _E, True,
+             "A name, attribute or text to be written holds a character XML 1.0 cannot hold "
+             "(a control character, U+FFFE, U+FFFF, a lone surrogate); nothing is written.",
+             "dumps(robot with a link named 'a\\x01')"),
     )
 }
 """Every diagnostic code urdfkit emits, keyed by code (the table on the "Errors and
@@ -353,7 +379,7 @@ RAISED_CODES: frozenset[str] = frozenset({
     BAD_ARGUMENT, BAD_ARGUMENT_TYPE, BAD_ASSIGNMENT, BAD_POSE, USAGE, CONFIG_SYNTAX,
     CONFIG_COUNT, CONFIG_VALUE, CONFIG_JOINT, CONFIG_DUPLICATE, UNKNOWN_NAME,
     NOT_DESCENDANT, MIMIC_TYPE, DH_NOT_EXPRESSIBLE, DH_ILL_CONDITIONED, BAD_DH_TABLE,
-    MISSING_EXTRA,
+    MISSING_EXTRA, WRITE_FAILED, UNENCODABLE, XML_CHAR,
 })
 """Codes of errors raised for an argument or a use of a robot (a configuration, a name,
 a DH chain, a missing extra); they are never collected as a document's diagnostics."""
@@ -506,6 +532,29 @@ class ResolveError(URDFError):
                  diagnostics: tuple[Diagnostic, ...] = ()) -> None:
         self.tried = tried
         super().__init__(message, diagnostics)
+
+
+class WriteError(URDFError, OSError):
+    """A file could not be written, or the text for it could not be encoded.
+
+    Also an ``OSError``.  urdfkit writes through a temporary file renamed over the
+    target, so when this is raised the target holds what it held before.  ``.code`` is
+    ``write-failed``, ``unencodable`` or ``xml-char``; ``.filename`` is the target.
+    """
+
+    default_code = WRITE_FAILED
+
+    def __init__(self, message: str, *, code: str = WRITE_FAILED,
+                 filename: str | None = None) -> None:
+        super().__init__(message, code=code)
+        self.filename = filename  # type: ignore[assignment]
+
+    def __str__(self) -> str:  # OSError would format its own (errno, strerror)
+        return str(self.args[0])
+
+    def __reduce__(self) -> tuple[type[WriteError], tuple[str], dict[str, object]]:
+        return (type(self), (str(self.args[0]),), {"_code": self._code,
+                                                    "filename": self.filename})
 
 
 class XacroError(URDFError):

@@ -103,13 +103,33 @@ class PlotResult:
         (give ``format=``); keyword arguments go to matplotlib's ``savefig``."""
         kwargs.setdefault("dpi", 150)
         kwargs.setdefault("bbox_inches", "tight")
-        target = os.fspath(path) if isinstance(path, (str, os.PathLike)) else path
         import numpy as np
 
-        # matplotlib's 3-D projection multiplies small matrices; some OpenBLAS kernels set a
-        # spurious floating-point overflow flag there, which numpy turns into a warning.
-        with np.errstate(over="ignore", invalid="ignore"):
-            self.fig.savefig(target, **kwargs)
+        def save(target: Any) -> None:
+            # matplotlib's 3-D projection multiplies small matrices; some OpenBLAS kernels
+            # set a spurious floating-point overflow flag there, which numpy turns into a
+            # warning.
+            with np.errstate(over="ignore", invalid="ignore"):
+                self.fig.savefig(target, **kwargs)
+
+        if not isinstance(path, (str, os.PathLike)):
+            save(path)
+            return
+        # A path is written atomically (a temporary file renamed over it), so a failure
+        # leaves the old image; the format comes from the suffix, as matplotlib's would.
+        from matplotlib import rcParams
+
+        from ._fileio import write_atomic_with
+
+        target = os.fspath(path)
+        suffix = os.path.splitext(target)[1][1:].lower()
+        if "format" not in kwargs:
+            if not suffix:
+                kwargs["format"] = str(rcParams["savefig.format"])
+                target += "." + kwargs["format"]
+            else:
+                kwargs["format"] = suffix
+        write_atomic_with(target, save)
 
 
 # -- configurations -------------------------------------------------------------------

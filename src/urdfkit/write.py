@@ -13,8 +13,9 @@ import math
 import os
 import re
 from collections.abc import Iterable
-from pathlib import Path
 
+from ._fileio import write_atomic
+from ._xmltext import check_xml_chars
 from .model import (
     Actuator,
     Attrib,
@@ -368,6 +369,10 @@ def dumps(robot: Robot, *, indent: str = "  ", xml_declaration: bool = True) -> 
         robot: The model to write.
         indent: The indentation of one nesting level.
         xml_declaration: Start with ``<?xml version="1.0" encoding="utf-8"?>``.
+
+    Raises:
+        BadArgumentError: ``xml-char``: a name or text holds a character XML 1.0 cannot
+            hold (a control character, U+FFFE, U+FFFF, a lone surrogate).
     """
     root_ns = {k: v for k, v in robot.namespaces if k is not None}
     w = _Writer(indent, root_ns)
@@ -389,12 +394,22 @@ def dumps(robot: Robot, *, indent: str = "  ", xml_declaration: bool = True) -> 
         else:
             w.raw(1, item)  # type: ignore[arg-type]
     w.out.append("</robot>")
-    return "\n".join(w.out) + "\n"
+    text = "\n".join(w.out) + "\n"
+    check_xml_chars(text, f"robot {robot.name!r}")
+    return text
 
 
 def dump(robot: Robot, path: str | os.PathLike[str], **kwargs: object) -> None:
-    """Write the robot as a UTF-8 URDF file at ``path`` (see [`dumps`][urdfkit.write.dumps])."""
-    Path(path).write_text(dumps(robot, **kwargs), encoding="utf-8")  # type: ignore[arg-type]
+    """Write the robot as a UTF-8 URDF file at ``path`` (see [`dumps`][urdfkit.write.dumps]).
+
+    The file is replaced atomically (a temporary file in the same folder, renamed over
+    it), so a failure leaves what was there.
+
+    Raises:
+        BadArgumentError: ``xml-char``, a name or text XML cannot hold; nothing is written.
+        WriteError: ``write-failed`` (also an ``OSError``); the file is as it was.
+    """
+    write_atomic(path, dumps(robot, **kwargs))  # type: ignore[arg-type]
 
 
 # The Robot method of the same name calls this (urdfkit.model._services).

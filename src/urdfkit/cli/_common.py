@@ -160,20 +160,24 @@ def parse_assignments(items: Sequence[str], sep: str) -> dict[str, str]:
 
 
 def write_output(command: str, output: str | None, text: str) -> int:
-    """Write ``text`` to ``output`` (``-o``), or to stdout when there is none.
+    """Write ``text`` to ``output`` (``-o``, replaced atomically: on failure it keeps
+    what it held), or to stdout when there is none or it is ``-``.
 
     Returns `EXIT_OK`, or `EXIT_INVALID` after a one-line
-    ``urdfkit COMMAND: error: cannot write ...`` on stderr.
+    ``urdfkit COMMAND: error: [code] cannot write ...`` on stderr.
     """
-    if not output:
-        sys.stdout.write(text)
-        return EXIT_OK
+    from .._fileio import encode_text, write_atomic
+    from ..errors import WriteError
+
     try:
-        with open(output, "w", encoding="utf-8") as fh:
-            fh.write(text)
-    except OSError as err:
-        print(f"urdfkit {command}: error: cannot write {output!r}: {err.strerror or err}",
-              file=sys.stderr)
+        if not output or output == "-":
+            encoding = getattr(sys.stdout, "encoding", None) or "utf-8"
+            encode_text(text, encoding, target="<stdout>")  # before anything is printed
+            sys.stdout.write(text)
+        else:
+            write_atomic(output, text)
+    except WriteError as err:
+        print(f"urdfkit {command}: error: [{err.code}] {err}", file=sys.stderr)
         return EXIT_INVALID
     return EXIT_OK
 

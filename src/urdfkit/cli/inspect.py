@@ -11,7 +11,7 @@ from typing import Any
 
 from ..errors import Severity
 from ..kinematics.tree import KinematicTree
-from ._common import EXIT_INVALID, EXIT_OK, add_file_arguments, load_robot
+from ._common import EXIT_INVALID, EXIT_OK, add_file_arguments, load_robot, write_output
 
 __all__ = ["register", "robot_info", "tree_dot", "tree_text"]
 
@@ -87,17 +87,10 @@ def _cmd_info(args: argparse.Namespace) -> int:
 def _cmd_tree(args: argparse.Namespace) -> int:
     tree = load_robot(args.file, args).tree(strict=args.strict)
     text = tree_dot(tree) if args.dot else tree_text(tree)
-    if args.output is None or args.output == "-":
-        sys.stdout.write(text)
-        return EXIT_OK
-    try:
-        with open(args.output, "w", encoding="utf-8") as f:
-            f.write(text)
-    except OSError as err:
-        print(f"urdfkit tree: error: cannot write {args.output!r}: {err}", file=sys.stderr)
-        return EXIT_INVALID
-    print(f"wrote {args.output}")
-    return EXIT_OK
+    code = write_output("tree", args.output, text)
+    if code == EXIT_OK and args.output not in (None, "-"):
+        print(f"wrote {args.output}")
+    return code
 
 
 def tree_text(tree: KinematicTree) -> str:

@@ -43,7 +43,7 @@ def register(sub: Any) -> None:
 def _cmd_plot(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from ..errors import MissingExtraError
+    from ..errors import MissingExtraError, WriteError
     from ..plot import plot
 
     out = Path(args.output) if args.output else Path(Path(args.file).name.split(".")[0]
@@ -61,6 +61,9 @@ def _cmd_plot(args: argparse.Namespace) -> int:
         print(f"urdfkit plot: note: mesh drawn as a marker: {note}", file=sys.stderr)
     try:
         result.savefig(out, dpi=args.dpi)
+    except WriteError as err:  # the old image, if any, is left as it was
+        print(f"urdfkit plot: error: [{err.code}] {err}", file=sys.stderr)
+        return EXIT_INVALID
     except (OSError, ValueError) as err:
         print(f"urdfkit plot: error: cannot write {str(out)!r}: {err}", file=sys.stderr)
         return EXIT_INVALID
