@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from ..errors import USAGE, BadArgumentError
+from ..errors import USAGE, XML_CHAR, BadArgumentError
 from ._common import EXIT_INVALID, EXIT_OK, add_file_arguments, load_robot, write_output
 
 __all__ = ["register"]
@@ -75,5 +75,11 @@ def _cmd_dh2urdf(args: argparse.Namespace) -> int:
         return EXIT_INVALID
     table = DHTable.from_json(text)
     name = args.name or table.robot or Path(args.table).stem
-    out = dumps(to_robot(table, name, visuals=not args.no_visuals))
+    try:
+        out = dumps(to_robot(table, name, visuals=not args.no_visuals))
+    except BadArgumentError as err:
+        if err.code != XML_CHAR:
+            raise
+        print(f"urdfkit dh2urdf: error: [{err.code}] {args.table}: {err}", file=sys.stderr)
+        return EXIT_INVALID
     return write_output("dh2urdf", args.output, out)
