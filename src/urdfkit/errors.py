@@ -523,15 +523,18 @@ class UnknownNameError(BadArgumentError, KeyError):
 class ResolveError(URDFError):
     """A ``package://``, ``file://`` or relative path that does not resolve.
 
-    ``.tried`` lists every place that was looked at.
+    ``.tried`` lists every place that was looked at.  ``.code`` is ``unresolved-path``,
+    ``path-escape`` (a ``package://`` path that leaves its package) or ``bad-path`` (a
+    name no file system holds).
     """
 
     default_code = UNRESOLVED_PATH
 
     def __init__(self, message: str, tried: tuple[str, ...] = (),
-                 diagnostics: tuple[Diagnostic, ...] = ()) -> None:
+                 diagnostics: tuple[Diagnostic, ...] = (), *,
+                 code: str = UNRESOLVED_PATH) -> None:
         self.tried = tried
-        super().__init__(message, diagnostics)
+        super().__init__(message, diagnostics, code=code)
 
 
 class WriteError(URDFError, OSError):

@@ -4,8 +4,14 @@ A filename in a URDF is one of ``package://pkg/rest``, ``file:///abs/path``,
 an absolute path, or a path relative to the URDF file's folder.  ``package://``
 names are found, in this order, through an explicit ``{package: directory}``
 mapping, a user hook, ``ROS_PACKAGE_PATH``, ``AMENT_PREFIX_PATH``
-(``<prefix>/share/<pkg>``), and finally by walking up from the URDF file to a
-folder with a ``package.xml`` naming that package (or a folder of that name).
+(``<prefix>/share/<pkg>``), and finally by walking up from the URDF file: a folder
+on the way (or a sub-folder of one) counts when its ``package.xml`` names that package,
+and a folder on the way up counts when it is named for the package.
+
+Resolution is confined: the ``rest`` of ``package://pkg/rest`` is percent-decoded once
+and must stay inside the package's folder once symlinks and ``..`` are followed
+(``path-escape`` otherwise); a name no file system could hold (a component over 255
+bytes, a NUL) is ``bad-path``, never an ``OSError``.  docs/trust.md has the rules.
 
 Parsing never resolves anything: resolution happens when it is asked for, and
 environment variables are read at that moment, not at import.
@@ -21,7 +27,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 from urllib.parse import unquote, urlsplit
 
-from .errors import CODES, Diagnostic, ResolveError
+from .errors import BAD_PATH, CODES, PATH_ESCAPE, Diagnostic, ResolveError
 from .model._services import provide
 
 if TYPE_CHECKING:
@@ -35,13 +41,50 @@ PackageHook = Callable[[str], "str | os.PathLike[str] | None"]
 _PKG_NAME = re.compile(r"<name>\s*([^<\s]+)\s*</name>")
 
 
+#: The most of a package.xml that is read for its <name> (real ones are a few kB).
+_PACKAGE_XML_BYTES = 1 << 16
+#: The longest file-name component POSIX file systems (and NTFS, in UTF-16) hold.
+_NAME_MAX = 255
+
+
 def _package_xml_name(folder: Path) -> str | None:
+    """The <name> of ``folder``'s package.xml: a regular file, read bounded (a named pipe
+    or a device there is never opened for reading)."""
+    import stat
+
+    path = folder / "package.xml"
     try:
-        text = (folder / "package.xml").read_text(encoding="utf-8", errors="replace")
-    except OSError:
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            return None
+        with open(path, "rb") as fh:
+            text = fh.read(_PACKAGE_XML_BYTES).decode("utf-8", errors="replace")
+    except (OSError, ValueError):
         return None
     m = _PKG_NAME.search(text)
     return m.group(1) if m else None
+
+
+def _is_dir(path: Path) -> bool:
+    try:
+        return path.is_dir()
+    except (OSError, ValueError):  # a name too long, a NUL: no such folder
+        return False
+
+
+def _bad_name(text: str) -> str | None:
+    """Why ``text`` cannot name a file (None when it can): a NUL, a component longer
+    than 255 bytes, or characters the file system encoding cannot hold."""
+    if "\x00" in text:
+        return "it holds a NUL character"
+    try:
+        raw = os.fsencode(text)
+    except UnicodeError:
+        return "it holds characters the file system encoding cannot hold"
+    for part in raw.replace(b"\\", b"/").split(b"/"):
+        if len(part) > _NAME_MAX:
+            return (f"a component is {len(part)} bytes long, more than the {_NAME_MAX} "
+                    "a file system holds")
+    return None
 
 
 @dataclass(slots=True)
@@ -65,27 +108,33 @@ class PackageResolver:
 
         An explicit mapping is authoritative: a mapped package is looked for nowhere else.
         """
+        for cand, _ in self._candidates(name):
+            yield cand
+
+    def _candidates(self, name: str) -> Iterator[tuple[Path, str]]:
+        """(directory, how it was found): ``given`` (mapping, hook), ``env``, ``above``
+        (a folder the walk up passes) or ``beside`` (a sub-folder of one)."""
         if name in self.packages:
-            yield Path(self.packages[name])
+            yield Path(self.packages[name]), "given"
             return
         if self.hook is not None:
             found = self.hook(name)
             if found is not None:
-                yield Path(found)
+                yield Path(found), "given"
         if self.use_env:
             for entry in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep):
                 if entry:
                     base = Path(entry)
-                    yield base / name
-                    yield base
+                    yield base / name, "env"
+                    yield base, "env"
             for entry in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
                 if entry:
-                    yield Path(entry) / "share" / name
+                    yield Path(entry) / "share" / name, "env"
         if self.search_from is not None:
             start = Path(self.search_from).resolve()
             for folder in [start, *start.parents]:
-                yield folder
-                yield folder / name
+                yield folder, "above"
+                yield folder / name, "beside"
 
     def tried(self, name: str) -> list[str]:
         """Where [`find`][urdfkit.resolve.PackageResolver.find] looks for ``name`` (for error messages)."""
@@ -93,8 +142,10 @@ class PackageResolver:
 
     def find(self, name: str) -> Path | None:
         """The directory of package ``name``, or None."""
-        for cand in self.candidates(name):
-            if self.accepts(name, cand):
+        if _bad_package(name) is not None:
+            return None
+        for cand, how in self._candidates(name):
+            if self._accepts(name, cand, how):
                 return cand
         return None
 
@@ -102,18 +153,44 @@ class PackageResolver:
         """Whether directory ``cand`` is package ``name``.
 
         An explicitly mapped directory always is; otherwise the directory must exist and
-        either be named so (as ament's ``share/<pkg>`` folders are) or declare that name in
-        its ``package.xml``.
+        declare that name in its ``package.xml``, or be named so and be either a
+        ``ROS_PACKAGE_PATH``/``AMENT_PREFIX_PATH`` entry (ament's ``share/<pkg>``) or a
+        folder the walk up from ``search_from`` passes through.  A folder of that name
+        merely beside the walk (``/etc`` for ``package://etc/passwd``) is not.
         """
-        if name in self.packages and cand == Path(self.packages[name]):
-            return cand.is_dir()
-        if self.hook is not None:
-            hooked = self.hook(name)
-            if hooked is not None and Path(hooked) == cand:
-                return cand.is_dir()  # the hook's answer is trusted like a mapping
-        if not cand.is_dir():
+        if _bad_package(name) is not None:
             return False
-        return cand.name == name or _package_xml_name(cand) == name
+        return any(c == cand and self._accepts(name, c, how)
+                   for c, how in self._candidates(name))
+
+    def _accepts(self, name: str, cand: Path, how: str) -> bool:
+        if how == "given":  # the caller's answer is trusted as it is
+            return _is_dir(cand)
+        if not _is_dir(cand):
+            return False
+        if how in ("env", "above") and cand.name == name:
+            return True
+        return _package_xml_name(cand) == name
+
+
+def _named_beside(name: str, start: str | os.PathLike[str]) -> Path | None:
+    """The first folder named ``name`` beside the walk up from ``start`` (package.xml or
+    not), for xacro's ``$(find)`` only: a xacro file is trusted code anyway, and
+    data sets such as rtb-data ship their xacro packages without a package.xml."""
+    if _bad_package(name) is not None:
+        return None
+    here = Path(start).resolve()
+    for folder in [here, *here.parents]:
+        if _is_dir(folder / name):
+            return folder / name
+    return None
+
+
+def _bad_package(name: str) -> str | None:
+    """Why ``name`` cannot be a ROS package name (None when it can)."""
+    if not name or name in (".", "..") or any(c in name for c in "/\\\x00"):
+        return f"{name!r} is not a package name"
+    return _bad_name(name)
 
 
 def find_package(name: str, *, packages: Mapping[str, str | os.PathLike[str]] | None = None,
@@ -144,15 +221,22 @@ def resolve_uri(uri: str, *, base_dir: str | os.PathLike[str] | None = None,
     tried: list[str] = []
     if text.startswith("package://"):
         rest = text[len("package://"):].lstrip("/")
-        rest = unquote(rest.replace("\\", "/"))
+        rest = unquote(rest.replace("\\", "/"))  # decoded once: %252e stays %2e
         if "/" not in rest:
             raise ResolveError(f"{uri!r}: expected package://<package>/<path>", ())
         pkg, sub = rest.split("/", 1)
-        for cand in resolver.candidates(pkg):
-            if resolver.accepts(pkg, cand):
-                path = cand / sub
+        why = _bad_package(pkg) or _bad_name(sub)
+        if why is not None:
+            raise ResolveError(f"{uri!r}: cannot name a file: {why}", (), code=BAD_PATH)
+        if Path(sub).is_absolute() or sub.startswith("/"):
+            raise ResolveError(f"{uri!r}: the path inside package {pkg!r} is absolute "
+                               f"({sub!r}); it must stay inside the package's folder",
+                               (), code=PATH_ESCAPE)
+        for cand, how in resolver._candidates(pkg):
+            if resolver._accepts(pkg, cand, how):
+                path = _inside(uri, pkg, cand, sub)
                 tried.append(str(path))
-                if not must_exist or path.exists():
+                if not must_exist or _exists(path):
                     return path
             else:
                 tried.append(str(cand))
@@ -168,17 +252,46 @@ def resolve_uri(uri: str, *, base_dir: str | os.PathLike[str] | None = None,
             local = f"//{parts.netloc}{local}"
         if re.match(r"^/[A-Za-z]:[/\\]", local):
             local = local[1:]
-        path = Path(local)
+        raw = local
     else:
         raw = unquote(text) if "%" in text else text
-        if "\\" in raw and not Path(raw).exists():
-            raw = raw.replace("\\", "/")
-        path = Path(raw)
+    why = _bad_name(raw)
+    if why is not None:
+        raise ResolveError(f"{uri!r}: cannot name a file: {why}", (), code=BAD_PATH)
+    if "\\" in raw and not _exists(Path(raw)):
+        raw = raw.replace("\\", "/")
+    path = Path(raw)
     if not path.is_absolute() and base_dir is not None:
         path = Path(base_dir) / path
     tried.append(str(path))
-    if must_exist and not path.exists():
+    if must_exist and not _exists(path):
         raise ResolveError(f"{uri!r}: no file at {str(path)!r}", tuple(tried))
+    return path
+
+
+def _exists(path: Path) -> bool:
+    try:
+        return path.exists()
+    except (OSError, ValueError):  # too long a path in all, a loop of symlinks
+        return False
+
+
+def _inside(uri: str, pkg: str, root: Path, sub: str) -> Path:
+    """``root / sub``, or a ``path-escape`` ResolveError when it leaves ``root`` once
+    ``..`` and symlinks are followed (real paths compared)."""
+    path = root / sub
+    real = str(path)
+    try:
+        real_root = os.path.realpath(root)
+        real = os.path.realpath(path)
+        inside = os.path.commonpath([real_root, real]) == real_root
+    except (OSError, ValueError):
+        inside = False
+    if not inside:
+        raise ResolveError(f"{uri!r}: resolves to {real!r}, outside package {pkg!r} "
+                           f"({str(root)!r}); a package:// path must stay inside its "
+                           "package (no .., %2e%2e or symlinks out)", (str(path),),
+                           code=PATH_ESCAPE)
     return path
 
 
@@ -230,8 +343,9 @@ def missing_files(robot: Robot, *, packages: Mapping[str, str | os.PathLike[str]
             resolve_uri(fn, base_dir=base_dir, resolver=resolver)
         except ResolveError as err:
             where = f"; looked in {', '.join(err.tried[:4])}" if err.tried else ""
-            out.append(Diagnostic("unresolved-path", CODES["unresolved-path"].severity,
-                                  f"{err}{where}", src, line, path))
+            code = err.code or "unresolved-path"
+            out.append(Diagnostic(code, CODES[code].severity, f"{err}{where}", src, line,
+                                  path))
     return out
 
 

@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import CODES, Diagnostic, XacroError
-from ..resolve import PackageHook, PackageResolver
+from ..resolve import PackageHook, PackageResolver, _named_beside
 
 __all__ = ["INSTALL_HINT", "XacroResult", "expand_xacro"]
 
@@ -163,6 +163,10 @@ def _xacro_state(xacro: Any, subst: Any, resolver: PackageResolver) -> Iterator[
             here = PackageResolver(packages={}, use_env=False,
                                    search_from=Path(str(xacro.filestack[-1])).parent)
             found = here.find(name)
+        if found is None and xacro.filestack:  # trusted code: a folder so named beside
+            found = _named_beside(name, Path(str(xacro.filestack[-1])).parent)
+        if found is None and resolver.search_from is not None:
+            found = _named_beside(name, resolver.search_from)
         if found is None:
             raise _PackageNotFound(name, list(dict.fromkeys(resolver.tried(name))))
         return str(found)
