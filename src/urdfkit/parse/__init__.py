@@ -19,6 +19,7 @@ applies the policy (warn, or raise).
 from __future__ import annotations
 
 import gc
+import io
 import os
 import re
 import warnings
@@ -144,9 +145,8 @@ def _to_bytes(text: str | bytes) -> bytes:
 def _read_source(source: PathLike | IO[Any], max_bytes: int = _xml.MAX_BYTES
                  ) -> tuple[bytes, str]:
     if hasattr(source, "read"):
-        data = source.read()
         name = str(getattr(source, "name", "<stream>"))
-        return _to_bytes(data), name
+        return _read_stream(source, name, max_bytes), name
     try:
         fd = os.open(os.fspath(source), os.O_RDONLY)
         try:
@@ -176,6 +176,65 @@ def _read_source(source: PathLike | IO[Any], max_bytes: int = _xml.MAX_BYTES
         raise URDFError(diagnostics=(Diagnostic(
             "xml-syntax", Severity.ERROR, f"cannot read the file: {err.strerror or err}",
             str(source), None, ""),)) from None
+
+
+_CHUNK = 1 << 20  # bytes (or characters) per read of a stream
+
+
+def _read_stream(stream: IO[Any], name: str, max_bytes: int) -> bytes:
+    """A file object's content, read in bounded chunks and refused (``xml-limit``) once
+    it passes ``max_bytes``, so an endless stream (``/dev/zero``) costs at most that.
+
+    A text-mode stream that cannot decode the file (a UTF-16 or Latin-1 file opened
+    with the default UTF-8) is read again as bytes from its start when it can be, so
+    that the BOM or the XML declaration picks the encoding; else a coded
+    ``xml-syntax`` error says to open it in binary mode.
+    """
+    try:
+        start = stream.tell() if stream.seekable() else None
+    except (OSError, ValueError, AttributeError):
+        start = None
+    try:
+        return _to_bytes(_read_chunks(stream, name, max_bytes))
+    except UnicodeDecodeError as err:
+        binary = getattr(stream, "buffer", None)
+        if start == 0 and binary is not None:
+            try:
+                stream.seek(0)
+                data = _read_chunks(binary, name, max_bytes)
+            except (OSError, ValueError):
+                data = None
+            if isinstance(data, bytes):
+                return data
+        encoding = getattr(stream, "encoding", None) or "its encoding"
+        raise URDFError(diagnostics=(Diagnostic(
+            "xml-syntax", Severity.ERROR, f"cannot read the stream as {encoding}: {err.reason} "
+            f"at byte {err.start} (open the file in binary mode, 'rb', so that its XML "
+            "declaration or BOM gives the encoding)", name, None, ""),)) from None
+
+
+def _read_chunks(stream: IO[Any], name: str, max_bytes: int) -> Any:
+    chunks: list[Any] = []
+    total = 0
+    while True:
+        chunk = stream.read(_CHUNK)
+        if not chunk:  # b"", "", or None from a non-blocking stream with nothing ready
+            break
+        chunks.append(chunk)
+        total += len(chunk)
+        if total > max_bytes:  # characters of a text stream count as at least a byte
+            raise URDFError(diagnostics=(Diagnostic(
+                "xml-limit", Severity.ERROR, f"the stream holds more than the limit of "
+                f"{max_bytes} bytes (raise it with max_bytes=); it was not read further",
+                name, None, ""),))
+    if not chunks:
+        return b"" if not isinstance(stream, io.TextIOBase) else ""
+    if all(isinstance(c, bytes) for c in chunks):
+        return b"".join(chunks)
+    if all(isinstance(c, str) for c in chunks):
+        return "".join(chunks)
+    raise BadArgumentTypeError(f"the stream's read() gave {type(chunks[0]).__name__}, "
+                               "expected str or bytes", code=BAD_ARGUMENT_TYPE)
 
 
 def load(source: PathLike | IO[Any], *, strict: bool = False, xacro: bool | None = None,
