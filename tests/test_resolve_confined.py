@@ -9,14 +9,12 @@ tests/test_resolve.py, which runs unchanged.)
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 import urdfkit
-from conftest import ROOT, load_quiet
+from conftest import load_quiet
 from urdfkit.errors import BAD_PATH, PATH_ESCAPE, UNRESOLVED_PATH, ResolveError
 from urdfkit.resolve import PackageResolver, find_package, missing_files, resolve_uri
 
@@ -136,7 +134,8 @@ def test_impossible_names_are_bad_path_not_oserror(pkg: Path, uri: str) -> None:
     assert _code(uri, resolver=r, base_dir=pkg) == BAD_PATH
 
 
-def test_escapes_are_located_diagnostics_and_check_meshes_fails(pkg: Path) -> None:
+def test_escapes_are_located_diagnostics_and_check_meshes_fails(
+        pkg: Path, capsys: pytest.CaptureFixture[str]) -> None:
     urdf = pkg / "urdf" / "r.urdf"
     urdf.parent.mkdir()
     long = "a" * 300
@@ -160,13 +159,11 @@ def test_escapes_are_located_diagnostics_and_check_meshes_fails(pkg: Path) -> No
     assert all(d.file == str(urdf) and d.path.startswith("/robot/link[@name='base']")
                for d in found)
     assert "secret.txt" in found[0].message and "outside package 'pkg'" in found[0].message
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
-    env.pop("ROS_PACKAGE_PATH", None)
-    env.pop("AMENT_PREFIX_PATH", None)
-    res = subprocess.run([sys.executable, "-m", "urdfkit", "check", "--meshes", str(urdf)],
-                         capture_output=True, text=True, timeout=60, env=env)
-    assert res.returncode == 1
-    assert f"[{PATH_ESCAPE}]" in res.stderr and f"[{BAD_PATH}]" in res.stderr
-    assert "Traceback" not in res.stderr
+    from urdfkit.cli import main
+
+    capsys.readouterr()
+    assert main(["check", "--meshes", str(urdf)]) == 1
+    err = capsys.readouterr().err
+    assert f"[{PATH_ESCAPE}]" in err and f"[{BAD_PATH}]" in err
     assert robot.resolve("package://pkg/meshes/m.stl") == pkg / "meshes" / "m.stl"
     assert isinstance(robot, urdfkit.Robot)

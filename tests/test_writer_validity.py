@@ -9,6 +9,7 @@ returns, ``loads`` reads, with the names as they were; what it refuses, it refus
 
 from __future__ import annotations
 
+import itertools
 import json
 from pathlib import Path
 
@@ -58,7 +59,7 @@ def robots(draw: st.DrawFn) -> tuple[urdfkit.Robot, list[str]]:
                                       material=urdfkit.Material(name=mat)),)
         links.append(urdfkit.Link(name=ln, visuals=visuals))
     joints = []
-    for parent, child in zip(link_names, link_names[1:], strict=False):
+    for parent, child in itertools.pairwise(link_names):
         jn = draw(names)
         texts.append(jn)
         joints.append(urdfkit.Joint(name=jn, type=JointType.CONTINUOUS, parent=parent,
@@ -128,16 +129,16 @@ def test_dh2urdf_names_write_or_refuse(joint_names: list[str]) -> None:
     assert [j.name for j in back.joints if j.name in joint_names] == joint_names
 
 
-def test_dh2urdf_cli_refuses_a_control_character(tmp_path: Path) -> None:
-    import subprocess
-    import sys
+def test_dh2urdf_cli_refuses_a_control_character(tmp_path: Path,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    from urdfkit.cli import main
 
     table = tmp_path / "t.json"
     table.write_text(json.dumps({"convention": "standard", "rows": [
         {"joint": "j\u0001", "type": "R", "theta": 0.0, "d": 0.1, "a": 0.2, "alpha": 0.0}]}))
     out = tmp_path / "r.urdf"
-    res = subprocess.run([sys.executable, "-m", "urdfkit", "dh2urdf", str(table), "-o",
-                          str(out)], capture_output=True, text=True, timeout=60)
-    assert res.returncode == 1, res.stderr
-    assert "[xml-char]" in res.stderr and "t.json" in res.stderr
-    assert "Traceback" not in res.stderr and not out.exists()
+    capsys.readouterr()
+    assert main(["dh2urdf", str(table), "-o", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "[xml-char]" in err and "t.json" in err and "U+0001" in err
+    assert not out.exists()

@@ -34,13 +34,31 @@ def rpy_to_matrix(rpy: ArrayLike) -> F64:
     return out
 
 
+def scaled(v: F64) -> F64:
+    """``v`` (..., n) divided by its largest |component| along the last axis where its
+    squared norm would overflow or underflow float64 (a component of about 1e155 or
+    more, or 1e-150 or less), so that normalizing it afterwards is exact in direction;
+    other vectors, zero ones included, are returned as they are (the same object when
+    none needs it)."""
+    with np.errstate(over="ignore"):  # an overflow to inf is what is looked for
+        n2 = np.sum(v * v, axis=-1, keepdims=True)
+    good = (n2 > 1e-300) & (n2 < 1e300)
+    if good.all():
+        return v
+    off = ~good & np.any(v != 0.0, axis=-1, keepdims=True)  # a zero vector stays zero
+    m = np.max(np.abs(v), axis=-1, keepdims=True)
+    out: F64 = np.where(off & (m > 0.0), v / np.where(m > 0.0, m, 1.0), v)
+    return out
+
+
 def quat_to_matrix(quat_xyzw: ArrayLike) -> F64:
     """Rotation matrices ``(..., 3, 3)`` from quaternions ``(..., 4)`` (x, y, z, w).
 
-    Quaternions are normalized first; an all-zero quaternion gives the identity, as
-    urdfdom does.
+    Quaternions are normalized first (scaled by their largest component when their
+    squared norm would overflow, so that (1e200, 0, 0, 0) is a half turn about x); an
+    all-zero quaternion gives the identity, as urdfdom does.
     """
-    q = np.asarray(quat_xyzw, dtype=np.float64)
+    q = scaled(np.asarray(quat_xyzw, dtype=np.float64))
     n = np.sqrt(np.sum(q * q, axis=-1, keepdims=True))
     zero = n[..., 0] == 0.0
     q = np.where(zero[..., None], np.array([0.0, 0.0, 0.0, 1.0]), q / np.where(n == 0.0, 1.0, n))

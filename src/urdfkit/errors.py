@@ -550,7 +550,7 @@ class WriteError(URDFError, OSError):
     def __init__(self, message: str, *, code: str = WRITE_FAILED,
                  filename: str | None = None) -> None:
         super().__init__(message, code=code)
-        self.filename = filename  # type: ignore[assignment]
+        self.filename = filename
 
     def __str__(self) -> str:  # OSError would format its own (errno, strerror)
         return str(self.args[0])

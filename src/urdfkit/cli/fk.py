@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from typing import Any
 
+import numpy as np
+
+from .._json import finite_json
 from ..kinematics.forward import fk
 from ..kinematics.tree import KinematicTree
 from ._common import EXIT_OK, add_file_arguments, add_q_options, configuration, load_robot
@@ -38,11 +40,17 @@ def fk_report(tree: KinematicTree, q: Any, link: str | None, as_json: bool) -> s
     """The output of ``urdfkit fk``: each link's 4x4 pose in the root frame (metres)."""
     if link is not None:
         tree.link_index(link)  # UnknownNameError (unknown-name) for a link it lacks
-    X = fk(tree, q, link)
+    with np.errstate(invalid="ignore", over="ignore"):  # a NaN or inf in the file: noted
+        X = fk(tree, q, link)
     names = [link] if link is not None else list(tree.link_names)
     poses = X[None] if link is not None else X
-    if as_json:
-        return json.dumps({n: poses[i].tolist() for i, n in enumerate(names)}, indent=2) + "\n"
+    if as_json:  # JSON has no NaN or Infinity: such values are null, with a note
+        text, nulls = finite_json({n: poses[i].tolist() for i, n in enumerate(names)},
+                                  indent=2)
+        if nulls:
+            print(f"urdfkit fk: note: {nulls} pose entries are not finite (NaN or "
+                  "infinite) and are written as null", file=sys.stderr)
+        return text + "\n"
     lines: list[str] = []
     for i, n in enumerate(names):
         T = poses[i]

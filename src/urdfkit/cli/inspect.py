@@ -3,15 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 from collections import Counter
 from collections.abc import Sequence
 from typing import Any
 
+from .._json import finite_json
 from ..errors import Severity
 from ..kinematics.tree import KinematicTree
-from ._common import EXIT_INVALID, EXIT_OK, add_file_arguments, load_robot, write_output
+from ._common import EXIT_OK, add_file_arguments, load_robot, write_output
 
 __all__ = ["register", "robot_info", "tree_dot", "tree_text"]
 
@@ -64,7 +63,7 @@ def _cmd_info(args: argparse.Namespace) -> int:
     robot = load_robot(args.file, args)
     info = robot_info(robot)
     if args.json:
-        print(json.dumps(info, indent=2))
+        print(finite_json(info, indent=2)[0])
         return EXIT_OK
     named = "an unnamed robot" if info["name"] is None else f"robot {info['name']!r}"
     print(named + (f" (URDF {info['version']})" if info["version"] else ""))

@@ -40,6 +40,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._json import nulled
 from .._so3 import inverse_transform, matrix_to_rpy
 from ..errors import (
     BAD_ARGUMENT,
@@ -353,16 +354,18 @@ class DHTable:
         }
 
     def to_json(self, indent: int | None = 2) -> str:
-        """[`to_dict`][urdfkit.dh.DHTable.to_dict] as JSON text (one line per row and per matrix row)."""
-        data = self.to_dict()
+        """[`to_dict`][urdfkit.dh.DHTable.to_dict] as JSON text (one line per row and per matrix row);
+        a NaN or infinite value is written as ``null`` (JSON has no such numbers)."""
+        data, _ = nulled(self.to_dict())
         if indent is None:
-            return json.dumps(data)
+            return json.dumps(data, allow_nan=False)
         pad = " " * indent
         parts = {"rows": data.pop("rows"), "base": data.pop("base"), "tool": data.pop("tool")}
         head = {"convention": data.pop("convention")}
-        text = json.dumps({**head, **{k: f"@@{k}@@" for k in parts}, **data}, indent=indent)
+        text = json.dumps({**head, **{k: f"@@{k}@@" for k in parts}, **data}, indent=indent,
+                          allow_nan=False)
         for key, items in parts.items():
-            inner = f",\n{pad * 2}".join(json.dumps(x) for x in items)
+            inner = f",\n{pad * 2}".join(json.dumps(x, allow_nan=False) for x in items)
             text = text.replace(f'"@@{key}@@"', f"[\n{pad * 2}{inner}\n{pad}]")
         return text
 
@@ -613,7 +616,7 @@ def _snap_candidates(robot: Robot, chain: _b.Chain) -> list[float]:
             devs.add(abs(v - k * (math.pi / 2)))
         devs.update(abs(v) for v in j.origin.xyz)
         raw = j.axis_or_default
-        norm = math.sqrt(sum(v * v for v in raw))
+        norm = math.hypot(*raw)  # no overflow for huge components
         if norm > 0.0 and math.isfinite(norm):
             devs.update(abs(v / norm) for v in raw)
     out: set[float] = set()

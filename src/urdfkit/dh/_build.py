@@ -279,7 +279,7 @@ def build_chain(robot: Robot, base: str | None, tip: str | None,
             if mimic == "coupled":
                 follows = (lead.name, m, o)
         raw = j.axis_or_default
-        norm = math.sqrt(sum(v * v for v in raw))
+        norm = math.hypot(*raw)  # no overflow for huge components
         if not norm > 0.0 or not math.isfinite(norm):
             raise NotDHExpressible("the joint axis is the zero vector", j.name)
         axis_t = _snap_axis(raw, snap) if snap is not None else tuple(v / norm for v in raw)

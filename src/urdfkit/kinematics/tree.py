@@ -369,10 +369,16 @@ def _compile(robot: Robot, diags: list[Diagnostic]) -> KinematicTree:
         spec = joint_spec(j.type)
         jtype[i] = spec.code
         if spec.has_axis:
-            a = np.array(j.axis_or_default, dtype=np.float64)
-            n2 = float(a @ a)
-            if n2 > 0.0:
-                axis[i] = a / math.sqrt(n2)
+            x, y, z = (float(v) for v in j.axis_or_default)
+            n2 = x * x + y * y + z * z  # Python floats: an overflow is inf, not a warning
+            if not 1e-300 < n2 < 1e300 and (x or y or z):
+                # |a|^2 overflows (a component of 1e155 or more) or underflows: scale by
+                # the largest |component| first, so that (1e200, 0, 0) is (1, 0, 0).
+                m = max(abs(x), abs(y), abs(z))
+                x, y, z = x / m, y / m, z / m
+                n2 = x * x + y * y + z * z
+            if n2 > 0.0 or n2 != n2:  # a NaN axis stays NaN (it was warned about)
+                axis[i] = np.array((x, y, z)) / math.sqrt(n2)
 
     # Configuration layout (the robot's joint_order) and limits.
     own = independent_joints(joints)

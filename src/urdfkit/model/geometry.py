@@ -5,12 +5,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Union
 
-from ._common import _LINE, Attrib, Vec3
+from ._common import _LINE, Attrib, Vec3, nan_equal
 from .raw import RawElement
 
 __all__ = ["SHAPES", "Box", "Capsule", "Cylinder", "Geometry", "Mesh", "ShapeAttr", "ShapeSpec", "Sphere"]
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Box:
     """A box centred on its origin; ``size`` is the full extent along x, y, z (m)."""
@@ -21,6 +22,7 @@ class Box:
     line: int | None = _LINE
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Cylinder:
     """A cylinder along z, centred on its origin (m)."""
@@ -32,6 +34,7 @@ class Cylinder:
     line: int | None = _LINE
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Sphere:
     """A sphere centred on its origin (m)."""
@@ -42,6 +45,7 @@ class Sphere:
     line: int | None = _LINE
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Capsule:
     """A capsule along z (URDF 1.1): a cylinder of ``length`` with hemispherical caps (m)."""
@@ -53,6 +57,7 @@ class Capsule:
     line: int | None = _LINE
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Mesh:
     """A mesh file (``package://``, ``file://``, relative or absolute), scaled per axis.

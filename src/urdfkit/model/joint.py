@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import Enum
 
-from ._common import _LAYOUT, _LINE, Attrib, Vec3
+from ._common import _LAYOUT, _LINE, Attrib, Vec3, nan_equal
 from .joint_types import JointKind, JointSpec, joint_spec
 from .origin import Origin
 from .raw import RawElement
@@ -43,6 +43,7 @@ def _fixed(t: JointType) -> bool:
     return spec.kind is JointKind.FIXED
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Limit:
     """Joint limits: position (rad or m), effort (N·m or N), velocity, and URDF 1.2's
@@ -60,6 +61,7 @@ class Limit:
     line: int | None = _LINE
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Dynamics:
     """Joint damping (N·s/m or N·m·s/rad) and static friction (N or N·m)."""
@@ -71,6 +73,7 @@ class Dynamics:
     line: int | None = _LINE
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Calibration:
     """Joint positions of the calibration edges (rad or m)."""
@@ -83,6 +86,7 @@ class Calibration:
     line: int | None = _LINE
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Mimic:
     """This joint's value is ``multiplier * value(joint) + offset``.
@@ -109,6 +113,7 @@ class Mimic:
         return 0.0 if self.offset is None else self.offset
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class SafetyController:
     """Soft limits (rad or m) and the gains of the PR2-style safety controller."""
@@ -122,6 +127,7 @@ class SafetyController:
     line: int | None = _LINE
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Joint:
     """A joint from ``parent`` to ``child``; its frame is ``origin`` in the parent frame.

@@ -30,7 +30,7 @@ from types import MappingProxyType
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._so3 import quat_to_matrix
+from .._so3 import quat_to_matrix, scaled
 
 __all__ = ["JOINT_SPECS", "JointKind", "JointSpec", "joint_spec", "plane_basis"]
 
@@ -157,7 +157,14 @@ def _floating_rows(values: F64, axis: F64) -> F64:
 def _quat_rows(x: F64, y: F64, z: F64, w: F64) -> tuple[tuple[F64, F64, F64], ...]:
     """The rotation of quaternions (x, y, z, w), each of shape (n,), as rows of entries;
     normalized through 2 / |q|^2, a zero quaternion giving the identity."""
-    n2 = x * x + y * y + z * z + w * w
+    with np.errstate(over="ignore"):  # an overflow to inf is what is looked for
+        n2 = x * x + y * y + z * z + w * w
+    good = (n2 > 1e-300) & (n2 < 1e300)
+    if not good.all():  # |q|^2 overflows or underflows: scale by the largest |component|
+        m = np.maximum(np.maximum(np.abs(x), np.abs(y)), np.maximum(np.abs(z), np.abs(w)))
+        m = np.where(~good & (m > 0.0), m, 1.0)
+        x, y, z, w = x / m, y / m, z / m, w / m
+        n2 = x * x + y * y + z * z + w * w
     zero = n2 == 0.0
     s = 2.0 / np.where(zero, 1.0, n2)
     w = np.where(zero, 1.0, w)
@@ -339,7 +346,7 @@ class JointSpec:
         """``values`` (..., nq) with any quaternion made unit (zero: identity), in place."""
         if self.quaternion is not None:
             s = self.quaternion
-            qv = values[..., s:s + 4]
+            qv = scaled(values[..., s:s + 4])  # no overflow for huge components
             n = np.linalg.norm(qv, axis=-1, keepdims=True)
             values[..., s:s + 4] = np.where(n > 0, qv / np.where(n > 0, n, 1.0),
                                             [0.0, 0.0, 0.0, 1.0])

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from ._common import _LAYOUT, _LINE, Attrib, Vec4
+from ._common import _LAYOUT, _LINE, Attrib, Vec4, nan_equal
 from .geometry import Geometry
 from .origin import Origin
 from .raw import RawElement
@@ -17,6 +17,7 @@ if TYPE_CHECKING:
 __all__ = ["Collision", "Inertia", "Inertial", "Link", "Material", "Visual"]
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Material:
     """A material: a top-level definition, or a visual's reference/inline definition.
@@ -39,6 +40,7 @@ class Material:
     layout: str | None = _LAYOUT
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Inertia:
     """The six terms of the symmetric rotational inertia (kg·m²), about the inertial origin."""
@@ -62,6 +64,7 @@ class Inertia:
                          [self.ixz, self.iyz, self.izz]])
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Inertial:
     """Mass properties of a link: centre-of-mass frame ``origin``, ``mass`` (kg), ``inertia``.

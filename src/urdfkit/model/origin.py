@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from ._common import _LINE, Attrib, Vec3, Vec4
+from ._common import _LINE, Attrib, Vec3, Vec4, nan_equal
 from .raw import RawElement
 
 if TYPE_CHECKING:
@@ -15,6 +15,7 @@ if TYPE_CHECKING:
 __all__ = ["Origin"]
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Origin:
     """A pose: translation ``xyz`` (m) then fixed-axis rotation.

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ._common import _LAYOUT, _LINE, Attrib
+from ._common import _LAYOUT, _LINE, Attrib, nan_equal
 from .raw import RawElement
 
 __all__ = ["Actuator", "Transmission", "TransmissionJoint"]
@@ -21,6 +21,7 @@ class TransmissionJoint:
     line: int | None = _LINE
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Actuator:
     """An actuator of a transmission.
@@ -38,6 +39,7 @@ class Actuator:
     line: int | None = _LINE
 
 
+@nan_equal
 @dataclass(slots=True, frozen=True, kw_only=True)
 class Transmission:
     """A transmission, in the ROS format (``<type>`` child) or the older PR2 format

@@ -23,7 +23,7 @@ import io
 import os
 import re
 import warnings
-from typing import IO, Any
+from typing import IO, Any, cast
 
 from lxml import etree
 
@@ -146,7 +146,7 @@ def _read_source(source: PathLike | IO[Any], max_bytes: int = _xml.MAX_BYTES
                  ) -> tuple[bytes, str]:
     if hasattr(source, "read"):
         name = str(getattr(source, "name", "<stream>"))
-        return _read_stream(source, name, max_bytes), name
+        return _read_stream(cast("IO[Any]", source), name, max_bytes), name
     try:
         fd = os.open(os.fspath(source), os.O_RDONLY)
         try:

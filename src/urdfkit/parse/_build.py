@@ -198,13 +198,13 @@ class _Parser(_PartBuilder):
                                 "spec default (1, 0, 0), urdfdom uses (0, 0, 0) (expected "
                                 "xyz=\"x y z\")", "xyz")
                 elif jtype is not JointType.FIXED and jtype is not JointType.FLOATING:
-                    n2 = axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]
-                    if n2 == 0.0:
+                    n = math.hypot(*axis)  # no overflow or underflow (1e200, 1e-200)
+                    if n == 0.0:
                         self.report("zero-axis", c, f"joint {name!r} has a zero axis (expected "
                                     "a unit vector)", "xyz")
-                    elif abs(math.sqrt(n2) - 1.0) > 1e-5:
+                    elif abs(n - 1.0) > 1e-5:
                         self.report("non-unit-axis", c, f"axis {_fmt(axis)} has length "
-                                    f"{math.sqrt(n2):.9g} (expected a unit vector; urdfkit "
+                                    f"{n:.9g} (expected a unit vector; urdfkit "
                                     "normalizes it)", "xyz")
                 if len(c.attrib) > (axis is not None):
                     axis_extra = self.extra_attrib(c, _XYZ_ATTRS)

@@ -374,7 +374,8 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
             return None
     if mass is None or inertia is None:
         return None
-    return _Inertial(org or _Origin(_ZERO3, _ZERO3, None), mass or 0.0, inertia, extras,
+    # mass as read: `mass or 0.0` would turn a -0.0 mass into +0.0
+    return _Inertial(org or _Origin(_ZERO3, _ZERO3, None), mass, inertia, extras,
                      layout(el, _INERTIAL_LETTERS) if extras else None, el.sourceline)
 
 

@@ -262,7 +262,9 @@ class _PartBuilder(_Reader):
                                  if v is None)
             self.report("incomplete-inertial", el, f"<inertial> lacks {lacks} (expected both; "
                         "urdfdom rejects it and drops the link's visuals and collisions)")
-        return _InertialAll(origin=origin or _Origin(_ZERO3, _ZERO3, None), mass=mass or 0.0,
+        if mass is None:  # (not `mass or 0.0`, which would turn a -0.0 mass into +0.0)
+            mass = 0.0
+        return _InertialAll(origin=origin or _Origin(_ZERO3, _ZERO3, None), mass=mass,
                             inertia=inertia or Inertia(),
                             extras=tuple(extras), extra_attrib=self.extra_attrib(el, _NONE)
                             if len(el.attrib) else (), mass_extras=mass_extras,
