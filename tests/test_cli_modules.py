@@ -93,7 +93,7 @@ def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str])
 # Lower layers a CLI module may import from (``from ..X import``); ``from .. import`` is the
 # top-level package, an upward import.
 _LOWER = {"errors", "model", "parse", "resolve", "write", "kinematics", "dh", "plot",
-          "_version"}
+          "_version", "_fileio", "_json"}
 
 
 def _cli_modules() -> list[str]:
