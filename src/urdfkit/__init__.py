@@ -20,6 +20,7 @@ from .errors import (
     UnknownNameError,
     URDFError,
     URDFWarning,
+    WriteError,
     XacroError,
 )
 from .kinematics.tree import KinematicTree
@@ -96,6 +97,7 @@ __all__ = [
     "URDFWarning",
     "UnknownNameError",
     "Visual",
+    "WriteError",
     "XacroError",
     "XacroResult",
     "__version__",
