@@ -185,3 +185,32 @@ def test_missing_folder_and_folder_target_are_coded(tmp_path: Path) -> None:
         urdfkit.dump(robot, tmp_path)
     assert info2.value.code == WRITE_FAILED and "folder" in str(info2.value)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_json_surrogate_in_a_dh_table_leaves_the_target(tmp_path: Path) -> None:
+    """A JSON ``"\\udcff"`` joint name: refused (xml-char), the old file kept."""
+    from urdfkit.cli import main
+
+    target, good = _good_file(tmp_path)
+    table = tmp_path / "table.json"
+    table.write_text('{"convention": "standard", "rows": [{"joint": "j\\udcff", "type": "R", '
+                     '"theta": 0, "d": 0.1, "a": 0.2, "alpha": 0}]}', encoding="ascii")
+    assert main(["dh2urdf", str(table), "-o", str(target)]) == 1
+    assert target.read_bytes() == good
+    assert _leftovers(tmp_path, {"robot.urdf", "table.json"}) == []
+
+
+def test_xacro_argument_from_non_utf8_argv_leaves_the_target(tmp_path: Path) -> None:
+    """``urdfkit xacro arm.urdf.xacro prefix:=<byte 0xff>``: the expanded text holds a
+    lone surrogate, which cannot be written as UTF-8: unencodable, exit 1, file kept."""
+    pytest.importorskip("xacro")
+    target, good = _good_file(tmp_path)
+    env = {**os.environ, "PYTHONPATH": SRC}
+    xacro_file = ROOT / "tests" / "data" / "xacro" / "arm.urdf.xacro"
+    res = subprocess.run([os.fsencode(sys.executable), b"-m", b"urdfkit", b"xacro",
+                          os.fsencode(xacro_file), b"prefix:=\xff", b"-o",
+                          os.fsencode(target)], env=env, capture_output=True, timeout=120)
+    assert res.returncode == 1, res.stderr
+    assert b"[unencodable]" in res.stderr and b"Traceback" not in res.stderr
+    assert target.read_bytes() == good
+    assert _leftovers(tmp_path, {"robot.urdf"}) == []

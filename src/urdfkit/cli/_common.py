@@ -171,8 +171,10 @@ def write_output(command: str, output: str | None, text: str) -> int:
 
     try:
         if not output or output == "-":
-            encoding = getattr(sys.stdout, "encoding", None) or "utf-8"
-            encode_text(text, encoding, target="<stdout>")  # before anything is printed
+            if getattr(sys.stdout, "errors", "strict") == "strict":
+                # What stdout cannot encode is refused before anything is printed.
+                encode_text(text, getattr(sys.stdout, "encoding", None) or "utf-8",
+                            target="<stdout>")
             sys.stdout.write(text)
         else:
             write_atomic(output, text)
