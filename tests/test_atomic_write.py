@@ -214,3 +214,20 @@ def test_xacro_argument_from_non_utf8_argv_leaves_the_target(tmp_path: Path) -> 
     assert b"[unencodable]" in res.stderr and b"Traceback" not in res.stderr
     assert target.read_bytes() == good
     assert _leftovers(tmp_path, {"robot.urdf"}) == []
+
+
+def test_device_targets_are_written_through(tmp_path: Path) -> None:
+    """``-o /dev/stdout`` (a pipe or a redirected file): written to, not replaced."""
+    out = tmp_path / "captured.txt"
+    env = {**os.environ, "PYTHONPATH": SRC}
+    with open(out, "wb") as fh:
+        res = subprocess.run([sys.executable, "-m", "urdfkit", "tree",
+                              str(EXAMPLES / "planar2.urdf"), "-o", "/dev/stdout"],
+                             stdout=fh, stderr=subprocess.PIPE, env=env, timeout=60)
+    assert res.returncode == 0, res.stderr
+    text = out.read_text()  # (opening /dev/stdout anew starts at offset 0, as open() does)
+    assert "root Link: base_link" in text and "dof: 2 (q1, q2)" in text
+    piped = subprocess.run([sys.executable, "-m", "urdfkit", "tree",
+                            str(EXAMPLES / "planar2.urdf"), "-o", "/dev/stdout"],
+                           capture_output=True, text=True, env=env, timeout=60)
+    assert piped.returncode == 0 and piped.stdout.startswith("robot name is: planar2")

@@ -6,7 +6,8 @@ unencodable character fails before anything is touched), written to a temporary 
 the target's folder, flushed and fsynced, then renamed over the target with
 `os.replace` (atomic on POSIX and Windows within one file system).  On any failure the
 temporary file is removed and the target is left as it was.  A target that exists keeps
-its permission bits.
+its permission bits; one that is not a regular file (``/dev/stdout``, a named pipe) is
+written to directly, as there is nothing to replace.
 """
 
 from __future__ import annotations
@@ -66,11 +67,14 @@ def write_atomic_with(path: str | os.PathLike[str], produce: Callable[[IO[bytes]
     folder = os.path.dirname(real)
     mode: int | None = None
     try:
-        st = os.stat(real)
+        st = os.stat(target)  # through symlinks (/dev/stdout to a pipe has no real path)
         if stat.S_ISDIR(st.st_mode):
             raise WriteError(f"cannot write {target!r}: it is a folder", filename=target)
-        if stat.S_ISREG(st.st_mode):
+        if stat.S_ISREG(st.st_mode) and not _is_device_path(target):
             mode = stat.S_IMODE(st.st_mode)
+        else:  # a device or pipe (-o /dev/stdout): there is nothing to replace
+            _write_through(target, produce)
+            return
     except FileNotFoundError:
         pass
     except OSError as err:
@@ -91,6 +95,22 @@ def write_atomic_with(path: str | os.PathLike[str], produce: Callable[[IO[bytes]
             raise _failed(target, err) from None
         raise
     _sync_folder(folder)
+
+
+def _is_device_path(target: str) -> bool:
+    """``/dev/stdout``, ``/dev/fd/3``, ``/proc/self/fd/1``: names of open descriptors,
+    which must be written through even when they lead to a regular file."""
+    return os.path.abspath(target).startswith(("/dev/", "/proc/"))
+
+
+def _write_through(target: str, produce: Callable[[IO[bytes]], object]) -> None:
+    try:
+        with open(target, "wb") as fh:
+            produce(fh)
+    except OSError as err:
+        if isinstance(err, WriteError):
+            raise
+        raise _failed(target, err) from None
 
 
 def _create_temp(folder: str, target: str) -> tuple[int, str]:
