@@ -374,8 +374,8 @@ def _compile(robot: Robot, diags: list[Diagnostic]) -> KinematicTree:
             if not 1e-300 < n2 < 1e300 and (x or y or z):
                 # |a|^2 overflows (a component of 1e155 or more) or underflows: scale by
                 # the largest |component| first, so that (1e200, 0, 0) is (1, 0, 0).
-                m = max(abs(x), abs(y), abs(z))
-                x, y, z = x / m, y / m, z / m
+                big = max(abs(x), abs(y), abs(z))
+                x, y, z = x / big, y / big, z / big
                 n2 = x * x + y * y + z * z
             if n2 > 0.0 or n2 != n2:  # a NaN axis stays NaN (it was warned about)
                 axis[i] = np.array((x, y, z)) / math.sqrt(n2)
