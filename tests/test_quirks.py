@@ -57,7 +57,7 @@ def test_corpus_exercises_every_document_code() -> None:
             if line and line != "loads":
                 seen.add(line.split("[", 1)[1].split("]", 1)[0])
     # (dh-* codes are raised by robot.dh, not found in documents: tests/test_dh*.py)
-    not_here = {"unresolved-path", "xml-limit"} | {c for c in CODES
+    not_here = {"unresolved-path", "path-escape", "bad-path", "xml-limit"} | {c for c in CODES
                                                    if c.startswith(("xacro", "dh-"))}
     not_here |= RAISED_CODES  # arguments and uses of a robot, not documents
     assert set(CODES) - not_here <= seen, sorted(set(CODES) - not_here - seen)
@@ -109,12 +109,11 @@ def test_loaded_quirks_round_trip(name: str) -> None:
         text = urdfkit.dumps(robot)
         again = urdfkit.loads(text, source=f"{name}.urdf")
     if _has_nan(robot):
-        # NaN != NaN, so equal models compare unequal; the written text is the fixed point.
+        # Model equality holds NaN equal to NaN, so the NaN came back and compares equal.
         assert urdfkit.dumps(again) == text
         assert any(isinstance(v, float) and math.isnan(v)
                    for j in again.joints if j.limit for v in (j.limit.effort,))
-    else:
-        assert again == robot
+    assert again == robot
 
 
 def test_utf16_and_latin1_names_decode() -> None:
