@@ -109,8 +109,9 @@ def test_plot_full_disk_keeps_the_original(tmp_path: Path) -> None:
     target = tmp_path / "robot.png"
     good = b"\x89PNG not really, but the user's bytes"
     target.write_bytes(good)
-    res = _run_limited(["-m", "urdfkit", "plot", str(erd_file("talos_full_v2.urdf")),
-                        "--geometry", "none", "--dpi", "300", "-o", str(target)], tmp_path)
+    # The planar arm's image at 100 dpi is about 85 kB, far over the limit.
+    res = _run_limited(["-m", "urdfkit", "plot", str(EXAMPLES / "planar2.urdf"),
+                        "--geometry", "none", "--dpi", "100", "-o", str(target)], tmp_path)
     assert res.returncode == 1, res.stderr
     assert f"[{WRITE_FAILED}]" in res.stderr and "Traceback" not in res.stderr
     assert target.read_bytes() == good
