@@ -97,7 +97,7 @@ def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str])
 # Lower layers a CLI module may import from (``from ..X import``); ``from .. import`` is the
 # top-level package, an upward import.
 _LOWER = {"errors", "model", "parse", "resolve", "write", "kinematics", "dh", "plot",
-          "_version", "_so3"}
+          "_version", "_so3", "_fileio", "_json"}
 
 
 def _cli_modules() -> list[str]:

@@ -20,6 +20,7 @@ from .errors import (
     UnknownNameError,
     URDFError,
     URDFWarning,
+    WriteError,
     XacroError,
 )
 from .kinematics.tree import KinematicTree
@@ -114,6 +115,7 @@ __all__ = [
     "URDFWarning",
     "UnknownNameError",
     "Visual",
+    "WriteError",
     "XacroError",
     "XacroResult",
     "__version__",

@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from ..errors import BAD_DH_TABLE, USAGE, BadArgumentError, URDFError
+from ..errors import BAD_DH_TABLE, USAGE, XML_CHAR, BadArgumentError, URDFError
 from ._common import EXIT_INVALID, EXIT_OK, add_file_arguments, load_robot, write_output
 
 __all__ = ["register"]
@@ -126,8 +126,11 @@ def _cmd_dh2urdf(args: argparse.Namespace) -> int:
         table = DHTable.from_json(text)
         name = args.name or table.robot or Path(args.table).stem
         out = dumps(to_robot(table, name, visuals=not args.no_visuals))
-    except BadArgumentError:
-        raise
+    except BadArgumentError as err:
+        if err.code != XML_CHAR:
+            raise
+        print(f"urdfkit dh2urdf: error: [{err.code}] {args.table}: {err}", file=sys.stderr)
+        return EXIT_INVALID
     except URDFError as err:
         if err.diagnostics:
             raise

@@ -53,7 +53,7 @@ def register(sub: Any) -> None:
 def _cmd_plot(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from ..errors import MissingExtraError
+    from ..errors import MissingExtraError, WriteError
     from ..plot import NO_TRIMESH, plot
 
     if not 1 <= args.dpi <= MAX_DPI:
@@ -88,9 +88,11 @@ def _cmd_plot(args: argparse.Namespace) -> int:
             print(f"urdfkit plot: note: mesh drawn as a marker: {note}", file=sys.stderr)
     try:
         result.savefig(out, dpi=args.dpi)
+    except WriteError as err:  # the old image, if any, is left as it was
+        print(f"urdfkit plot: error: [{err.code}] {err}", file=sys.stderr)
+        return EXIT_INVALID
     except (OSError, ValueError, MemoryError) as err:
-        print(f"urdfkit plot: error: cannot write {str(out)!r}: {err or type(err).__name__}",
-              file=sys.stderr)
+        print(f"urdfkit plot: error: cannot write {str(out)!r}: {err or type(err).__name__}", file=sys.stderr)
         return EXIT_INVALID
     print(f"wrote {out}")
     return EXIT_OK

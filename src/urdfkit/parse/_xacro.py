@@ -58,7 +58,7 @@ from ..errors import (
     XacroError,
     install_hint,
 )
-from ..resolve import PackageHook, PackageResolver
+from ..resolve import PackageHook, PackageResolver, _named_beside
 from . import _xacro_child as _child
 
 __all__ = ["DEFAULT_MEMORY", "DEFAULT_TIMEOUT", "INSTALL_HINT", "XacroResult", "expand_xacro",
@@ -244,6 +244,10 @@ def _find(resolver: PackageResolver, name: str, here: str | None) -> dict[str, A
             # A package next to an included file (the walk up starts from it too).
             found = PackageResolver(packages={}, use_env=False,
                                     search_from=Path(here)).find(name)
+        if found is None and here is not None:  # trusted code: a folder so named beside
+            found = _named_beside(name, Path(here))
+        if found is None and resolver.search_from is not None:
+            found = _named_beside(name, resolver.search_from)
         if found is not None:
             return {"dir": str(found)}
         tried = list(dict.fromkeys(resolver.tried(name)))
