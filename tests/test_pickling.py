@@ -72,6 +72,8 @@ SAMPLES: dict[str, Any] = {
         lambda m: m.NotDHExpressible("axes skew", "q2", (D,), ("q1", "q2"), 1e-9, 1e-6,
                                      (1e-7, 2e-7), code="dh-ill-conditioned"),
     "urdfkit.errors.URDFWarning": lambda m: m.URDFWarning(D),
+    "urdfkit.errors.WriteError":
+        lambda m: m.WriteError("disk full", code="write-failed", filename="/tmp/x.urdf"),
     "urdfkit.kinematics.configuration._Syntax":
         lambda m: m._Syntax("unexpected '?'", code="config-syntax"),
     "urdfkit.parse._reader._Fatal": lambda m: m._Fatal("already reported"),
