@@ -17,6 +17,7 @@ from pathlib import Path
 PUBLIC_MODULES = (
     "urdfkit",
     "urdfkit.model",
+    "urdfkit.edit",
     "urdfkit.parse",
     "urdfkit.write",
     "urdfkit.errors",

@@ -18,7 +18,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "urdfkit"
 # Lowest first.  A module may import its own layer and any layer below it.
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("urdfkit.errors", "urdfkit._so3", "urdfkit._version"),
-    ("urdfkit.model",),
+    ("urdfkit.model", "urdfkit.edit"),
     ("urdfkit.resolve", "urdfkit.write"),
     ("urdfkit.parse",),
     # urdfkit.tree and urdfkit.se3: the 0.1 names of two kinematics modules

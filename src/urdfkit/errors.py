@@ -107,6 +107,9 @@ MISSING_PARENT = "missing-parent"
 MISSING_CHILD = "missing-child"
 UNRESOLVED_PATH = "unresolved-path"
 XACRO_ERROR = "xacro-error"
+EDIT_NOT_TREE = "edit-not-tree"
+EDIT_NAME_CLASH = "edit-name-clash"
+REROOT_JOINT = "reroot-joint"
 
 CODES: dict[str, Code] = {
     c.code: c
@@ -344,6 +347,18 @@ CODES: dict[str, Code] = {
         Code(MISSING_EXTRA, _E, True,
              "An optional dependency is not installed (also an ImportError).",
              "plot() without matplotlib"),
+        # --- editing (raised by the operations of urdfkit.edit) -------------------
+        Code(EDIT_NOT_TREE, _E, True,
+             "An editing operation needs a kinematic tree (one root, one parent joint per "
+             "link, joints naming defined links, unique names) and the robot is not one.",
+             "robot.reroot(link) on a robot with two root links"),
+        Code(EDIT_NAME_CLASH, _E, True,
+             "An edit would give two links, two joints or two materials the same name.",
+             'robot.attach(robot, "tool") without a prefix'),
+        Code(REROOT_JOINT, _E, True,
+             "reroot would reverse a planar or floating joint, whose inverse motion has "
+             "other coordinates than the motion.",
+             'robot.reroot(link) through <joint type="floating">'),
     )
 }
 """Every diagnostic code urdfkit emits, keyed by code (the table on the "Errors and
@@ -353,7 +368,7 @@ RAISED_CODES: frozenset[str] = frozenset({
     BAD_ARGUMENT, BAD_ARGUMENT_TYPE, BAD_ASSIGNMENT, BAD_POSE, USAGE, CONFIG_SYNTAX,
     CONFIG_COUNT, CONFIG_VALUE, CONFIG_JOINT, CONFIG_DUPLICATE, UNKNOWN_NAME,
     NOT_DESCENDANT, MIMIC_TYPE, DH_NOT_EXPRESSIBLE, DH_ILL_CONDITIONED, BAD_DH_TABLE,
-    MISSING_EXTRA,
+    MISSING_EXTRA, EDIT_NOT_TREE, EDIT_NAME_CLASH, REROOT_JOINT,
 })
 """Codes of errors raised for an argument or a use of a robot (a configuration, a name,
 a DH chain, a missing extra); they are never collected as a document's diagnostics."""

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, Any, Literal, Union
 
@@ -12,6 +12,7 @@ from ._common import _LINE, Attrib
 from ._services import service
 from .joint import Joint, independent_joints
 from .link import Collision, Link, Material, Visual
+from .origin import Origin
 from .raw import RawElement
 from .transmission import Transmission
 
@@ -19,7 +20,7 @@ if TYPE_CHECKING:
     from pathlib import Path
 
     import numpy as np
-    from numpy.typing import NDArray
+    from numpy.typing import ArrayLike, NDArray
 
     from ..dh import DHTable
     from ..kinematics.forward import QLike
@@ -271,6 +272,70 @@ class Robot(_Derived):
         table: DHTable = service("dh")(self, base, tip, convention=convention, tol=tol,
                                        snap=snap, n_check=n_check, seed=seed, mimic=mimic)
         return table
+
+    # -- editing (urdfkit.edit): each returns a new robot -------------------------------
+    def replace_joint(self, name: str, /, **changes: Any) -> Robot:
+        """The robot with joint ``name`` changed by ``dataclasses.replace``; see
+        [`urdfkit.edit.replace_joint`][urdfkit.edit.replace_joint]."""
+        out: Robot = service("replace_joint")(self, name, **changes)
+        return out
+
+    def replace_link(self, name: str, /, **changes: Any) -> Robot:
+        """The robot with link ``name`` changed; see
+        [`urdfkit.edit.replace_link`][urdfkit.edit.replace_link]."""
+        out: Robot = service("replace_link")(self, name, **changes)
+        return out
+
+    def add_link(self, link: Link, joint: Joint) -> Robot:
+        """The robot with ``link`` added through ``joint``; see
+        [`urdfkit.edit.add_link`][urdfkit.edit.add_link]."""
+        out: Robot = service("add_link")(self, link, joint)
+        return out
+
+    def remove_subtree(self, link: str) -> Robot:
+        """The robot without ``link`` and what is below it; see
+        [`urdfkit.edit.remove_subtree`][urdfkit.edit.remove_subtree]."""
+        out: Robot = service("remove_subtree")(self, link)
+        return out
+
+    def rename(self, old: str, new: str, *,
+               kind: Literal["link", "joint"] | None = None) -> Robot:
+        """The robot with ``old`` renamed everywhere; see [`urdfkit.edit.rename`][urdfkit.edit.rename]."""
+        out: Robot = service("rename")(self, old, new, kind=kind)
+        return out
+
+    def prefix(self, p: str) -> Robot:
+        """The robot with ``p`` before every name; see [`urdfkit.edit.prefix`][urdfkit.edit.prefix]."""
+        out: Robot = service("prefix")(self, p)
+        return out
+
+    def attach(self, other: Robot, at_link: str, *, origin: Origin | ArrayLike | None = None,
+               prefix: str = "", joint_name: str | None = None) -> Robot:
+        """The robot with ``other`` fixed to ``at_link``; see [`urdfkit.edit.attach`][urdfkit.edit.attach]."""
+        out: Robot = service("attach")(self, other, at_link, origin=origin, prefix=prefix,
+                                       joint_name=joint_name)
+        return out
+
+    def subtree(self, root_link: str) -> Robot:
+        """The part from ``root_link`` down; see [`urdfkit.edit.subtree`][urdfkit.edit.subtree]."""
+        out: Robot = service("subtree")(self, root_link)
+        return out
+
+    def reroot(self, link: str) -> Robot:
+        """The robot with ``link`` as root; see [`urdfkit.edit.reroot`][urdfkit.edit.reroot]."""
+        out: Robot = service("reroot")(self, link)
+        return out
+
+    def merge_fixed(self, keep: Iterable[str] = ()) -> Robot:
+        """The robot with fixed-joint links lumped; see
+        [`urdfkit.edit.merge_fixed`][urdfkit.edit.merge_fixed]."""
+        out: Robot = service("merge_fixed")(self, keep)
+        return out
+
+    def scale(self, factor: float, *, masses: bool = False) -> Robot:
+        """The robot ``factor`` times bigger; see [`urdfkit.edit.scale`][urdfkit.edit.scale]."""
+        out: Robot = service("scale")(self, factor, masses=masses)
+        return out
 
 
 def _unpickle_robot(values: dict[str, Any]) -> Robot:
