@@ -28,6 +28,7 @@ PUBLIC_MODULES = (
     "urdfkit.dh",
     "urdfkit.plot",
     "urdfkit.testing",
+    "urdfkit.diff",
 )
 SNAPSHOT = Path(__file__).resolve().parent / "data" / "api.txt"
 

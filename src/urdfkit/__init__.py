@@ -6,6 +6,7 @@ model, write it back with [`dumps`][urdfkit.write.dumps], and compute poses with
 
 from __future__ import annotations
 
+from . import diff as diff
 from . import edit as edit
 from ._version import __version__
 from .dh import DHRow, DHTable, extract_dh
