@@ -127,9 +127,10 @@ def _as_origin(value: Origin | ArrayLike | None) -> Origin:
 
 # -- errors and topology --------------------------------------------------------------------
 
-def _refuse(robot: Robot, code: str, what: str, message: str,
-            element: Link | Joint | None = None) -> URDFError:
-    """A located, coded error: the file and line of ``element`` and its element path."""
+def _located(robot: Robot, code: str, what: str, message: str,
+             element: Link | Joint | None = None) -> tuple[Diagnostic]:
+    """The diagnostic of a refused edit: its code, the file and line of ``element`` and
+    its element path (raised as ``URDFError(diagnostics=...)``)."""
     file = robot.display_source or robot.source or "<string>"
     path = ""
     line = None
@@ -137,9 +138,8 @@ def _refuse(robot: Robot, code: str, what: str, message: str,
         kind = "joint" if isinstance(element, Joint) else "link"
         path = f"/robot/{kind}[@name={element.name!r}]"
         line = element.line
-    diag = Diagnostic(code=code, severity=Severity.ERROR, message=f"{what}: {message}",
-                      file=file, line=line, path=path)
-    return URDFError(None, (diag,), code=code)
+    return (Diagnostic(code=code, severity=Severity.ERROR, message=f"{what}: {message}",
+                       file=file, line=line, path=path),)
 
 
 @dataclass(slots=True)
@@ -166,24 +166,26 @@ def _tree(robot: Robot, what: str) -> _Tree:
     seen: set[str] = set()
     for lk in robot.links:
         if lk.name in seen:
-            raise _refuse(robot, EDIT_NOT_TREE, what, f"two links are named {lk.name!r}", lk)
+            raise URDFError(diagnostics=_located(robot, EDIT_NOT_TREE, what,
+                                                 f"two links are named {lk.name!r}", lk))
         seen.add(lk.name)
     parent_joint: dict[str, Joint] = {}
     children: dict[str, list[Joint]] = {n: [] for n in names}
     jnames: set[str] = set()
     for j in robot.joints:
         if j.name in jnames:
-            raise _refuse(robot, EDIT_NOT_TREE, what, f"two joints are named {j.name!r}", j)
+            raise URDFError(diagnostics=_located(robot, EDIT_NOT_TREE, what,
+                                                 f"two joints are named {j.name!r}", j))
         jnames.add(j.name)
         for end in (j.parent, j.child):
             if end not in children:
-                raise _refuse(robot, EDIT_NOT_TREE, what,
+                raise URDFError(diagnostics=_located(robot, EDIT_NOT_TREE, what,
                               f"joint {j.name!r} names link {end!r}, which the robot does "
-                              "not define", j)
+                              "not define", j))
         if j.child in parent_joint:
-            raise _refuse(robot, EDIT_NOT_TREE, what,
+            raise URDFError(diagnostics=_located(robot, EDIT_NOT_TREE, what,
                           f"link {j.child!r} is the child of two joints, "
-                          f"{parent_joint[j.child].name!r} and {j.name!r}", j)
+                          f"{parent_joint[j.child].name!r} and {j.name!r}", j))
         parent_joint[j.child] = j
         children[j.parent].append(j)
     roots = [n for n in names if n not in parent_joint]
@@ -191,15 +193,15 @@ def _tree(robot: Robot, what: str) -> _Tree:
         why = ("every link has a parent joint (the joints form a cycle)" if not roots else
                f"it has {len(roots)} root links ({', '.join(map(repr, roots[:5]))}), "
                "expected one")
-        raise _refuse(robot, EDIT_NOT_TREE, what, why)
+        raise URDFError(diagnostics=_located(robot, EDIT_NOT_TREE, what, why))
     order = [roots[0]]
     for name in order:
         order.extend(j.child for j in children[name])
     if len(order) != len(names):
         lost = next(n for n in names if n not in set(order))
-        raise _refuse(robot, EDIT_NOT_TREE, what,
+        raise URDFError(diagnostics=_located(robot, EDIT_NOT_TREE, what,
                       f"link {lost!r} is in a cycle of joints not connected to the root "
-                      f"{roots[0]!r}", robot.link(lost))
+                      f"{roots[0]!r}", robot.link(lost)))
     return _Tree(roots[0], parent_joint, children, order)
 
 
@@ -217,9 +219,9 @@ def _clash(robot: Robot, what: str, kind: str, names: Iterable[str]) -> None:
     if dup:
         shown = ", ".join(map(repr, dup[:5])) + (f", ... ({len(dup) - 5} more)"
                                                    if len(dup) > 5 else "")
-        raise _refuse(robot, EDIT_NAME_CLASH, what,
+        raise URDFError(diagnostics=_located(robot, EDIT_NAME_CLASH, what,
                       f"the robot already has {kind} named {shown} (give a prefix, or "
-                      "rename them first)")
+                      "rename them first)"))
 
 
 # -- the robot's layout (the order of top-level kinds in the file) ------------------------
@@ -655,12 +657,12 @@ def reroot(robot: Robot, link: str) -> Robot:
         cur = j.parent
     for j in path:
         if joint_spec(j.type).kind is JointKind.COMPOUND:
-            raise _refuse(robot, REROOT_JOINT, what,
+            raise URDFError(diagnostics=_located(robot, REROOT_JOINT, what,
                           f"the {j.type.value} joint {j.name!r} lies on the path from "
                           f"{tree.root!r} to {link!r}; the inverse of its motion has other "
                           "coordinates than the motion, so it cannot be reversed with the "
                           "same configuration (reroot at a link on its far side's subtree, "
-                          "or replace the joint first)", j)
+                          "or replace the joint first)", j))
     taken_l, taken_j = set(robot.link_names), set(robot.joint_names)
     swapped: dict[int, Joint] = {}
     new_links: list[Link] = []
