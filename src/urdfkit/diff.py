@@ -277,7 +277,8 @@ def diff(a: Robot, b: Robot, *, n: int = 200, seed: int = 0, tol: float = 1e-9) 
     """Structural and kinematic differences of two robots.
 
     Args:
-        a, b: The robots.
+        a: The first robot (its configurations and root frame are the reference).
+        b: The second robot.
         n: How many random configurations (A's, within its limits) to compare poses at;
             joints of B take the value of A's joint of the same name.
         seed: The random seed.
