@@ -689,3 +689,26 @@ def test_erd_examples_of_the_docs() -> None:
     talos = load_quiet(erd_file("talos_reduced.urdf"))
     foot = talos.reroot("left_sole_link")
     assert foot.root == "left_sole_link" and foot.joint_order == talos.joint_order
+
+
+def _changed_lines(a: Robot, b: Robot) -> list[str]:
+    import difflib
+
+    return [ln for ln in difflib.unified_diff(a.to_xml().splitlines(), b.to_xml().splitlines(),
+                                              lineterm="", n=0)
+            if ln[:1] in "+-" and not ln.startswith(("+++", "---"))]
+
+
+def test_small_edits_write_small_diffs() -> None:
+    panda = load_quiet(erd_file("panda.urdf"))
+    j4 = panda.joint("panda_joint4")
+    bumped = panda.replace_joint("panda_joint4", limit=dataclasses.replace(j4.limit, upper=0.1))
+    lines = _changed_lines(panda, bumped)
+    assert len(lines) == 2 and lines[0].startswith("-") and 'upper="0.1"' in lines[1]
+    gripper = loads_quiet('<robot name="g"><link name="palm"/><link name="finger"/>'
+                          '<joint name="slide" type="prismatic"><parent link="palm"/>'
+                          '<child link="finger"/><axis xyz="1 0 0"/><limit lower="0" '
+                          'upper="0.04" effort="1" velocity="1"/></joint></robot>')
+    added = _changed_lines(panda, panda.attach(gripper, "panda_hand_tcp", prefix="g_"))
+    # only added lines: two links, the fixed joint (4 lines) and the slide (6 lines)
+    assert len(added) == 12 and all(ln.startswith("+") for ln in added)
