@@ -286,7 +286,21 @@ def test_reroot_every_link_keeps_relative_poses_mass_and_inertia(path: Path) -> 
     for name in names:
         _reroot_proof(robot, before, q, name, name in proved and name != deepest)
     q = configurations(robot)  # 200 configurations for the longest reversed path
-    _reroot_proof(robot, Frames(robot, q), q, deepest, True)
+    before = Frames(robot, q)
+    _reroot_proof(robot, before, q, deepest, True)
+    # keep_axes: the reversed joints' values change sign, the poses do not
+    try:
+        mirrored = robot.reroot(deepest, keep_axes=True)
+    except URDFError as err:
+        assert err.code in ("reroot-joint", "edit-not-tree"), err
+        return
+    path = {tree.parent_joint(n) for n in (*tree.ancestors(deepest), deepest)} - {None}
+    qm = q.copy()
+    for name in tree.joint_order:
+        if name in path:
+            qm[:, tree.q_slice(name)] *= -1.0
+    base = np.linalg.inv(before[("link", deepest)])
+    close(Frames(mirrored, qm).take(before.keys), base[:, None] @ before.array)
 
 
 def _surviving_parent(robot: Robot, link: str, keep: set[str]) -> str:
@@ -616,6 +630,15 @@ def test_reroot_by_hand_and_its_refusals(arm: Robot) -> None:
     # rerooting back gives the original poses again
     back = out.reroot("base")
     close(Frames(back, q).take(before.keys), before.array)
+    # keep_axes: the axes stay, the values change sign: limits mirrored, and the mimic
+    # tool = 0.1 shoulder + 0.05 becomes -tool = 0.1 (-shoulder) + 0.05, offset -0.05
+    mirrored = arm.reroot("tool", keep_axes=True)
+    tj = mirrored.joint("tool_joint")
+    assert (tj.limit.lower, tj.limit.upper) == (-0.2, 0.0)
+    assert (tj.mimic.multiplier, tj.mimic.offset) == (0.1, -0.05)
+    assert mirrored.joint("shoulder").limit.lower == -2.0
+    assert mirrored.joint("shoulder").limit.upper == 1.0
+    close(Frames(mirrored, -q).take(before.keys), base[:, None] @ before.array)
     floating = load_quiet(DATA / "quirks" / "joint_floating_planar.urdf")
     with pytest.raises(URDFError) as err:
         floating.reroot("slider")

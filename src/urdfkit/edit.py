@@ -626,18 +626,46 @@ def _unique(name: str, taken: set[str]) -> str:
     return out
 
 
-def reroot(robot: Robot, link: str) -> Robot:
+def _negated(j: Joint, changes: dict[str, Any]) -> dict[str, Any]:
+    """``changes`` plus what negating the joint's value mirrors: position limits, soft
+    limits and calibration (a rising edge seen moving the other way is a falling one)."""
+    def neg(x: float | None) -> float | None:
+        return None if x is None else -x + 0.0
+
+    if j.limit is not None:
+        changes["limit"] = dataclasses.replace(j.limit, lower=neg(j.limit.upper),
+                                               upper=neg(j.limit.lower))
+    sc = j.safety_controller
+    if sc is not None:
+        changes["safety_controller"] = dataclasses.replace(
+            sc, soft_lower_limit=neg(sc.soft_upper_limit),
+            soft_upper_limit=neg(sc.soft_lower_limit))
+    cal = j.calibration
+    if cal is not None:
+        changes["calibration"] = dataclasses.replace(
+            cal, rising=neg(cal.falling), falling=neg(cal.rising),
+            reference_position=neg(cal.reference_position))
+    return changes
+
+
+def reroot(robot: Robot, link: str, *, keep_axes: bool = False) -> Robot:
     """The robot with ``link`` as its root; every link's pose relative to ``link`` is
     what it was, at every configuration.
 
     The joints on the path from the old root to ``link`` are reversed (parent and child
-    swapped).  A reversed joint keeps its name, its configuration value and so its
-    limits, mimic, calibration and transmissions: its origin is re-expressed and its axis
-    negated, which makes the same value give the same relative pose.  A revolute or
-    continuous joint whose axis does not pass through the origin of its parent link's
-    frame cannot carry that frame as its child (a URDF joint turns its child about the
-    child's own origin); such a joint gets a frame link ``<joint>_reversed`` on its axis,
-    with a fixed joint ``<joint>_reversed_fixed`` to the link, so no link frame moves.
+    swapped) and their origins re-expressed.  A reversed joint keeps its name.  By
+    default its axis is negated, so it keeps its configuration value and with it its
+    limits, mimic, calibration and transmissions: the same ``q`` gives the same relative
+    poses.  With ``keep_axes=True`` the axis keeps its direction and the joint's value
+    changes sign instead: its limits, soft limits and calibration are mirrored (lower,
+    upper = -upper, -lower) and mimic multipliers and offsets follow, so the same ``q``
+    with the reversed joints' entries negated gives the same poses.
+
+    A revolute or continuous joint whose axis does not pass through the origin of its
+    parent link's frame cannot carry that frame as its child (a URDF joint turns its
+    child about the child's own origin); such a joint gets a frame link
+    ``<joint>_reversed`` on its axis, with a fixed joint ``<joint>_reversed_fixed`` to
+    the link, so no link frame moves.
 
     Raises:
         URDFError: ``reroot-joint`` for a planar or floating joint on the path (the
@@ -657,14 +685,16 @@ def reroot(robot: Robot, link: str) -> Robot:
         cur = j.parent
     for j in path:
         if joint_spec(j.type).kind is JointKind.COMPOUND:
-            raise URDFError(diagnostics=_located(robot, REROOT_JOINT, what,
-                          f"the {j.type.value} joint {j.name!r} lies on the path from "
-                          f"{tree.root!r} to {link!r}; the inverse of its motion has other "
-                          "coordinates than the motion, so it cannot be reversed with the "
-                          "same configuration (reroot at a link on its far side's subtree, "
-                          "or replace the joint first)", j))
+            raise URDFError(diagnostics=_located(
+                robot, REROOT_JOINT, what,
+                f"the {j.type.value} joint {j.name!r} lies on the path from {tree.root!r} "
+                f"to {link!r}; the inverse of its motion has other coordinates than the "
+                "motion, so it cannot be reversed with the same configuration (replace "
+                "the joint first, or choose a root on the same side of it)", j))
+    sign = -1.0 if keep_axes else 1.0
     taken_l, taken_j = set(robot.link_names), set(robot.joint_names)
     swapped: dict[int, Joint] = {}
+    flipped: set[str] = set()
     new_links: list[Link] = []
     new_joints: list[Joint] = []
     for j in path:
@@ -679,6 +709,9 @@ def reroot(robot: Robot, link: str) -> Robot:
         if kind is JointKind.FIXED:
             swapped[id(j)] = dataclasses.replace(j, origin=_origin(inv, like=j.origin), **ends)
             continue
+        if keep_axes:
+            flipped.add(j.name)
+            ends = _negated(j, ends)
         a = np.asarray(j.axis_or_default, dtype=np.float64)
         b = X[:3, :3] @ a  # the axis in the parent frame
         p = X[:3, 3]
@@ -689,20 +722,31 @@ def reroot(robot: Robot, link: str) -> Robot:
             # Tr(-q R a) O^-1 = O^-1 . Tr(-q R_O a) (slide), and R(a, -q) O^-1 =
             # O^-1 . R(R_O a, -q) when the axis passes through the parent's origin.
             swapped[id(j)] = dataclasses.replace(j, origin=_origin(inv, like=j.origin),
-                                                 axis=_vec(-b), **ends)
+                                                 axis=_vec(-sign * b), **ends)
             continue
         # R(a, -q) O^-1: turn about -a at the old child's origin into a frame link on the
         # axis, then a fixed joint O^-1 to the old parent.
         frame = _unique(f"{j.name}_reversed", taken_l)
         fixed = _unique(f"{j.name}_reversed_fixed", taken_j)
-        swapped[id(j)] = dataclasses.replace(j, origin=Origin(), axis=_vec(-a), parent=j.child,
-                                             child=frame, parent_extras=j.child_extras,
-                                             parent_extra_attrib=j.child_extra_attrib,
-                                             child_extras=(), child_extra_attrib=())
+        ends.update(child=frame, child_extras=(), child_extra_attrib=())
+        swapped[id(j)] = dataclasses.replace(j, origin=Origin(), axis=_vec(-sign * a), **ends)
         new_links.append(Link(name=frame))
         new_joints.append(Joint(name=fixed, type=_FIXED, parent=frame, child=j.parent,
                                 origin=_origin(inv), child_extras=j.parent_extras,
                                 child_extra_attrib=j.parent_extra_attrib))
+    if flipped:
+        # q'_J = s_J q_J and q_J = m q_L + o give q'_J = s_J s_L m q'_L + s_J o.
+        for j in robot.joints:
+            m = j.mimic
+            if m is None or (j.name not in flipped and m.joint not in flipped):
+                continue
+            sj = -1.0 if j.name in flipped else 1.0
+            sl = -1.0 if m.joint in flipped else 1.0
+            base = swapped.get(id(j), j)
+            mult = m.multiplier if m.multiplier is not None or sj * sl == 1.0 else 1.0
+            swapped[id(j)] = dataclasses.replace(base, mimic=dataclasses.replace(
+                m, multiplier=None if mult is None else sj * sl * mult + 0.0,
+                offset=None if m.offset is None else sj * m.offset + 0.0))
     joints = tuple(swapped.get(id(j), j) for j in robot.joints) + tuple(new_joints)
     return dataclasses.replace(robot, links=(*robot.links, *new_links), joints=joints,
                                layout=_relayout(robot, {}, {"l": len(new_links),

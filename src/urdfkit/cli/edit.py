@@ -44,6 +44,9 @@ def register(sub: Any) -> None:
                        description="Make LINK the root: the joints on the path are reversed, "
                        "every link keeps its pose relative to LINK at every configuration.")
     _common(p, "FILE LINK", _cmd_reroot)
+    p.add_argument("--keep-axes", action="store_true",
+                   help="keep the reversed joints' axes and negate their values instead "
+                   "(limits mirrored)")
 
     p = sub.add_parser("merge-fixed", help="lump links joined by fixed joints",
                        description="Merge every link joined to its parent by a fixed joint "
@@ -120,7 +123,7 @@ def _cmd_attach(args: argparse.Namespace) -> int:
 
 def _cmd_reroot(args: argparse.Namespace) -> int:
     path, link = _split(args, ("FILE", "LINK"))
-    return _write(args, load_robot(path, args).reroot(link))
+    return _write(args, load_robot(path, args).reroot(link, keep_axes=args.keep_axes))
 
 
 def _cmd_merge(args: argparse.Namespace) -> int:

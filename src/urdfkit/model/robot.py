@@ -321,9 +321,9 @@ class Robot(_Derived):
         out: Robot = service("subtree")(self, root_link)
         return out
 
-    def reroot(self, link: str) -> Robot:
+    def reroot(self, link: str, *, keep_axes: bool = False) -> Robot:
         """The robot with ``link`` as root; see [`urdfkit.edit.reroot`][urdfkit.edit.reroot]."""
-        out: Robot = service("reroot")(self, link)
+        out: Robot = service("reroot")(self, link, keep_axes=keep_axes)
         return out
 
     def merge_fixed(self, keep: Iterable[str] = ()) -> Robot:
