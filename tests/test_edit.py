@@ -169,6 +169,20 @@ def assert_mass_inertia(m0: float, I0: np.ndarray, m1: float, I1: np.ndarray) ->
         float(np.max(np.abs(I1 - I0))), scale)
 
 
+def assert_shared(old: Robot, new: Robot) -> None:
+    """Every link, joint, material and kept top-level node of ``new`` that equals the one of
+    the same name in ``old`` is that very object (what makes an edit a small diff)."""
+    for kind in ("links", "joints", "materials", "transmissions"):
+        mine = {x.name: x for x in getattr(old, kind)}
+        for x in getattr(new, kind):
+            y = mine.get(x.name)
+            if y is not None and y == x:
+                assert x is y, (kind, x.name)
+    if len(new.extras) == len(old.extras):
+        for x, y in zip(new.extras, old.extras, strict=True):
+            assert x is y or x != y, x
+
+
 def configurations(robot: Robot, n: int = N, seed: int = 7) -> np.ndarray:
     """Random configurations, angles and lengths uniform in [-pi, pi] (limits do not
     matter to the proofs), floating joints' quaternions normalized."""
@@ -266,6 +280,7 @@ def _reroot_proof(robot: Robot, before: Frames, q: np.ndarray, new_root: str,
     assert moved.joint_order == robot.joint_order  # the same configuration vector
     if not prove:
         return
+    assert_shared(robot, moved)
     base = np.linalg.inv(before[("link", new_root)])
     after = Frames(moved, q)
     close(after.take(before.keys), base[:, None] @ before.array)
@@ -328,6 +343,7 @@ def test_merge_fixed_keeps_every_frame_mass_and_inertia(path: Path) -> None:
     keep = {j.child for j in robot.joints if j.name in mimicked}
     home = {lk.name: _surviving_parent(robot, lk.name, keep) for lk in robot.links}
     assert set(merged.link_names) == set(home.values())
+    assert_shared(robot, merged)
     assert all(j.type.value != "fixed" or j.name in mimicked for j in merged.joints)
     assert merged.joint_order == robot.joint_order
     before, after = Frames(robot, q), Frames(merged, q)
@@ -415,12 +431,14 @@ def test_prefix_subtree_remove_attach_keep_poses(path: Path) -> None:
         top = kids[0]
         sub = robot.subtree(top)
         assert sub.root == top and set(sub.link_names) == set(tree.subtree(top))
+        assert_shared(robot, sub)
         qs = q_for(sub, by_name(robot, q), len(q))
         T0 = before[("link", top)]
         after = Frames(sub, qs)
         close(after.array, np.linalg.inv(T0)[:, None] @ before.take(after.keys))
         rest = robot.remove_subtree(top)
         assert set(rest.link_names) == set(robot.link_names) - set(tree.subtree(top))
+        assert_shared(robot, rest)
         qr = q_for(rest, by_name(robot, q), len(q))
         left = Frames(rest, qr)
         close(left.array, before.take(left.keys))
@@ -436,6 +454,7 @@ def test_prefix_subtree_remove_attach_keep_poses(path: Path) -> None:
     pose = np.eye(4)
     pose[:3, 3] = (0.0, 0.0, 0.1)
     both = robot.attach(robot, at, origin=pose, prefix="tool_")
+    assert_shared(robot, both)
     assert both.joint(f"{at}_to_tool_{robot.root}").type.value == "fixed"
     values = by_name(robot, q)
     values.update({"tool_" + k: v for k, v in by_name(robot, q[::-1]).items()})

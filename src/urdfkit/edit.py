@@ -869,6 +869,12 @@ def merge_fixed(robot: Robot, keep: Iterable[str] = ()) -> Robot:
             if m.inertial is not None:
                 parts.append((T, m.inertial))
         inertial = _lumped(parts) if parts else None
+        if inertial is not None and inertial == lk.inertial:
+            inertial = lk.inertial  # e.g. a massless sensor frame merged in
+        if inertial is lk.inertial and len(visuals) == len(lk.visuals) \
+                and len(collisions) == len(lk.collisions) and len(extras) == len(lk.extras):
+            links.append(lk)  # the merged links bring nothing
+            continue
         layout = _grow(lk.layout, ("i" if lk.inertial is None and inertial is not None else "")
                        + "v" * (len(visuals) - len(lk.visuals))
                        + "c" * (len(collisions) - len(lk.collisions))
