@@ -20,6 +20,7 @@ def register(sub: Any) -> None:
                        "(element paths and lines), and compare the poses of the links both "
                        "have over random configurations (B relative to A's root link). Exit "
                        "0 when they are equal within --tol, 1 otherwise.")
+    p.usage = "%(prog)s A B [NAME:=VALUE ...] [options]"
     p.add_argument("words", nargs="+", metavar="A B",
                    help="the two files; NAME:=VALUE items are xacro arguments for both")
     p.add_argument("--package", action="append", default=[], metavar="NAME=DIR",

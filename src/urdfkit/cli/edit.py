@@ -19,6 +19,7 @@ _PACKAGE_HELP = ("where ROS package NAME is, for $(find NAME) and package://NAME
 
 
 def _common(p: Any, words: str, func: Any) -> None:
+    p.usage = f"%(prog)s {words} [NAME:=VALUE ...] [options]"
     p.add_argument("words", nargs="+", metavar=words,
                    help="the file(s) and arguments; NAME:=VALUE items are xacro arguments")
     p.add_argument("--package", action="append", default=[], metavar="NAME=DIR",
