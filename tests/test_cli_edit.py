@@ -155,8 +155,11 @@ def test_edit_commands_fail_with_coded_one_line_errors(tmp_path: Path,
     assert main(["reroot", floating, "slider"]) == 1
     err = capsys.readouterr().err
     assert "joint_floating_planar.urdf:" in err and "[reroot-joint]" in err
-    assert main(["reroot", PANDA]) == 2
-    assert "expected FILE LINK" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:
+        main(["reroot", PANDA])
+    assert exc.value.code == 2 and "LINK" in capsys.readouterr().err
+    assert main(["reroot", PANDA, "panda_link3", "extra"]) == 2
+    assert "expected FILE LINK, got 3" in capsys.readouterr().err
     assert main(["diff", PANDA, PANDA, "--tol", "-1"]) == 2
     assert "[usage]" in capsys.readouterr().err
     assert main(["attach", UR5, UR5, "--at", "tool0"]) == 1

@@ -30,9 +30,20 @@ USAGE = {
     "dh": {"-h", "--package", "--base", "--tip", "--convention", "--format", "--snap", "--tol",
            "--mimic", "FILE", "NAME:=VALUE"},
     "dh2urdf": {"-h", "-o", "--name", "--no-visuals", "TABLE.json"},
+    "attach": {"-h", "--package", "-o", "--at", "--xyz", "--rpy", "--prefix", "--joint-name",
+               "FILE", "NAME:=VALUE"},
+    "reroot": {"-h", "--package", "-o", "--keep-axes", "FILE", "NAME:=VALUE"},
+    "merge-fixed": {"-h", "--package", "-o", "--keep", "FILE", "NAME:=VALUE"},
+    "prefix": {"-h", "--package", "-o", "FILE", "NAME:=VALUE"},
+    "rename": {"-h", "--package", "-o", "--kind", "FILE", "NAME:=VALUE"},
+    "scale": {"-h", "--package", "-o", "--masses", "FILE", "NAME:=VALUE"},
+    "diff": {"-h", "--package", "--tol", "--seed", "-n", "--kinematic", "--json",
+             "NAME:=VALUE"},
 }
 LONG = {"check": {"--help", "--quiet"}, "tree": {"--output"}, "xacro": {"--output"},
-        "plot": {"--output"}, "dh2urdf": {"--output"}}
+        "plot": {"--output"}, "dh2urdf": {"--output"}, "attach": {"--output"},
+        "reroot": {"--output"}, "merge-fixed": {"--output"}, "prefix": {"--output"},
+        "rename": {"--output"}, "scale": {"--output"}, "diff": {"--configurations"}}
 
 _OPTION = re.compile(r"(?<![\w-])-{1,2}[A-Za-z][\w-]*")
 _METAVAR = re.compile(r"\b(?:FILE|NAME:=VALUE|TABLE\.json)(?=[\s\].]|$)")
@@ -69,8 +80,9 @@ def test_top_level_help_lists_every_command_in_order() -> None:
     res = subprocess.run([sys.executable, "-m", "urdfkit", "--help"], capture_output=True,
                          text=True, check=False, env={**os.environ, "COLUMNS": "100"})
     assert res.returncode == 0, res.stderr
-    listed = re.findall(r"^    (\S+)  ", res.stdout, re.M)
-    assert listed == ["check", "info", "tree", "fk", "xacro", "plot", "dh", "dh2urdf"]
+    listed = re.findall(r"^    (\S+)(?:  |$)", res.stdout, re.M)  # a long name wraps
+    assert listed == ["check", "info", "tree", "fk", "xacro", "plot", "dh", "dh2urdf", "attach",
+                      "reroot", "merge-fixed", "prefix", "rename", "scale", "diff"]
 
 
 def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str]) -> None:
@@ -93,7 +105,7 @@ def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str])
 # Lower layers a CLI module may import from (``from ..X import``); ``from .. import`` is the
 # top-level package, an upward import.
 _LOWER = {"errors", "model", "parse", "resolve", "write", "kinematics", "dh", "plot",
-          "_version"}
+          "_version", "diff", "edit"}
 
 
 def _cli_modules() -> list[str]:

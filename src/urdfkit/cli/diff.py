@@ -20,9 +20,10 @@ def register(sub: Any) -> None:
                        "(element paths and lines), and compare the poses of the links both "
                        "have over random configurations (B relative to A's root link). Exit "
                        "0 when they are equal within --tol, 1 otherwise.")
-    p.usage = "%(prog)s A B [NAME:=VALUE ...] [options]"
-    p.add_argument("words", nargs="+", metavar="A B",
-                   help="the two files; NAME:=VALUE items are xacro arguments for both")
+    p.add_argument("a", metavar="A", help="the first URDF or xacro file (the reference)")
+    p.add_argument("b", metavar="B", help="the second file")
+    p.add_argument("xacro_arg", nargs="*", metavar="NAME:=VALUE",
+                   help="xacro argument for both files (may stand anywhere)")
     p.add_argument("--package", action="append", default=[], metavar="NAME=DIR",
                    help="where ROS package NAME is (repeatable)")
     p.add_argument("--tol", default="1e-9", metavar="TOL",
@@ -40,7 +41,7 @@ def register(sub: Any) -> None:
 def _cmd_diff(args: argparse.Namespace) -> int:
     from ..diff import diff, summary
 
-    words = list(args.words)
+    words = [args.a, args.b, *args.xacro_arg]
     args.xacro_arg = [w for w in words if ":=" in w]
     files = [w for w in words if ":=" not in w]
     if len(files) != 2:

@@ -18,14 +18,15 @@ _PACKAGE_HELP = ("where ROS package NAME is, for $(find NAME) and package://NAME
                  "(repeatable)")
 
 
-def _common(p: Any, words: str, func: Any) -> None:
-    p.usage = f"%(prog)s {words} [NAME:=VALUE ...] [options]"
-    p.add_argument("words", nargs="+", metavar=words,
-                   help="the file(s) and arguments; NAME:=VALUE items are xacro arguments")
+def _common(p: Any, names: tuple[str, ...], func: Any) -> None:
+    for name in names:
+        p.add_argument(f"_w_{name.lower()}", metavar=name)
+    p.add_argument("xacro_arg", nargs="*", metavar="NAME:=VALUE",
+                   help="xacro argument, for .xacro files (may stand anywhere)")
     p.add_argument("--package", action="append", default=[], metavar="NAME=DIR",
                    help=_PACKAGE_HELP)
     p.add_argument("-o", "--output", metavar="OUT", help="write the URDF to OUT, not stdout")
-    p.set_defaults(func=func)
+    p.set_defaults(func=func, _words=names)
 
 
 def register(sub: Any) -> None:
@@ -34,7 +35,7 @@ def register(sub: Any) -> None:
                        description="Attach OTHER's root to LINK of FILE with one fixed joint "
                        "at --xyz/--rpy (metres, radians; pi expressions work) and write the "
                        "combined URDF.")
-    _common(p, "FILE OTHER", _cmd_attach)
+    _common(p, ("FILE", "OTHER"), _cmd_attach)
     p.add_argument("--at", required=True, metavar="LINK", help="the link of FILE to attach to")
     p.add_argument("--xyz", metavar="X,Y,Z", help="position of OTHER's root in LINK, metres")
     p.add_argument("--rpy", metavar="R,P,Y", help="orientation of OTHER's root, radians")
@@ -44,7 +45,7 @@ def register(sub: Any) -> None:
     p = sub.add_parser("reroot", help="make another link the root",
                        description="Make LINK the root: the joints on the path are reversed, "
                        "every link keeps its pose relative to LINK at every configuration.")
-    _common(p, "FILE LINK", _cmd_reroot)
+    _common(p, ("FILE", "LINK"), _cmd_reroot)
     p.add_argument("--keep-axes", action="store_true",
                    help="keep the reversed joints' axes and negate their values instead "
                    "(limits mirrored)")
@@ -53,19 +54,19 @@ def register(sub: Any) -> None:
                        description="Merge every link joined to its parent by a fixed joint "
                        "into the parent (visuals, collisions, combined inertia), except the "
                        "links named with --keep.")
-    _common(p, "FILE", _cmd_merge)
+    _common(p, ("FILE",), _cmd_merge)
     p.add_argument("--keep", action="append", default=[], metavar="NAME",
                    help="a link (or fixed joint) whose frame stays (repeatable)")
 
     p = sub.add_parser("prefix", help="put a prefix before every name",
                        description="Put PREFIX before every link, joint, material, "
                        "transmission and actuator name, and update every reference.")
-    _common(p, "FILE PREFIX", _cmd_prefix)
+    _common(p, ("FILE", "PREFIX"), _cmd_prefix)
 
     p = sub.add_parser("rename", help="rename a link or joint everywhere",
                        description="Rename the link and/or joint OLD to NEW, with every "
                        "reference (joints, mimic, transmissions, gazebo, ros2_control).")
-    _common(p, "FILE OLD NEW", _cmd_rename)
+    _common(p, ("FILE", "OLD", "NEW"), _cmd_rename)
     p.add_argument("--kind", choices=("link", "joint"),
                    help="rename only the link or only the joint of that name")
 
@@ -73,20 +74,16 @@ def register(sub: Any) -> None:
                        description="Scale every length by FACTOR (origins, shapes, mesh "
                        "scales, prismatic limits); --masses also scales masses by FACTOR**3 "
                        "and inertias by FACTOR**5.")
-    _common(p, "FILE FACTOR", _cmd_scale)
+    _common(p, ("FILE", "FACTOR"), _cmd_scale)
     p.add_argument("--masses", action="store_true", help="scale masses and inertias too")
 
 
 def _split(args: argparse.Namespace, names: tuple[str, ...]) -> list[str]:
-    """The positional words: ``NAME:=VALUE`` items become xacro arguments, the rest must
-    be exactly ``names``."""
-    words = list(args.words)
+    """The positional words in order, wherever the ``NAME:=VALUE`` items (xacro
+    arguments) stood among them."""
+    words = [getattr(args, f"_w_{n.lower()}") for n in args._words] + list(args.xacro_arg)
     args.xacro_arg = [w for w in words if ":=" in w]
     rest = [w for w in words if ":=" not in w]
-    stray = [w for w in rest if w.startswith("-") and w != "-" and len(w) > 1
-             and not w[1:2].isdigit()]
-    if stray:
-        raise BadArgumentError(f"unrecognized arguments: {' '.join(stray)}", code=USAGE)
     if len(rest) != len(names):
         raise BadArgumentError(f"expected {' '.join(names)}, got {len(rest)} argument(s): "
                                f"{', '.join(map(repr, rest)) or 'none'}", code=USAGE)
