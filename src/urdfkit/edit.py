@@ -459,6 +459,9 @@ def prefix(robot: Robot, p: str) -> Robot:
     return _renamed(robot, link=add, joint=add, material=add, transmission=add)
 
 
+_prefixed = prefix  # for attach, whose ``prefix`` argument hides the function
+
+
 # -- replacing, adding, removing ------------------------------------------------------------
 
 def _changes(what: str, allowed: frozenset[str], changes: dict[str, Any]) -> None:
@@ -586,7 +589,7 @@ def attach(robot: Robot, other: Robot, at_link: str, *, origin: Origin | ArrayLi
     what = f"attach(at {at_link!r})"
     _check_name(at_link, what)
     if prefix:
-        other = globals()["prefix"](other, prefix)
+        other = _prefixed(other, prefix)
     top = _check_name(_tree(other, what).root, f"{what}: the attached robot's root")
     name = _check_name(joint_name if joint_name is not None else f"{at_link}_to_{top}", what)
     _clash(robot, what, "links", [n for n in other.link_names if robot.has_link(n)])
