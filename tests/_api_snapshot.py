@@ -17,6 +17,7 @@ from pathlib import Path
 PUBLIC_MODULES = (
     "urdfkit",
     "urdfkit.model",
+    "urdfkit.edit",
     "urdfkit.parse",
     "urdfkit.write",
     "urdfkit.errors",
@@ -27,6 +28,7 @@ PUBLIC_MODULES = (
     "urdfkit.dh",
     "urdfkit.plot",
     "urdfkit.testing",
+    "urdfkit.diff",
 )
 SNAPSHOT = Path(__file__).resolve().parent / "data" / "api.txt"
 

@@ -19,13 +19,13 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "urdfkit"
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("urdfkit.errors", "urdfkit._so3", "urdfkit._version", "urdfkit._fileio",
      "urdfkit._xmltext", "urdfkit._json"),
-    ("urdfkit.model",),
+    ("urdfkit.model", "urdfkit.edit"),
     ("urdfkit.resolve", "urdfkit.write"),
     ("urdfkit.parse",),
     # urdfkit.tree and urdfkit.se3: the 0.1 names of two kinematics modules
     ("urdfkit.kinematics", "urdfkit.tree", "urdfkit.se3"),
     ("urdfkit.dh",),
-    ("urdfkit.plot", "urdfkit.testing"),
+    ("urdfkit.plot", "urdfkit.testing", "urdfkit.diff"),
     ("urdfkit.cli", "urdfkit.__main__"),
 )
 # The package itself re-exports the public API from every layer; nothing inside it may
