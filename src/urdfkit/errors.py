@@ -107,6 +107,10 @@ MISSING_PARENT = "missing-parent"
 MISSING_CHILD = "missing-child"
 UNRESOLVED_PATH = "unresolved-path"
 XACRO_ERROR = "xacro-error"
+#: Code of a robot that MJCF cannot express (urdfkit.mjcf).
+MJCF_UNSUPPORTED = "mjcf-unsupported"
+#: Code of an inertia MuJoCo cannot represent (urdfkit.mjcf).
+MJCF_INERTIA = "mjcf-inertia"
 
 CODES: dict[str, Code] = {
     c.code: c
@@ -344,6 +348,29 @@ CODES: dict[str, Code] = {
         Code(MISSING_EXTRA, _E, True,
              "An optional dependency is not installed (also an ImportError).",
              "plot() without matplotlib"),
+        # --- MJCF export (urdfkit.mjcf) -------------------------------------------
+        Code(MJCF_UNSUPPORTED, _E, True,
+             "The robot has something MJCF cannot express (a kinematic loop, a joint whose "
+             "motion is not a sequence of slides and hinges), or MuJoCo cannot compile the "
+             "MJCF given to verify.",
+             "to_mjcf() of a link that is the child of two joints"),
+        Code(MJCF_INERTIA, _E, True,
+             "A link's inertia is not physical (negative mass, or principal moments that "
+             "break A + B >= C), which MuJoCo refuses; raised unless inertia='balance', "
+             "which reports the change instead.",
+             '<inertia ixx="1" iyy="1" izz="3" .../> in to_mjcf()'),
+        Code("mjcf-dropped", _W, False,
+             "Something the MJCF cannot carry (a <gazebo> block, a transmission, a texture, "
+             "a velocity limit, a safety controller) was left out of the conversion.",
+             "to_mjcf() of a robot with <gazebo> plugins"),
+        Code("mjcf-mesh", _W, False,
+             "A mesh was left out of the conversion: it does not resolve, or it is in a "
+             "format MuJoCo cannot read and could not be converted to STL.",
+             "to_mjcf() of a .dae mesh without meshdir"),
+        Code("mjcf-massless", _W, False,
+             "A moving link has no mass (or no rotational inertia) with the links welded to "
+             "it, which MuJoCo refuses; the conversion gives it 1e-12 kg and 1e-12 kg·m².",
+             "to_mjcf() of a massless link between two revolute joints"),
     )
 }
 """Every diagnostic code urdfkit emits, keyed by code (the table on the "Errors and
@@ -353,7 +380,7 @@ RAISED_CODES: frozenset[str] = frozenset({
     BAD_ARGUMENT, BAD_ARGUMENT_TYPE, BAD_ASSIGNMENT, BAD_POSE, USAGE, CONFIG_SYNTAX,
     CONFIG_COUNT, CONFIG_VALUE, CONFIG_JOINT, CONFIG_DUPLICATE, UNKNOWN_NAME,
     NOT_DESCENDANT, MIMIC_TYPE, DH_NOT_EXPRESSIBLE, DH_ILL_CONDITIONED, BAD_DH_TABLE,
-    MISSING_EXTRA,
+    MISSING_EXTRA, MJCF_UNSUPPORTED,
 })
 """Codes of errors raised for an argument or a use of a robot (a configuration, a name,
 a DH chain, a missing extra); they are never collected as a document's diagnostics."""
