@@ -36,7 +36,6 @@ from numpy.typing import NDArray
 from .errors import (
     BAD_ARGUMENT,
     CODES,
-    MISSING_EXTRA,
     MJCF_INERTIA,
     MJCF_UNSUPPORTED,
     BadArgumentError,
@@ -345,11 +344,13 @@ class _Meshes:
                            m.line, where)
                 return None
             out = self._unique(path.stem, ".stl")
-            problem = _convert_mesh(path, self.meshdir / out)
+            problem, note = _convert_mesh(path, self.meshdir / out)
             if problem is not None:
                 ctx.report(_MESH, f"mesh left out: cannot convert {str(path)!r} to STL "
                            f"({problem})", m.line, where)
                 return None
+            if note is not None:
+                ctx.report(_MESH, f"{str(path)!r} converted to STL; {note}", m.line, where)
             self.written.append(str(self.meshdir / out))
         self.files[m.filename] = out
         return out
@@ -362,26 +363,53 @@ class _Meshes:
         return name
 
 
-def _convert_mesh(src: Path, dst: Path) -> str | None:
-    """Write ``src`` as a binary STL at ``dst`` through trimesh; the reason it failed, or None.
+def _convert_mesh(src: Path, dst: Path) -> tuple[str | None, str | None]:
+    """Write ``src`` as a binary STL at ``dst`` through trimesh.
 
-    The file's own scene graph (Collada node transforms and ``<unit>``) is applied, as
-    ROS tools do, so the STL is in metres in the mesh frame.
+    The file's own scene graph (Collada node transforms) is applied, and a Collada
+    ``<unit meter>`` scales the vertices, as ROS tools do, so the STL is in metres in
+    the mesh frame.  Returns (why it failed or None, a note for the report or None).
     """
     try:
         import trimesh
     except ImportError:
-        return "trimesh is not installed: pip install 'urdfkit[mesh]'"
+        return "trimesh is not installed: pip install 'urdfkit[mesh]'", None
+    note = None
     try:
         loaded = trimesh.load(str(src), force="scene")
         mesh = loaded.to_geometry() if hasattr(loaded, "to_geometry") else loaded.dump(
             concatenate=True)
         if not hasattr(mesh, "faces") or len(mesh.faces) == 0:
-            return "no triangles"
+            return "no triangles", None
+        if src.suffix.lower() == ".dae":
+            unit, up = _collada_unit(src)
+            if unit != 1.0:
+                mesh.apply_scale(unit)
+            if up not in (None, "Z_UP"):
+                note = (f"its <up_axis> {up} is not applied (the vertices are written as the "
+                        "scene graph places them)")
         mesh.export(str(dst), file_type="stl")
     except Exception as err:  # noqa: BLE001 - any reader failure is reported, not raised
-        return f"{type(err).__name__}: {err}"
-    return None
+        return f"{type(err).__name__}: {err}", None
+    return None, note
+
+
+def _collada_unit(src: Path) -> tuple[float, str | None]:
+    """The ``<asset><unit meter>`` factor (1 when absent) and ``<up_axis>`` of a Collada file."""
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=False,
+                             load_dtd=False)
+    root = etree.parse(str(src), parser).getroot()
+    unit, up = 1.0, None
+    for el in root.iter("{*}unit"):
+        try:
+            unit = float(el.get("meter", "1"))
+        except ValueError:
+            unit = 1.0
+        break
+    for el in root.iter("{*}up_axis"):
+        up = (el.text or "").strip() or None
+        break
+    return (unit if math.isfinite(unit) and unit > 0 else 1.0), up
 
 
 def _rgba(robot: Robot, mat: Material | None) -> tuple[float, ...] | None:
@@ -504,6 +532,7 @@ def convert(robot: Robot, *, meshdir: str | os.PathLike[str] | None = None,
     changed: list[str] = []
     bodies: list[tuple[str, str]] = []
     welded = _welded_groups(robot, children)
+    own = set(robot.joint_order)  # the joints that move on their own
 
     def add_body(parent_el: etree._Element, link: Link, T_parent: F64, joint: Joint | None,
                  i_joint: int, T_world_parent: F64, static_chain: bool) -> None:
@@ -525,7 +554,7 @@ def convert(robot: Robot, *, meshdir: str | os.PathLike[str] | None = None,
         moving = bool(parts) or (joint is None and floating_base == "free")
         if joint is not None:
             mapped.append(_write_joints(ctx, body, joint, parts, free, T_world_joint, armature))
-            if joint.is_actuated and joint_spec(joint.type).kind in (JointKind.ROTATION,
+            if joint.name in own and joint_spec(joint.type).kind in (JointKind.ROTATION,
                                                                    JointKind.TRANSLATION):
                 actuated.append((mapped[-1].joints[0], joint))
         if as_world:
@@ -550,6 +579,8 @@ def convert(robot: Robot, *, meshdir: str | os.PathLike[str] | None = None,
     if not len(asset):
         root.remove(asset)
     _write_equalities(ctx, root, mapped)
+    order = {n: i for i, n in enumerate(robot.joint_names)}
+    actuated.sort(key=lambda a: order[a[1].name])
     names = _write_actuators(root, actuated, actuators, kp)
     _report_dropped(ctx, robot, geometry)
     text = etree.tostring(root, pretty_print=True, encoding="unicode")
@@ -637,8 +668,8 @@ def _write_joints(ctx: _Ctx, body: etree._Element, j: Joint, parts: list[tuple[s
         ctx.report(_DROPPED, f"dynamics of {j.type.value} joint {j.name!r} not carried over "
                    "(one value for several MuJoCo joints)", dyn.line, f"{where}/dynamics")
     mimic = None
-    if j.mimic is not None and not j.is_actuated and spec.kind is not JointKind.FIXED \
-            and j.name not in ctx.robot._independent():
+    if j.mimic is not None and spec.kind is not JointKind.FIXED \
+            and j.name not in ctx.robot.joint_order:
         leader = ctx.robot.joint(j.mimic.joint)
         lead = None if joint_spec(leader.type).kind is JointKind.FIXED else leader.name
         mimic = (lead, j.mimic.factor, j.mimic.shift)
@@ -812,6 +843,14 @@ def _report_dropped(ctx: _Ctx, robot: Robot, geometry: str) -> None:
         if m.texture:
             ctx.report(_DROPPED, f"texture of material {m.name!r} not carried over", m.line,
                        f"/robot/material[@name={m.name!r}]")
+    velocity = [j for j in robot.joints if j.limit is not None and j.limit.velocity]
+    if velocity:
+        first = velocity[0]
+        assert first.limit is not None
+        names = ", ".join(j.name for j in velocity[:6]) + (", ..." if len(velocity) > 6 else "")
+        ctx.report(_DROPPED, f"velocity limits of {len(velocity)} joints not carried over "
+                   f"(MuJoCo has no joint velocity limit): {names}", first.limit.line,
+                   f"/robot/joint[@name={first.name!r}]/limit/@velocity")
     for j in robot.joints:
         where = f"/robot/joint[@name={j.name!r}]"
         if j.safety_controller is not None:
@@ -820,9 +859,6 @@ def _report_dropped(ctx: _Ctx, robot: Robot, geometry: str) -> None:
         if j.calibration is not None:
             ctx.report(_DROPPED, "calibration not carried over", j.calibration.line,
                        f"{where}/calibration")
-        if j.limit is not None and j.limit.velocity is not None and j.limit.velocity > 0:
-            ctx.report(_DROPPED, f"velocity limit {_num(j.limit.velocity)} not carried over "
-                       "(MuJoCo has no joint velocity limit)", j.limit.line, f"{where}/limit")
         for raw in j.extras:
             if isinstance(getattr(raw, "tag", None), str):
                 ctx.report(_DROPPED, f"<{raw.tag}> not carried over", getattr(raw, "line", None),
@@ -963,7 +999,8 @@ def qpos(model: Any, result: MjcfResult, robot: Robot, q: F64) -> F64:
 
 
 def verify(robot: Robot, mjcf: str | MjcfResult, *, n: int = 100, seed: int = 0,
-           tol: float = 1e-9, result: MjcfResult | None = None) -> VerifyReport:
+           tol: float = 1e-9, result: MjcfResult | None = None,
+           xml_path: str | os.PathLike[str] | None = None) -> VerifyReport:
     """Compile ``mjcf`` with MuJoCo and compare it with ``robot``.
 
     At q = 0 and ``n`` random in-limit configurations (set through ``qpos`` by joint
@@ -980,6 +1017,9 @@ def verify(robot: Robot, mjcf: str | MjcfResult, *, n: int = 100, seed: int = 0,
         n: Number of random configurations.
         seed: Their seed.
         tol: The tolerance of [`VerifyReport.ok`][urdfkit.mjcf.VerifyReport].
+        result: The joint map, when ``mjcf`` is text.
+        xml_path: Compile this file (the written MJCF, so that relative mesh paths
+            resolve from its folder) instead of the text.
 
     Raises:
         MissingExtraError: MuJoCo is not installed.
@@ -996,7 +1036,8 @@ def verify(robot: Robot, mjcf: str | MjcfResult, *, n: int = 100, seed: int = 0,
     if res is None:
         res = convert(robot, geometry="none", inertia="balance")
     try:
-        model = mujoco.MjModel.from_xml_string(text)
+        model = (mujoco.MjModel.from_xml_path(os.fspath(xml_path)) if xml_path is not None
+                 else mujoco.MjModel.from_xml_string(text))
     except ValueError as err:
         raise URDFError(f"MuJoCo cannot compile the MJCF: {err}", code=MJCF_UNSUPPORTED) \
             from None
@@ -1054,6 +1095,3 @@ def verify(robot: Robot, mjcf: str | MjcfResult, *, n: int = 100, seed: int = 0,
                         max_equality_error=eq_err, actuators=int(model.nu),
                         changed=tuple(res.changed_inertia), tol=tol)
 
-
-#: The code of a MuJoCo-less verify (re-exported for the command line).
-VERIFY_NEEDS = MISSING_EXTRA

@@ -1,5 +1,5 @@
 """The ``urdfkit`` command line: ``check``, ``info``, ``tree``, ``fk``, ``dh``, ``dh2urdf``,
-``xacro`` and ``plot``.
+``xacro``, ``plot`` and ``mjcf``.
 
 Exit codes: 0 success, 1 invalid input (diagnostics are printed to stderr as
 ``FILE:LINE: severity: [code] message``), 2 usage errors.  Bad input never
@@ -20,7 +20,7 @@ from typing import Any
 
 from .._version import __version__
 from ..errors import USAGE, BadArgumentError, URDFError
-from . import check, dh, fk, inspect, plot, xacro
+from . import check, dh, fk, inspect, mjcf, plot, xacro
 from ._common import (
     EXIT_INVALID,
     EXIT_OK,
@@ -34,7 +34,8 @@ __all__ = ["main"]
 
 #: The command groups' ``register`` functions, in the order ``urdfkit --help`` lists them.
 _GROUPS: tuple[Callable[[Any], None], ...] = (check.register, inspect.register, fk.register,
-                                              xacro.register, plot.register, dh.register)
+                                              xacro.register, plot.register, dh.register,
+                                              mjcf.register)
 
 
 class _Parser(argparse.ArgumentParser):
