@@ -27,6 +27,7 @@ PUBLIC_MODULES = (
     "urdfkit.dh",
     "urdfkit.plot",
     "urdfkit.testing",
+    "urdfkit.mjcf",
 )
 SNAPSHOT = Path(__file__).resolve().parent / "data" / "api.txt"
 

@@ -9,6 +9,7 @@ and coefficients are read from the URDF text with lxml in the test, not through 
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import mujoco
@@ -24,6 +25,12 @@ from urdfkit.cli import main
 from urdfkit.errors import BadArgumentError, URDFError
 
 ERD = [p for p in erd_urdfs() if etree.parse(str(p)).getroot().find("link") is not None]
+
+
+def _xml(text: str) -> str:
+    """Test URDF text with ``<I v="x"/>`` standing for a diagonal inertia x, x, x (kg m^2)."""
+    return re.sub(r'<I v="([^"]+)"/>',
+                  r'<inertia ixx="\1" iyy="\1" izz="\1" ixy="0" ixz="0" iyz="0"/>', text)
 
 
 def _physical(ixx: float, ixy: float, ixz: float, iyy: float, iyz: float, izz: float) -> bool:
@@ -100,35 +107,41 @@ def test_every_example_robot_converts_and_matches(path: Path) -> None:
 
 # -- every joint type, by hand --------------------------------------------------------
 
-ALL_TYPES = """<robot name="all">
-  <link name="base"><inertial><mass value="2"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+ALL_TYPES = _xml("""<robot name="all">
+  <link name="base"><inertial><mass value="2"/><I v="1"/></inertial></link>
   <link name="l1"><inertial><origin xyz="0.1 0 0.05" rpy="0.3 0.2 0.1"/><mass value="1.5"/>
     <inertia ixx="0.02" ixy="0.001" ixz="-0.002" iyy="0.03" iyz="0.0015" izz="0.025"/></inertial></link>
-  <link name="l2"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <link name="l3"><inertial><mass value="0.5"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l2"><inertial><mass value="1"/><I v="0.01"/></inertial></link>
+  <link name="l3"><inertial><mass value="0.5"/><I v="0.01"/></inertial></link>
   <link name="tool"/>
-  <link name="m1"><inertial><mass value="0.2"/><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <link name="m2"><inertial><mass value="0.2"/><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <link name="p"><inertial><mass value="3"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <link name="f"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.2" izz="0.25" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <link name="g"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="m1"><inertial><mass value="0.2"/><I v="0.001"/></inertial></link>
+  <link name="m2"><inertial><mass value="0.2"/><I v="0.001"/></inertial></link>
+  <link name="p"><inertial><mass value="3"/><I v="0.1"/></inertial></link>
+  <link name="f"><inertial><mass value="1"/>
+    <inertia ixx="0.1" iyy="0.2" izz="0.25" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="g"><inertial><mass value="1"/><I v="0.1"/></inertial></link>
   <joint name="rev" type="revolute"><parent link="base"/><child link="l1"/>
     <origin xyz="0 0 0.5" rpy="0.1 -0.2 0.3"/><axis xyz="0 0.6 0.8"/>
-    <limit lower="-1.5" upper="2" effort="40" velocity="2"/><dynamics damping="0.7" friction="0.3"/></joint>
+    <limit lower="-1.5" upper="2" effort="40" velocity="2"/>
+    <dynamics damping="0.7" friction="0.3"/></joint>
   <joint name="cont" type="continuous"><parent link="l1"/><child link="l2"/>
     <origin xyz="0.3 0 0" quat_xyzw="0.1 0.2 0.3 0.927361849549570"/><axis xyz="1 0 0"/></joint>
   <joint name="pris" type="prismatic"><parent link="l2"/><child link="l3"/>
-    <origin xyz="0 0.2 0"/><axis xyz="0 0 1"/><limit lower="-0.1" upper="0.4" effort="100" velocity="1"/></joint>
-  <joint name="tool_joint" type="fixed"><parent link="l3"/><child link="tool"/><origin xyz="0 0 0.1" rpy="1 0 0"/></joint>
+    <origin xyz="0 0.2 0"/><axis xyz="0 0 1"/>
+    <limit lower="-0.1" upper="0.4" effort="100" velocity="1"/></joint>
+  <joint name="tool_joint" type="fixed"><parent link="l3"/><child link="tool"/>
+    <origin xyz="0 0 0.1" rpy="1 0 0"/></joint>
   <joint name="mim1" type="revolute"><parent link="l3"/><child link="m1"/><axis xyz="0 0 1"/>
-    <limit lower="-3" upper="3" effort="1" velocity="1"/><mimic joint="rev" multiplier="2" offset="0.1"/></joint>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/>
+    <mimic joint="rev" multiplier="2" offset="0.1"/></joint>
   <joint name="mim2" type="continuous"><parent link="m1"/><child link="m2"/><origin xyz="0.1 0 0"/>
     <axis xyz="0 1 0"/><mimic joint="mim1" multiplier="-0.5" offset="0.2"/></joint>
   <joint name="pl" type="planar"><parent link="base"/><child link="p"/><origin xyz="1 0 0" rpy="0 0.4 0"/>
     <axis xyz="0 1 1"/></joint>
-  <joint name="fl" type="floating"><parent link="base"/><child link="f"/><origin xyz="0 1 0" rpy="0.2 0 0"/></joint>
+  <joint name="fl" type="floating"><parent link="base"/><child link="f"/>
+    <origin xyz="0 1 0" rpy="0.2 0 0"/></joint>
   <joint name="nested" type="floating"><parent link="l2"/><child link="g"/><origin xyz="0 0 0.3"/></joint>
-</robot>"""
+</robot>""")
 
 
 def _set(model: mujoco.MjModel, data: mujoco.MjData, name: str, values: np.ndarray) -> None:
@@ -229,12 +242,12 @@ def test_mass_and_inertia_of_a_rotated_inertial_frame() -> None:
     assert model.body_mass[b] == 1.5
     # URDF: inertia about the COM in the inertial frame, rotated by rpy (0.3, 0.2, 0.1)
     # and the joint origin; MuJoCo: principal moments and the principal frame.
-    I = np.array([[0.02, 0.001, -0.002], [0.001, 0.03, 0.0015], [-0.002, 0.0015, 0.025]])
-    assert np.allclose(sorted(model.body_inertia[b]), np.linalg.eigvalsh(I), atol=1e-15)
+    inertia = np.array([[0.02, 0.001, -0.002], [0.001, 0.03, 0.0015], [-0.002, 0.0015, 0.025]])
+    assert np.allclose(sorted(model.body_inertia[b]), np.linalg.eigvalsh(inertia), atol=1e-15)
     X = urdfkit.kinematics.fk(robot.tree(), _neutral(robot), "l1")
     R = X[:3, :3] @ urdfkit.Origin(rpy=(0.3, 0.2, 0.1)).matrix()[:3, :3]
     Rm = data.ximat[b].reshape(3, 3)
-    np.testing.assert_allclose(Rm @ np.diag(model.body_inertia[b]) @ Rm.T, R @ I @ R.T,
+    np.testing.assert_allclose(Rm @ np.diag(model.body_inertia[b]) @ Rm.T, R @ inertia @ R.T,
                                atol=1e-15)
     np.testing.assert_allclose(data.xipos[b], X[:3, :3] @ [0.1, 0, 0.05] + X[:3, 3], atol=1e-15)
 
@@ -271,11 +284,11 @@ def test_mimic_equalities_hold_in_mujoco() -> None:
 
 
 def test_mimic_of_a_fixed_joint_is_a_constant() -> None:
-    text = """<robot name="r"><link name="a"/><link name="b"/><link name="c">
-      <inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+    text = _xml("""<robot name="r"><link name="a"/><link name="b"/><link name="c">
+      <inertial><mass value="1"/><I v="1"/></inertial></link>
       <joint name="fx" type="fixed"><parent link="a"/><child link="b"/></joint>
       <joint name="m" type="continuous"><parent link="b"/><child link="c"/>
-        <mimic joint="fx" multiplier="3" offset="0.25"/></joint></robot>"""
+        <mimic joint="fx" multiplier="3" offset="0.25"/></joint></robot>""")
     robot = loads_quiet(text)
     model = mujoco.MjModel.from_xml_string(mjcf.convert(robot).xml)
     assert model.neq == 1 and model.eq_obj2id[0] == -1
@@ -305,17 +318,22 @@ def test_a_root_link_called_world_is_the_world_body() -> None:
 
 def test_a_kinematic_loop_is_refused() -> None:
     text = """<robot name="loop"><link name="a"/><link name="b"/><link name="c"/><link name="d"/>
-      <joint name="ab" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
-      <joint name="ac" type="revolute"><parent link="a"/><child link="c"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
-      <joint name="bd" type="revolute"><parent link="b"/><child link="d"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
-      <joint name="cd" type="revolute"><parent link="c"/><child link="d"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="ab" type="revolute"><parent link="a"/><child link="b"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="ac" type="revolute"><parent link="a"/><child link="c"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="bd" type="revolute"><parent link="b"/><child link="d"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="cd" type="revolute"><parent link="c"/><child link="d"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
     </robot>"""
     with pytest.raises(URDFError) as err:
         mjcf.convert(loads_quiet(text))
     assert err.value.code == "mjcf-unsupported" and "loop" in str(err.value)
 
 
-NONPHYSICAL = """<robot name="r"><link name="a"/><link name="b"><inertial><mass value="1"/>
+NONPHYSICAL = """<robot name="r"><link name="a"/>
+  <link name="b"><inertial><mass value="1"/>
   <inertia ixx="1" iyy="1" izz="3" ixy="0" ixz="0" iyz="0"/></inertial></link>
   <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint></robot>"""
 
@@ -327,7 +345,7 @@ def test_a_nonphysical_inertia_is_refused_or_balanced_on_request() -> None:
     assert err.value.code == "mjcf-inertia" and "'b'" in str(err.value)
     res = mjcf.convert(robot, inertia="balance")
     (d,) = [d for d in res.diagnostics if d.code == "mjcf-inertia"]
-    assert d.line == 1 and "b" in d.path
+    assert d.line == 2 and "b" in d.path
     model = mujoco.MjModel.from_xml_string(res.xml)
     # A + B >= C with C kept: 1 + 1 raised to 1.5 + 1.5 = 3 (hand calculation).
     np.testing.assert_allclose(sorted(model.body_inertia[model.body("b").id]), [1.5, 1.5, 3])
@@ -349,17 +367,17 @@ def test_massless_moving_links_get_the_documented_pad() -> None:
 
 
 def test_what_cannot_be_carried_over_is_reported_with_its_line() -> None:
-    text = """<robot name="r">
+    text = _xml("""<robot name="r">
   <material name="tex"><texture filename="wood.png"/></material>
   <link name="a"/>
-  <link name="b"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="b"><inertial><mass value="1"/><I v="1"/></inertial></link>
   <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
     <limit lower="-1" upper="1" effort="1" velocity="3"/>
     <safety_controller k_velocity="1"/></joint>
   <transmission name="t"><type>transmission_interface/SimpleTransmission</type>
     <joint name="j"/></transmission>
   <gazebo reference="b"><sensor name="cam" type="camera"/></gazebo>
-</robot>"""
+</robot>""")
     res = mjcf.convert(loads_quiet(text))
     got = {(d.code, d.line, d.path) for d in res.diagnostics}
     assert ("mjcf-dropped", 10, "/robot/gazebo") in got
@@ -407,11 +425,12 @@ def _mesh_robot(tmp_path: Path) -> Path:
     (tmp_path / "mm_box.dae").write_text(text)
     (tmp_path / "ogre.mesh").write_bytes(b"\x00\x10not a mesh trimesh can read")
     urdf = tmp_path / "meshy.urdf"
-    urdf.write_text("""<robot name="meshy" version="1.1">
+    urdf.write_text(_xml("""<robot name="meshy" version="1.1">
   <material name="red"><color rgba="1 0 0 1"/></material>
   <link name="base"/>
-  <link name="arm"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
-    <visual><origin xyz="0.1 0 0" rpy="0 0 0.5"/><geometry><mesh filename="box.stl" scale="2 3 0.5"/></geometry>
+  <link name="arm"><inertial><mass value="1"/><I v="0.01"/></inertial>
+    <visual><origin xyz="0.1 0 0" rpy="0 0 0.5"/>
+      <geometry><mesh filename="box.stl" scale="2 3 0.5"/></geometry>
       <material name="red"/></visual>
     <visual><geometry><mesh filename="mm_box.dae"/></geometry></visual>
     <visual><geometry><mesh filename="ogre.mesh"/></geometry></visual>
@@ -421,7 +440,7 @@ def _mesh_robot(tmp_path: Path) -> Path:
   </link>
   <joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
     <limit lower="-2" upper="2" effort="5" velocity="1"/></joint>
-</robot>""")
+</robot>"""))
     return urdf
 
 
@@ -485,6 +504,7 @@ def test_meshes_referenced_in_place_and_dae_without_meshdir(tmp_path: Path) -> N
     ref = mjcf.convert(urdfkit.load(urdf), meshdir=tmp_path / "conv", copy_meshes=False)
     assert [Path(m).name for m in ref.meshes] == ["mm_box.stl"]  # only the conversion
     assert f'file="{(tmp_path / "box.stl").resolve()}"' in ref.xml
+    assert mujoco.MjModel.from_xml_string(ref.xml).nmesh == 2
 
 
 def test_real_meshes_compile(tmp_path: Path) -> None:
@@ -516,12 +536,12 @@ def test_cli_writes_meshes_and_verifies(tmp_path: Path, capsys: pytest.CaptureFi
 def test_cli_reads_xacro_and_refuses_with_a_code(tmp_path: Path,
                                                  capsys: pytest.CaptureFixture[str]) -> None:
     xacro = tmp_path / "arm.urdf.xacro"
-    xacro.write_text("""<robot name="x" xmlns:xacro="http://www.ros.org/wiki/xacro">
+    xacro.write_text(_xml("""<robot name="x" xmlns:xacro="http://www.ros.org/wiki/xacro">
   <xacro:arg name="m" default="1"/>
   <link name="a"/><link name="b"><inertial><mass value="$(arg m)"/>
-  <inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <I v="1"/></inertial></link>
   <joint name="j" type="prismatic"><parent link="a"/><child link="b"/>
-  <limit lower="0" upper="1" effort="1" velocity="1"/></joint></robot>""")
+  <limit lower="0" upper="1" effort="1" velocity="1"/></joint></robot>"""))
     assert main(["mjcf", str(xacro), "m:=2.5"]) == 0
     text = capsys.readouterr().out
     assert 'mass="2.5"' in text and 'type="slide"' in text

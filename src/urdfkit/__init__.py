@@ -23,6 +23,7 @@ from .errors import (
     XacroError,
 )
 from .kinematics.tree import KinematicTree
+from .mjcf import to_mjcf
 from .model import (
     Actuator,
     Box,
@@ -108,4 +109,5 @@ __all__ = [
     "load",
     "loads",
     "plot",
+    "to_mjcf",
 ]

@@ -48,7 +48,7 @@ from .errors import (
 from .model import Box, Capsule, Cylinder, Joint, Link, Material, Mesh, Robot, Sphere
 from .model.joint_types import JointKind, joint_spec
 
-__all__ = ["MjcfJoint", "MjcfResult", "VerifyReport", "convert", "to_mjcf", "verify"]
+__all__ = ["MjcfJoint", "MjcfResult", "VerifyReport", "convert", "qpos", "to_mjcf", "verify"]
 
 F64 = NDArray[np.float64]
 
@@ -271,9 +271,9 @@ def _check_decomposition(j: Joint, spec: Any, unit: F64, parts: list[tuple[str, 
 
 # -- inertia ---------------------------------------------------------------------------
 
-def _principal(I: F64) -> tuple[F64, F64]:
+def _principal(inertia: F64) -> tuple[F64, F64]:
     """Principal moments (ascending) and a right-handed rotation whose columns are the axes."""
-    w, V = np.linalg.eigh(0.5 * (I + I.T))
+    w, V = np.linalg.eigh(0.5 * (inertia + inertia.T))
     if np.linalg.det(V) < 0:
         V[:, 0] = -V[:, 0]
     return w, V
@@ -305,7 +305,8 @@ class _Meshes:
 
     def asset(self, ctx: _Ctx, m: Mesh, where: str) -> str | None:
         """The name of the ``<mesh>`` asset for ``m`` (made on first use), or None (reported)."""
-        scale = tuple(float(s) for s in (m.scale or (1.0, 1.0, 1.0)))
+        sx, sy, sz = (float(s) for s in (m.scale or (1.0, 1.0, 1.0)))
+        scale = (sx, sy, sz)
         key = (m.filename, scale)
         if key in self.assets:
             return self.assets[key]
@@ -376,8 +377,8 @@ def _convert_mesh(src: Path, dst: Path) -> tuple[str | None, str | None]:
         return "trimesh is not installed: pip install 'urdfkit[mesh]'", None
     note = None
     try:
-        loaded = trimesh.load(str(src), force="scene")
-        mesh = loaded.to_geometry() if hasattr(loaded, "to_geometry") else loaded.dump(
+        loaded: Any = trimesh.load(str(src), force="scene")
+        mesh: Any = loaded.to_geometry() if hasattr(loaded, "to_geometry") else loaded.dump(
             concatenate=True)
         if not hasattr(mesh, "faces") or len(mesh.faces) == 0:
             return "no triangles", None
@@ -389,7 +390,7 @@ def _convert_mesh(src: Path, dst: Path) -> tuple[str | None, str | None]:
                 note = (f"its <up_axis> {up} is not applied (the vertices are written as the "
                         "scene graph places them)")
         mesh.export(str(dst), file_type="stl")
-    except Exception as err:  # noqa: BLE001 - any reader failure is reported, not raised
+    except Exception as err:  # any reader failure is reported, not raised
         return f"{type(err).__name__}: {err}", None
     return None, note
 
@@ -511,7 +512,7 @@ def convert(robot: Robot, *, meshdir: str | os.PathLike[str] | None = None,
     root = etree.Element("mujoco", model=model_name or robot.name or "robot")
     comp = etree.SubElement(root, "compiler", angle="radian", inertiafromgeom="false",
                             autolimits="false")
-    if out_dir is not None and copy_meshes or meshdir_attribute is not None:
+    if out_dir is not None or meshdir_attribute is not None:
         comp.set("meshdir", meshdir_attribute if meshdir_attribute is not None
                  else str(out_dir))
     etree.SubElement(root, "option", integrator="implicitfast")
@@ -959,7 +960,7 @@ def qpos(model: Any, result: MjcfResult, robot: Robot, q: F64) -> F64:
         values[m.urdf] = block
         spec = joint_spec(robot.joint(m.urdf).type)
         i = 0
-        for name, kind in zip(m.joints, m.kinds):
+        for name, kind in zip(m.joints, m.kinds, strict=True):
             adr = int(model.joint(name).qposadr[0])
             if kind in ("hinge", "slide"):
                 out[:, adr] = block[:, i]
@@ -1078,7 +1079,7 @@ def verify(robot: Robot, mjcf: str | MjcfResult, *, n: int = 100, seed: int = 0,
         if name in changed:
             continue
         mass_err = max(mass_err, abs(float(model.body_mass[b]) - m_urdf))
-        if lk.inertial is None or m_urdf == 0 and not np.any(lk.inertial.inertia.matrix()):
+        if lk.inertial is None or (m_urdf == 0 and not np.any(lk.inertial.inertia.matrix())):
             continue
         T = X[-1, tree.link_index(name)] @ lk.inertial.origin.matrix()
         I_urdf = T[:3, :3] @ lk.inertial.inertia.matrix() @ T[:3, :3].T
