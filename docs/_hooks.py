@@ -76,10 +76,20 @@ def _ur5() -> bytes:
     return _png(result)
 
 
+def _mjcf_so100() -> bytes:
+    spec = importlib.util.spec_from_file_location("_mjcf_image", DOCS / "_mjcf_image.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    image: bytes = module.render()
+    return image
+
+
 #: site path -> function drawing it
 IMAGES = {
     "images/generated/planar2.png": _planar2,
     "images/generated/ur5.png": _ur5,
+    "images/generated/mjcf_so100.png": _mjcf_so100,
 }
 
 
