@@ -102,15 +102,15 @@ def main() -> None:
             urdf = Path(tmp) / name
             urdf.write_text(robot.to_xml())
 
-            def ours() -> Any:
+            def ours(robot: urdfkit.Robot = robot) -> Any:
                 res = mjcf.convert(robot, inertia="balance")
                 return mujoco.MjModel.from_xml_string(res.xml)
 
-            def mujoco_import() -> Any:
+            def mujoco_import(urdf: Path = urdf) -> Any:
                 return mujoco.MjModel.from_xml_path(str(urdf))
 
-            def kscale() -> Any:
-                out = Path(tmp) / "k.xml"
+            def kscale(urdf: Path = urdf) -> Any:
+                out = urdf.with_name("k.xml")
                 convert_urdf_to_mjcf(urdf, out)
                 return mujoco.MjModel.from_xml_path(str(out))
 
