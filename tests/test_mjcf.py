@@ -560,3 +560,29 @@ def test_output_numbers_read_back_exactly() -> None:
     rev = root.find(".//joint[@name='rev']")
     assert [float(x) for x in rev.get("range").split()] == [-1.5, 2.0]
     assert math.isclose(float(root.find(".//body[@name='l1']/inertial").get("mass")), 1.5)
+
+
+def test_a_zero_axis_joint_is_fixed_and_reported_and_comments_are_not() -> None:
+    text = _xml("""<robot name="r"><!-- kept, not reported -->
+  <link name="a"/><link name="b"><inertial><mass value="1"/><I v="1"/></inertial></link>
+  <link name="c"><inertial><mass value="1"/><I v="1"/></inertial></link>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="k" type="revolute"><parent link="b"/><child link="c"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>""")
+    robot = loads_quiet(text)
+    res = mjcf.convert(robot)
+    model = mujoco.MjModel.from_xml_string(res.xml)
+    assert [model.joint(i).name for i in range(model.njnt)] == ["k"]
+    assert res.actuators == ("k",)
+    paths = [d.path for d in res.diagnostics]
+    assert "/robot/joint[@name='j']" in paths and not any("comment" in p for p in paths)
+    assert mjcf.verify(robot, res, n=10).ok  # urdfkit's FK does not move j either
+    mimic = text.replace('<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>\n</robot>',
+                         '<limit lower="-1" upper="1" effort="1" velocity="1"/>'
+                         '<mimic joint="j"/></joint>\n</robot>')
+    assert mimic != text
+    with pytest.raises(URDFError) as err:
+        mjcf.convert(loads_quiet(mimic))
+    assert err.value.code == "mjcf-unsupported"

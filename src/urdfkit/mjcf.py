@@ -218,6 +218,8 @@ def _decompose(j: Joint) -> list[tuple[str, F64]]:
     axis = np.asarray(j.axis_or_default, dtype=np.float64)
     n = float(np.linalg.norm(axis))
     unit = axis / n if n > 0 else axis
+    if not spec.moves(unit):
+        return []  # fixed, or a zero axis: urdfkit's kinematics does not move it either
     S = spec.motion_subspace(unit)
     parts: list[tuple[str, F64]] = []
     k = 0
@@ -553,10 +555,14 @@ def convert(robot: Robot, *, meshdir: str | os.PathLike[str] | None = None,
         if joint is None and floating_base == "free":
             etree.SubElement(body, "freejoint", name=ctx.names.take("joint", f"{link.name}_free"))
         moving = bool(parts) or (joint is None and floating_base == "free")
+        if joint is not None and not parts and joint_spec(joint.type).nq:
+            ctx.report(_DROPPED, f"joint {joint.name!r} has a zero axis and does not move; "
+                       "written as a fixed joint", joint.line,
+                       f"/robot/joint[@name={joint.name!r}]")
         if joint is not None:
             mapped.append(_write_joints(ctx, body, joint, parts, free, T_world_joint, armature))
-            if joint.name in own and joint_spec(joint.type).kind in (JointKind.ROTATION,
-                                                                   JointKind.TRANSLATION):
+            one_dof = joint_spec(joint.type).kind in (JointKind.ROTATION, JointKind.TRANSLATION)
+            if parts and joint.name in own and one_dof:
                 actuated.append((mapped[-1].joints[0], joint))
         if as_world:
             if link.inertial is not None and link.inertial.mass:
@@ -673,6 +679,11 @@ def _write_joints(ctx: _Ctx, body: etree._Element, j: Joint, parts: list[tuple[s
             and j.name not in ctx.robot.joint_order:
         leader = ctx.robot.joint(j.mimic.joint)
         lead = None if joint_spec(leader.type).kind is JointKind.FIXED else leader.name
+        if lead is not None and not _decompose(leader):
+            raise URDFError(f"joint {j.name!r} mimics {leader.name!r}, whose zero axis gives "
+                            "it no MuJoCo joint to follow", code=MJCF_UNSUPPORTED)
+        if not parts:
+            return MjcfJoint(urdf=j.name)
         mimic = (lead, j.mimic.factor, j.mimic.shift)
     return MjcfJoint(urdf=j.name, joints=tuple(names), kinds=tuple(kinds), mimic=mimic)
 
@@ -827,16 +838,23 @@ def _write_actuators(root: etree._Element, actuated: list[tuple[str, Joint]], ki
     return tuple(names)
 
 
+def _element_tag(raw: Any) -> str | None:
+    """The local tag of a kept element; None for comments, PIs and kept text."""
+    tag = raw.tag
+    if not isinstance(tag, str) or tag.startswith("!"):
+        return None
+    return tag.rpartition("}")[2]
+
+
 def _report_dropped(ctx: _Ctx, robot: Robot, geometry: str) -> None:
     for raw in robot.extras:
-        tag = getattr(raw, "tag", None)
-        if not isinstance(tag, str):
-            continue  # comments and processing instructions
-        ref = dict(getattr(raw, "attrib", ()) or ()).get("reference")
+        tag = _element_tag(raw)
+        if tag is None:
+            continue
+        ref = raw.get("reference")
         what = f"<{tag}{f' reference={ref!r}' if ref else ''}>"
         ctx.report(_DROPPED, f"{what} not carried over (simulator plugins, sensors and "
-                   "controllers have no MJCF counterpart here)", getattr(raw, "line", None),
-                   f"/robot/{tag}")
+                   "controllers have no MJCF counterpart here)", raw.line, f"/robot/{tag}")
     for t in robot.transmissions:
         ctx.report(_DROPPED, f"transmission {t.name!r} not carried over (actuators are made "
                    "per joint)", t.line, f"/robot/transmission[@name={t.name!r}]")
@@ -861,14 +879,15 @@ def _report_dropped(ctx: _Ctx, robot: Robot, geometry: str) -> None:
             ctx.report(_DROPPED, "calibration not carried over", j.calibration.line,
                        f"{where}/calibration")
         for raw in j.extras:
-            if isinstance(getattr(raw, "tag", None), str):
-                ctx.report(_DROPPED, f"<{raw.tag}> not carried over", getattr(raw, "line", None),
-                           f"{where}/{raw.tag}")
+            tag = _element_tag(raw)
+            if tag is not None:
+                ctx.report(_DROPPED, f"<{tag}> not carried over", raw.line, f"{where}/{tag}")
     for lk in robot.links:
         for raw in lk.extras:
-            if isinstance(getattr(raw, "tag", None), str):
-                ctx.report(_DROPPED, f"<{raw.tag}> not carried over", getattr(raw, "line", None),
-                           f"/robot/link[@name={lk.name!r}]/{raw.tag}")
+            tag = _element_tag(raw)
+            if tag is not None:
+                ctx.report(_DROPPED, f"<{tag}> not carried over", raw.line,
+                           f"/robot/link[@name={lk.name!r}]/{tag}")
     if geometry != "all":
         ctx.report(_DROPPED, f"geometry={geometry!r}: other geometry not written", robot.line,
                    "/robot")
