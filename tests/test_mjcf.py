@@ -586,3 +586,23 @@ def test_a_zero_axis_joint_is_fixed_and_reported_and_comments_are_not() -> None:
     with pytest.raises(URDFError) as err:
         mjcf.convert(loads_quiet(mimic))
     assert err.value.code == "mjcf-unsupported"
+
+
+def test_an_ascii_stl_is_converted_to_binary(tmp_path: Path) -> None:
+    # MuJoCo reads binary STL only; the file is a 0.1 x 0.2 x 0.3 m box as ASCII STL.
+    (tmp_path / "box.stl").write_text(trimesh.exchange.stl.export_stl_ascii(
+        trimesh.creation.box(extents=(0.1, 0.2, 0.3))))
+    (tmp_path / "r.urdf").write_text("""<robot name="r"><link name="a">
+      <visual><geometry><mesh filename="box.stl"/></geometry></visual></link></robot>""")
+    robot = urdfkit.load(tmp_path / "r.urdf")
+    bare = mjcf.convert(robot)
+    (d,) = [d for d in bare.diagnostics if d.code == "mjcf-mesh"]
+    assert "ASCII STL" in d.message and d.path == "/robot/link[@name='a']/visual[1]"
+    res = mjcf.convert(robot, meshdir=tmp_path / "m")
+    assert [Path(m).name for m in res.meshes] == ["box.stl"]
+    model = mujoco.MjModel.from_xml_string(res.xml)
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    corners = np.array([[x, y, z] for x in (-0.05, 0.05) for y in (-0.1, 0.1)
+                        for z in (-0.15, 0.15)])
+    assert _same_points(_world_vertices(model, data, 0), corners) < 1e-6

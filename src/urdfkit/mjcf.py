@@ -317,7 +317,9 @@ class _Meshes:
             return None
         stem = Path(m.filename.replace("\\", "/")).stem or "mesh"
         name = ctx.names.take("mesh", stem)
-        el = etree.Element("mesh", name=name, file=file)
+        # The inertia mode matters only for MuJoCo's mesh checks (inertiafromgeom is
+        # off): "shell" accepts the open and thin meshes real robots ship.
+        el = etree.Element("mesh", name=name, file=file, inertia="shell")
         if scale != (1.0, 1.0, 1.0):
             el.set("scale", _vec(scale))
         self.elements.append(el)
@@ -333,7 +335,8 @@ class _Meshes:
             ctx.report(_MESH, f"mesh left out: {err}", m.line, where)
             return None
         ext = path.suffix.lower()
-        if ext in MUJOCO_MESH_FORMATS:
+        unreadable = _unreadable_stl(path) if ext == ".stl" else None
+        if ext in MUJOCO_MESH_FORMATS and unreadable is None:
             if self.meshdir is None or not self.copy:
                 out = str(path.resolve())
             else:
@@ -341,19 +344,20 @@ class _Meshes:
                 shutil.copyfile(path, self.meshdir / out)
                 self.written.append(str(self.meshdir / out))
         else:
+            what = unreadable or f"{ext or 'extensionless'}, which MuJoCo cannot read"
             if self.meshdir is None:
-                ctx.report(_MESH, f"mesh left out: {str(path)!r} is {ext or 'extensionless'}, "
-                           "which MuJoCo cannot read; give meshdir to convert it to STL",
-                           m.line, where)
+                ctx.report(_MESH, f"mesh left out: {str(path)!r} is {what}; give meshdir to "
+                           "convert it", m.line, where)
                 return None
-            out = self._unique(path.stem, ".stl")
+            out = self._unique(path.stem, ".obj" if unreadable and "faces" in unreadable
+                               else ".stl")
             problem, note = _convert_mesh(path, self.meshdir / out)
             if problem is not None:
-                ctx.report(_MESH, f"mesh left out: cannot convert {str(path)!r} to STL "
-                           f"({problem})", m.line, where)
+                ctx.report(_MESH, f"mesh left out: cannot convert {str(path)!r} ({problem})",
+                           m.line, where)
                 return None
             if note is not None:
-                ctx.report(_MESH, f"{str(path)!r} converted to STL; {note}", m.line, where)
+                ctx.report(_MESH, f"{str(path)!r} converted; {note}", m.line, where)
             self.written.append(str(self.meshdir / out))
         self.files[m.filename] = out
         return out
@@ -366,8 +370,31 @@ class _Meshes:
         return name
 
 
+#: The most triangles MuJoCo reads from a binary STL; larger ones are converted to OBJ.
+_STL_MAX_FACES = 200_000
+
+
+def _unreadable_stl(path: Path) -> str | None:
+    """Why MuJoCo cannot read this STL (it reads binary STL of at most 200000 faces), or None."""
+    try:
+        size = path.stat().st_size
+        with path.open("rb") as fh:
+            head = fh.read(84)
+    except OSError as err:
+        return f"unreadable ({err.strerror or err})"
+    if len(head) < 84:
+        return "too short for a binary STL"
+    faces = int.from_bytes(head[80:84], "little")
+    if size != 84 + 50 * faces:
+        return "an ASCII STL (MuJoCo reads binary STL only)" if head[:5].lower() == b"solid" \
+            else "not a binary STL"
+    if faces > _STL_MAX_FACES:
+        return f"a binary STL of {faces} faces (MuJoCo reads at most {_STL_MAX_FACES})"
+    return None
+
+
 def _convert_mesh(src: Path, dst: Path) -> tuple[str | None, str | None]:
-    """Write ``src`` as a binary STL at ``dst`` through trimesh.
+    """Write ``src`` as a binary STL (or an OBJ, by ``dst``'s suffix) through trimesh.
 
     The file's own scene graph (Collada node transforms) is applied, and a Collada
     ``<unit meter>`` scales the vertices, as ROS tools do, so the STL is in metres in
@@ -391,7 +418,7 @@ def _convert_mesh(src: Path, dst: Path) -> tuple[str | None, str | None]:
             if up not in (None, "Z_UP"):
                 note = (f"its <up_axis> {up} is not applied (the vertices are written as the "
                         "scene graph places them)")
-        mesh.export(str(dst), file_type="stl")
+        mesh.export(str(dst), file_type=dst.suffix.lstrip(".").lower())
     except Exception as err:  # any reader failure is reported, not raised
         return f"{type(err).__name__}: {err}", None
     return None, note
@@ -537,12 +564,16 @@ def convert(robot: Robot, *, meshdir: str | os.PathLike[str] | None = None,
     welded = _welded_groups(robot, children)
     own = set(robot.joint_order)  # the joints that move on their own
 
-    def add_body(parent_el: etree._Element, link: Link, T_parent: F64, joint: Joint | None,
-                 i_joint: int, T_world_parent: F64, static_chain: bool) -> None:
+    # Depth first, children in document order, without recursion (chains may be long).
+    stack: list[tuple[etree._Element, Link, F64, Joint | None, F64, bool]] = [
+        (world, robot.link(tree.root), np.eye(4), None, np.eye(4), True)]
+    while stack:
+        parent_el, link, T_parent, joint, T_world_parent, static_chain = stack.pop()
         T_world_joint = T_world_parent @ T_parent
         parts = _decompose(joint) if joint is not None else []
         free = static_chain and [k for k, _ in parts] == ["slide", "slide", "slide", "ball"]
-        as_world = joint is None and link.name == _WORLD and floating_base == "fixed"
+        root_free = joint is None and floating_base == "free"
+        as_world = joint is None and link.name == _WORLD and not root_free
         if as_world:
             body = world
             bodies.append((link.name, _WORLD))
@@ -552,14 +583,13 @@ def convert(robot: Robot, *, meshdir: str | os.PathLike[str] | None = None,
             body = etree.SubElement(world if free else parent_el, "body", name=name)
             _set_pose(body, T_world_joint if free else T_parent)
             bodies.append((link.name, name))
-        if joint is None and floating_base == "free":
+        if root_free:
             etree.SubElement(body, "freejoint", name=ctx.names.take("joint", f"{link.name}_free"))
-        moving = bool(parts) or (joint is None and floating_base == "free")
-        if joint is not None and not parts and joint_spec(joint.type).nq:
-            ctx.report(_DROPPED, f"joint {joint.name!r} has a zero axis and does not move; "
-                       "written as a fixed joint", joint.line,
-                       f"/robot/joint[@name={joint.name!r}]")
         if joint is not None:
+            if not parts and joint_spec(joint.type).nq:
+                ctx.report(_DROPPED, f"joint {joint.name!r} has a zero axis and does not move; "
+                           "written as a fixed joint", joint.line,
+                           f"/robot/joint[@name={joint.name!r}]")
             mapped.append(_write_joints(ctx, body, joint, parts, free, T_world_joint, armature))
             one_dof = joint_spec(joint.type).kind in (JointKind.ROTATION, JointKind.TRANSLATION)
             if parts and joint.name in own and one_dof:
@@ -570,23 +600,21 @@ def convert(robot: Robot, *, meshdir: str | os.PathLike[str] | None = None,
                            "MuJoCo's world body", link.inertial.line,
                            f"/robot/link[@name={link.name!r}]/inertial")
         else:
-            _write_inertial(ctx, body, link, moving, welded, inertia, changed)
+            _write_inertial(ctx, body, link, bool(parts) or root_free, welded, inertia,
+                            changed)
         _write_geoms(ctx, meshes, body, link, geometry)
-        for ci in children.get(link.name, []):
+        still = static_chain and not parts and not root_free
+        for ci in reversed(children.get(link.name, [])):
             cj = robot.joints[ci]
-            still = static_chain and not parts and not (joint is None and floating_base == "free")
-            add_body(body, robot.link(cj.child), X_world[ci], cj, ci, T_world_joint, still)
+            stack.append((body, robot.link(cj.child), X_world[ci], cj, T_world_joint, still))
 
-    root_name = tree.root
-    add_body(world, robot.link(root_name), np.eye(4), None, -1, np.eye(4), True)
-    mapped.sort(key=lambda m: robot.joint_names.index(m.urdf))
-
+    order = {n: i for i, n in enumerate(robot.joint_names)}
+    mapped.sort(key=lambda m: order[m.urdf])
     for el in meshes.elements:
         asset.append(el)
     if not len(asset):
         root.remove(asset)
     _write_equalities(ctx, root, mapped)
-    order = {n: i for i, n in enumerate(robot.joint_names)}
     actuated.sort(key=lambda a: order[a[1].name])
     names = _write_actuators(root, actuated, actuators, kp)
     _report_dropped(ctx, robot, geometry)
@@ -614,19 +642,14 @@ def _check_options(actuators: str, floating_base: str, inertia: str, geometry: s
 def _welded_groups(robot: Robot, children: dict[str, list[int]]) -> dict[str, list[str]]:
     """For each link, the links welded to it below (through fixed joints), itself first."""
     out: dict[str, list[str]] = {}
-
-    def group(name: str) -> list[str]:
-        if name not in out:
-            members = [name]
-            for ci in children.get(name, []):
-                j = robot.joints[ci]
-                if joint_spec(j.type).kind is JointKind.FIXED:
-                    members += group(j.child)
-            out[name] = members
-        return out[name]
-
     for lk in robot.links:
-        group(lk.name)
+        members, todo = [], [lk.name]
+        while todo:
+            name = todo.pop()
+            members.append(name)
+            todo += [robot.joints[ci].child for ci in reversed(children.get(name, []))
+                     if joint_spec(robot.joints[ci].type).kind is JointKind.FIXED]
+        out[lk.name] = members
     return out
 
 
@@ -915,18 +938,18 @@ class VerifyReport:
     Attributes:
         configurations: How many configurations were compared (q = 0 and the random ones).
         bodies: How many bodies were compared.
-        max_position_error: Largest body-origin distance from urdfkit's FK (m).
+        max_position_error: Largest body-origin coordinate difference from urdfkit's FK (m).
         max_rotation_error: Largest rotation-matrix entry difference.
-        max_mass_error: Largest body mass difference (kg), over the unchanged links.
+        max_mass_error: Largest body mass difference (kg).
         total_mass_error: |total MuJoCo mass - total URDF mass| (kg).
-        max_com_error: Largest centre-of-mass distance (m), over the unchanged links.
+        max_com_error: Largest centre-of-mass coordinate difference (m).
         max_inertia_error: Largest entry difference of the inertia about the COM in
             the world frame (kg·m²), over the unchanged links.
         max_equality_error: Largest mimic equality residual at the compared
             configurations, from MuJoCo's own constraint rows.
         actuators: The number of actuators in the compiled model.
-        changed: Links whose mass properties the conversion changed (left out of the
-            mass, COM and inertia maxima).
+        changed: Links whose inertia the conversion balanced (left out of the inertia
+            maximum).
         tol: The tolerance ``ok`` uses.
     """
 
@@ -948,8 +971,8 @@ class VerifyReport:
         """Every error within ``tol``."""
         return max(self.max_position_error, self.max_rotation_error, self.max_mass_error,
                    self.max_com_error, self.max_inertia_error,
-                   self.max_equality_error) <= self.tol and self.total_mass_error <= max(
-                       self.tol, 2 * MASSLESS_MASS * len(self.changed) + self.tol)
+                   self.max_equality_error) <= self.tol and \
+            self.total_mass_error <= self.tol + MASSLESS_MASS * self.bodies
 
     def __str__(self) -> str:
         return (f"{'ok' if self.ok else 'MISMATCH'}: {self.bodies} bodies at "
@@ -958,7 +981,7 @@ class VerifyReport:
                 f"(total {self.total_mass_error:.2e}), COM {self.max_com_error:.2e} m, inertia "
                 f"{self.max_inertia_error:.2e} kg·m²; mimic equality {self.max_equality_error:.2e}"
                 f"; {self.actuators} actuators"
-                + (f"; mass properties changed on {len(self.changed)} links" if self.changed
+                + (f"; inertia balanced on {len(self.changed)} links" if self.changed
                    else ""))
 
 
@@ -1095,9 +1118,12 @@ def verify(robot: Robot, mjcf: str | MjcfResult, *, n: int = 100, seed: int = 0,
         b = int(model.body(body_of[name]).id)
         m_urdf = _mass(lk)
         total_urdf += m_urdf
-        if name in changed:
-            continue
         mass_err = max(mass_err, abs(float(model.body_mass[b]) - m_urdf))
+        if name in changed:  # balanced: mass and COM as written, the inertia not
+            if m_urdf > 0 and lk.inertial is not None:
+                T = X[-1, tree.link_index(name)] @ lk.inertial.origin.matrix()
+                com_err = max(com_err, float(np.max(np.abs(data.xipos[b] - T[:3, 3]))))
+            continue
         if lk.inertial is None or (m_urdf == 0 and not np.any(lk.inertial.inertia.matrix())):
             continue
         T = X[-1, tree.link_index(name)] @ lk.inertial.origin.matrix()
