@@ -30,9 +30,11 @@ USAGE = {
     "dh": {"-h", "--package", "--base", "--tip", "--convention", "--format", "--snap", "--tol",
            "--mimic", "FILE", "NAME:=VALUE"},
     "dh2urdf": {"-h", "-o", "--name", "--no-visuals", "TABLE.json"},
+    "mjcf": {"-h", "--package", "-o", "--meshdir", "--no-copy", "--actuators", "--kp",
+             "--floating-base", "--inertia", "--geometry", "--verify", "FILE", "NAME:=VALUE"},
 }
 LONG = {"check": {"--help", "--quiet"}, "tree": {"--output"}, "xacro": {"--output"},
-        "plot": {"--output"}, "dh2urdf": {"--output"}}
+        "plot": {"--output"}, "dh2urdf": {"--output"}, "mjcf": {"--output"}}
 
 _OPTION = re.compile(r"(?<![\w-])-{1,2}[A-Za-z][\w-]*")
 _METAVAR = re.compile(r"\b(?:FILE|NAME:=VALUE|TABLE\.json)(?=[\s\].]|$)")
@@ -70,7 +72,7 @@ def test_top_level_help_lists_every_command_in_order() -> None:
                          text=True, check=False, env={**os.environ, "COLUMNS": "100"})
     assert res.returncode == 0, res.stderr
     listed = re.findall(r"^    (\S+)  ", res.stdout, re.M)
-    assert listed == ["check", "info", "tree", "fk", "xacro", "plot", "dh", "dh2urdf"]
+    assert listed == ["check", "info", "tree", "fk", "xacro", "plot", "dh", "dh2urdf", "mjcf"]
 
 
 def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str]) -> None:
@@ -93,7 +95,7 @@ def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str])
 # Lower layers a CLI module may import from (``from ..X import``); ``from .. import`` is the
 # top-level package, an upward import.
 _LOWER = {"errors", "model", "parse", "resolve", "write", "kinematics", "dh", "plot",
-          "_version"}
+          "mjcf", "_version"}
 
 
 def _cli_modules() -> list[str]:
