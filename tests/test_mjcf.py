@@ -606,3 +606,13 @@ def test_an_ascii_stl_is_converted_to_binary(tmp_path: Path) -> None:
     corners = np.array([[x, y, z] for x in (-0.05, 0.05) for y in (-0.1, 0.1)
                         for z in (-0.15, 0.15)])
     assert _same_points(_world_vertices(model, data, 0), corners) < 1e-6
+
+
+def test_cli_meshdir_that_cannot_be_made_is_a_usage_error(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    urdf = _mesh_robot(tmp_path)
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    assert main(["mjcf", str(urdf), "--meshdir", str(blocker / "m")]) == 2
+    err = capsys.readouterr().err
+    assert "[bad-argument]" in err and "Traceback" not in err

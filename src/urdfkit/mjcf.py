@@ -341,7 +341,12 @@ class _Meshes:
                 out = str(path.resolve())
             else:
                 out = self._unique(path.stem, ext)
-                shutil.copyfile(path, self.meshdir / out)
+                try:
+                    shutil.copyfile(path, self.meshdir / out)
+                except OSError as err:
+                    ctx.report(_MESH, f"mesh left out: cannot copy {str(path)!r} into "
+                               f"{str(self.meshdir)!r} ({err.strerror or err})", m.line, where)
+                    return None
                 self.written.append(str(self.meshdir / out))
         else:
             what = unreadable or f"{ext or 'extensionless'}, which MuJoCo cannot read"
@@ -533,7 +538,11 @@ def convert(robot: Robot, *, meshdir: str | os.PathLike[str] | None = None,
                         "hand)", code=MJCF_UNSUPPORTED)
     out_dir = Path(meshdir) if meshdir is not None else None
     if out_dir is not None:
-        out_dir.mkdir(parents=True, exist_ok=True)
+        try:
+            out_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise BadArgumentError(f"meshdir {str(out_dir)!r} cannot be created: "
+                                   f"{err.strerror or err}", code=BAD_ARGUMENT) from None
     meshes = _Meshes(robot, packages, out_dir, copy_meshes)
     ctx.names.reserve("body", robot.link_names)
     ctx.names.reserve("joint", [j.name for j in robot.joints])
