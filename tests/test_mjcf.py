@@ -489,8 +489,13 @@ def test_meshes_are_copied_scaled_converted_or_reported(tmp_path: Path) -> None:
     prims = [g for g in range(model.ngeom) if model.geom_group[g] == 3]
     assert [model.geom_type[g] for g in prims] == [mujoco.mjtGeom.mjGEOM_CYLINDER,
                                                    mujoco.mjtGeom.mjGEOM_CAPSULE]
-    assert list(model.geom_size[prims[0]][:2]) == [0.05, 0.2]
+    assert list(model.geom_size[prims[0]][:2]) == [0.05, 0.2]      # radius, half length
+    assert list(model.geom_size[prims[1]][:2]) == [0.02, 0.05]
     assert model.geom_contype[prims[0]] == 1
+    # The cylinder sits 0.2 m along the arm's z (its collision origin), axes as the arm's.
+    np.testing.assert_allclose(data.geom_xpos[prims[0]], T[:3, :3] @ [0, 0, 0.2] + T[:3, 3],
+                               atol=1e-12)
+    np.testing.assert_allclose(data.geom_xmat[prims[0]].reshape(3, 3), T[:3, :3], atol=1e-12)
 
 
 def test_meshes_referenced_in_place_and_dae_without_meshdir(tmp_path: Path) -> None:
