@@ -925,14 +925,23 @@ def _report_dropped(ctx: _Ctx, robot: Robot, geometry: str) -> None:
                    "/robot")
 
 
-def to_mjcf(robot: Robot, **options: Any) -> str:
-    """The robot as MJCF text (see [`convert`][urdfkit.mjcf.convert] for the options).
+def to_mjcf(robot: Robot, *, meshdir: str | os.PathLike[str] | None = None,
+            copy_meshes: bool = True, actuators: Actuators = "position",
+            floating_base: FloatingBase = "fixed", kp: float = 100.0,
+            inertia: InertiaPolicy = "exact", geometry: Geometry = "all",
+            armature: float = 0.0, meshdir_attribute: str | None = None,
+            packages: Mapping[str, str | os.PathLike[str]] | None = None,
+            model_name: str | None = None) -> str:
+    """The robot as MJCF text (the options are [`convert`][urdfkit.mjcf.convert]'s).
 
     Each diagnostic of the conversion (what could not be carried over) is issued as a
     [`URDFWarning`][urdfkit.errors.URDFWarning]; use [`convert`][urdfkit.mjcf.convert] to
     get them as data.
     """
-    result = convert(robot, **options)
+    result = convert(robot, meshdir=meshdir, copy_meshes=copy_meshes, actuators=actuators,
+                     floating_base=floating_base, kp=kp, inertia=inertia, geometry=geometry,
+                     armature=armature, meshdir_attribute=meshdir_attribute,
+                     packages=packages, model_name=model_name)
     for d in result.diagnostics:
         warnings.warn(URDFWarning(d), stacklevel=2)
     return result.xml
