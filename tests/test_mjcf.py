@@ -621,3 +621,22 @@ def test_cli_meshdir_that_cannot_be_made_is_a_usage_error(
     assert main(["mjcf", str(urdf), "--meshdir", str(blocker / "m")]) == 2
     err = capsys.readouterr().err
     assert "[bad-argument]" in err and "Traceback" not in err
+
+
+def test_non_finite_numbers_are_refused_or_reported() -> None:
+    def robot(origin: str, limit: str = 'lower="-1" upper="1"', dyn: str = "") -> urdfkit.Robot:
+        return loads_quiet(_xml(f"""<robot name="r"><link name="a"/>
+  <link name="b"><inertial><mass value="1"/><I v="1"/></inertial></link>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/><origin {origin}/>
+    <limit {limit} effort="inf" velocity="1"/>{dyn}</joint></robot>"""))
+
+    with pytest.raises(URDFError) as err:
+        mjcf.convert(robot('xyz="nan 0 0"'))
+    assert err.value.code == "mjcf-unsupported" and "'j'" in str(err.value)
+    # An infinite bound or effort is no bound (urdfkit's kinematics reads it so too).
+    res = mjcf.convert(robot('xyz="0 0 1"', 'lower="-inf" upper="1"',
+                             '<dynamics damping="-1"/>'))
+    model = mujoco.MjModel.from_xml_string(res.xml)
+    assert not model.jnt_limited[0] and not model.actuator_forcelimited[0]
+    assert model.dof_damping[0] == 0
+    assert any("damping -1.0" in d.message for d in res.diagnostics)

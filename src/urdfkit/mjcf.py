@@ -162,7 +162,10 @@ def _quat_wxyz(R: F64) -> F64:
     return out if out[0] >= 0 else -out
 
 
-def _set_pose(el: etree._Element, T: F64) -> None:
+def _set_pose(el: etree._Element, T: F64, what: str) -> None:
+    if not np.all(np.isfinite(T)):
+        raise URDFError(f"{what}: the pose holds a NaN or infinite number, which MJCF cannot "
+                        "carry", code=MJCF_UNSUPPORTED)
     p = T[:3, 3]
     if np.any(p != 0.0):
         el.set("pos", _vec(p))
@@ -590,7 +593,8 @@ def convert(robot: Robot, *, meshdir: str | os.PathLike[str] | None = None,
             name = ctx.names.take("body", link.name, own=True) if link.name != _WORLD \
                 else ctx.names.take("body", "world_link")
             body = etree.SubElement(world if free else parent_el, "body", name=name)
-            _set_pose(body, T_world_joint if free else T_parent)
+            _set_pose(body, T_world_joint if free else T_parent,
+                      f"joint {joint.name!r}" if joint is not None else f"link {link.name!r}")
             bodies.append((link.name, name))
         if root_free:
             etree.SubElement(body, "freejoint", name=ctx.names.take("joint", f"{link.name}_free"))
@@ -686,7 +690,9 @@ def _write_joints(ctx: _Ctx, body: etree._Element, j: Joint, parts: list[tuple[s
         if spec.limited and lim is not None and lim.lower is not None \
                 and lim.upper is not None and len(parts) == 1:
             lo, hi = float(lim.lower), float(lim.upper)
-            if lo < hi:
+            if not (math.isfinite(lo) and math.isfinite(hi)):
+                el.set("limited", "false")  # an infinite bound is no bound (as in urdfkit)
+            elif lo < hi:
                 el.set("limited", "true")
                 el.set("range", f"{_num(lo)} {_num(hi)}")
             else:
@@ -695,10 +701,14 @@ def _write_joints(ctx: _Ctx, body: etree._Element, j: Joint, parts: list[tuple[s
         else:
             el.set("limited", "false")
         if dyn is not None and len(parts) == 1:
-            if dyn.damping:
-                el.set("damping", _num(dyn.damping))
-            if dyn.friction:
-                el.set("frictionloss", _num(dyn.friction))
+            for attr, value in (("damping", dyn.damping), ("frictionloss", dyn.friction)):
+                if value is None or value == 0:
+                    continue
+                if math.isfinite(value) and value > 0:
+                    el.set(attr, _num(value))
+                else:
+                    ctx.report(_DROPPED, f"{attr} {value!r} not carried over (MuJoCo needs a "
+                               "finite value >= 0)", dyn.line, f"{where}/dynamics")
         if armature:
             el.set("armature", _num(armature))
         names.append(name)
@@ -725,6 +735,10 @@ def _write_inertial(ctx: _Ctx, body: etree._Element, link: Link, moving: bool,
     where = f"/robot/link[@name={link.name!r}]/inertial"
     ine = link.inertial
     mass = float(ine.mass) if ine is not None else 0.0
+    if ine is not None and not (np.all(np.isfinite(ine.inertia.matrix())) and math.isfinite(mass)
+                                and np.all(np.isfinite(ine.origin.matrix()))):
+        raise URDFError(f"link {link.name!r}: the inertial holds a NaN or infinite number",
+                        code=MJCF_INERTIA)
     if ine is not None and mass < 0:
         raise URDFError(f"link {link.name!r}: negative mass {mass!r} kg; MuJoCo needs mass "
                         ">= 0", code=MJCF_INERTIA)
@@ -801,7 +815,7 @@ def _write_geoms(ctx: _Ctx, meshes: _Meshes, body: etree._Element, link: Link,
             el = etree.SubElement(body, "geom", attrib={"class": "visual", **attrs})
             if v.name:
                 el.set("name", ctx.names.take("geom", v.name))
-            _set_pose(el, v.origin.matrix())
+            _set_pose(el, v.origin.matrix(), f"{where}/origin")
             rgba = _rgba(ctx.robot, v.material)
             if rgba is not None:
                 el.set("rgba", _vec(rgba))
@@ -819,7 +833,7 @@ def _write_geoms(ctx: _Ctx, meshes: _Meshes, body: etree._Element, link: Link,
             el = etree.SubElement(body, "geom", attrib={"class": "collision", **attrs})
             if c.name:
                 el.set("name", ctx.names.take("geom", c.name))
-            _set_pose(el, c.origin.matrix())
+            _set_pose(el, c.origin.matrix(), f"{where}/origin")
 
 
 def _write_equalities(ctx: _Ctx, root: etree._Element, mapped: list[MjcfJoint]) -> None:
@@ -849,11 +863,13 @@ def _write_actuators(root: etree._Element, actuated: list[tuple[str, Joint]], ki
     for mj_name, j in actuated:
         lim = j.limit
         el = etree.SubElement(act, kind, name=mj_name, joint=mj_name)
-        effort = None if lim is None or lim.effort is None or lim.effort <= 0 else lim.effort
+        effort = None if lim is None or lim.effort is None or not 0 < lim.effort < math.inf \
+            else lim.effort
         if kind == "position":
             el.set("kp", _num(kp))
             if joint_spec(j.type).limited and lim is not None and lim.lower is not None \
-                    and lim.upper is not None and lim.lower < lim.upper:
+                    and lim.upper is not None and lim.lower < lim.upper \
+                    and math.isfinite(lim.lower) and math.isfinite(lim.upper):
                 el.set("ctrllimited", "true")
                 el.set("ctrlrange", f"{_num(lim.lower)} {_num(lim.upper)}")
             else:
@@ -1112,9 +1128,14 @@ def verify(robot: Robot, mjcf: str | MjcfResult, *, n: int = 100, seed: int = 0,
         if spec.quaternion is not None and tree.q_index[j] >= 0:
             Q[0, int(tree.q_index[j]) + spec.quaternion + 3] = 1.0
     X = fk(tree, Q)  # (n+1, n_links, 4, 4)
-    P = qpos(model, res, robot, Q)
     body_of = dict(res.bodies)
-    bodies = [(tree.link_index(lk), int(model.body(body_of[lk]).id)) for lk in tree.link_names]
+    try:
+        P = qpos(model, res, robot, Q)
+        bodies = [(tree.link_index(lk), int(model.body(body_of[lk]).id))
+                  for lk in tree.link_names]
+    except KeyError as err:
+        raise URDFError(f"the MJCF does not fit the robot: {err}", code=MJCF_UNSUPPORTED) \
+            from None
     li = np.array([b[0] for b in bodies])
     bi = np.array([b[1] for b in bodies])
     pos_err = rot_err = eq_err = 0.0
