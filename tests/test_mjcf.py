@@ -409,9 +409,11 @@ def test_verify_finds_a_wrong_model() -> None:
     assert not bad.ok and 0.9e-6 < bad.max_position_error < 2e-6
     heavier = res.xml.replace('mass="0.5"', 'mass="0.5000001"')
     assert not mjcf.verify(robot, heavier, result=res, n=2).ok
-    with pytest.raises(URDFError) as err:
-        mjcf.verify(robot, "<mujoco><worldbody><body/></worldbody>", result=res)
-    assert err.value.code == "mjcf-unsupported"
+    for other in ("<mujoco><worldbody><body/></worldbody>",  # not well-formed
+                  "<mujoco><worldbody><body name='x'/></worldbody></mujoco>"):  # no such bodies
+        with pytest.raises(URDFError) as err:
+            mjcf.verify(robot, other, result=res)
+        assert err.value.code == "mjcf-unsupported"
 
 
 # -- meshes ------------------------------------------------------------------------------
