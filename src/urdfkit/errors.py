@@ -100,6 +100,10 @@ DH_NOT_EXPRESSIBLE = "dh-not-expressible"
 DH_ILL_CONDITIONED = "dh-ill-conditioned"
 BAD_DH_TABLE = "bad-dh-table"
 MISSING_EXTRA = "missing-extra"
+#: Code of a robot that MJCF cannot express (urdfkit.mjcf).
+MJCF_UNSUPPORTED = "mjcf-unsupported"
+#: Code of an inertia MuJoCo cannot represent (urdfkit.mjcf).
+MJCF_INERTIA = "mjcf-inertia"
 DUPLICATE_LINK = "duplicate-link"
 DUPLICATE_JOINT = "duplicate-joint"
 CYCLE = "cycle"
@@ -107,10 +111,6 @@ MISSING_PARENT = "missing-parent"
 MISSING_CHILD = "missing-child"
 UNRESOLVED_PATH = "unresolved-path"
 XACRO_ERROR = "xacro-error"
-#: Code of a robot that MJCF cannot express (urdfkit.mjcf).
-MJCF_UNSUPPORTED = "mjcf-unsupported"
-#: Code of an inertia MuJoCo cannot represent (urdfkit.mjcf).
-MJCF_INERTIA = "mjcf-inertia"
 
 CODES: dict[str, Code] = {
     c.code: c
