@@ -29,6 +29,7 @@ PUBLIC_MODULES = (
     "urdfkit.plot",
     "urdfkit.testing",
     "urdfkit.diff",
+    "urdfkit.mjcf",
 )
 SNAPSHOT = Path(__file__).resolve().parent / "data" / "api.txt"
 

@@ -40,6 +40,8 @@ USAGE = {
     "scale": {"-h", "--package", "-o", "--masses", "FILE", "NAME:=VALUE"},
     "diff": {"-h", "--package", "--tol", "--seed", "-n", "--kinematic", "--json",
              "NAME:=VALUE"},
+    "mjcf": {"-h", "--package", "-o", "--meshdir", "--no-copy", "--actuators", "--kp",
+             "--floating-base", "--inertia", "--geometry", "--verify", "FILE", "NAME:=VALUE"},
 }
 # Every command that reads a URDF or xacro file limits xacro expansion the same way.
 for _command in ("check", "info", "tree", "fk", "xacro", "plot", "dh"):
@@ -47,7 +49,8 @@ for _command in ("check", "info", "tree", "fk", "xacro", "plot", "dh"):
 LONG = {"check": {"--help", "--quiet"}, "tree": {"--output"}, "xacro": {"--output"},
         "plot": {"--output"}, "dh2urdf": {"--output"}, "attach": {"--output"},
         "reroot": {"--output"}, "merge-fixed": {"--output"}, "prefix": {"--output"},
-        "rename": {"--output"}, "scale": {"--output"}, "diff": {"--configurations"}}
+        "rename": {"--output"}, "scale": {"--output"}, "diff": {"--configurations"},
+        "mjcf": {"--output"}}
 
 _OPTION = re.compile(r"(?<![\w-])-{1,2}[A-Za-z][\w-]*")
 _METAVAR = re.compile(r"\b(?:FILE|NAME:=VALUE|TABLE\.json)(?=[\s\].]|$)")
@@ -86,7 +89,7 @@ def test_top_level_help_lists_every_command_in_order() -> None:
     assert res.returncode == 0, res.stderr
     listed = re.findall(r"^    (\S+)(?:  |$)", res.stdout, re.M)  # a long name wraps
     assert listed == ["check", "info", "tree", "fk", "xacro", "plot", "dh", "dh2urdf", "attach",
-                      "reroot", "merge-fixed", "prefix", "rename", "scale", "diff"]
+                      "reroot", "merge-fixed", "prefix", "rename", "scale", "diff", "mjcf"]
 
 
 def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str]) -> None:
@@ -109,7 +112,7 @@ def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str])
 # Lower layers a CLI module may import from (``from ..X import``); ``from .. import`` is the
 # top-level package, an upward import.
 _LOWER = {"errors", "model", "parse", "resolve", "write", "kinematics", "dh", "plot",
-          "_version", "_so3", "_fileio", "_json", "diff", "edit"}
+          "_version", "_so3", "_fileio", "_json", "diff", "edit", "mjcf"}
 
 
 def _cli_modules() -> list[str]:

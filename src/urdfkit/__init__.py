@@ -26,6 +26,7 @@ from .errors import (
     XacroError,
 )
 from .kinematics.tree import KinematicTree
+from .mjcf import to_mjcf
 from .model import (
     Actuator,
     Box,
@@ -130,4 +131,5 @@ __all__ = [
     "load",
     "loads",
     "plot",
+    "to_mjcf",
 ]

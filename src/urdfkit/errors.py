@@ -105,6 +105,10 @@ BAD_DH_TABLE = "bad-dh-table"
 #: Code of a transform string (ETS, ``urdfkit.dh.factor``) that cannot be read.
 ETS_SYNTAX = "ets-syntax"
 MISSING_EXTRA = "missing-extra"
+#: Code of a robot that MJCF cannot express (urdfkit.mjcf).
+MJCF_UNSUPPORTED = "mjcf-unsupported"
+#: Code of an inertia MuJoCo cannot represent (urdfkit.mjcf).
+MJCF_INERTIA = "mjcf-inertia"
 DUPLICATE_LINK = "duplicate-link"
 DUPLICATE_JOINT = "duplicate-joint"
 CYCLE = "cycle"
@@ -409,6 +413,29 @@ CODES: dict[str, Code] = {
              "reroot would reverse a planar or floating joint, whose inverse motion has "
              "other coordinates than the motion.",
              'robot.reroot(link) through <joint type="floating">'),
+        # --- MJCF export (urdfkit.mjcf) -------------------------------------------
+        Code(MJCF_UNSUPPORTED, _E, True,
+             "The robot has something MJCF cannot express (a kinematic loop, a joint whose "
+             "motion is not a sequence of slides and hinges), or MuJoCo cannot compile the "
+             "MJCF given to verify.",
+             "to_mjcf() of a link that is the child of two joints"),
+        Code(MJCF_INERTIA, _E, True,
+             "A link's inertia is not physical (negative mass, or principal moments that "
+             "break A + B >= C), which MuJoCo refuses; raised unless inertia='balance', "
+             "which reports the change instead.",
+             '<inertia ixx="1" iyy="1" izz="3" .../> in to_mjcf()'),
+        Code("mjcf-dropped", _W, False,
+             "Something the MJCF cannot carry (a <gazebo> block, a transmission, a texture, "
+             "a velocity limit, a safety controller) was left out of the conversion.",
+             "to_mjcf() of a robot with <gazebo> plugins"),
+        Code("mjcf-mesh", _W, False,
+             "A mesh was left out of the conversion: it does not resolve, or it is in a "
+             "format MuJoCo cannot read and could not be converted to STL.",
+             "to_mjcf() of a .dae mesh without meshdir"),
+        Code("mjcf-massless", _W, False,
+             "A moving link has no mass (or no rotational inertia) with the links welded to "
+             "it, which MuJoCo refuses; the conversion gives it 1e-12 kg and 1e-12 kg·m².",
+             "to_mjcf() of a massless link between two revolute joints"),
     )
 }
 """Every diagnostic code urdfkit emits, keyed by code (the table on the "Errors and
@@ -419,7 +446,7 @@ RAISED_CODES: frozenset[str] = frozenset({
     CONFIG_COUNT, CONFIG_VALUE, CONFIG_JOINT, CONFIG_DUPLICATE, UNKNOWN_NAME,
     NOT_DESCENDANT, MIMIC_TYPE, DH_NOT_EXPRESSIBLE, DH_ILL_CONDITIONED, BAD_DH_TABLE,
     MISSING_EXTRA, ETS_SYNTAX, WRITE_FAILED, UNENCODABLE, XML_CHAR,
-    EDIT_NOT_TREE, EDIT_NAME_CLASH, REROOT_JOINT,
+    EDIT_NOT_TREE, EDIT_NAME_CLASH, REROOT_JOINT, MJCF_UNSUPPORTED,
 })
 """Codes of errors raised for an argument or a use of a robot (a configuration, a name,
 a DH chain, a missing extra); they are never collected as a document's diagnostics."""

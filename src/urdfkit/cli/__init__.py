@@ -1,6 +1,6 @@
 """The ``urdfkit`` command line: ``check``, ``info``, ``tree``, ``fk``, ``dh``, ``dh2urdf``,
 ``xacro``, ``plot``, the editing commands (``attach``, ``reroot``, ``merge-fixed``,
-``prefix``, ``rename``, ``scale``) and ``diff``.
+``prefix``, ``rename``, ``scale``), ``diff`` and ``mjcf``.
 
 Exit codes: 0 success, 1 invalid input (diagnostics are printed to stderr as
 ``FILE:LINE: severity: [code] message``), 2 usage errors.  Bad input never
@@ -22,7 +22,7 @@ from typing import Any
 
 from .._version import __version__
 from ..errors import USAGE, BadArgumentError, URDFError
-from . import check, dh, diff, edit, fk, inspect, plot, xacro
+from . import check, dh, diff, edit, fk, inspect, mjcf, plot, xacro
 from ._common import (
     EXIT_INVALID,
     EXIT_OK,
@@ -38,7 +38,7 @@ __all__ = ["main"]
 #: The command groups' ``register`` functions, in the order ``urdfkit --help`` lists them.
 _GROUPS: tuple[Callable[[Any], None], ...] = (check.register, inspect.register, fk.register,
                                               xacro.register, plot.register, dh.register,
-                                              edit.register, diff.register)
+                                              edit.register, diff.register, mjcf.register)
 
 
 class _Parser(argparse.ArgumentParser):
