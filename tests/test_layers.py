@@ -24,7 +24,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     # urdfkit.tree and urdfkit.se3: the 0.1 names of two kinematics modules
     ("urdfkit.kinematics", "urdfkit.tree", "urdfkit.se3"),
     ("urdfkit.dh",),
-    ("urdfkit.plot", "urdfkit.testing"),
+    ("urdfkit.plot", "urdfkit.testing", "urdfkit.view"),
     ("urdfkit.cli", "urdfkit.__main__"),
 )
 # The package itself re-exports the public API from every layer; nothing inside it may

@@ -10,14 +10,13 @@ docs/images/ (the pictures of docs/viewer.md); otherwise they go to a temporary 
 from __future__ import annotations
 
 import base64
+import contextlib
 import io
 import json
-import math
 import os
 import shutil
 import socket
 import subprocess
-import sys
 import tempfile
 import time
 import urllib.request
@@ -29,8 +28,7 @@ import numpy as np
 import pytest
 
 import urdfkit
-from conftest import EXAMPLES, ROOT, erd_file, load_quiet
-from urdfkit._so3 import rpy_to_matrix
+from conftest import ROOT
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 CHROMEDRIVER_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
@@ -232,7 +230,7 @@ def browser() -> Iterator[Callable[[], Page]]:
         for page in pages:
             try:
                 page.close()
-            except Exception:  # noqa: BLE001 - closing a dead tab must not hide the test's error
+            except Exception:
                 pass
         proc.kill()
         proc.wait(timeout=10)
@@ -240,7 +238,7 @@ def browser() -> Iterator[Callable[[], Page]]:
 
 
 @pytest.fixture()
-def serve() -> Iterator[Callable[..., urdfkit.view.Viewer]]:
+def serve() -> Iterator[Callable[..., Any]]:
     """Start viewers on free ports on 127.0.0.1; every one is closed afterwards."""
     from urdfkit.view import view
 

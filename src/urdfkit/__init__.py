@@ -53,6 +53,7 @@ from .parse import check, load, loads
 from .parse._xacro import XacroResult, expand_xacro
 from .plot import PlotResult, plot
 from .resolve import PackageResolver, find_package
+from .view import Viewer, view
 from .write import dump, dumps
 
 __all__ = [
@@ -95,6 +96,7 @@ __all__ = [
     "URDFError",
     "URDFWarning",
     "UnknownNameError",
+    "Viewer",
     "Visual",
     "XacroError",
     "XacroResult",
@@ -108,4 +110,5 @@ __all__ = [
     "load",
     "loads",
     "plot",
+    "view",
 ]

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import html
+import io
 import math
 import os
 import threading
@@ -254,7 +255,7 @@ class Viewer:
         self.skipped: list[str] = []
         """Meshes that could not be drawn, each ``"link: filename (reason)"``."""
         self._build_gui(collision, end_effector)
-        self._build_robot(self._q)
+        self._build_robot(self._q, first=True)
         if watch:
             if self._source is None:
                 raise BadArgumentError("watch needs a robot loaded from a file (give a path)",
@@ -274,7 +275,8 @@ class Viewer:
     def q(self) -> F64:
         """The configuration shown, in ``robot.joint_order`` (a copy), rad or m."""
         with self._lock:
-            return self._q.copy()
+            out: F64 = np.array(self._q, dtype=np.float64)
+            return out
 
     @property
     def url(self) -> str:
@@ -383,8 +385,8 @@ class Viewer:
         self._stop.set()
         if self._watcher is not None and self._watcher is not threading.current_thread():
             self._watcher.join(timeout=5.0)
-        with contextlib.suppress(Exception):  # viser's shutdown races are not the caller's
-            self.server.stop()
+        with contextlib.suppress(Exception), contextlib.redirect_stdout(io.StringIO()):
+            self.server.stop()  # (viser's shutdown races are not the caller's)
 
     def __enter__(self) -> Viewer:
         return self
@@ -548,7 +550,7 @@ class Viewer:
         extent = float(np.max(pts.max(axis=0) - pts.min(axis=0))) if len(pts) else 0.0
         return extent if extent > 0 else 1.0
 
-    def _build_robot(self, q: F64) -> None:
+    def _build_robot(self, q: F64, *, first: bool = False) -> None:
         from .kinematics.forward import fk
 
         scene = self.server.scene
@@ -609,6 +611,20 @@ class Viewer:
                 self._quiet -= 1
         self._apply_visibility()
         self._draw()
+        if first:
+            self._frame_camera(X, size)
+
+    def _frame_camera(self, X: F64, size: float) -> None:
+        """Look at the robot's link origins from the front-right, above."""
+        pts = X[:, :3, 3]
+        centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
+        reach = max(size, 0.3)
+        cam = self.server.initial_camera
+        cam.look_at = centre
+        cam.position = centre + reach * np.array([1.6, -2.2, 1.3])
+        self.server.scene.add_grid(f"{ROOT}/grid", width=4 * reach, height=4 * reach,
+                                   cell_size=_round_cell(reach / 5),
+                                   position=(centre[0], centre[1], float(pts[:, 2].min())))
 
     def _segments(self, X: F64) -> F64:
         t = self._tree
@@ -638,8 +654,9 @@ class Viewer:
             if isinstance(loaded, str):
                 self.skipped.append(f"{link}: {geom.filename} ({loaded})")
                 return
-            if kind == "visual" and color is None and _has_visual(loaded):
-                handle = scene.add_mesh_trimesh(name, loaded, wxyz=wxyz, position=pos)
+            if kind == "visual" and color is None and _has_texture(loaded):
+                handle = scene.add_mesh_trimesh(name, loaded, wxyz=wxyz, position=pos,
+                                                cast_shadow=False, receive_shadow=False)
             else:
                 rgba = color or DEFAULT_COLOR
                 handle = scene.add_mesh_simple(
@@ -647,14 +664,15 @@ class Viewer:
                     np.asarray(loaded.faces, dtype=np.uint32), color=_rgb(rgba),
                     opacity=opacity if opacity is not None else
                     (rgba[3] if rgba[3] < 1 else None), wxyz=wxyz, position=pos,
-                    side="double")
+                    side="double", cast_shadow=False, receive_shadow=False)
         elif isinstance(geom, (Box, Cylinder, Sphere, Capsule)):
             verts, faces = primitive_mesh(geom, 32)
             rgba = color or DEFAULT_COLOR
             handle = scene.add_mesh_simple(
                 name, verts.astype(np.float32), _triangles(faces).astype(np.uint32),
                 color=_rgb(rgba), opacity=opacity if opacity is not None else
-                (rgba[3] if rgba[3] < 1 else None), wxyz=wxyz, position=pos, side="double")
+                (rgba[3] if rgba[3] < 1 else None), wxyz=wxyz, position=pos, side="double",
+                cast_shadow=False, receive_shadow=False)
         else:  # a shape this viewer does not know: say so rather than guess
             self.skipped.append(f"{link}: {type(geom).__name__} (not drawn)")
             return
@@ -749,11 +767,15 @@ class Viewer:
                 self._mtimes = self._stat()
 
 
-def _has_visual(mesh: Any) -> bool:
-    """Whether a trimesh mesh carries its own colours or texture."""
-    visual = getattr(mesh, "visual", None)
-    kind = getattr(visual, "kind", None)
-    return kind in ("texture", "vertex", "face")
+def _round_cell(x: float) -> float:
+    """A round grid cell size (1, 2 or 5 times a power of ten) near ``x``, m."""
+    p = 10.0 ** math.floor(math.log10(x))
+    return float(min((c * p for c in (1, 2, 5, 10)), key=lambda c: abs(c - x)))
+
+
+def _has_texture(mesh: Any) -> bool:
+    """Whether a trimesh mesh carries a texture (drawn as it is, not in one colour)."""
+    return getattr(getattr(mesh, "visual", None), "kind", None) == "texture"
 
 
 def _loader(path: Path, xacro_args: Mapping[str, str] | None,
@@ -826,15 +848,19 @@ def view(robot: Robot | PathLike, q: ArrayLike | Mapping[str, float] | str | Non
         raise BadArgumentError("watch needs the robot's file: give its path, not a Robot",
                                code=BAD_ARGUMENT)
     robot.tree()  # a robot that is not a tree fails here, before a server starts
-    server = viser.ViserServer(host=host, port=port, verbose=False)
+    with contextlib.redirect_stdout(io.StringIO()):  # viser's banner; we print the URL
+        server = viser.ViserServer(host=host, port=port, verbose=False)
     try:
         server.scene.set_up_direction("+z")
+        # no share button: sharing goes through viser's relay on the internet
+        server.gui.configure_theme(show_share_button=False, control_width="large")
         viewer = Viewer(server, robot, source=source, load=load, watched=watched,
                         collision=collision, end_effector=end_effector, watch=watch,
                         interval=interval)
         if q is not None:
             viewer.set_q(q)
     except BaseException:
-        server.stop()
+        with contextlib.redirect_stdout(io.StringIO()):
+            server.stop()
         raise
     return viewer

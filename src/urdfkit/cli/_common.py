@@ -37,7 +37,7 @@ EXIT_INVALID = 1
 EXIT_USAGE = 2
 
 #: Commands whose --q and --q-name take a configuration (urdfkit.kinematics.configuration).
-Q_COMMANDS = frozenset({"fk", "plot"})
+Q_COMMANDS = frozenset({"fk", "plot", "view"})
 
 
 def print_diags(diags: Sequence[Diagnostic]) -> None:
