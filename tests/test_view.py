@@ -13,10 +13,13 @@ import base64
 import contextlib
 import io
 import json
+import math
 import os
+import re
 import shutil
 import socket
 import subprocess
+import sys
 import tempfile
 import time
 import urllib.request
@@ -27,11 +30,10 @@ from typing import Any
 import numpy as np
 import pytest
 
-import urdfkit
-from conftest import ROOT
+from conftest import EXAMPLES, ROOT, erd_file, load_quiet
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-CHROMEDRIVER_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                       "--no-first-run", "--disable-background-networking",
                       "--disable-component-update", "--disable-sync",
                       "--enable-unsafe-swiftshader", "--window-size=1100,760",
@@ -198,7 +200,7 @@ def browser() -> Iterator[Callable[[], Page]]:
     if CHROMIUM is None:
         pytest.skip("chromium is not installed (apt-get install chromium chromium-driver)")
     profile = tempfile.mkdtemp(prefix="urdfkit-chromium-")
-    proc = subprocess.Popen([CHROMIUM, *CHROMEDRIVER_FLAGS, f"--user-data-dir={profile}",
+    proc = subprocess.Popen([CHROMIUM, *CHROMIUM_FLAGS, f"--user-data-dir={profile}",
                              "--remote-debugging-port=0", "about:blank"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     pages: list[Page] = []
@@ -228,10 +230,8 @@ def browser() -> Iterator[Callable[[], Page]]:
         yield new_page
     finally:
         for page in pages:
-            try:
+            with contextlib.suppress(Exception):  # a dead tab must not hide the error
                 page.close()
-            except Exception:
-                pass
         proc.kill()
         proc.wait(timeout=10)
         shutil.rmtree(profile, ignore_errors=True)
@@ -260,3 +260,305 @@ def open_viewer(page: Page, url: str, ready_label: str) -> None:
     page.open(url)
     wait_for(lambda: page.js(f"!!({_FIND_ROW})({json.dumps(ready_label)})"), 30,
              f"the panel ({ready_label!r})")
+
+
+def q_field(page: Page) -> np.ndarray:
+    return np.array([float(v) for v in field(page, "q").split(",")])
+
+
+def numbers(text: str) -> np.ndarray:
+    return np.array([float(v) for v in text.split(",")])
+
+
+def planar2_end(q1: float, q2: float) -> np.ndarray:
+    # Hand calculation: two 1 m links turning about z, end = R(q1) [1 + R(q2) [1, 0]].
+    return np.array([math.cos(q1) + math.cos(q1 + q2), math.sin(q1) + math.sin(q1 + q2), 0.0])
+
+
+def link_node(viewer: Any, link: str) -> str:
+    return f"/urdfkit/links/{viewer.robot.tree().link_index(link)}"
+
+
+def dismiss_notifications(page: Page) -> None:
+    page.js("document.querySelectorAll('[class*=Notification-root]')"
+            ".forEach(e => e.remove())")
+
+
+# -- in the browser ---------------------------------------------------------------------
+
+@needs_browser
+def test_slider_in_the_page_moves_the_robot_to_urdfkits_fk(
+        browser: Callable[[], Page], serve: Callable[..., Any], tmp_path: Path) -> None:
+    viewer = serve(EXAMPLES / "planar2.urdf")
+    page = browser()
+    open_viewer(page, viewer.url, "xyz (m)")
+    assert np.allclose(numbers(field(page, "xyz (m)")), [2.0, 0.0, 0.0], atol=1e-6)
+
+    # Click the q2 slider's track three quarters along: its range is -pi..pi
+    # (continuous joint), so q2 lands near -pi + 0.75 * 2 pi = pi/2.
+    x, y, w, h = slider_track(page, "q2")
+    page.click(x + 0.75 * w, y + h / 2)
+    q = wait_for(lambda: (lambda v: v if abs(v[1]) > 0.1 else None)(q_field(page)), 15,
+                 "q to change")
+    assert q[0] == 0.0
+    assert abs(q[1] - math.pi / 2) < 0.15
+    assert np.allclose(viewer.q, q, atol=1e-12)
+
+    expected = planar2_end(q[0], q[1])
+    wait_for(lambda: np.allclose(numbers(field(page, "xyz (m)")), expected, atol=2e-6), 10,
+             "the pose shown to follow q")
+    T = viewer.robot.fk(q, link="end")
+    assert np.allclose(T[:3, 3], expected, atol=1e-12)
+    # rpy shown is yaw q2 (hand: a rotation about z by q1 + q2)
+    assert np.allclose(numbers(field(page, "rpy (rad)")), [0.0, 0.0, q[1]], atol=2e-6)
+    # what the browser renders: three.js's world matrix of the end link's frame
+    rendered = wait_for(lambda: (lambda R: R if R is not None and np.allclose(
+        R[:3, 3], expected, atol=1e-5) else None)(rendered_pose(page, link_node(viewer, "end"))),
+        10, "the rendered end frame to move")
+    assert np.allclose(rendered, T, atol=1e-5)
+
+    dismiss_notifications(page)
+    time.sleep(0.5)
+    png = page.screenshot()
+    variance, colours = pixel_stats(png)
+    assert variance > 50.0 and colours > 50, (variance, colours)  # not a blank page
+    save_shot(png, "viewer-planar2.png", tmp_path)
+
+
+@needs_browser
+def test_mesh_robot_renders_its_meshes(browser: Callable[[], Page], serve: Callable[..., Any],
+                                       tmp_path: Path) -> None:
+    path = erd_file("ur5_robot.urdf")
+    q = [0.0, -1.0, 1.2, -0.5, 1.2, 0.0]
+    viewer = serve(path, q)
+    robot = viewer.robot
+    assert viewer.skipped == []  # every mesh resolved and read
+    n_visuals = sum(len(lk.visuals) for lk in robot.links)
+    assert n_visuals == 7
+    page = browser()
+    open_viewer(page, viewer.url, "xyz (m)")
+    names = wait_for(lambda: (lambda k: k if sum("/visual" in n for n in k) == n_visuals
+                              else None)(page.js("Object.keys(window.__viserMutable"
+                                                 ".nodeRefFromName)")), 30, "the meshes")
+    assert sum("/collision" in n for n in names) == sum(len(lk.collisions)
+                                                        for lk in robot.links)
+    T = load_quiet(path).fk(q, link="ee_link")
+    assert np.allclose(numbers(field(page, "xyz (m)")), T[:3, 3], atol=2e-6)
+    rendered = wait_for(lambda: rendered_pose(page, link_node(viewer, "ee_link")), 10,
+                        "the rendered ee_link")
+    assert np.allclose(rendered, T, atol=1e-5)
+    dismiss_notifications(page)
+    time.sleep(1.0)
+    png = page.screenshot()
+    variance, colours = pixel_stats(png)
+    assert variance > 50.0 and colours > 50, (variance, colours)
+    save_shot(png, "viewer-ur5.png", tmp_path)
+
+
+_WATCHED = """<?xml version="1.0"?>
+<robot name="watched">
+  <link name="base"/>
+  <link name="tip"/>
+  <joint name="j" type="revolute">
+    <parent link="base"/>
+    <child link="tip"/>
+    <origin xyz="{length} 0 0"/>
+    <axis xyz="0 0 2"/>
+    <limit lower="-1.5" upper="1.5" effort="1" velocity="1"/>
+  </joint>
+</robot>
+"""
+
+
+@needs_browser
+def test_watch_reloads_keeping_the_slider_and_survives_a_broken_file(
+        browser: Callable[[], Page], serve: Callable[..., Any], tmp_path: Path) -> None:
+    path = tmp_path / "watched.urdf"
+    path.write_text(_WATCHED.format(length="1"), encoding="utf-8")
+    viewer = serve(path, watch=True, interval=0.1)
+    page = browser()
+    open_viewer(page, viewer.url, "xyz (m)")
+    # the document's diagnostics, each with its line: the axis of length 2 (line 9)
+    diag = page.js("Array.from(document.querySelectorAll('.urdfkit-diagnostic'))"
+                   ".map(e => e.textContent)")
+    assert any(f"{path}:9: warning: [non-unit-axis]" in d for d in diag), diag
+
+    x, y, w, h = slider_track(page, "j")
+    page.click(x + 0.9 * w, y + h / 2)  # -1.5 + 0.9 * 3 = 1.2 rad
+    q = wait_for(lambda: (lambda v: v if abs(v[0]) > 0.1 else None)(q_field(page)), 15,
+                 "the slider to move")
+    assert abs(q[0] - 1.2) < 0.1
+    # the tip sits at the joint origin (rotation about z leaves it there): (1, 0, 0)
+    assert np.allclose(numbers(field(page, "xyz (m)")), [1.0, 0.0, 0.0], atol=2e-6)
+
+    path.write_text(_WATCHED.format(length="2.5"), encoding="utf-8")
+    wait_for(lambda: np.allclose(numbers(field(page, "xyz (m)")), [2.5, 0.0, 0.0],
+                                 atol=2e-6), 15, "the reloaded robot")
+    assert np.allclose(q_field(page), q, atol=1e-12)  # the slider value was kept
+    rpy = numbers(field(page, "rpy (rad)"))
+    assert abs(rpy[2] - q[0]) < 2e-6  # still turned by q
+
+    path.write_text(_WATCHED.format(length="oops"), encoding="utf-8")
+    err = wait_for(lambda: page.js("(() => { const e = document.querySelector("
+                                   "'.urdfkit-reload-error'); return e && e.textContent; })()"),
+                   15, "the reload error")
+    assert f"{path}:7: error: [bad-number]" in err, err
+    assert np.allclose(numbers(field(page, "xyz (m)")), [2.5, 0.0, 0.0], atol=2e-6)
+    assert viewer.robot.joint("j").origin.xyz == (2.5, 0.0, 0.0)  # the last good robot
+
+
+@needs_browser
+def test_export_is_one_file_that_renders_offline(browser: Callable[[], Page],
+                                                 tmp_path: Path) -> None:
+    out = tmp_path / "planar2.html"
+    port = free_port()
+    code = subprocess.run([sys.executable, "-m", "urdfkit", "view",
+                           str(EXAMPLES / "planar2_visual.urdf"), "--q", "0,pi/2",
+                           "--port", str(port), "--export", str(out)],
+                          capture_output=True, text=True, timeout=60,
+                          env={**os.environ, "PYTHONPATH": str(ROOT / "src")})
+    assert code.returncode == 0, code.stderr
+    assert f"wrote {out}" in code.stdout
+    text = out.read_text(encoding="utf-8")
+    assert "__VISER_EMBED_DATA__" in text
+    urls = set(re.findall(r"https?://[A-Za-z0-9./_-]+", text))
+    assert urls <= {"http://www.w3.org/2000/svg"}, urls  # nothing to fetch
+    page = browser()
+    page.open(out.as_uri())
+    names = wait_for(lambda: page.js("window.__viserMutable && Object.keys(window."
+                                     "__viserMutable.nodeRefFromName)"), 30, "the scene")
+    assert "/urdfkit/links/3" in names and any("/visual" in n for n in names)
+    # the exported end frame is where FK puts it at q = (0, pi/2): (1, 1, 0) by hand
+    rendered = wait_for(lambda: rendered_pose(page, "/urdfkit/links/3"), 10, "the frame")
+    assert np.allclose(rendered[:3, 3], planar2_end(0.0, math.pi / 2), atol=1e-5)
+    png = page.screenshot()
+    variance, colours = pixel_stats(png)
+    assert variance > 20.0 and colours > 20, (variance, colours)
+
+
+# -- the viewer without a browser --------------------------------------------------------
+
+_ALL_TYPES = """<robot name="all">
+  <link name="base"/><link name="a"/><link name="b"/><link name="c"/><link name="d"/>
+  <link name="e"/>
+  <joint name="float" type="floating"><parent link="base"/><child link="a"/></joint>
+  <joint name="plane" type="planar"><parent link="a"/><child link="b"/>
+    <axis xyz="0 0 1"/></joint>
+  <joint name="slide" type="prismatic"><parent link="b"/><child link="c"/>
+    <axis xyz="1 0 0"/><limit lower="0" upper="0.5" effort="1" velocity="1"/></joint>
+  <joint name="turn" type="continuous"><parent link="c"/><child link="d"/>
+    <origin xyz="0 0 1"/><axis xyz="0 1 0"/></joint>
+  <joint name="follow" type="revolute"><parent link="d"/><child link="e"/>
+    <origin xyz="1 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1"
+    velocity="1"/><mimic joint="turn" multiplier="-2" offset="0.1"/></joint>
+</robot>
+"""
+
+
+def rot(axis: str, t: float) -> np.ndarray:
+    c, s = math.cos(t), math.sin(t)
+    m = {"x": [[1, 0, 0], [0, c, -s], [0, s, c]], "y": [[c, 0, s], [0, 1, 0], [-s, 0, c]],
+         "z": [[c, -s, 0], [s, c, 0], [0, 0, 1]]}[axis]
+    return np.array(m, dtype=float)
+
+
+def frame_pose(handle: Any) -> np.ndarray:
+    w, x, y, z = handle.wxyz
+    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                  [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                  [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, handle.position
+    return T
+
+
+def test_every_joint_type_has_its_sliders_and_moves_by_urdfkits_fk(
+        serve: Callable[..., Any], tmp_path: Path) -> None:
+    path = tmp_path / "all.urdf"
+    path.write_text(_ALL_TYPES, encoding="utf-8")
+    viewer = serve(path)
+    labels = [s.label for s in viewer._sliders]
+    # floating: x, y, z and roll, pitch, yaw; planar: x, y, angle; mimic "follow": none
+    assert labels == ["float.x", "float.y", "float.z", "float.roll", "float.pitch",
+                      "float.yaw", "plane.x", "plane.y", "plane.angle", "slide", "turn"]
+    slide = viewer._sliders[labels.index("slide")]
+    assert (slide.lower, slide.upper) == (0.0, 0.5)
+    turn = viewer._sliders[labels.index("turn")]
+    assert (turn.lower, turn.upper) == (-math.pi, math.pi)  # continuous: -pi..pi
+
+    values = {"float.x": 0.3, "float.y": -0.2, "float.z": 0.5, "float.roll": 0.4,
+              "float.pitch": -0.3, "float.yaw": 1.1, "plane.x": 0.25, "plane.y": -0.4,
+              "plane.angle": 0.7, "slide": 0.2, "turn": 0.6}
+    for s, h in zip(viewer._sliders, viewer._slider_handles, strict=True):
+        h.value = values[s.label]  # as the page does: one slider at a time
+    q = viewer.q
+    # the floating joint's quaternion is roll-pitch-yaw's: Rz(yaw) Ry(pitch) Rx(roll)
+    R_float = rot("z", 1.1) @ rot("y", -0.3) @ rot("x", 0.4)
+    assert np.allclose(viewer.robot.fk(q, link="a")[:3, :3], R_float, atol=1e-12)
+
+    # Hand-composed chain: float, planar (x, y in the plane z=0, angle about z),
+    # prismatic along x, continuous about y after 1 m up, mimic about z after 1 m along x
+    # with angle -2 * turn + 0.1.
+    def tf(R: np.ndarray, p: Any) -> np.ndarray:
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = R, p
+        return T
+    A = tf(R_float, [0.3, -0.2, 0.5])
+    B = A @ tf(rot("z", 0.7), [0.25, -0.4, 0.0])
+    C = B @ tf(np.eye(3), [0.2, 0.0, 0.0])
+    D = C @ tf(rot("y", 0.6), [0.0, 0.0, 1.0])
+    E = D @ tf(rot("z", -2 * 0.6 + 0.1), [1.0, 0.0, 0.0])
+    expected = {"a": A, "b": B, "c": C, "d": D, "e": E}
+    tree = viewer.robot.tree()
+    for link, T in expected.items():
+        sent = frame_pose(viewer._links[tree.link_index(link)])  # what the page is sent
+        assert np.allclose(sent, T, atol=1e-9), link
+    # the zero and random buttons
+    viewer.zero()
+    assert np.allclose(viewer.q, [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0])
+    viewer.randomize(rng=3)
+    q = viewer.q
+    assert 0.0 <= q[9] <= 0.5 and -math.pi <= q[10] <= math.pi
+    assert abs(np.linalg.norm(q[3:7]) - 1.0) < 1e-12
+    sent = frame_pose(viewer._links[tree.link_index("e")])
+    assert np.allclose(sent, viewer.robot.fk(q, link="e"), atol=1e-9)
+
+
+def test_q_text_and_end_effector_and_notebook(serve: Callable[..., Any]) -> None:
+    viewer = serve(EXAMPLES / "planar2.urdf", "0, pi/4")
+    assert viewer.end_effector == "end"  # the deepest leaf
+    assert np.allclose(viewer.pose()[:3, 3], planar2_end(0.0, math.pi / 4))
+    viewer._q_text.value = "q1=90deg"  # typed or pasted into the page's q field
+    assert np.allclose(viewer.q, [math.pi / 2, 0.0])
+    assert np.allclose(viewer.pose()[:3, 3], [0.0, 2.0, 0.0])
+    viewer._q_text.value = "1, 2, 3"  # wrong count: says so, keeps q
+    assert "expected" in viewer._q_note.content and np.allclose(viewer.q, [math.pi / 2, 0])
+    html = viewer._repr_html_()
+    assert html.startswith("<iframe") and viewer.url in html
+
+
+def test_bad_arguments_are_coded_errors(serve: Callable[..., Any]) -> None:
+    from urdfkit.errors import BadArgumentError
+
+    with pytest.raises(BadArgumentError) as err:
+        serve(EXAMPLES / "planar2.urdf", end_effector="nope")
+    assert err.value.code == "unknown-name"
+    with pytest.raises(BadArgumentError) as err:
+        serve(load_quiet(EXAMPLES / "planar2.urdf"), watch=True)
+    assert err.value.code == "bad-argument"
+    with pytest.raises(BadArgumentError) as err:
+        serve(EXAMPLES / "planar2.urdf", [[0.0, 0.0], [1.0, 1.0]])
+    assert err.value.code == "config-count"
+
+
+def test_cli_errors_have_no_traceback(tmp_path: Path) -> None:
+    from urdfkit.cli import main
+
+    bad = tmp_path / "bad.urdf"
+    bad.write_text("<robot name='x'><link name='a'/><joint name='j' type='revolute'>"
+                   "</robot>", encoding="utf-8")
+    assert main(["view", str(bad), "--export", str(tmp_path / "x.html")]) == 1
+    assert main(["view", str(EXAMPLES / "planar2.urdf"), "--port", "70000"]) == 2
+    assert main(["view", str(EXAMPLES / "planar2.urdf"), "--q", "1,2,3", "--port",
+                 str(free_port()), "--export", str(tmp_path / "y.html")]) == 2
+    assert not (tmp_path / "x.html").exists()
