@@ -36,7 +36,7 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                       "--no-first-run", "--disable-background-networking",
                       "--disable-component-update", "--disable-sync",
-                      "--enable-unsafe-swiftshader", "--window-size=1100,760",
+                      "--enable-unsafe-swiftshader", "--window-size=1000,700",
                       "--hide-scrollbars", "--mute-audio")
 SHOTS = ROOT / "docs" / "images" if os.environ.get("URDFKIT_UPDATE_SCREENSHOTS") else None
 
@@ -58,7 +58,7 @@ def wait_for(predicate: Callable[[], Any], timeout: float, what: str,
     last: Any = None
     while time.monotonic() < end:
         last = predicate()
-        if last:
+        if isinstance(last, np.ndarray) or bool(last):  # an array (a pose) counts as found
             return last
         time.sleep(interval)
     raise AssertionError(f"timed out after {timeout} s waiting for {what} (last: {last!r})")
@@ -116,7 +116,8 @@ class Page:
 _FIND_ROW = """
 (label) => {
   const labels = Array.from(document.querySelectorAll('label, p, div'))
-    .filter(e => e.childElementCount === 0 && e.textContent.trim() === label);
+    .filter(e => e.childElementCount === 0 && e.textContent.trim() === label
+            && e.getBoundingClientRect().width > 0);
   for (const l of labels) {
     let row = l;
     for (let k = 0; k < 5 && row; k++) {
@@ -222,7 +223,7 @@ def browser() -> Iterator[Callable[[], Page]]:
                 target = json.load(r)
             page = Page(target["webSocketDebuggerUrl"])
             page.call("Page.enable")
-            page.call("Emulation.setDeviceMetricsOverride", width=1100, height=760,
+            page.call("Emulation.setDeviceMetricsOverride", width=1000, height=700,
                       deviceScaleFactor=1, mobile=False)
             pages.append(page)
             return page
@@ -244,9 +245,11 @@ def serve() -> Iterator[Callable[..., Any]]:
 
     started: list[Any] = []
 
-    def start(robot: Any, **kwargs: Any) -> Any:
-        v = view(robot, host="127.0.0.1", port=free_port(), **kwargs)
+    def start(robot: Any, q: Any = None, **kwargs: Any) -> Any:
+        v = view(robot, q, host="127.0.0.1", port=free_port(), **kwargs)
         started.append(v)
+        # shadows cost most of a software-rendered frame (headless chromium has no GPU)
+        v.server.scene.configure_default_lights(cast_shadow=False)
         return v
 
     try:
@@ -328,13 +331,14 @@ def test_slider_in_the_page_moves_the_robot_to_urdfkits_fk(
 @needs_browser
 def test_mesh_robot_renders_its_meshes(browser: Callable[[], Page], serve: Callable[..., Any],
                                        tmp_path: Path) -> None:
-    path = erd_file("ur5_robot.urdf")
-    q = [0.0, -1.0, 1.2, -0.5, 1.2, 0.0]
+    # Solo-12 (a quadruped, 17 STL meshes), legs bent: hip flexion 0.6, knee -1.2
+    path = erd_file("solo12.urdf")
+    q = [0.0, 0.6, -1.2] * 2 + [0.0, -0.6, 1.2] * 2
     viewer = serve(path, q)
     robot = viewer.robot
     assert viewer.skipped == []  # every mesh resolved and read
     n_visuals = sum(len(lk.visuals) for lk in robot.links)
-    assert n_visuals == 7
+    assert n_visuals == 17
     page = browser()
     open_viewer(page, viewer.url, "xyz (m)")
     names = wait_for(lambda: (lambda k: k if sum("/visual" in n for n in k) == n_visuals
@@ -342,17 +346,17 @@ def test_mesh_robot_renders_its_meshes(browser: Callable[[], Page], serve: Calla
                                                  ".nodeRefFromName)")), 30, "the meshes")
     assert sum("/collision" in n for n in names) == sum(len(lk.collisions)
                                                         for lk in robot.links)
-    T = load_quiet(path).fk(q, link="ee_link")
+    T = load_quiet(path).fk(q, link="FL_FOOT")
     assert np.allclose(numbers(field(page, "xyz (m)")), T[:3, 3], atol=2e-6)
-    rendered = wait_for(lambda: rendered_pose(page, link_node(viewer, "ee_link")), 10,
-                        "the rendered ee_link")
+    rendered = wait_for(lambda: rendered_pose(page, link_node(viewer, "FL_FOOT")), 10,
+                        "the rendered FL_FOOT")
     assert np.allclose(rendered, T, atol=1e-5)
     dismiss_notifications(page)
     time.sleep(1.0)
     png = page.screenshot()
     variance, colours = pixel_stats(png)
     assert variance > 50.0 and colours > 50, (variance, colours)
-    save_shot(png, "viewer-ur5.png", tmp_path)
+    save_shot(png, "viewer-solo12.png", tmp_path)
 
 
 _WATCHED = """<?xml version="1.0"?>
@@ -402,7 +406,7 @@ def test_watch_reloads_keeping_the_slider_and_survives_a_broken_file(
     err = wait_for(lambda: page.js("(() => { const e = document.querySelector("
                                    "'.urdfkit-reload-error'); return e && e.textContent; })()"),
                    15, "the reload error")
-    assert f"{path}:7: error: [bad-number]" in err, err
+    assert f"{path}:8: error: [bad-number]" in err, err  # the <origin> line
     assert np.allclose(numbers(field(page, "xyz (m)")), [2.5, 0.0, 0.0], atol=2e-6)
     assert viewer.robot.joint("j").origin.xyz == (2.5, 0.0, 0.0)  # the last good robot
 
@@ -518,7 +522,7 @@ def test_every_joint_type_has_its_sliders_and_moves_by_urdfkits_fk(
     assert np.allclose(viewer.q, [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0])
     viewer.randomize(rng=3)
     q = viewer.q
-    assert 0.0 <= q[9] <= 0.5 and -math.pi <= q[10] <= math.pi
+    assert 0.0 <= q[10] <= 0.5 and -math.pi <= q[11] <= math.pi
     assert abs(np.linalg.norm(q[3:7]) - 1.0) < 1e-12
     sent = frame_pose(viewer._links[tree.link_index("e")])
     assert np.allclose(sent, viewer.robot.fk(q, link="e"), atol=1e-9)

@@ -536,8 +536,8 @@ class Viewer:
 
     # -- scene ----------------------------------------------------------------------------
     def _remove_robot(self) -> None:
-        for h in [*self._links, *self._labels, *self._geometry["visual"],
-                  *self._geometry["collision"], self._skeleton, self._axes]:
+        # removing a link frame removes its children (name, visuals, collisions)
+        for h in [*self._links, self._skeleton, self._axes]:
             if h is not None:
                 h.remove()
         self._links, self._labels = [], []
@@ -621,8 +621,8 @@ class Viewer:
         reach = max(size, 0.3)
         cam = self.server.initial_camera
         cam.look_at = centre
-        cam.position = centre + reach * np.array([1.6, -2.2, 1.3])
-        self.server.scene.add_grid(f"{ROOT}/grid", width=4 * reach, height=4 * reach,
+        cam.position = centre + reach * np.array([1.3, -1.8, 1.1])
+        self._grid = self.server.scene.add_grid(f"{ROOT}/grid", width=3 * reach, height=3 * reach,
                                    cell_size=_round_cell(reach / 5),
                                    position=(centre[0], centre[1], float(pts[:, 2].min())))
 
@@ -852,6 +852,9 @@ def view(robot: Robot | PathLike, q: ArrayLike | Mapping[str, float] | str | Non
         server = viser.ViserServer(host=host, port=port, verbose=False)
     try:
         server.scene.set_up_direction("+z")
+        # no image-based lighting: building it from the HDR image is slow in software
+        # WebGL (headless browsers, remote desktops), and the canvas stays dimmed until then
+        server.scene.configure_environment_map(None)
         # no share button: sharing goes through viser's relay on the internet
         server.gui.configure_theme(show_share_button=False, control_width="large")
         viewer = Viewer(server, robot, source=source, load=load, watched=watched,
