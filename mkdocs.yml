@@ -35,6 +35,7 @@ nav:
   - DH tables: dh.md
   - xacro: xacro.md
   - Plotting: plotting.md
+  - Viewer in the browser: viewer.md
   - Testing your URDF: testing.md
   - Errors and policies: errors.md
   - Trust and hostile input: trust.md

@@ -191,7 +191,14 @@ def save_shot(png: bytes, name: str, tmp: Path) -> Path:
     folder = SHOTS if SHOTS is not None else tmp
     folder.mkdir(parents=True, exist_ok=True)
     out = folder / name
-    out.write_bytes(png)
+    if SHOTS is None:
+        out.write_bytes(png)
+        return out
+    from PIL import Image  # for the docs: 800 px wide, 256 colours (small files)
+
+    img = Image.open(io.BytesIO(png)).convert("RGB")
+    img = img.resize((800, round(img.height * 800 / img.width)), Image.Resampling.LANCZOS)
+    img.quantize(colors=256, method=Image.Quantize.MEDIANCUT).save(out, optimize=True)
     return out
 
 

@@ -111,7 +111,7 @@ def _sliders(tree: KinematicTree) -> list[_Slider]:
     return out
 
 
-def rpy_to_quat(rpy: ArrayLike) -> F64:
+def _rpy_to_quat(rpy: ArrayLike) -> F64:
     """Unit quaternion ``(x, y, z, w)`` of URDF roll, pitch, yaw (R = Rz(y) Ry(p) Rx(r))."""
     r, p, y = (0.5 * float(v) for v in np.asarray(rpy, dtype=np.float64).reshape(3))
     cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
@@ -430,7 +430,7 @@ class Viewer:
             else:
                 rpy.setdefault(s.index, [0.0, 0.0, 0.0])[s.angle] = float(h.value)
         for start, angles in rpy.items():
-            q[start:start + 4] = rpy_to_quat(angles)
+            q[start:start + 4] = _rpy_to_quat(angles)
         return q
 
     def _set_q(self, q: F64) -> None:
