@@ -7,6 +7,7 @@ import contextlib
 import sys
 from typing import Any
 
+from ..errors import USAGE, BadArgumentError
 from ._common import (
     EXIT_INVALID,
     EXIT_OK,
@@ -51,8 +52,6 @@ def _cmd_view(args: argparse.Namespace) -> int:
 
     kwargs = load_kwargs(args)
     if not 0 <= args.port <= 65535:
-        from ..errors import USAGE, BadArgumentError
-
         raise BadArgumentError(f"--port must be 0..65535, got {args.port}", code=USAGE)
     try:
         viewer = view(args.file, host=args.host, port=args.port,
