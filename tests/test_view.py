@@ -19,7 +19,6 @@ import re
 import shutil
 import socket
 import subprocess
-import sys
 import tempfile
 import time
 import urllib.request
@@ -72,6 +71,7 @@ class Page:
 
         self.ws = connect(ws_url, max_size=None, open_timeout=10, close_timeout=2)
         self.n = 0
+        self.requests: list[str] = []  # every URL the page asked for (Network domain)
 
     def call(self, method: str, timeout: float = 20.0, **params: Any) -> dict[str, Any]:
         self.n += 1
@@ -83,6 +83,8 @@ class Page:
             if left <= 0:
                 raise AssertionError(f"DevTools {method} did not answer in {timeout} s")
             msg = json.loads(self.ws.recv(timeout=left))
+            if msg.get("method") == "Network.requestWillBeSent":
+                self.requests.append(str(msg["params"]["request"]["url"]))
             if msg.get("id") == ident:
                 if "error" in msg:
                     raise AssertionError(f"DevTools {method}: {msg['error']}")
@@ -145,6 +147,22 @@ def slider_track(page: Page, label: str) -> tuple[float, float, float, float]:
                    " return [r.x, r.y, r.width, r.height]; })()")
     assert rect is not None, f"no slider labelled {label!r} on the page"
     return (float(rect[0]), float(rect[1]), float(rect[2]), float(rect[3]))
+
+
+def click_slider(page: Page, label: str, fraction: float, moved: Callable[[], Any],
+                 timeout: float = 30.0) -> Any:
+    """Click a slider's track ``fraction`` along until ``moved()`` says it moved (the
+    panel may still be laying itself out when the first click lands)."""
+    end = time.monotonic() + timeout
+    while True:
+        x, y, w, h = slider_track(page, label)
+        page.click(x + fraction * w, y + h / 2)
+        try:
+            return wait_for(moved, min(5.0, max(end - time.monotonic(), 0.1)),
+                            f"slider {label!r} to move")
+        except AssertionError:
+            if time.monotonic() > end:
+                raise
 
 
 # The pose the browser renders: the three.js world matrix of a scene node, relative to
@@ -230,6 +248,7 @@ def browser() -> Iterator[Callable[[], Page]]:
                 target = json.load(r)
             page = Page(target["webSocketDebuggerUrl"])
             page.call("Page.enable")
+            page.call("Network.enable")
             page.call("Emulation.setDeviceMetricsOverride", width=1000, height=700,
                       deviceScaleFactor=1, mobile=False)
             pages.append(page)
@@ -306,10 +325,8 @@ def test_slider_in_the_page_moves_the_robot_to_urdfkits_fk(
 
     # Click the q2 slider's track three quarters along: its range is -pi..pi
     # (continuous joint), so q2 lands near -pi + 0.75 * 2 pi = pi/2.
-    x, y, w, h = slider_track(page, "q2")
-    page.click(x + 0.75 * w, y + h / 2)
-    q = wait_for(lambda: (lambda v: v if abs(v[1]) > 0.1 else None)(q_field(page)), 15,
-                 "q to change")
+    q = click_slider(page, "q2", 0.75,
+                     lambda: (lambda v: v if abs(v[1]) > 0.1 else None)(q_field(page)))
     assert q[0] == 0.0
     assert abs(q[1] - math.pi / 2) < 0.15
     assert np.allclose(viewer.q, q, atol=1e-12)
@@ -326,6 +343,12 @@ def test_slider_in_the_page_moves_the_robot_to_urdfkits_fk(
         R[:3, 3], expected, atol=1e-5) else None)(rendered_pose(page, link_node(viewer, "end"))),
         10, "the rendered end frame to move")
     assert np.allclose(rendered, T, atol=1e-5)
+
+    # nothing came from anywhere but the viewer's own server (no downloads at run time)
+    page.js("1")  # flush the DevTools events received so far
+    foreign = [u for u in page.requests if not u.startswith((viewer.url, "data:", "blob:",
+                                                             "ws://127.0.0.1"))]
+    assert page.requests and not foreign, foreign
 
     dismiss_notifications(page)
     time.sleep(0.5)
@@ -394,10 +417,9 @@ def test_watch_reloads_keeping_the_slider_and_survives_a_broken_file(
                    ".map(e => e.textContent)")
     assert any(f"{path}:9: warning: [non-unit-axis]" in d for d in diag), diag
 
-    x, y, w, h = slider_track(page, "j")
-    page.click(x + 0.9 * w, y + h / 2)  # -1.5 + 0.9 * 3 = 1.2 rad
-    q = wait_for(lambda: (lambda v: v if abs(v[0]) > 0.1 else None)(q_field(page)), 15,
-                 "the slider to move")
+    # -1.5 + 0.9 * 3 = 1.2 rad
+    q = click_slider(page, "j", 0.9,
+                     lambda: (lambda v: v if abs(v[0]) > 0.1 else None)(q_field(page)))
     assert abs(q[0] - 1.2) < 0.1
     # the tip sits at the joint origin (rotation about z leaves it there): (1, 0, 0)
     assert np.allclose(numbers(field(page, "xyz (m)")), [1.0, 0.0, 0.0], atol=2e-6)
@@ -419,22 +441,21 @@ def test_watch_reloads_keeping_the_slider_and_survives_a_broken_file(
 
 
 @needs_browser
-def test_export_is_one_file_that_renders_offline(browser: Callable[[], Page],
-                                                 tmp_path: Path) -> None:
+def test_export_is_one_file_that_renders_offline(browser: Callable[[], Page], tmp_path: Path,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    from urdfkit.cli import main
+
     out = tmp_path / "planar2.html"
-    port = free_port()
-    code = subprocess.run([sys.executable, "-m", "urdfkit", "view",
-                           str(EXAMPLES / "planar2_visual.urdf"), "--q", "0,pi/2",
-                           "--port", str(port), "--export", str(out)],
-                          capture_output=True, text=True, timeout=60,
-                          env={**os.environ, "PYTHONPATH": str(ROOT / "src")})
-    assert code.returncode == 0, code.stderr
-    assert f"wrote {out}" in code.stdout
+    code = main(["view", str(EXAMPLES / "planar2_visual.urdf"), "--q", "0,pi/2",
+                 "--port", str(free_port()), "--export", str(out)])
+    assert code == 0
+    assert f"wrote {out}" in capsys.readouterr().out
     text = out.read_text(encoding="utf-8")
     assert "__VISER_EMBED_DATA__" in text
     urls = set(re.findall(r"https?://[A-Za-z0-9./_-]+", text))
     assert urls <= {"http://www.w3.org/2000/svg"}, urls  # nothing to fetch
     page = browser()
+    page.requests.clear()
     page.open(out.as_uri())
     names = wait_for(lambda: page.js("window.__viserMutable && Object.keys(window."
                                      "__viserMutable.nodeRefFromName)"), 30, "the scene")
@@ -442,6 +463,8 @@ def test_export_is_one_file_that_renders_offline(browser: Callable[[], Page],
     # the exported end frame is where FK puts it at q = (0, pi/2): (1, 1, 0) by hand
     rendered = wait_for(lambda: rendered_pose(page, "/urdfkit/links/3"), 10, "the frame")
     assert np.allclose(rendered[:3, 3], planar2_end(0.0, math.pi / 2), atol=1e-5)
+    assert all(u.startswith(("file:", "data:", "blob:")) for u in page.requests), \
+        page.requests
     png = page.screenshot()
     variance, colours = pixel_stats(png)
     assert variance > 20.0 and colours > 20, (variance, colours)
@@ -573,3 +596,35 @@ def test_cli_errors_have_no_traceback(tmp_path: Path) -> None:
     assert main(["view", str(EXAMPLES / "planar2.urdf"), "--q", "1,2,3", "--port",
                  str(free_port()), "--export", str(tmp_path / "y.html")]) == 2
     assert not (tmp_path / "x.html").exists()
+
+
+_XACRO_TOP = """<?xml version="1.0"?>
+<robot name="x" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:include filename="part.xacro"/>
+  <link name="base"/>
+  <xacro:arm length="1.0"/>
+</robot>
+"""
+_XACRO_PART = """<?xml version="1.0"?>
+<robot xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:macro name="arm" params="length">
+    <link name="tip"/>
+    <joint name="j" type="continuous"><parent link="base"/><child link="tip"/>
+      <origin xyz="${{length * {scale}}} 0 0"/><axis xyz="0 0 1"/></joint>
+  </xacro:macro>
+</robot>
+"""
+
+
+def test_watch_sees_a_change_in_an_included_xacro_file(serve: Callable[..., Any],
+                                                       tmp_path: Path) -> None:
+    top, part = tmp_path / "robot.urdf.xacro", tmp_path / "part.xacro"
+    top.write_text(_XACRO_TOP, encoding="utf-8")
+    part.write_text(_XACRO_PART.format(scale="1"), encoding="utf-8")
+    viewer = serve(top, "0.3", watch=True, interval=0.05)
+    assert np.allclose(viewer.pose("tip")[:3, 3], [1.0, 0.0, 0.0])
+    part.write_text(_XACRO_PART.format(scale="3"), encoding="utf-8")  # only the include
+    wait_for(lambda: viewer.reloads == 1, 20, "the reload")
+    assert viewer.error is None
+    assert np.allclose(viewer.q, [0.3])  # the slider value was kept
+    assert np.allclose(viewer.pose("tip")[:3, 3], [3.0, 0.0, 0.0])  # 1.0 * 3 m
