@@ -102,6 +102,7 @@ class Page:
         wait_for(lambda: self.js("document.readyState") == "complete", 20, "the page")
 
     def click(self, x: float, y: float) -> None:
+        self.call("Input.dispatchMouseEvent", type="mouseMoved", x=x, y=y)
         for kind in ("mousePressed", "mouseReleased"):
             self.call("Input.dispatchMouseEvent", type=kind, x=x, y=y, button="left",
                       clickCount=1)
@@ -155,10 +156,16 @@ def click_slider(page: Page, label: str, fraction: float, moved: Callable[[], An
     panel may still be laying itself out when the first click lands)."""
     end = time.monotonic() + timeout
     while True:
-        x, y, w, h = slider_track(page, label)
+        # wait for the track to stop moving (the folders open with an animation)
+        rect, same = slider_track(page, label), 0
+        while same < 2 and time.monotonic() < end:
+            time.sleep(0.15)
+            rect, before = slider_track(page, label), rect
+            same = same + 1 if rect == before else 0
+        x, y, w, h = rect
         page.click(x + fraction * w, y + h / 2)
         try:
-            return wait_for(moved, min(5.0, max(end - time.monotonic(), 0.1)),
+            return wait_for(moved, min(3.0, max(end - time.monotonic(), 0.1)),
                             f"slider {label!r} to move")
         except AssertionError:
             if time.monotonic() > end:
@@ -287,7 +294,8 @@ def serve() -> Iterator[Callable[..., Any]]:
 
 def open_viewer(page: Page, url: str, ready_label: str) -> None:
     page.open(url)
-    wait_for(lambda: page.js(f"!!({_FIND_ROW})({json.dumps(ready_label)})"), 30,
+    wait_for(lambda: page.js(f"!!({_FIND_ROW})({json.dumps(ready_label)})"
+                             " && !!document.querySelector('.urdfkit-diagnostics')"), 30,
              f"the panel ({ready_label!r})")
 
 
