@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+import urdfkit
 from conftest import EXAMPLES, ROOT, erd_file, load_quiet
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -636,3 +637,15 @@ def test_watch_sees_a_change_in_an_included_xacro_file(serve: Callable[..., Any]
     assert viewer.error is None
     assert np.allclose(viewer.q, [0.3])  # the slider value was kept
     assert np.allclose(viewer.pose("tip")[:3, 3], [3.0, 0.0, 0.0])  # 1.0 * 3 m
+
+
+def test_a_robot_without_moving_joints_has_no_sliders(serve: Callable[..., Any]) -> None:
+    robot = urdfkit.loads('<robot name="f"><link name="a"/><link name="b"/>'
+                          '<joint name="j" type="fixed"><parent link="a"/><child link="b"/>'
+                          '<origin xyz="0 0 0.5"/></joint></robot>')
+    viewer = serve(robot)
+    assert viewer._sliders == [] and viewer.q.shape == (0,)
+    assert viewer.end_effector == "b"
+    assert np.allclose(viewer.pose()[:3, 3], [0.0, 0.0, 0.5])  # the fixed offset
+    viewer.randomize(rng=1)  # nothing to move, and no error
+    assert viewer.q.shape == (0,)

@@ -596,7 +596,8 @@ class Viewer:
                                 and joint_spec(tree.joint_types[j]).has_axis]
             self._axis_len = 0.1 * size
             self._axes = scene.add_line_segments(
-                f"{ROOT}/axes", np.array(axes).reshape(-1, 2, 3), colors=_AXIS_COLOR,
+                f"{ROOT}/axes", np.array(axes).reshape(-1, 2, 3) if axes else
+                np.zeros((1, 2, 3)), colors=_AXIS_COLOR,
                 thickness=4.0, thickness_units="screen")
             self._tree_view.content = _tree_html(tree)
             self._diag.content = _diagnostics_html(_escape_lines(robot.diagnostics),
