@@ -6,8 +6,8 @@ Exit codes: 0 success, 1 invalid input (diagnostics are printed to stderr as
 produces a Python traceback.
 
 Each command group is a module with a ``register(sub)`` that adds its subcommands and their
-handlers (``check``; ``inspect``: info, tree; ``fk``; ``xacro``; ``plot``; ``dh``: dh,
-dh2urdf; ``view``); what they share is in ``_common``.  This module builds the parser, dispatches and
+handlers (``check``; ``inspect``: info, tree; ``fk``; ``xacro``; ``plot``; ``view``; ``dh``: dh,
+dh2urdf); what they share is in ``_common``.  This module builds the parser, dispatches and
 turns errors into exit codes.
 """
 
@@ -34,8 +34,8 @@ __all__ = ["main"]
 
 #: The command groups' ``register`` functions, in the order ``urdfkit --help`` lists them.
 _GROUPS: tuple[Callable[[Any], None], ...] = (check.register, inspect.register, fk.register,
-                                              xacro.register, plot.register, dh.register,
-                                              view.register)
+                                              xacro.register, plot.register, view.register,
+                                              dh.register)
 
 
 class _Parser(argparse.ArgumentParser):
