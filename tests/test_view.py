@@ -353,6 +353,18 @@ def test_slider_in_the_page_moves_the_robot_to_urdfkits_fk(
         10, "the rendered end frame to move")
     assert np.allclose(rendered, T, atol=1e-5)
 
+    # the page's "Zero" button takes the robot back to q = 0: the end at (2, 0, 0)
+    rect = page.js("(() => { const b = Array.from(document.querySelectorAll('button'))"
+                   ".find(e => e.textContent.trim() === 'Zero'); if (!b) return null;"
+                   " const r = b.getBoundingClientRect(); return [r.x, r.y, r.width, r.height];"
+                   " })()")
+    assert rect is not None, "no Zero button on the page"
+    page.click(rect[0] + rect[2] / 2, rect[1] + rect[3] / 2)
+    wait_for(lambda: np.allclose(numbers(field(page, "xyz (m)")), [2.0, 0.0, 0.0],
+                                 atol=2e-6), 10, "the Zero button")
+    assert np.allclose(viewer.q, [0.0, 0.0])
+    viewer.set_q(q)  # back where the slider put it, for the screenshot
+
     # nothing came from anywhere but the viewer's own server (no downloads at run time)
     page.js("1")  # flush the DevTools events received so far
     foreign = [u for u in page.requests if not u.startswith((viewer.url, "data:", "blob:",
@@ -483,7 +495,8 @@ def test_export_is_one_file_that_renders_offline(browser: Callable[[], Page], tm
 
 _ALL_TYPES = """<robot name="all">
   <link name="base"/><link name="a"/><link name="b"/><link name="c"/><link name="d"/>
-  <link name="e"/>
+  <link name="e"><visual><geometry><box size="0.1 0.2 0.3"/></geometry></visual>
+    <collision><geometry><sphere radius="0.1"/></geometry></collision></link>
   <joint name="float" type="floating"><parent link="base"/><child link="a"/></joint>
   <joint name="plane" type="planar"><parent link="a"/><child link="b"/>
     <axis xyz="0 0 1"/></joint>
@@ -556,6 +569,12 @@ def test_every_joint_type_has_its_sliders_and_moves_by_urdfkits_fk(
     for link, T in expected.items():
         sent = frame_pose(viewer._links[tree.link_index(link)])  # what the page is sent
         assert np.allclose(sent, T, atol=1e-9), link
+    # geometry under its link's frame; the collision toggle
+    assert len(viewer._geometry["visual"]) == 1 and viewer._geometry["visual"][0].visible
+    (coll,) = viewer._geometry["collision"]
+    assert not coll.visible  # hidden until asked for
+    viewer._show_collision.value = True
+    assert coll.visible and coll.name.startswith(f"/urdfkit/links/{tree.link_index('e')}/")
     # the zero and random buttons
     viewer.zero()
     assert np.allclose(viewer.q, [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0])
@@ -576,6 +595,14 @@ def test_q_text_and_end_effector_and_notebook(serve: Callable[..., Any]) -> None
     assert np.allclose(viewer.pose()[:3, 3], [0.0, 2.0, 0.0])
     viewer._q_text.value = "1, 2, 3"  # wrong count: says so, keeps q
     assert "expected" in viewer._q_note.content and np.allclose(viewer.q, [math.pi / 2, 0])
+    # the display toggles reach the scene nodes the page draws
+    assert all(not h.visible for h in viewer._labels)
+    viewer._show_names.value = True
+    assert len(viewer._labels) == 4 and all(h.visible for h in viewer._labels)
+    viewer._show_frames.value = False
+    assert not any(h.show_axes for h in viewer._links)
+    viewer._show_skeleton.value = False
+    assert not viewer._skeleton.visible and not viewer._axes.visible
     html = viewer._repr_html_()
     assert html.startswith("<iframe") and viewer.url in html
 
