@@ -19,6 +19,7 @@ import re
 import shutil
 import socket
 import subprocess
+import sys
 import tempfile
 import time
 import urllib.request
@@ -372,7 +373,7 @@ def test_slider_in_the_page_moves_the_robot_to_urdfkits_fk(
     assert page.requests and not foreign, foreign
 
     dismiss_notifications(page)
-    time.sleep(0.5)
+    time.sleep(0.3)
     png = page.screenshot()
     variance, colours = pixel_stats(png)
     assert variance > 50.0 and colours > 50, (variance, colours)  # not a blank page
@@ -403,7 +404,7 @@ def test_mesh_robot_renders_its_meshes(browser: Callable[[], Page], serve: Calla
                         "the rendered FL_FOOT")
     assert np.allclose(rendered, T, atol=1e-5)
     dismiss_notifications(page)
-    time.sleep(1.0)
+    time.sleep(0.3)
     png = page.screenshot()
     variance, colours = pixel_stats(png)
     assert variance > 50.0 and colours > 50, (variance, colours)
@@ -676,3 +677,28 @@ def test_a_robot_without_moving_joints_has_no_sliders(serve: Callable[..., Any])
     assert np.allclose(viewer.pose()[:3, 3], [0.0, 0.0, 0.5])  # the fixed offset
     viewer.randomize(rng=1)  # nothing to move, and no error
     assert viewer.q.shape == (0,)
+
+
+def test_cli_serves_the_page_and_stops_on_ctrl_c() -> None:
+    import signal
+
+    port = free_port()
+    proc = subprocess.Popen([sys.executable, "-m", "urdfkit", "view",
+                             str(EXAMPLES / "planar2.urdf"), "--port", str(port)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "PYTHONPATH": str(ROOT / "src")})
+    try:
+        assert proc.stdout is not None
+        line = proc.stdout.readline()  # printed once the server listens
+        assert line.startswith(f"urdfkit view: planar2 at http://127.0.0.1:{port} "), line
+        with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=10) as r:
+            page = r.read().decode("utf-8", "replace")
+        assert page.lstrip().lower().startswith("<!doctype html>")  # viser's own client
+        time.sleep(0.2)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=20)
+        assert proc.returncode in (0, 130) and "Traceback" not in err, err
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait(timeout=10)
