@@ -570,6 +570,15 @@ def test_every_joint_type_has_its_sliders_and_moves_by_urdfkits_fk(
     for link, T in expected.items():
         sent = frame_pose(viewer._links[tree.link_index(link)])  # what the page is sent
         assert np.allclose(sent, T, atol=1e-9), link
+    # the skeleton: the joint axis of "turn" runs through d's origin along d's y axis
+    axes = np.asarray(viewer._axes.points)
+    mid = axes.mean(axis=1)
+    (k,) = np.flatnonzero(np.linalg.norm(mid - D[:3, 3], axis=1) < 1e-5)  # float32
+    direction = axes[k, 1] - axes[k, 0]
+    assert np.allclose(np.cross(direction, D[:3, 1]), 0.0, atol=1e-6)
+    # and the segment of "follow" goes from d's origin to e's
+    segs = np.asarray(viewer._skeleton.points)
+    assert any(np.allclose(sg, [D[:3, 3], E[:3, 3]], atol=1e-6) for sg in segs)
     # geometry under its link's frame; the collision toggle
     assert len(viewer._geometry["visual"]) == 1 and viewer._geometry["visual"][0].visible
     (coll,) = viewer._geometry["collision"]

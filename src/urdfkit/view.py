@@ -246,6 +246,8 @@ class Viewer:
         self._geometry: dict[str, list[Any]] = {"visual": [], "collision": []}
         self._skeleton: Any = None
         self._axes: Any = None
+        self._axes_local: list[tuple[int, F64]] = []
+        self._axis_len = 0.1
         self._joint_folder: Any = None
         self._error: str | None = None
         self._stop = threading.Event()
@@ -259,7 +261,7 @@ class Viewer:
         if watch:
             if self._source is None:
                 raise BadArgumentError("watch needs a robot loaded from a file (give a path)",
-                                       code=CONFIG_COUNT)
+                                       code=BAD_ARGUMENT)
             self._mtimes = self._stat()
             self._watcher = threading.Thread(target=self._watch, args=(interval,),
                                              name="urdfkit-view-watch", daemon=True)
@@ -574,30 +576,20 @@ class Viewer:
                     self._add_geometry(i, name, "visual", k, item)
                 for k, coll in enumerate(lk.collisions):
                     self._add_geometry(i, name, "collision", k, coll)
-            # the skeleton: each joint's segment (updated with q) and its axis (fixed in
-            # the child frame)
-            pairs = self._segments(X)
+            # the skeleton: each joint's segment from its parent link's origin to its
+            # child's, and each moving joint's axis through the child frame (world
+            # coordinates, redrawn with q)
             self._skeleton = scene.add_line_segments(
-                f"{ROOT}/skeleton", pairs, colors=_SKELETON_COLOR, thickness=3.0,
-                thickness_units="screen")
-            axes: list[F64] = []
-            for j in range(tree.n_joints):
-                spec = joint_spec(tree.joint_types[j])
-                if spec.kind is JointKind.FIXED or not spec.has_axis:
-                    continue
-                c = int(tree.joint_child[j])
-                a = tree.axis[j]
-                p0 = X[c, :3, 3] - 0.1 * size * (X[c, :3, :3] @ a)
-                p1 = X[c, :3, 3] + 0.1 * size * (X[c, :3, :3] @ a)
-                axes.append(np.stack([p0, p1]))
-            self._axes_local = [(int(tree.joint_child[j]), tree.axis[j])
+                f"{ROOT}/skeleton", self._segments(X), colors=_SKELETON_COLOR,
+                thickness=3.0, thickness_units="screen")
+            self._axes_local = [(int(tree.joint_child[j]), np.asarray(tree.axis[j]))
                                 for j in range(tree.n_joints)
                                 if joint_spec(tree.joint_types[j]).kind is not JointKind.FIXED
                                 and joint_spec(tree.joint_types[j]).has_axis]
             self._axis_len = 0.1 * size
+            axes = self._axis_segments(X)
             self._axes = scene.add_line_segments(
-                f"{ROOT}/axes", np.array(axes).reshape(-1, 2, 3) if axes else
-                np.zeros((1, 2, 3)), colors=_AXIS_COLOR,
+                f"{ROOT}/axes", axes, colors=_AXIS_COLOR,
                 thickness=4.0, thickness_units="screen")
             self._tree_view.content = _tree_html(tree)
             self._diag.content = _diagnostics_html(_escape_lines(robot.diagnostics),
@@ -626,6 +618,17 @@ class Viewer:
         self._grid = self.server.scene.add_grid(f"{ROOT}/grid", width=3 * reach, height=3 * reach,
                                    cell_size=_round_cell(reach / 5),
                                    position=(centre[0], centre[1], float(pts[:, 2].min())))
+
+    def _axis_segments(self, X: F64) -> F64:
+        """Each moving joint's axis as a segment (n, 2, 3) through its child frame, m."""
+        if not self._axes_local:
+            return np.zeros((1, 2, 3))  # viser draws nothing for a zero-length segment
+        c = np.array([k for k, _ in self._axes_local])
+        a = np.stack([ax for _, ax in self._axes_local])
+        d = self._axis_len * np.einsum("nij,nj->ni", X[c, :3, :3], a)
+        p = X[c, :3, 3]
+        out: F64 = np.stack([p - d, p + d], axis=1)
+        return out
 
     def _segments(self, X: F64) -> F64:
         t = self._tree
@@ -729,11 +732,8 @@ class Viewer:
                     h.position = X[i, :3, 3]
                 if self._skeleton is not None:
                     self._skeleton.points = self._segments(X)
-                if self._axes is not None and self._axes_local:
-                    seg = [np.stack([X[c, :3, 3] - self._axis_len * (X[c, :3, :3] @ a),
-                                     X[c, :3, 3] + self._axis_len * (X[c, :3, :3] @ a)])
-                           for c, a in self._axes_local]
-                    self._axes.points = np.array(seg)
+                if self._axes is not None:
+                    self._axes.points = self._axis_segments(X)
                 self._quiet += 1
                 try:
                     self._q_text.value = ", ".join(repr(float(v)) for v in q)
