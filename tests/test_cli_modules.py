@@ -30,6 +30,8 @@ USAGE = {
     "dh": {"-h", "--package", "--base", "--tip", "--convention", "--format", "--snap", "--tol",
            "--mimic", "FILE", "NAME:=VALUE"},
     "dh2urdf": {"-h", "-o", "--name", "--no-visuals", "TABLE.json"},
+    "view": {"-h", "--package", "--q", "--q-name", "--host", "--port", "--watch",
+             "--collision", "--link", "--export", "FILE", "NAME:=VALUE"},
 }
 LONG = {"check": {"--help", "--quiet"}, "tree": {"--output"}, "xacro": {"--output"},
         "plot": {"--output"}, "dh2urdf": {"--output"}}
