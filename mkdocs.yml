@@ -37,6 +37,7 @@ nav:
   - xacro: xacro.md
   - Plotting: plotting.md
   - MuJoCo (MJCF): mjcf.md
+  - Viewer in the browser: viewer.md
   - Testing your URDF: testing.md
   - Errors and policies: errors.md
   - Trust and hostile input: trust.md

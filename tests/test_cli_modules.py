@@ -42,6 +42,8 @@ USAGE = {
              "NAME:=VALUE"},
     "mjcf": {"-h", "--package", "-o", "--meshdir", "--no-copy", "--actuators", "--kp",
              "--floating-base", "--inertia", "--geometry", "--verify", "FILE", "NAME:=VALUE"},
+    "view": {"-h", "--package", "--q", "--q-name", "--host", "--port", "--watch",
+             "--collision", "--link", "--export", "FILE", "NAME:=VALUE"},
 }
 # Every command that reads a URDF or xacro file limits xacro expansion the same way.
 for _command in ("check", "info", "tree", "fk", "xacro", "plot", "dh"):
@@ -88,7 +90,7 @@ def test_top_level_help_lists_every_command_in_order() -> None:
                          text=True, check=False, env={**os.environ, "COLUMNS": "100"})
     assert res.returncode == 0, res.stderr
     listed = re.findall(r"^    (\S+)(?:  |$)", res.stdout, re.M)  # a long name wraps
-    assert listed == ["check", "info", "tree", "fk", "xacro", "plot", "dh", "dh2urdf", "attach",
+    assert listed == ["check", "info", "tree", "fk", "xacro", "plot", "view", "dh", "dh2urdf", "attach",
                       "reroot", "merge-fixed", "prefix", "rename", "scale", "diff", "mjcf"]
 
 
@@ -112,7 +114,7 @@ def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str])
 # Lower layers a CLI module may import from (``from ..X import``); ``from .. import`` is the
 # top-level package, an upward import.
 _LOWER = {"errors", "model", "parse", "resolve", "write", "kinematics", "dh", "plot",
-          "_version", "_so3", "_fileio", "_json", "diff", "edit", "mjcf"}
+          "_version", "_so3", "_fileio", "_json", "diff", "edit", "mjcf", "view"}
 
 
 def _cli_modules() -> list[str]:

@@ -57,6 +57,7 @@ from .parse import check, load, loads
 from .parse._xacro import XacroResult, expand_xacro
 from .plot import PlotResult, plot
 from .resolve import PackageResolver, find_package
+from .view import Viewer, view
 from .write import dump, dumps
 
 #: Public submodules that importing urdfkit does not load (the command line, the test
@@ -117,6 +118,7 @@ __all__ = [
     "URDFError",
     "URDFWarning",
     "UnknownNameError",
+    "Viewer",
     "Visual",
     "WriteError",
     "XacroError",
@@ -132,4 +134,5 @@ __all__ = [
     "loads",
     "plot",
     "to_mjcf",
+    "view",
 ]

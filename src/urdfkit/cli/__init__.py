@@ -1,5 +1,5 @@
 """The ``urdfkit`` command line: ``check``, ``info``, ``tree``, ``fk``, ``dh``, ``dh2urdf``,
-``xacro``, ``plot``, the editing commands (``attach``, ``reroot``, ``merge-fixed``,
+``xacro``, ``plot``, ``view``, the editing commands (``attach``, ``reroot``, ``merge-fixed``,
 ``prefix``, ``rename``, ``scale``), ``diff`` and ``mjcf``.
 
 Exit codes: 0 success, 1 invalid input (diagnostics are printed to stderr as
@@ -7,8 +7,8 @@ Exit codes: 0 success, 1 invalid input (diagnostics are printed to stderr as
 produces a Python traceback.
 
 Each command group is a module with a ``register(sub)`` that adds its subcommands and their
-handlers (``check``; ``inspect``: info, tree; ``fk``; ``xacro``; ``plot``; ``dh``: dh,
-dh2urdf; ``edit``: attach, reroot, merge-fixed, prefix, rename, scale; ``diff``);
+handlers (``check``; ``inspect``: info, tree; ``fk``; ``xacro``; ``plot``; ``view``; ``dh``: dh,
+dh2urdf; ``edit``: attach, reroot, merge-fixed, prefix, rename, scale; ``diff``; ``mjcf``);
 what they share is in ``_common``.  This module builds the parser, dispatches and
 turns errors into exit codes.
 """
@@ -22,7 +22,7 @@ from typing import Any
 
 from .._version import __version__
 from ..errors import USAGE, BadArgumentError, URDFError
-from . import check, dh, diff, edit, fk, inspect, mjcf, plot, xacro
+from . import check, dh, diff, edit, fk, inspect, mjcf, plot, view, xacro
 from ._common import (
     EXIT_INVALID,
     EXIT_OK,
@@ -37,8 +37,9 @@ __all__ = ["main"]
 
 #: The command groups' ``register`` functions, in the order ``urdfkit --help`` lists them.
 _GROUPS: tuple[Callable[[Any], None], ...] = (check.register, inspect.register, fk.register,
-                                              xacro.register, plot.register, dh.register,
-                                              edit.register, diff.register, mjcf.register)
+                                              xacro.register, plot.register, view.register,
+                                              dh.register, edit.register, diff.register,
+                                              mjcf.register)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -39,7 +39,7 @@ EXIT_INVALID = 1
 EXIT_USAGE = 2
 
 #: Commands whose --q and --q-name take a configuration (urdfkit.kinematics.configuration).
-Q_COMMANDS = frozenset({"fk", "plot"})
+Q_COMMANDS = frozenset({"fk", "plot", "view"})
 
 
 _PACKAGES_HINT = re.compile(r"packages=\{'([^'{}]*)': DIR\}")
