@@ -292,6 +292,19 @@ def test_stray_text_in_leaves_and_joints() -> None:
     assert lenient(urdfkit.dumps(robot)) == robot
 
 
+def test_stray_text_after_a_multiline_last_child_is_located() -> None:
+    # "tail text" follows </visual> on line 8; the visual spans lines 4-8, so the line is
+    # counted through the visual's own text, which the file writes over five lines.
+    text = ('<robot name="r">\n  <link name="base"/>\n  <link name="arm">\n    <visual>\n'
+            '      <geometry>\n        <box size="1 1 1"/>\n      </geometry>\n'
+            '    </visual> tail text\n  </link>\n'
+            '  <joint name="j" type="fixed"><parent link="base"/><child link="arm"/></joint>\n'
+            '</robot>\n')
+    robot = lenient(text)
+    stray = [(d.line, d.path) for d in robot.diagnostics if d.code == "stray-text"]
+    assert stray == [(8, "/robot/link[@name='arm']/text()")]
+
+
 # -- 3. check reports everything --------------------------------------------------
 
 MANY = """<robot name="r">

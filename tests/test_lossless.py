@@ -11,6 +11,7 @@ parser paths (fast and general) must agree on each document.
 from __future__ import annotations
 
 import dataclasses
+import pickle
 import warnings
 from typing import Any
 
@@ -214,3 +215,30 @@ def test_an_edit_that_changes_the_children_falls_back_to_the_usual_order() -> No
         assert kids == ["visual"] * len(link.visuals) + ["collision"] + [
             x.xml for x in link.extras]
         assert _load(out).link("a") == link
+
+
+NESTED = """<robot name="r">
+  <link name="a"/>
+  <gazebo reference="a">
+    <material>Gazebo/Red</material>
+
+    <plugin name="p" filename="x.so">
+      <!-- a note -->
+      <rate>  100 </rate>
+    </plugin>
+  </gazebo>
+</robot>
+"""
+
+
+def test_kept_elements_keep_their_inner_whitespace() -> None:
+    # The gazebo block, as the file writes it (from "<gazebo" to "</gazebo>").
+    start = NESTED.index("<gazebo")
+    block = NESTED[start:NESTED.index("</gazebo>") + len("</gazebo>")]
+    robot = urdfkit.loads(NESTED)
+    (gz,) = [x for x in robot.extras if x.tag == "gazebo"]
+    assert gz.xml == block
+    assert etree.tostring(gz.element(), encoding="unicode", with_tail=False) == block
+    assert gz.line == 3 and gz.get("reference") == "a"
+    assert block in urdfkit.dumps(robot)
+    assert pickle.loads(pickle.dumps(robot)).extras == robot.extras

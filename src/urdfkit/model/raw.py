@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import FrozenInstanceError
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 from ..errors import BAD_ARGUMENT_TYPE, BadArgumentTypeError
 
@@ -11,6 +11,13 @@ if TYPE_CHECKING:
     from lxml import etree
 
 __all__ = ["RawElement"]
+
+
+class _Original(Protocol):
+    """Where a parsed node's text with the file's whitespace comes from: the parser
+    reads a tree without blank text between elements (`urdfkit.parse._xml.SourceDocument`)."""
+
+    def original(self, el: Any) -> Any: ...
 
 
 class RawElement:
@@ -23,7 +30,8 @@ class RawElement:
     source line is not kept).
     """
 
-    __slots__ = ("_el", "_xml")
+    __slots__ = ("_doc", "_el", "_xml")
+    _doc: _Original | None
     _el: etree._Element | None
     _xml: str | None
 
@@ -33,6 +41,7 @@ class RawElement:
                                        code=BAD_ARGUMENT_TYPE)
         _set_xml(self, xml)  # the slots' own setters: object.__setattr__ costs twice as much
         _set_el(self, element)
+        _set_doc(self, None)
 
     def __setattr__(self, name: str, value: object) -> None:
         raise FrozenInstanceError(f"cannot assign to field {name!r}")
@@ -56,10 +65,16 @@ class RawElement:
         if text is None:
             from lxml import etree
 
-            assert self._el is not None
-            text = etree.tostring(self._el, encoding="unicode", with_tail=False)
+            text = etree.tostring(self._source(), encoding="unicode", with_tail=False)
             _set_xml(self, text)  # a cache of what _el already says
         return text
+
+    def _source(self) -> etree._Element:
+        """The lxml node as the file has it, whitespace included."""
+        el = self._el
+        assert el is not None
+        doc = self._doc
+        return el if doc is None else doc.original(el)  # type: ignore[no-any-return]
 
     def element(self) -> etree._Element:
         """A fresh lxml copy of the node (changing it does not change the model)."""
@@ -68,7 +83,7 @@ class RawElement:
         from lxml import etree
 
         if self._el is not None:
-            return deepcopy(self._el)
+            return deepcopy(self._source())
         text = self.xml
         if text.startswith(("<!--", "<?")):  # a comment or PI is no document on its own
             return etree.fromstring(f"<_>{text}</_>")[0]
@@ -129,3 +144,6 @@ _set_xml: Any = RawElement.__dict__["_xml"].__set__
 
 
 _set_el: Any = RawElement.__dict__["_el"].__set__
+
+
+_set_doc: Any = RawElement.__dict__["_doc"].__set__

@@ -45,10 +45,15 @@ __all__ = ["SUPPORTED_VERSIONS", "check", "load", "loads", "parse_element"]
 PathLike = str | os.PathLike[str]
 
 
-def parse_element(root: etree._Element, source: str = "<string>") -> tuple[Robot | None,
-                                                                            list[Diagnostic]]:
-    """Build a Robot from an lxml ``<robot>`` element; returns (robot or None, diagnostics)."""
+def parse_element(root: etree._Element, source: str = "<string>",
+                  doc: _xml.SourceDocument | None = None) -> tuple[Robot | None,
+                                                                   list[Diagnostic]]:
+    """Build a Robot from an lxml ``<robot>`` element; returns (robot or None, diagnostics).
+
+    ``doc`` is the document ``root`` was parsed from by `parse_xml` (kept nodes are
+    written from it); an element tree from elsewhere is read as it is."""
     p = _Parser(source)
+    p.doc = doc
     try:
         robot = p.robot(root)
     except _Fatal:
@@ -86,15 +91,15 @@ def _finish(robot: Robot | None, diags: list[Diagnostic], strict: bool,
 
 def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None,
                                                                    list[Diagnostic]]:
-    root, diags = _xml.parse_xml(data, source, max_bytes=max_bytes)
-    if root is None:
+    doc, diags = _xml.parse_xml(data, source, max_bytes=max_bytes)
+    if doc is None:
         return None, diags
     # Building the model allocates many small objects and no reference cycles, so the
     # cyclic garbage collector's passes over them would find nothing: pause it meanwhile.
     collecting = gc.isenabled()
     gc.disable()
     try:
-        robot, more = parse_element(root, source)
+        robot, more = parse_element(doc.root, source, doc)
     finally:
         if collecting:
             gc.enable()

@@ -115,13 +115,15 @@ _RawDraft = _draft(model.RawElement)
 _RawElement = model.RawElement
 
 
-def _Raw(element: Any) -> model.RawElement:
+def _Raw(element: Any, doc: Any = None) -> model.RawElement:
     """``RawElement(element=element)`` the way the constructors above build (about 0.6x
     the cost of the class's own keyword ``__init__``): a real file keeps hundreds of
-    comments and vendor elements."""
+    comments and vendor elements.  ``doc`` gives the node's text with the file's
+    whitespace (`urdfkit.parse._xml.SourceDocument`)."""
     o: Any = object.__new__(_RawDraft)
     o._xml = None
     o._el = element
+    o._doc = doc
     o.__class__ = _RawElement
     made: model.RawElement = o
     return made

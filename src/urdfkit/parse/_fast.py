@@ -149,7 +149,7 @@ def _geometry(p: _Reader, el: Any
         if (t := c.tail) is not None and not t.isspace():
             return None
         if c.tag is _COMMENT:
-            extras += (_Raw(c),)
+            extras += (_Raw(c, p.doc),)
         elif shape_el is None:
             shape_el = c
         else:
@@ -304,7 +304,7 @@ def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collisi
             if material is None:
                 return None
         elif tag is _COMMENT or (tag == "material" and collision):  # kept as unknown
-            extras += (_Raw(c),)
+            extras += (_Raw(c, p.doc),)
         else:
             return None
     if geometry is None:
@@ -329,7 +329,7 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
             return None
         tag = c.tag
         if tag is _COMMENT:
-            extras += (_Raw(c),)
+            extras += (_Raw(c, p.doc),)
         elif tag == "origin" and org is None:
             org = origin(p, c)
             if org is None:
@@ -502,7 +502,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
             return None
         tag = c.tag
         if tag is _COMMENT:
-            extras += (_Raw(c),)
+            extras += (_Raw(c, p.doc),)
         elif tag == "origin" and org is None:
             org = origin(p, c)
             if org is None:
@@ -629,7 +629,7 @@ def transmission(p: _Reader, el: Any) -> model.Transmission | None:
             return None
         tag = c.tag
         if tag is _COMMENT:
-            extras += (_Raw(c),)
+            extras += (_Raw(c, p.doc),)
         elif tag == "type" and ttype is None and _text_only(c):
             ttype = (c.text or "").strip()
         elif tag == "joint" or tag in _ACTUATORS:
@@ -651,7 +651,7 @@ def transmission(p: _Reader, el: Any) -> model.Transmission | None:
                     if red is None:
                         return None
                 else:  # kept as unknown, like <offset>
-                    rest += (_Raw(x),)
+                    rest += (_Raw(x, p.doc),)
             name = ci[0][1] if ci else ""
             if tag == "joint":
                 joints.append(_TransmissionJoint(name, tuple(ifaces), rest, (), c.sourceline))
@@ -663,7 +663,7 @@ def transmission(p: _Reader, el: Any) -> model.Transmission | None:
             if reduction is None:
                 return None
         else:  # kept as unknown
-            extras += (_Raw(c),)
+            extras += (_Raw(c, p.doc),)
     return _Transmission(it[0][1], ttype, False, tuple(joints), tuple(actuators), reduction,
                          extras, (), layout(el, _TRANSMISSION_LETTERS, "ja") if extras else None,
                          el.sourceline)

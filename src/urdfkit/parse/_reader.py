@@ -56,7 +56,7 @@ class _Reader:
     per-document caches of number text.
     """
 
-    __slots__ = ("diags", "failed", "fcache", "namespaces", "rgba_cache", "seen", "source",
+    __slots__ = ("diags", "doc", "failed", "fcache", "namespaces", "rgba_cache", "seen", "source",
                  "stray", "v3cache", "vcache", "version")
 
     def __init__(self, source: str) -> None:
@@ -77,6 +77,9 @@ class _Reader:
         # Typed elements holding stray text -> their children with the text where it sits
         # (the fast builders leave such elements to the general ones, which fill this).
         self.stray: dict[Any, list[Any]] = {}
+        # The parsed document (`urdfkit.parse._xml.SourceDocument`) kept nodes are
+        # written from; None for an element tree built elsewhere.
+        self.doc: Any = None
 
     # -- reporting -------------------------------------------------------------
     def report(self, code: str, el: Any, message: str, attr: str | None = None) -> None:
@@ -110,7 +113,7 @@ class _Reader:
                 self.diags[i] = dataclasses.replace(
                     d, kept=True, message=f"{d.message}; this <{what}> is kept as written, "
                     "untyped")
-        return _Raw(el)
+        return _Raw(el, self.doc)
 
     # -- attribute readers -----------------------------------------------------
     def num(self, el: Any, attr: str, what: str = "a number") -> float | None:
@@ -251,7 +254,7 @@ class _Reader:
         if type(el) is _Text:
             self.flush_stray(el)  # reported here, in document order
             return RawElement(_escape_text(el.text))
-        return _Raw(el)
+        return _Raw(el, self.doc)
 
     def kids(self, el: Any) -> tuple[RawElement, ...]:
         """The child nodes (comments, vendor tags, stray text) of an element the spec
@@ -281,7 +284,7 @@ class _Reader:
             t = el.text if prev is None else prev.tail
             if t is None or t.isspace():
                 continue
-            line = _text_line(el, prev, items[i + 1] if i + 1 < len(items) else None, t)
+            line = _text_line(el, self.original(prev), items[i + 1] if i + 1 < len(items) else None, t)
             shown = t.strip()
             if len(shown) > 40:
                 shown = shown[:37] + "..."
@@ -292,6 +295,10 @@ class _Reader:
                 "written back in place", self.source, line, where + "/text()")))
         self.stray[el] = out
         return out
+
+    def original(self, el: Any) -> Any:
+        """``el`` with the document's whitespace (see `SourceDocument`)."""
+        return el if el is None or self.doc is None else self.doc.original(el)
 
     def flush_stray(self, text: _Text) -> None:
         """Report the stray ``text`` once, when a builder keeps it (in document order)."""

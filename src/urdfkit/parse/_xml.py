@@ -42,24 +42,32 @@ class _NoFetch(etree.Resolver):
 _local = threading.local()
 
 
-def _parser() -> etree.XMLParser:
+def _parser(keep_blanks: bool = False) -> etree.XMLParser:
     """This thread's parser.  A parser is reused, as lxml's default one is: a new one
     starts a new libxml2 context and name dictionary.  lxml parsers are not
-    thread-safe, hence one per thread."""
-    parser: etree.XMLParser | None = getattr(_local, "parser", None)
+    thread-safe, hence one per thread.
+
+    The builders read a tree without the whitespace between elements (libxml2 then
+    makes a third fewer nodes, and a child's ``tail`` is None instead of a string to
+    test); kept nodes are written from a second, whitespace-keeping parse
+    ([`SourceDocument`][urdfkit.parse._xml.SourceDocument]), made only when needed.
+    """
+    name = "keeping" if keep_blanks else "parser"
+    parser: etree.XMLParser | None = getattr(_local, name, None)
     if parser is None:
-        parser = _local.parser = _make_parser()
+        parser = _make_parser(keep_blanks)
+        setattr(_local, name, parser)
     return parser
 
 
-def _make_parser() -> etree.XMLParser:
+def _make_parser(keep_blanks: bool) -> etree.XMLParser:
     parser = etree.XMLParser(
         resolve_entities=False,
         no_network=True,
         load_dtd=False,
         dtd_validation=False,
         huge_tree=False,
-        remove_blank_text=False,
+        remove_blank_text=not keep_blanks,
         remove_comments=False,
         remove_pis=False,
         strip_cdata=True,
@@ -69,17 +77,58 @@ def _make_parser() -> etree.XMLParser:
     return parser
 
 
+class SourceDocument:
+    """The bytes a tree was parsed from, for writing kept nodes exactly as the file has
+    them: the builders' tree lacks the whitespace between elements, so the first kept
+    node to be written parses the bytes once more, keeping it, and takes its own copy
+    from there (the node at the same place in document order)."""
+
+    __slots__ = ("_data", "_index", "_nodes", "_root")
+
+    def __init__(self, data: bytes, root: etree._Element) -> None:
+        self._data = data
+        self._root = root
+        self._index: dict[Any, int] | None = None
+        self._nodes: list[Any] = []
+
+    @property
+    def root(self) -> etree._Element:
+        """The root element of the builders' tree."""
+        return self._root
+
+    def original(self, el: Any) -> Any:
+        """``el`` (a node of the builders' tree) as the whitespace-keeping parse has it."""
+        index = self._index
+        if index is None:
+            full = etree.fromstring(self._data, _parser(keep_blanks=True))
+            nodes = _document_nodes(full)
+            mine = _document_nodes(self._root)
+            if len(nodes) != len(mine):  # cannot happen: only blank text differs
+                return el
+            self._nodes = nodes
+            self._index = index = {n: i for i, n in enumerate(mine)}
+        i = index.get(el)
+        return el if i is None else self._nodes[i]
+
+
+def _document_nodes(root: etree._Element) -> list[Any]:
+    """Every element, comment and PI of ``root``'s document, in document order."""
+    before = list(root.itersiblings(preceding=True))
+    before.reverse()
+    return [*before, *root.iter(), *root.itersiblings()]
+
+
 def _diag(code: str, message: str, source: str, line: int | None,
           severity: Severity = Severity.ERROR) -> Diagnostic:
     return Diagnostic(code, severity, message, source, line, "")
 
 
 def parse_xml(data: bytes, source: str, *, max_bytes: int = MAX_BYTES
-              ) -> tuple[etree._Element | None, list[Diagnostic]]:
-    """Parse ``data`` into an lxml element.
+              ) -> tuple[SourceDocument | None, list[Diagnostic]]:
+    """Parse ``data`` into an lxml element tree without blank text between elements.
 
-    Returns the root element (None when the document cannot be parsed) and the
-    diagnostics met on the way.  Never raises for bad input.
+    Returns the document (None when it cannot be parsed; its root element is
+    ``doc.root``) and the diagnostics met on the way.  Never raises for bad input.
     """
     diags: list[Diagnostic] = []
     if len(data) > max_bytes:
@@ -105,6 +154,7 @@ def parse_xml(data: bytes, source: str, *, max_bytes: int = MAX_BYTES
         if fixed is None:
             diags.append(_syntax_diag(err, source))
             return None, diags
+        data = fixed
         try:
             root = etree.fromstring(fixed, parser)
         except etree.XMLSyntaxError as err2:
@@ -131,21 +181,21 @@ def parse_xml(data: bytes, source: str, *, max_bytes: int = MAX_BYTES
                 f"the document declares {what} in a <!DOCTYPE>; urdfkit does not expand "
                 "entities or load DTDs (expected a plain URDF document)", source, 1))
             return None, diags
-    return root, diags
+    return SourceDocument(data, root), diags
 
 
 def _reparse_as_xml_1_0(data: bytes, source: str, max_bytes: int, err: etree.XMLSyntaxError
-                        ) -> tuple[etree._Element | None, list[Diagnostic]]:
+                        ) -> tuple[SourceDocument | None, list[Diagnostic]]:
     """Read a document whose declaration names an unknown XML version (``0.0``) as 1.0."""
     m = _DECL_VERSION.match(data)
     if m is None:
         return None, [_syntax_diag(err, source)]
     version = data[m.end(3):m.end() - 1].decode("ascii", "replace")
-    root, diags = parse_xml(data[:m.end(3)] + b"1.0" + data[m.end() - 1:], source,
-                            max_bytes=max_bytes)
+    doc, diags = parse_xml(data[:m.end(3)] + b"1.0" + data[m.end() - 1:], source,
+                           max_bytes=max_bytes)
     warn = _diag("xml-version", f"the XML declaration names version {version!r}; read as "
                  "XML 1.0 (expected <?xml version=\"1.0\"?>)", source, 1, Severity.WARNING)
-    return root, [warn, *diags]
+    return doc, [warn, *diags]
 
 
 def _syntax_diag(err: etree.XMLSyntaxError, source: str) -> Diagnostic:
