@@ -49,6 +49,18 @@ def loads_quiet(text: str | bytes, **kwargs: Any) -> urdfkit.Robot:
         return urdfkit.loads(text, **kwargs)
 
 
+@pytest.fixture(autouse=True)
+def _close_figures() -> Any:
+    """Close the matplotlib figures a test leaves open (a plot test returns its figure
+    for the test to look at), so that later tests do not meet pyplot's 20-figure warning."""
+    yield
+    import sys
+
+    pyplot = sys.modules.get("matplotlib.pyplot")
+    if pyplot is not None:
+        pyplot.close("all")
+
+
 @pytest.fixture(scope="session")
 def corpus() -> list[Path]:
     """The example-robot-data URDF files (about 70)."""

@@ -46,7 +46,7 @@ USAGE = {
              "--collision", "--link", "--export", "FILE", "NAME:=VALUE"},
 }
 # Every command that reads a URDF or xacro file limits xacro expansion the same way.
-for _command in ("check", "info", "tree", "fk", "xacro", "plot", "dh"):
+for _command in ("check", "info", "tree", "fk", "xacro", "plot", "dh", "mjcf", "view"):
     USAGE[_command] |= {"--xacro-timeout", "--xacro-memory"}
 LONG = {"check": {"--help", "--quiet"}, "tree": {"--output"}, "xacro": {"--output"},
         "plot": {"--output"}, "dh2urdf": {"--output"}, "attach": {"--output"},

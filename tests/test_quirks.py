@@ -56,9 +56,10 @@ def test_corpus_exercises_every_document_code() -> None:
         for line in (exp["lenient"].get("raises"), exp["strict"]):
             if line and line != "loads":
                 seen.add(line.split("[", 1)[1].split("]", 1)[0])
-    # (dh-* codes are raised by robot.dh, not found in documents: tests/test_dh*.py)
+    # (dh-* codes are raised by robot.dh, mjcf-* by the MJCF export, not found in
+    # documents: tests/test_dh*.py, tests/test_mjcf.py)
     not_here = {"unresolved-path", "path-escape", "bad-path", "xml-limit"} | {c for c in CODES
-                                                   if c.startswith(("xacro", "dh-"))}
+                                                   if c.startswith(("xacro", "dh-", "mjcf-"))}
     not_here |= RAISED_CODES  # arguments and uses of a robot, not documents
     assert set(CODES) - not_here <= seen, sorted(set(CODES) - not_here - seen)
 

@@ -598,6 +598,8 @@ EXTRA_PACKAGES: dict[str, str] = {
     "plot": "matplotlib",
     "mesh": "trimesh pycollada",
     "rtb": "roboticstoolbox-python",
+    "mujoco": "mujoco",
+    "view": "viser trimesh pycollada",
 }
 
 

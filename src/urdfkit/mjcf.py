@@ -44,6 +44,7 @@ from .errors import (
     ResolveError,
     URDFError,
     URDFWarning,
+    install_hint,
 )
 from .model import Box, Capsule, Cylinder, Joint, Link, Material, Mesh, Robot, Sphere
 from .model.joint_types import JointKind, joint_spec
@@ -411,7 +412,7 @@ def _convert_mesh(src: Path, dst: Path) -> tuple[str | None, str | None]:
     try:
         import trimesh
     except ImportError:
-        return "trimesh is not installed: pip install 'urdfkit[mesh]'", None
+        return f"trimesh is not installed: {install_hint('mesh')}", None
     note = None
     try:
         loaded: Any = trimesh.load(str(src), force="scene")

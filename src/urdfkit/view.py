@@ -44,6 +44,7 @@ from .errors import (
     MissingExtraError,
     URDFError,
     URDFWarning,
+    install_hint,
 )
 from .model import Box, Capsule, Collision, Cylinder, Mesh, Robot, Sphere, Visual
 from .model.joint_types import JointKind, joint_spec
@@ -693,7 +694,7 @@ class Viewer:
         try:
             import trimesh
         except ImportError:
-            return "trimesh is not installed (pip install 'urdfkit[mesh]')"
+            return f"trimesh is not installed ({install_hint('mesh')})"
         try:
             mesh: Any = trimesh.load(str(path), force="mesh")
         except Exception as err:  # trimesh raises many types
@@ -831,13 +832,13 @@ def view(robot: Robot | PathLike, q: ArrayLike | Mapping[str, float] | str | Non
     Raises:
         URDFError: The file cannot be loaded or the robot is not a kinematic tree.
         BadArgumentError: ``q`` or ``end_effector`` is invalid, or ``watch`` without a file.
-        MissingExtraError: viser is not installed (``pip install 'urdfkit[view]'``).
+        MissingExtraError: viser is not installed (``pip install viser``).
     """
     try:
         import viser
     except ImportError:
-        raise MissingExtraError("urdfkit.view needs viser: pip install "
-                                "'urdfkit[view]'") from None
+        raise MissingExtraError(f"urdfkit.view needs viser: {install_hint('view')}"
+                                ) from None
     source: Path | None = None
     load: Callable[[], tuple[Robot, tuple[str, ...]]] | None = None
     watched: tuple[str, ...] = ()

@@ -27,7 +27,8 @@ def register(sub: Any) -> None:
                        description="Serve an interactive viewer at http://HOST:PORT: the "
                        "robot's meshes (or a skeleton), a slider per joint, link frames and "
                        "names, the tree, q and the end-effector pose, and the diagnostics. "
-                       "Needs viser: pip install 'urdfkit[view]'. Stop it with Ctrl-C.")
+                       "Needs viser: pip install viser (in a source tree: pip install -e '.[view]'). "
+                       "Stop it with Ctrl-C.")
     add_file_arguments(p)
     add_q_options(p)
     p.add_argument("--host", default="127.0.0.1",
