@@ -22,6 +22,7 @@ from .errors import (
     URDFWarning,
     XacroError,
 )
+from .ik import IKResult
 from .kinematics.tree import KinematicTree
 from .model import (
     Actuator,
@@ -69,6 +70,7 @@ __all__ = [
     "DHTable",
     "Diagnostic",
     "Dynamics",
+    "IKResult",
     "Inertia",
     "Inertial",
     "Joint",

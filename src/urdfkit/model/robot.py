@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, Any, Literal, Union
 
@@ -22,6 +22,7 @@ if TYPE_CHECKING:
     from numpy.typing import NDArray
 
     from ..dh import DHTable
+    from ..ik import IKResult
     from ..kinematics.forward import QLike
     from ..kinematics.tree import KinematicTree
     from ..resolve import PackageHook
@@ -261,6 +262,23 @@ class Robot(_Derived):
         [`urdfkit.kinematics.jacobian`][urdfkit.kinematics.forward.jacobian]."""
         J: NDArray[np.float64] = service("jacobian")(self.tree(), q, link, frame=frame)
         return J
+
+    def ik(self, target: Any = None, link: str | None = None, *,
+           targets: Mapping[str, Any] | None = None, q0: Any = None,
+           mode: Literal["pose", "position"] = "pose",
+           weights: float | Mapping[str, float] | None = None, tol_pos: float = 1e-6,
+           tol_rot: float = 1e-6, max_iter: int = 60, restarts: int = 20,
+           seed: int | np.random.Generator | None = None, base: str | None = None,
+           free: Sequence[str] | str | None = None,
+           locked: Sequence[str] | str | None = None) -> IKResult:
+        """Inverse kinematics for one target (4, 4) or a batch (..., 4, 4) (metres); see
+        [`urdfkit.ik.ik`][urdfkit.ik.ik]."""
+        result: IKResult = service("ik")(self.tree(), target, link, targets=targets, q0=q0,
+                                         mode=mode, weights=weights, tol_pos=tol_pos,
+                                         tol_rot=tol_rot, max_iter=max_iter,
+                                         restarts=restarts, seed=seed, base=base,
+                                         free=free, locked=locked)
+        return result
 
     def dh(self, base: str | None = None, tip: str | None = None, *,
            convention: Literal["standard", "modified"] = "standard", tol: float = 1e-9,

@@ -1,0 +1,752 @@
+"""Numeric inverse kinematics: batched Levenberg-Marquardt on the geometric Jacobian.
+
+One solver serves one problem and N problems: every array carries a leading batch
+axis, and each problem has its own damping, its own convergence test and its own
+restart count.  Problems leave the working set as soon as they converge (or run out of
+restarts), so the vectorized loop only ever touches the unsolved ones.
+
+Per iteration, for each unsolved problem: the poses of the links the tasks depend on
+come from one batched FK call on the compiled tree; the residual is the position error
+(m) and the rotation error log(R_target R^T) (rad), both in the base frame; the
+geometric Jacobian is assembled from those poses; the step solves
+(J^T J + lambda I) dv = J^T e (in the smaller of the two equivalent forms); joints that
+sit on a limit and are pushed past it are taken out of that step; the result is clipped
+to the limits, continuous angles are wrapped to [-pi, pi), floating-base quaternions are
+integrated on the sphere.  A step that lowers the cost is kept and lambda shrinks; one
+that does not is refused and lambda grows.  When lambda explodes (a local minimum, or a
+limit the solver cannot leave) or ``max_iter`` evaluations pass, the problem restarts
+from a uniformly random configuration inside the limits.  ``success`` is only ever
+True when every task's position error is <= ``tol_pos`` and (in pose mode) its rotation
+error <= ``tol_rot`` at the returned ``q``, checked by forward kinematics.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Literal, Union
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import (
+    BAD_ARGUMENT,
+    BAD_ARGUMENT_TYPE,
+    BAD_POSE,
+    CONFIG_JOINT,
+    BadArgumentError,
+    BadArgumentTypeError,
+)
+from ..kinematics import KinematicTree, as_configuration, fk_links, random_configuration
+from ..kinematics.forward import TreeLike
+from ..model import Robot
+from ..model._services import provide
+from ..model.joint_types import JointKind, joint_spec
+
+__all__ = ["IKResult", "ik", "rotation_error", "rotation_log"]
+
+F64 = NDArray[np.float64]
+Target = Union[ArrayLike, Mapping[str, ArrayLike]]
+
+#: Damping at the start of each attempt, its floor and the value past which an attempt
+#: counts as stuck (a local minimum, or limits it cannot leave).
+_LAMBDA0 = 1e-3
+_LAMBDA_MIN = 1e-12
+_LAMBDA_MAX = 1e6
+#: How lambda changes after a kept and after a refused step.
+_SHRINK = 0.2
+_GROW = 8.0
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class IKResult:
+    """What an IK solve returned.
+
+    For one target the fields are a (dof,) array and Python scalars; for a batch of
+    targets (..., 4, 4) they are arrays with that batch shape.
+
+    Attributes:
+        q: The configuration(s) reached, (..., dof) in ``joint_order``; every entry
+            within the joint limits, continuous angles in [-pi, pi).  When a solve
+            fails, the best configuration found (lowest weighted error).
+        success: True only where every task's error meets the tolerances at ``q``.
+        pos_error: The largest position error over the tasks (m), by FK at ``q``.
+        rot_error: The largest rotation error over the tasks (rad), by FK at ``q``
+            (reported in position mode too, where it does not decide success).
+        iterations: Forward-kinematics evaluations spent, restarts included.
+        restarts: How many times the solve started again from a random configuration.
+    """
+
+    q: F64
+    success: Any
+    pos_error: Any
+    rot_error: Any
+    iterations: Any
+    restarts: Any
+
+    @property
+    def success_rate(self) -> float:
+        """The fraction of problems solved (1.0 or 0.0 for a single one)."""
+        return float(np.mean(self.success))
+
+
+# -- rotations -------------------------------------------------------------------------
+
+def _quat_from_matrix(R: F64) -> F64:
+    """Unit quaternions (..., 4), (x, y, z, w) with w >= 0, of rotations (..., 3, 3).
+
+    Shepperd's method, vectorized: the largest of the four candidate denominators is
+    used, so the result is accurate for every rotation (also near pi).
+    """
+    m00, m11, m22 = R[..., 0, 0], R[..., 1, 1], R[..., 2, 2]
+    tr = m00 + m11 + m22
+    cand = np.stack([tr, m00, m11, m22], axis=-1)
+    k = np.argmax(cand, axis=-1)
+    q = np.empty(R.shape[:-2] + (4,))
+    # w largest
+    s0 = np.sqrt(np.maximum(1.0 + tr, 1e-300)) * 2.0
+    q0 = np.stack([(R[..., 2, 1] - R[..., 1, 2]) / s0, (R[..., 0, 2] - R[..., 2, 0]) / s0,
+                   (R[..., 1, 0] - R[..., 0, 1]) / s0, 0.25 * s0], axis=-1)
+    s1 = np.sqrt(np.maximum(1.0 + m00 - m11 - m22, 1e-300)) * 2.0
+    q1 = np.stack([0.25 * s1, (R[..., 0, 1] + R[..., 1, 0]) / s1,
+                   (R[..., 0, 2] + R[..., 2, 0]) / s1, (R[..., 2, 1] - R[..., 1, 2]) / s1],
+                  axis=-1)
+    s2 = np.sqrt(np.maximum(1.0 + m11 - m00 - m22, 1e-300)) * 2.0
+    q2 = np.stack([(R[..., 0, 1] + R[..., 1, 0]) / s2, 0.25 * s2,
+                   (R[..., 1, 2] + R[..., 2, 1]) / s2, (R[..., 0, 2] - R[..., 2, 0]) / s2],
+                  axis=-1)
+    s3 = np.sqrt(np.maximum(1.0 + m22 - m00 - m11, 1e-300)) * 2.0
+    q3 = np.stack([(R[..., 0, 2] + R[..., 2, 0]) / s3, (R[..., 1, 2] + R[..., 2, 1]) / s3,
+                   0.25 * s3, (R[..., 1, 0] - R[..., 0, 1]) / s3], axis=-1)
+    q = np.choose(k[..., None], [q0, q1, q2, q3])
+    q = q * np.where(q[..., 3:4] < 0.0, -1.0, 1.0)
+    out: F64 = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    return out
+
+
+def rotation_log(R: ArrayLike) -> F64:
+    """The rotation vectors (..., 3) (axis times angle, rad, angle in [0, pi]) of
+    rotation matrices (..., 3, 3): the inverse of the exponential map."""
+    q = _quat_from_matrix(np.asarray(R, dtype=np.float64))
+    v = q[..., :3]
+    s = np.linalg.norm(v, axis=-1)
+    angle = 2.0 * np.arctan2(s, q[..., 3])
+    # angle / s -> 2 as s -> 0 (the first-order term of 2 atan2(s, w) / s with w ~ 1).
+    scale = np.where(s > 1e-300, angle / np.where(s > 1e-300, s, 1.0), 2.0)
+    out: F64 = v * scale[..., None]
+    return out
+
+
+def rotation_error(R_a: ArrayLike, R_b: ArrayLike) -> F64:
+    """The angle (rad) of the rotation between ``R_a`` and ``R_b`` (..., 3, 3),
+    accurate to the last bits for small angles (no arccos)."""
+    a = np.asarray(R_a, dtype=np.float64)
+    b = np.asarray(R_b, dtype=np.float64)
+    q = _quat_from_matrix(a @ np.swapaxes(b, -1, -2))
+    out: F64 = 2.0 * np.arctan2(np.linalg.norm(q[..., :3], axis=-1), q[..., 3])
+    return out
+
+
+def _quat_exp_mul(omega: F64, quat: F64) -> F64:
+    """exp(omega) (a rotation vector (n, 3) in the parent frame) times the unit
+    quaternions ``quat`` (n, 4) (x, y, z, w), normalized."""
+    th = np.linalg.norm(omega, axis=-1)
+    half = 0.5 * th
+    k = np.where(th > 1e-300, np.sin(half) / np.where(th > 1e-300, th, 1.0), 0.5)
+    ax, ay, az = (omega * k[:, None]).T
+    aw = np.cos(half)
+    bx, by, bz, bw = quat.T
+    out = np.stack([aw * bx + ax * bw + ay * bz - az * by,
+                    aw * by - ax * bz + ay * bw + az * bx,
+                    aw * bz + ax * by - ay * bx + az * bw,
+                    aw * bw - ax * bx - ay * by - az * bz], axis=-1)
+    res: F64 = out / np.linalg.norm(out, axis=-1, keepdims=True)
+    return res
+
+
+# -- the compiled problem --------------------------------------------------------------
+
+@dataclass(frozen=True, slots=True)
+class _Frame:
+    """How one frame's (a task tip's or the base's) Jacobian is assembled.
+
+    ``slot``/``axis``/``cols``/``scale`` list the contributing motion columns: one per
+    revolute or prismatic joint, one per column of a compound joint's subspace.
+    """
+
+    tip_slot: int
+    slot: NDArray[np.int64]         # (R,) slot of the joint's child link pose
+    parent_slot: NDArray[np.int64]  # (R,) slot of the parent link (-1: the root)
+    R_PJ: F64                       # (R, 3, 3) joint origin rotation (compound only)
+    ang: F64                        # (R, 3) angular part in the frame used
+    lin: F64                        # (R, 3) linear part
+    compound: NDArray[np.bool_]     # (R,) whether the joint frame is the parent's @ X_PJ
+    select: F64                     # (R, nc) column map with mimic multipliers
+
+
+@dataclass(frozen=True, slots=True)
+class _Setup:
+    tree: KinematicTree
+    links: tuple[str, ...]        # the FK links, slot order
+    frames: tuple[_Frame, ...]    # one per task
+    base: _Frame | None           # None: the base does not move with the active joints
+    base_slot: int                # -1: the root
+    nc: int                       # active velocity columns
+    lin_cols: NDArray[np.int64]   # active columns that add to one q entry
+    lin_q: NDArray[np.int64]      # ... the q entry of each
+    quats: tuple[tuple[int, int], ...]  # (first angular column, q index of x) per free floating joint
+    wrap_q: NDArray[np.int64]     # q entries that are unlimited angles
+    lo: F64                       # (len(lin_q),) limits of lin_q entries
+    hi: F64
+    active_q: NDArray[np.bool_]   # (dof,) entries the solver may change
+
+
+def _ancestors_joints(t: KinematicTree, link: int) -> list[int]:
+    return t.joint_path(link)
+
+
+def _compile(t: KinematicTree, tips: tuple[int, ...], base: int,
+             free: frozenset[int], locked: frozenset[int]) -> _Setup:
+    base_path = _ancestors_joints(t, base) if base >= 0 else []
+    tip_paths = [_ancestors_joints(t, k) for k in tips]
+    # Joints above both the base and a tip move both together: they do not change the
+    # tip's pose in the base frame and are left out.
+    base_set = set(base_path)
+
+    def relevant(path: list[int]) -> list[int]:
+        return [j for j in path if j not in base_set]
+
+    chains = [relevant(p) for p in tip_paths]
+    common = set.union(*(set(p) for p in tip_paths)) if tip_paths else set()
+    base_chain = [j for j in base_path if j not in common]
+
+    def credited(j: int) -> tuple[int, float] | None:
+        """(independent joint, multiplier) whose column joint j's motion goes to."""
+        if t.q_index[j] >= 0:
+            src, mult = j, 1.0
+        else:
+            src = int(t.mimic_src[j])
+            if src < 0:
+                return None
+            mult = float(t.mimic_mult[j])
+        spec = joint_spec(t.joint_types[src])
+        if src in locked or (spec.quaternion is not None and src not in free):
+            return None
+        return src, mult
+
+    moving: list[int] = []  # independent joints solved, in joint order
+    for j in sorted({j for c in chains + [base_chain] for j in c}):
+        spec = joint_spec(t.joint_types[j])
+        if not spec.moves(t.axis[j]):
+            continue
+        got = credited(j)
+        if got is not None and got[0] not in moving:
+            moving.append(got[0])
+    moving.sort(key=lambda j: int(t.v_index[j]))
+    col0: dict[int, int] = {}
+    nc = 0
+    lin_cols: list[int] = []
+    lin_q: list[int] = []
+    quats: list[tuple[int, int]] = []
+    wrap_q: list[int] = []
+    active_q = np.zeros(t.dof, dtype=bool)
+    for j in moving:
+        spec = joint_spec(t.joint_types[j])
+        col0[j] = nc
+        qi = int(t.q_index[j])
+        active_q[qi:qi + spec.nq] = True
+        qa = spec.quaternion
+        for c in range(spec.nv):
+            if qa is not None and c >= qa:
+                continue
+            lin_cols.append(nc + c)
+            lin_q.append(qi + c)
+            if spec.units[c] == "rad" and not (math.isfinite(float(t.lower[qi + c]))
+                                               and math.isfinite(float(t.upper[qi + c]))):
+                wrap_q.append(qi + c)
+        if qa is not None:
+            quats.append((nc + qa, qi + qa))
+        nc += spec.nv
+
+    slots: dict[int, int] = {}
+
+    def slot(link: int) -> int:
+        if link not in slots:
+            slots[link] = len(slots)
+        return slots[link]
+
+    def frame(chain: list[int], tip: int) -> _Frame:
+        rows: list[tuple[int, int, F64, F64, F64, bool, int, float]] = []
+        for j in chain:
+            spec = joint_spec(t.joint_types[j])
+            if not spec.moves(t.axis[j]):
+                continue
+            got = credited(j)
+            if got is None:
+                continue
+            src, mult = got
+            S = spec.motion_subspace(t.axis[j])
+            comp = spec.kind is JointKind.COMPOUND
+            child = slot(int(t.joint_child[j]))
+            # The root's pose from FK is the identity, so it needs no special case.
+            pslot = slot(int(t.joint_parent[j])) if comp else -1
+            for c in range(S.shape[1]):
+                rows.append((child, pslot, t.X_PJ[j][:3, :3].copy(), S[3:, c].copy(),
+                             S[:3, c].copy(), comp, col0[src] + c, mult))
+        n = len(rows)
+        select = np.zeros((n, nc))
+        for r, row in enumerate(rows):
+            select[r, row[6]] += row[7]
+        return _Frame(
+            tip_slot=slot(tip),
+            slot=np.array([r[0] for r in rows], dtype=np.int64),
+            parent_slot=np.array([r[1] for r in rows], dtype=np.int64),
+            R_PJ=np.array([r[2] for r in rows]).reshape(n, 3, 3),
+            ang=np.array([r[3] for r in rows]).reshape(n, 3),
+            lin=np.array([r[4] for r in rows]).reshape(n, 3),
+            compound=np.array([r[5] for r in rows], dtype=bool),
+            select=select)
+
+    frames = tuple(frame(c, k) for c, k in zip(chains, tips))
+    base_frame = None
+    if base >= 0:
+        bf = frame(base_chain, base)
+        base_frame = bf if len(bf.slot) else None
+        base_slot = bf.tip_slot
+    else:
+        base_slot = -1
+    links = tuple(t.link_names[k] for k, _ in sorted(slots.items(), key=lambda kv: kv[1]))
+    lq = np.array(lin_q, dtype=np.int64)
+    return _Setup(tree=t, links=links, frames=frames, base=base_frame, base_slot=base_slot,
+                  nc=nc, lin_cols=np.array(lin_cols, dtype=np.int64), lin_q=lq,
+                  quats=tuple(quats), wrap_q=np.array(wrap_q, dtype=np.int64),
+                  lo=np.asarray(t.lower)[lq], hi=np.asarray(t.upper)[lq], active_q=active_q)
+
+
+def _frame_jacobian(f: _Frame, X: F64) -> F64:
+    """Jacobian (n, 6, nc) of frame ``f``'s origin, world frame, from slot poses X."""
+    n = X.shape[0]
+    if len(f.slot) == 0:
+        return np.zeros((n, 6, f.select.shape[1]))
+    Xc = X[:, f.slot]                                        # (n, R, 4, 4)
+    Rj = Xc[..., :3, :3]
+    if f.compound.any():
+        # Compound joints: their subspace is in the joint frame (parent pose @ origin).
+        Rp = np.where((f.parent_slot >= 0)[None, :, None, None],
+                      X[:, np.maximum(f.parent_slot, 0), :3, :3], np.eye(3))
+        Rj = np.where(f.compound[None, :, None, None], Rp @ f.R_PJ, Rj)
+    w = np.einsum("nrij,rj->nri", Rj, f.ang)
+    v = np.einsum("nrij,rj->nri", Rj, f.lin)
+    r = X[:, f.tip_slot, None, :3, 3] - Xc[..., :3, 3]
+    v = v + np.cross(w, r)
+    C = np.concatenate([v, w], axis=-1)                      # (n, R, 6)
+    J: F64 = np.swapaxes(C, 1, 2) @ f.select
+    return J
+
+
+@dataclass(frozen=True, slots=True)
+class _Eval:
+    e: F64          # (n, m) residual in the base frame, unweighted
+    J: F64          # (n, m, nc)
+    pos: F64        # (n,) max position error (m)
+    rot: F64        # (n,) max rotation error (rad)
+
+
+def _evaluate(s: _Setup, q: F64, T: F64, pose: bool, want_j: bool = True) -> _Eval:
+    """Residuals, Jacobians and errors for configurations q (n, dof), targets T
+    (n, k, 4, 4) (position mode: only the translations are used)."""
+    X = fk_links(s.tree, q, s.links)                         # (n, L, 4, 4)
+    n = q.shape[0]
+    if s.base_slot >= 0:
+        XB = X[:, s.base_slot]
+        RBt = np.swapaxes(XB[:, :3, :3], -1, -2)
+        pB = XB[:, :3, 3]
+    else:
+        RBt = None
+        pB = None
+    JB = _frame_jacobian(s.base, X) if (want_j and s.base is not None) else None
+    es: list[F64] = []
+    Js: list[F64] = []
+    pos = np.zeros(n)
+    rot = np.zeros(n)
+    for k, f in enumerate(s.frames):
+        Xt = X[:, f.tip_slot]
+        p = Xt[:, :3, 3]
+        R = Xt[:, :3, :3]
+        if RBt is not None:
+            assert pB is not None
+            p = np.einsum("nij,nj->ni", RBt, p - pB)
+            R = RBt @ R
+        ep = T[:, k, :3, 3] - p
+        qe = _quat_from_matrix(T[:, k, :3, :3] @ np.swapaxes(R, -1, -2))
+        sv = np.linalg.norm(qe[:, :3], axis=-1)
+        ang = 2.0 * np.arctan2(sv, qe[:, 3])
+        pos = np.maximum(pos, np.linalg.norm(ep, axis=-1))
+        rot = np.maximum(rot, ang)
+        if pose:
+            scale = np.where(sv > 1e-300, ang / np.where(sv > 1e-300, sv, 1.0), 2.0)
+            es.append(np.concatenate([ep, qe[:, :3] * scale[:, None]], axis=-1))
+        else:
+            es.append(ep)
+        if want_j:
+            J = _frame_jacobian(f, X)
+            if JB is not None:
+                assert pB is not None
+                rr = Xt[:, :3, 3] - pB
+                lin = J[:, :3] - JB[:, :3] + np.cross(rr[:, :, None], JB[:, 3:], axis=1)
+                J = np.concatenate([lin, J[:, 3:] - JB[:, 3:]], axis=1)
+            if RBt is not None:
+                J = np.concatenate([RBt @ J[:, :3], RBt @ J[:, 3:]], axis=1)
+            Js.append(J if pose else J[:, :3])
+    e = np.concatenate(es, axis=-1)
+    Jall = np.concatenate(Js, axis=1) if want_j else np.zeros((n, 0, s.nc))
+    return _Eval(e=e, J=Jall, pos=pos, rot=rot)
+
+
+def _step(s: _Setup, q: F64, ev: _Eval, w: F64, lam: F64) -> F64:
+    """The damped least-squares step from q (n, dof): a new configuration (n, dof)."""
+    Jw = ev.J * w[None, :, None]
+    ew = ev.e * w[None, :]
+    n, m, nc = Jw.shape
+    small = m <= nc
+    dv = _Step(Jw, ew, lam).solve(small)
+    if len(s.lin_q):
+        # Joints on a limit that the step pushes further out are held for this step.
+        qv = q[:, s.lin_q]
+        d = dv[:, s.lin_cols]
+        tol = 1e-12
+        blocked = (((qv <= s.lo + tol) & (d < 0.0)) | ((qv >= s.hi - tol) & (d > 0.0)))
+        rows = np.nonzero(blocked.any(axis=1))[0]
+        if len(rows):
+            Jb = Jw[rows].copy()
+            colmask = np.zeros((len(rows), nc), dtype=bool)
+            colmask[:, s.lin_cols] = blocked[rows]
+            Jb[np.broadcast_to(colmask[:, None, :], Jb.shape)] = 0.0
+            sub = _Step(Jb, ew[rows], lam[rows])
+            dv[rows] = sub.solve(small)
+    out = q.copy()
+    if len(s.lin_q):
+        out[:, s.lin_q] = np.clip(q[:, s.lin_q] + dv[:, s.lin_cols], s.lo, s.hi)
+    for c, qi in s.quats:
+        out[:, qi:qi + 4] = _quat_exp_mul(dv[:, c:c + 3], q[:, qi:qi + 4])
+    if len(s.wrap_q):
+        out[:, s.wrap_q] = _wrap(out[:, s.wrap_q])
+    return out
+
+
+@dataclass(frozen=True, slots=True)
+class _Step:
+    J: F64
+    e: F64
+    lam: F64
+
+    def solve(self, small: bool) -> F64:
+        J, e, lam = self.J, self.e, self.lam
+        n, m, nc = J.shape
+        Jt = np.swapaxes(J, 1, 2)
+        if small:
+            A = J @ Jt
+            A[:, np.arange(m), np.arange(m)] += lam[:, None]
+            out: F64 = (Jt @ np.linalg.solve(A, e[..., None]))[..., 0]
+            return out
+        A = Jt @ J
+        A[:, np.arange(nc), np.arange(nc)] += lam[:, None]
+        res: F64 = np.linalg.solve(A, Jt @ e[..., None])[..., 0]
+        return res
+
+
+def _wrap(a: F64) -> F64:
+    """Angles wrapped to [-pi, pi)."""
+    out: F64 = np.remainder(a + math.pi, 2.0 * math.pi) - math.pi
+    return out
+
+
+# -- arguments ---------------------------------------------------------------------------
+
+def _as_poses(name: str, value: ArrayLike, pose: bool) -> F64:
+    try:
+        a = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise BadArgumentTypeError(f"target for {name!r} is not an array of numbers",
+                                   code=BAD_ARGUMENT_TYPE) from None
+    if pose or a.shape[-2:] == (4, 4):
+        if a.ndim < 2 or a.shape[-2:] != (4, 4):
+            want = "(..., 4, 4) poses" if pose else "(..., 3) positions or (..., 4, 4) poses"
+            raise BadArgumentError(f"target for {name!r} has shape {a.shape}, expected "
+                                   f"{want} (metres)", code=BAD_POSE)
+        if not np.all(np.isfinite(a)):
+            raise BadArgumentError(f"target for {name!r} holds NaN or infinite values",
+                                   code=BAD_POSE)
+        R = a[..., :3, :3]
+        dev = np.abs(R @ np.swapaxes(R, -1, -2) - np.eye(3)).max(initial=0.0)
+        det = np.linalg.det(R) if R.size else np.ones(())
+        if pose and (dev > 1e-6 or np.any(det < 0.0)):
+            raise BadArgumentError(f"target for {name!r} is not a rigid transform: its "
+                                   f"rotation part is off orthonormal by {dev:.2g} "
+                                   "(expected R R^T = I, det R = 1)", code=BAD_POSE)
+        return a
+    if a.ndim < 1 or a.shape[-1] != 3:
+        raise BadArgumentError(f"target for {name!r} has shape {a.shape}, expected (..., 3) "
+                               "positions or (..., 4, 4) poses (metres)", code=BAD_POSE)
+    if not np.all(np.isfinite(a)):
+        raise BadArgumentError(f"target for {name!r} holds NaN or infinite values",
+                               code=BAD_POSE)
+    T = np.broadcast_to(np.eye(4), a.shape[:-1] + (4, 4)).copy()
+    T[..., :3, 3] = a
+    return T
+
+
+def _positive(name: str, value: float) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise BadArgumentTypeError(f"{name} must be a number, got {value!r}",
+                                   code=BAD_ARGUMENT_TYPE) from None
+    if not (v > 0.0 and math.isfinite(v)):
+        raise BadArgumentError(f"{name} must be a positive finite number, got {value!r}",
+                               code=BAD_ARGUMENT)
+    return v
+
+
+def _count(name: str, value: int, least: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise BadArgumentTypeError(f"{name} must be an integer, got {value!r}",
+                                   code=BAD_ARGUMENT_TYPE)
+    if value < least:
+        raise BadArgumentError(f"{name} must be >= {least}, got {value}", code=BAD_ARGUMENT)
+    return int(value)
+
+
+def _joints(t: KinematicTree, names: Sequence[str] | str | None, what: str) -> frozenset[int]:
+    if names is None:
+        return frozenset()
+    if isinstance(names, str):
+        names = (names,)
+    out: set[int] = set()
+    for n in names:
+        j = t.joint_index(n)
+        if t.q_index[j] < 0:
+            raise BadArgumentError(f"{what}: joint {n!r} takes no value in q (fixed or mimic); "
+                                   f"q holds: {', '.join(t.joint_order)}", code=CONFIG_JOINT)
+        out.add(j)
+    return frozenset(out)
+
+
+# -- the solver --------------------------------------------------------------------------
+
+def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
+       targets: Mapping[str, ArrayLike] | None = None, q0: Any = None,
+       mode: Literal["pose", "position"] = "pose",
+       weights: float | Mapping[str, float] | None = None,
+       tol_pos: float = 1e-6, tol_rot: float = 1e-6, max_iter: int = 60,
+       restarts: int = 20, seed: int | np.random.Generator | None = None,
+       base: str | None = None, free: Sequence[str] | str | None = None,
+       locked: Sequence[str] | str | None = None) -> IKResult:
+    """Solve inverse kinematics for one target or a batch of targets.
+
+    Args:
+        tree: The kinematic tree (or a robot).
+        target: The pose of ``link``: (4, 4) or a batch (..., 4, 4), in the frame of
+            ``base`` (metres); in position mode also (3,) or (..., 3).
+        link: The link whose origin should reach ``target``.
+        targets: Instead of ``target``/``link``: ``{link: pose(s)}``, one task per link
+            (trees: both feet, both hands), all with the same batch shape.
+        q0: Starting configuration(s), (dof,) or (..., dof) (or a mapping, see
+            [`as_configuration`][urdfkit.kinematics.forward.as_configuration]); None:
+            the neutral configuration.  Joints the solver does not move keep their q0
+            values.
+        mode: ``"pose"`` (position and orientation) or ``"position"`` (orientation free).
+        weights: A weight per task (a float for one task, ``{link: weight}`` for
+            several): how much its residual counts in the step when tasks conflict.
+        tol_pos: Position tolerance (m) every task must meet for success.
+        tol_rot: Rotation tolerance (rad), pose mode only.
+        max_iter: FK evaluations per attempt before a restart.
+        restarts: Random restarts (inside the limits) allowed per problem.
+        seed: Seed or Generator for the restarts (reproducible results).
+        base: The link whose frame targets are given in (None: the root).  Only joints
+            that move a tip relative to the base are solved.
+        free: Floating joints to solve too (by default a floating base is held at q0).
+        locked: Joints to hold at their q0 values.
+
+    Returns:
+        An [`IKResult`][urdfkit.ik.IKResult]: scalars for one target, arrays with the
+        targets' batch shape for many.
+
+    Raises:
+        BadArgumentError: A malformed target or option, an unknown link or joint.
+    """
+    t = tree if isinstance(tree, KinematicTree) else _as_tree(tree)
+    if mode not in ("pose", "position"):
+        raise BadArgumentError(f"mode must be 'pose' or 'position', got {mode!r}",
+                               code=BAD_ARGUMENT)
+    pose = mode == "pose"
+    if targets is None:
+        if target is None or link is None:
+            raise BadArgumentError("give target and link, or targets={link: pose}",
+                                   code=BAD_ARGUMENT)
+        if isinstance(target, Mapping):
+            raise BadArgumentTypeError("a mapping of targets goes in targets=, not target=",
+                                       code=BAD_ARGUMENT_TYPE)
+        tasks: dict[str, ArrayLike] = {link: target}
+    else:
+        if target is not None or link is not None:
+            raise BadArgumentError("give either target and link, or targets, not both",
+                                   code=BAD_ARGUMENT)
+        if not isinstance(targets, Mapping) or not targets:
+            raise BadArgumentError("targets must be a non-empty mapping {link: pose}",
+                                   code=BAD_ARGUMENT)
+        tasks = dict(targets)
+    poses = {name: _as_poses(name, v, pose) for name, v in tasks.items()}
+    shapes = {p.shape[:-2] for p in poses.values()}
+    if len(shapes) != 1:
+        raise BadArgumentError(f"targets have different batch shapes {sorted(shapes)}",
+                               code=BAD_POSE)
+    batch = shapes.pop()
+    tips = tuple(t.link_index(name) for name in poses)
+    base_i = -1 if base is None or base == t.root else t.link_index(base)
+    tol_p = _positive("tol_pos", tol_pos)
+    tol_r = _positive("tol_rot", tol_rot)
+    iters = _count("max_iter", max_iter, 1)
+    n_restarts = _count("restarts", restarts, 0)
+    if weights is None:
+        wt = {name: 1.0 for name in poses}
+    elif isinstance(weights, Mapping):
+        for name in weights:
+            if name not in poses:
+                raise BadArgumentError(f"weights names {name!r}, which is not a task "
+                                       f"({', '.join(poses)})", code=BAD_ARGUMENT)
+        wt = {name: _positive(f"weight of {name!r}", weights.get(name, 1.0)) for name in poses}
+    else:
+        if len(poses) != 1:
+            raise BadArgumentError("with several targets give weights={link: weight}",
+                                   code=BAD_ARGUMENT)
+        wt = {name: _positive("weights", weights) for name in poses}
+    rows = 6 if pose else 3
+    w = np.repeat(np.array([wt[name] for name in poses]), rows)
+
+    free_j = _joints(t, free, "free")
+    for j in free_j:
+        if joint_spec(t.joint_types[j]).quaternion is None:
+            raise BadArgumentError(f"free: joint {t.joint_names[j]!r} is not a floating "
+                                   "joint (other joints are solved unless locked)",
+                                   code=BAD_ARGUMENT)
+    key = ("ik-setup", tips, base_i, free_j, _joints(t, locked, "locked"))
+    setup: _Setup | None = t._cache.get(key)
+    if setup is None:
+        setup = t._cache[key] = _compile(t, tips, base_i, free_j, key[4])
+
+    N = int(np.prod(batch)) if batch else 1
+    T = np.stack([poses[name].reshape(N, 4, 4) for name in poses], axis=1)  # (N, k, 4, 4)
+    start = as_configuration(t, q0)
+    if start.ndim == 1:
+        Q0 = np.broadcast_to(start, (N, t.dof)).copy()
+    else:
+        try:
+            Q0 = np.broadcast_to(start, batch + (t.dof,)).reshape(N, t.dof).copy()
+        except ValueError:
+            raise BadArgumentError(f"q0 has shape {start.shape}, which does not fit the "
+                                   f"targets' batch shape {batch}", code=BAD_ARGUMENT) from None
+    if len(setup.lin_q):
+        Q0[:, setup.lin_q] = np.clip(Q0[:, setup.lin_q], setup.lo, setup.hi)
+    if len(setup.wrap_q):
+        Q0[:, setup.wrap_q] = _wrap(Q0[:, setup.wrap_q])
+    rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+    q, ok, perr, rerr, nit, nrs = _solve(setup, T, Q0, w, pose, tol_p, tol_r, iters,
+                                         n_restarts, rng)
+    if not batch:
+        return IKResult(q=q[0], success=bool(ok[0]), pos_error=float(perr[0]),
+                        rot_error=float(rerr[0]), iterations=int(nit[0]),
+                        restarts=int(nrs[0]))
+    return IKResult(q=q.reshape(batch + (t.dof,)), success=ok.reshape(batch),
+                    pos_error=perr.reshape(batch), rot_error=rerr.reshape(batch),
+                    iterations=nit.reshape(batch), restarts=nrs.reshape(batch))
+
+
+def _as_tree(obj: Any) -> KinematicTree:
+    if isinstance(obj, Robot):
+        tree: KinematicTree = obj.tree()
+        return tree
+    raise BadArgumentTypeError(f"expected a KinematicTree or Robot, got {type(obj).__name__}",
+                               code=BAD_ARGUMENT_TYPE)
+
+
+def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: float,
+           max_iter: int, restarts: int, rng: np.random.Generator
+           ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64], NDArray[np.int64]]:
+    N = Q0.shape[0]
+    t = s.tree
+    best_q = Q0.copy()
+    best_cost = np.full(N, np.inf)
+    best_pos = np.full(N, np.inf)
+    best_rot = np.full(N, np.inf)
+    ok = np.zeros(N, dtype=bool)
+    nit = np.zeros(N, dtype=np.int64)
+    nrs = np.zeros(N, dtype=np.int64)
+    if s.nc == 0:  # nothing can move: evaluate q0 once
+        ev = _evaluate(s, Q0, T, pose, want_j=False)
+        ok = (ev.pos <= tol_p) & ((ev.rot <= tol_r) if pose else True)
+        return Q0, ok, ev.pos, ev.rot, np.ones(N, dtype=np.int64), nrs
+
+    # The working set: indices of unsolved problems and their state.
+    idx = np.arange(N)
+    q = Q0.copy()                     # current accepted configuration
+    cost = np.full(N, np.inf)
+    lam = np.full(N, _LAMBDA0)
+    att = np.zeros(N, dtype=np.int64)  # evaluations in this attempt
+    ev: _Eval | None = None
+    trial = Q0.copy()                  # what to evaluate next
+    while len(idx):
+        ev_t = _evaluate(s, trial, T[idx], pose)
+        c_t = np.sum((ev_t.e * w) ** 2, axis=-1)
+        nit[idx] += 1
+        att += 1
+        keep = c_t < cost
+        # Kept steps: the trial becomes the current point.
+        q = np.where(keep[:, None], trial, q)
+        cost = np.where(keep, c_t, cost)
+        if ev is None:
+            ev = ev_t
+        else:
+            ev = _Eval(e=np.where(keep[:, None], ev_t.e, ev.e),
+                       J=np.where(keep[:, None, None], ev_t.J, ev.J),
+                       pos=np.where(keep, ev_t.pos, ev.pos),
+                       rot=np.where(keep, ev_t.rot, ev.rot))
+        lam = np.where(keep, np.maximum(lam * _SHRINK, _LAMBDA_MIN), lam * _GROW)
+        better = cost < best_cost[idx]
+        bi = idx[better]
+        best_q[bi] = q[better]
+        best_cost[bi] = cost[better]
+        best_pos[bi] = ev.pos[better]
+        best_rot[bi] = ev.rot[better]
+        conv = (ev.pos <= tol_p) & ((ev.rot <= tol_r) if pose else True)
+        ok[idx[conv]] = True
+        stuck = ~conv & ((lam > _LAMBDA_MAX) | (att >= max_iter))
+        give_up = stuck & (nrs[idx] >= restarts)
+        again = stuck & ~give_up
+        stay = ~conv & ~give_up
+        # Next trials: an LM step, or a random configuration for a restart.
+        nxt = _step(s, q, ev, w, lam)
+        if again.any():
+            ri = idx[again]
+            fresh = random_configuration(t, len(ri), rng)
+            r = Q0[ri].copy()
+            r[:, s.active_q] = fresh[:, s.active_q]
+            nxt[again] = r
+            cost[again] = np.inf
+            lam[again] = _LAMBDA0
+            att[again] = 0
+            nrs[ri] += 1
+        idx = idx[stay]
+        q, cost, lam, att, trial = q[stay], cost[stay], lam[stay], att[stay], nxt[stay]
+        ev = _Eval(e=ev.e[stay], J=ev.J[stay], pos=ev.pos[stay], rot=ev.rot[stay])
+
+    # The honest check: errors of the returned configurations, by FK.
+    final = _evaluate(s, best_q, T, pose, want_j=False)
+    inside = np.all((best_q >= t.lower) & (best_q <= t.upper), axis=-1)
+    ok = (final.pos <= tol_p) & ((final.rot <= tol_r) if pose else True) & inside
+    return best_q, ok, final.pos, final.rot, nit, nrs
+
+
+# The Robot method of the same name calls this (urdfkit.model._services).
+provide("ik", ik)
