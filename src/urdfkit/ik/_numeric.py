@@ -51,12 +51,17 @@ Target = Union[ArrayLike, Mapping[str, ArrayLike]]
 
 #: Damping at the start of each attempt, its floor and the value past which an attempt
 #: counts as stuck (a local minimum, or limits it cannot leave).
-_LAMBDA0 = 1e-3
+_LAMBDA0 = 1e-1
 _LAMBDA_MIN = 1e-12
 _LAMBDA_MAX = 1e6
 #: How lambda changes after a kept and after a refused step.
-_SHRINK = 0.2
-_GROW = 8.0
+_SHRINK = 0.5
+_GROW = 4.0
+#: How many attempts from random configurations replace a stuck first attempt.
+_FAN = 2
+#: An attempt counts as stuck when its cost has not halved in this many evaluations.
+_STALL_EVERY = 4
+_STALL_RATIO = 0.5
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -325,23 +330,27 @@ def _compile(t: KinematicTree, tips: tuple[int, ...], base: int,
 
 
 def _frame_jacobian(f: _Frame, X: F64) -> F64:
-    """Jacobian (n, 6, nc) of frame ``f``'s origin, world frame, from slot poses X."""
+    """Jacobian (n, 6, nc) of frame ``f``'s origin, world frame, from slot poses X
+    (n, L, 4, 4).  Computed component-wise over (columns, n) vectors."""
     n = X.shape[0]
     if len(f.slot) == 0:
         return np.zeros((n, 6, f.select.shape[1]))
-    Xc = X[:, f.slot]                                        # (n, R, 4, 4)
-    Rj = Xc[..., :3, :3]
+    Xs = np.moveaxis(X, 0, -1)                               # (L, 4, 4, n) view
+    Rj = Xs[f.slot, :3, :3]                                  # (R, 3, 3, n)
     if f.compound.any():
         # Compound joints: their subspace is in the joint frame (parent pose @ origin).
-        Rp = np.where((f.parent_slot >= 0)[None, :, None, None],
-                      X[:, np.maximum(f.parent_slot, 0), :3, :3], np.eye(3))
-        Rj = np.where(f.compound[None, :, None, None], Rp @ f.R_PJ, Rj)
-    w = np.einsum("nrij,rj->nri", Rj, f.ang)
-    v = np.einsum("nrij,rj->nri", Rj, f.lin)
-    r = X[:, f.tip_slot, None, :3, 3] - Xc[..., :3, 3]
-    v = v + np.cross(w, r)
-    C = np.concatenate([v, w], axis=-1)                      # (n, R, 6)
-    J: F64 = np.swapaxes(C, 1, 2) @ f.select
+        c = np.nonzero(f.compound)[0]
+        Rp = Xs[f.parent_slot[c], :3, :3]
+        Rj[c] = np.einsum("rikn,rkj->rijn", Rp, f.R_PJ[c])
+    w = (Rj * f.ang[:, None, :, None]).sum(axis=2)           # (R, 3, n)
+    v = (Rj * f.lin[:, None, :, None]).sum(axis=2)
+    r = Xs[f.tip_slot, None, :3, 3] - Xs[f.slot, :3, 3]      # (R, 3, n)
+    C = np.empty((6,) + w.shape[::2])                        # (6, R, n)
+    C[0] = v[:, 0] + w[:, 1] * r[:, 2] - w[:, 2] * r[:, 1]
+    C[1] = v[:, 1] + w[:, 2] * r[:, 0] - w[:, 0] * r[:, 2]
+    C[2] = v[:, 2] + w[:, 0] * r[:, 1] - w[:, 1] * r[:, 0]
+    C[3:] = np.moveaxis(w, 1, 0)
+    J: F64 = np.tensordot(C, f.select, axes=([1], [0])).transpose(1, 0, 2)
     return J
 
 
@@ -539,7 +548,7 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
        targets: Mapping[str, ArrayLike] | None = None, q0: Any = None,
        mode: Literal["pose", "position"] = "pose",
        weights: float | Mapping[str, float] | None = None,
-       tol_pos: float = 1e-6, tol_rot: float = 1e-6, max_iter: int = 60,
+       tol_pos: float = 1e-6, tol_rot: float = 1e-6, max_iter: int = 30,
        restarts: int = 20, seed: int | np.random.Generator | None = None,
        base: str | None = None, free: Sequence[str] | str | None = None,
        locked: Sequence[str] | str | None = None) -> IKResult:
@@ -671,6 +680,28 @@ def _as_tree(obj: Any) -> KinematicTree:
                                code=BAD_ARGUMENT_TYPE)
 
 
+def _first_per_owner(own: NDArray[np.int64], key: F64) -> NDArray[np.int64]:
+    """Positions of the entry with the smallest ``key`` for each distinct owner."""
+    order = np.lexsort((key, own))
+    o = own[order]
+    first = np.ones(len(o), dtype=bool)
+    first[1:] = o[1:] != o[:-1]
+    out: NDArray[np.int64] = order[first]
+    return out
+
+
+def _rank_in_owner(own: NDArray[np.int64]) -> NDArray[np.int64]:
+    """For each entry, how many earlier entries have the same owner."""
+    order = np.argsort(own, kind="stable")
+    o = own[order]
+    start = np.r_[0, np.nonzero(o[1:] != o[:-1])[0] + 1]
+    counts = np.diff(np.r_[start, len(o)])
+    rank_sorted = np.arange(len(o)) - np.repeat(start, counts)
+    out = np.empty(len(o), dtype=np.int64)
+    out[order] = rank_sorted
+    return out
+
+
 def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: float,
            max_iter: int, restarts: int, rng: np.random.Generator
            ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64], NDArray[np.int64]]:
@@ -678,74 +709,119 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
     t = s.tree
     best_q = Q0.copy()
     best_cost = np.full(N, np.inf)
-    best_pos = np.full(N, np.inf)
-    best_rot = np.full(N, np.inf)
     ok = np.zeros(N, dtype=bool)
     nit = np.zeros(N, dtype=np.int64)
     nrs = np.zeros(N, dtype=np.int64)
     if s.nc == 0:  # nothing can move: evaluate q0 once
-        ev = _evaluate(s, Q0, T, pose, want_j=False)
-        ok = (ev.pos <= tol_p) & ((ev.rot <= tol_r) if pose else True)
-        return Q0, ok, ev.pos, ev.rot, np.ones(N, dtype=np.int64), nrs
+        ev0 = _evaluate(s, Q0, T, pose, want_j=False)
+        ok = (ev0.pos <= tol_p) & ((ev0.rot <= tol_r) if pose else True)
+        return Q0, ok, ev0.pos, ev0.rot, np.ones(N, dtype=np.int64), nrs
 
-    # The working set: indices of unsolved problems and their state.
-    idx = np.arange(N)
-    q = Q0.copy()                     # current accepted configuration
+    # The working set: one entry per attempt in progress.  An entry belongs to a
+    # problem (``own``); a problem's first attempt starts from q0 and, when it gets
+    # stuck, fans out into `_FAN` attempts from random configurations that run side by
+    # side (each restart after that replaces one attempt), so the last unsolved
+    # problems need few loop iterations.
+    own = np.arange(N)
+    first = np.ones(N, dtype=bool)
+    q = Q0.copy()                      # each entry's accepted configuration
     cost = np.full(N, np.inf)
     lam = np.full(N, _LAMBDA0)
     att = np.zeros(N, dtype=np.int64)  # evaluations in this attempt
+    ref = np.full(N, np.inf)           # the cost at the last progress check
     ev: _Eval | None = None
     trial = Q0.copy()                  # what to evaluate next
-    while len(idx):
-        ev_t = _evaluate(s, trial, T[idx], pose)
+    while len(own):
+        ev_t = _evaluate(s, trial, T[own], pose)
         c_t = np.sum((ev_t.e * w) ** 2, axis=-1)
-        nit[idx] += 1
+        np.add.at(nit, own, 1)
         att += 1
         keep = c_t < cost
-        # Kept steps: the trial becomes the current point.
         q = np.where(keep[:, None], trial, q)
         cost = np.where(keep, c_t, cost)
         if ev is None:
             ev = ev_t
         else:
-            ev = _Eval(e=np.where(keep[:, None], ev_t.e, ev.e),
-                       J=np.where(keep[:, None, None], ev_t.J, ev.J),
-                       pos=np.where(keep, ev_t.pos, ev.pos),
-                       rot=np.where(keep, ev_t.rot, ev.rot))
+            for name in ("e", "J", "pos", "rot"):
+                getattr(ev, name)[keep] = getattr(ev_t, name)[keep]
         lam = np.where(keep, np.maximum(lam * _SHRINK, _LAMBDA_MIN), lam * _GROW)
-        better = cost < best_cost[idx]
-        bi = idx[better]
-        best_q[bi] = q[better]
-        best_cost[bi] = cost[better]
-        best_pos[bi] = ev.pos[better]
-        best_rot[bi] = ev.rot[better]
+        better = np.nonzero(cost < best_cost[own])[0]
+        if len(better):
+            sel = better[_first_per_owner(own[better], cost[better])]
+            best_q[own[sel]] = q[sel]
+            best_cost[own[sel]] = cost[sel]
         conv = (ev.pos <= tol_p) & ((ev.rot <= tol_r) if pose else True)
-        ok[idx[conv]] = True
-        stuck = ~conv & ((lam > _LAMBDA_MAX) | (att >= max_iter))
-        give_up = stuck & (nrs[idx] >= restarts)
-        again = stuck & ~give_up
-        stay = ~conv & ~give_up
-        # Next trials: an LM step, or a random configuration for a restart.
-        nxt = _step(s, q, ev, w, lam)
+        if conv.any():
+            ci = np.nonzero(conv)[0]
+            sel = ci[_first_per_owner(own[ci], cost[ci])]
+            best_q[own[sel]] = q[sel]
+            best_cost[own[sel]] = -1.0
+            ok[own[sel]] = True
+        done = ok[own]
+        check = att % _STALL_EVERY == 0
+        slow = check & (cost > _STALL_RATIO * ref)
+        ref = np.where(check, cost, ref)
+        stuck = ~done & ((lam > _LAMBDA_MAX) | (att >= max_iter) | slow)
+        budget = restarts - nrs[own]
+        fan = stuck & first & (budget > 0)
+        again = stuck & ~first & (budget > 0)
         if again.any():
-            ri = idx[again]
-            fresh = random_configuration(t, len(ri), rng)
-            r = Q0[ri].copy()
-            r[:, s.active_q] = fresh[:, s.active_q]
-            nxt[again] = r
-            cost[again] = np.inf
-            lam[again] = _LAMBDA0
-            att[again] = 0
-            nrs[ri] += 1
-        idx = idx[stay]
-        q, cost, lam, att, trial = q[stay], cost[stay], lam[stay], att[stay], nxt[stay]
-        ev = _Eval(e=ev.e[stay], J=ev.J[stay], pos=ev.pos[stay], rot=ev.rot[stay])
+            # Several attempts of one problem may stop at once: only as many restart
+            # as its budget allows.
+            ai = np.nonzero(again)[0]
+            again[ai[_rank_in_owner(own[ai]) >= budget[ai]]] = False
+        stay = ~done & ~(stuck & ~fan & ~again)
+        nxt = _step(s, q, ev, w, lam)
+        # Restarts: replace a stuck attempt by one from a random configuration ...
+        if again.any():
+            ri = np.nonzero(again)[0]
+            nxt[ri] = _random_starts(s, Q0[own[ri]], rng)
+            cost[ri] = np.inf
+            ref[ri] = np.inf
+            lam[ri] = _LAMBDA0
+            att[ri] = 0
+            np.add.at(nrs, own[ri], 1)
+        keep_idx = np.nonzero(stay)[0]
+        parts = [keep_idx]
+        # ... and a stuck first attempt by up to _FAN of them.
+        extra = np.zeros(0, dtype=np.int64)
+        if fan.any():
+            fi = np.nonzero(fan)[0]
+            width = np.minimum(_FAN, budget[fi])
+            rep = np.repeat(fi, width - 1)
+            extra = rep
+            nxt[fi] = _random_starts(s, Q0[own[fi]], rng)
+            cost[fi] = np.inf
+            ref[fi] = np.inf
+            lam[fi] = _LAMBDA0
+            att[fi] = 0
+            first[fi] = False
+            np.add.at(nrs, own[fi], width)
+            parts.append(rep)
+        sel_all = np.concatenate(parts)
+        own, q, cost, lam, att, first, ref = (own[sel_all], q[sel_all], cost[sel_all],
+                                              lam[sel_all], att[sel_all], first[sel_all],
+                                              ref[sel_all])
+        trial = nxt[sel_all]
+        if len(extra):
+            # The copies need their own random starts.
+            trial[len(keep_idx):] = _random_starts(s, Q0[own[len(keep_idx):]], rng)
+        ev = _Eval(e=ev.e[sel_all], J=ev.J[sel_all], pos=ev.pos[sel_all],
+                   rot=ev.rot[sel_all])
 
     # The honest check: errors of the returned configurations, by FK.
     final = _evaluate(s, best_q, T, pose, want_j=False)
     inside = np.all((best_q >= t.lower) & (best_q <= t.upper), axis=-1)
     ok = (final.pos <= tol_p) & ((final.rot <= tol_r) if pose else True) & inside
     return best_q, ok, final.pos, final.rot, nit, nrs
+
+
+def _random_starts(s: _Setup, base: F64, rng: np.random.Generator) -> F64:
+    """``base`` (n, dof) with the solved entries drawn uniformly inside the limits."""
+    fresh = random_configuration(s.tree, len(base), rng)
+    out = base.copy()
+    out[:, s.active_q] = fresh[:, s.active_q]
+    return out
 
 
 # The Robot method of the same name calls this (urdfkit.model._services).
