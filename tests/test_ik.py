@@ -354,3 +354,50 @@ def test_locked_joints_keep_their_start_values() -> None:
     # With q1 held at 0.3 the tip can only reach the circle around (cos .3, sin .3).
     assert res.success
     np.testing.assert_allclose(res.q[1], 0.9, atol=1e-6)
+
+
+# -- the command line ------------------------------------------------------------------
+
+def test_cli_ik_reaches_a_pose_and_prints_json(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    from urdfkit.cli import main
+
+    path = erd_file("ur5_robot.urdf")
+    robot = load_quiet(path)
+    T = robot.fk(random_configuration(robot, rng=11), "tool0")
+    from urdfkit._so3 import matrix_to_rpy
+
+    rpy = matrix_to_rpy(T[:3, :3])
+    xyz = ",".join(repr(float(v)) for v in T[:3, 3])
+    code = main(["ik", str(path), "--link", "tool0", "--xyz", xyz,
+                 "--rpy", ",".join(repr(float(v)) for v in rpy), "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and out["success"] is True
+    q = np.array([out["q"][j] for j in robot.joint_order])
+    X = robot.fk(q, "tool0")
+    assert np.linalg.norm(X[:3, 3] - T[:3, 3]) <= 1e-6
+    assert _angle(X[:3, :3], T[:3, :3]) <= 2e-6
+
+
+def test_cli_ik_exits_1_with_the_best_error_when_unreachable(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    from urdfkit.cli import main
+
+    path = erd_file("ur5_robot.urdf")
+    code = main(["ik", str(path), "--link", "tool0", "--xyz", "3,0,0"])
+    cap = capsys.readouterr()
+    assert code == 1
+    assert "NOT reached" in cap.out and "best position error" in cap.err
+    assert "Traceback" not in cap.err
+
+
+@pytest.mark.parametrize("extra", [["--xyz", "1,2"], ["--xyz", "0,0,0", "--quat", "0,0,0,0"],
+                                   ["--xyz", "0,0,0", "--tol", "0"],
+                                   ["--xyz", "0,0,0", "--q0", "1,2"]])
+def test_cli_ik_bad_options_exit_2(extra: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    from urdfkit.cli import main
+
+    code = main(["ik", str(erd_file("ur5_robot.urdf")), "--link", "tool0", *extra])
+    err = capsys.readouterr().err
+    assert code == 2 and "error: [" in err and "Traceback" not in err

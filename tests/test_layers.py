@@ -24,6 +24,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     # urdfkit.tree and urdfkit.se3: the 0.1 names of two kinematics modules
     ("urdfkit.kinematics", "urdfkit.tree", "urdfkit.se3"),
     ("urdfkit.dh",),
+    ("urdfkit.ik", "urdfkit.dask"),
     ("urdfkit.plot", "urdfkit.testing"),
     ("urdfkit.cli", "urdfkit.__main__"),
 )

@@ -1,4 +1,4 @@
-"""The ``urdfkit`` command line: ``check``, ``info``, ``tree``, ``fk``, ``dh``, ``dh2urdf``,
+"""The ``urdfkit`` command line: ``check``, ``info``, ``tree``, ``fk``, ``ik``, ``dh``, ``dh2urdf``,
 ``xacro`` and ``plot``.
 
 Exit codes: 0 success, 1 invalid input (diagnostics are printed to stderr as
@@ -20,7 +20,7 @@ from typing import Any
 
 from .._version import __version__
 from ..errors import USAGE, BadArgumentError, URDFError
-from . import check, dh, fk, inspect, plot, xacro
+from . import check, dh, fk, ik, inspect, plot, xacro
 from ._common import (
     EXIT_INVALID,
     EXIT_OK,
@@ -34,7 +34,8 @@ __all__ = ["main"]
 
 #: The command groups' ``register`` functions, in the order ``urdfkit --help`` lists them.
 _GROUPS: tuple[Callable[[Any], None], ...] = (check.register, inspect.register, fk.register,
-                                              xacro.register, plot.register, dh.register)
+                                              ik.register, xacro.register, plot.register,
+                                              dh.register)
 
 
 class _Parser(argparse.ArgumentParser):
