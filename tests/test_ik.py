@@ -370,8 +370,9 @@ def test_cli_ik_reaches_a_pose_and_prints_json(capsys: pytest.CaptureFixture[str
 
     rpy = matrix_to_rpy(T[:3, :3])
     xyz = ",".join(repr(float(v)) for v in T[:3, 3])
-    code = main(["ik", str(path), "--link", "tool0", "--xyz", xyz,
-                 "--rpy", ",".join(repr(float(v)) for v in rpy), "--json"])
+    # VALUE=... keeps argparse from reading a leading minus sign as an option.
+    code = main(["ik", str(path), "--link", "tool0", f"--xyz={xyz}",
+                 "--rpy=" + ",".join(repr(float(v)) for v in rpy), "--json"])
     out = json.loads(capsys.readouterr().out)
     assert code == 0 and out["success"] is True
     q = np.array([out["q"][j] for j in robot.joint_order])
