@@ -27,6 +27,7 @@ __all__ = [
     "Code",
     "Diagnostic",
     "MissingExtraError",
+    "NotAnalytic",
     "NotDHExpressible",
     "ResolveError",
     "Severity",
@@ -99,6 +100,8 @@ DH_NOT_EXPRESSIBLE = "dh-not-expressible"
 #: that verifies.
 DH_ILL_CONDITIONED = "dh-ill-conditioned"
 BAD_DH_TABLE = "bad-dh-table"
+#: Code of [`NotAnalytic`][urdfkit.errors.NotAnalytic]: a chain without a closed-form IK.
+NOT_ANALYTIC = "not-analytic"
 MISSING_EXTRA = "missing-extra"
 DUPLICATE_LINK = "duplicate-link"
 DUPLICATE_JOINT = "duplicate-joint"
@@ -292,6 +295,10 @@ CODES: dict[str, Code] = {
              "1e-9 FK check in float64; the error names them, their angle and the snap "
              "value that makes them parallel.",
              'robot.dh() with rpy="0 1e-8 0" between parallel axes 0.5 m apart'),
+        Code(NOT_ANALYTIC, _E, True,
+             "A chain has no closed-form inverse kinematics (not six revolute joints, or "
+             "neither a spherical wrist nor three parallel axes in its DH table).",
+             'urdfkit.ik.analytic(panda)'),
         # --- files -------------------------------------------------------------
         Code("unresolved-path", _E, False,
              "A mesh or texture filename does not resolve to an existing file.",
@@ -353,7 +360,7 @@ RAISED_CODES: frozenset[str] = frozenset({
     BAD_ARGUMENT, BAD_ARGUMENT_TYPE, BAD_ASSIGNMENT, BAD_POSE, USAGE, CONFIG_SYNTAX,
     CONFIG_COUNT, CONFIG_VALUE, CONFIG_JOINT, CONFIG_DUPLICATE, UNKNOWN_NAME,
     NOT_DESCENDANT, MIMIC_TYPE, DH_NOT_EXPRESSIBLE, DH_ILL_CONDITIONED, BAD_DH_TABLE,
-    MISSING_EXTRA,
+    MISSING_EXTRA, NOT_ANALYTIC,
 })
 """Codes of errors raised for an argument or a use of a robot (a configuration, a name,
 a DH chain, a missing extra); they are never collected as a document's diagnostics."""
@@ -563,3 +570,10 @@ class NotDHExpressible(URDFError):
         # The default would call NotDHExpressible(message) and prefix it a second time.
         return (type(self), (self.reason, self.joint, self.diagnostics, self.joints,
                              self.angle, self.snap, self.fk_change, self.code))
+
+
+class NotAnalytic(URDFError):
+    """A chain has no closed-form inverse kinematics; the message says why (use the
+    numeric solver, ``robot.ik``, instead)."""
+
+    default_code = NOT_ANALYTIC

@@ -7,6 +7,9 @@ calls it.  Lengths are in metres, angles in radians.  See docs/ik.md.
 
 from __future__ import annotations
 
+from ..errors import NotAnalytic
+from ._analytic import AnalyticIK, analytic
 from ._numeric import IKResult, ik, rotation_error, rotation_log
 
-__all__ = ["IKResult", "ik", "rotation_error", "rotation_log"]
+__all__ = ["AnalyticIK", "IKResult", "NotAnalytic", "analytic", "ik", "rotation_error",
+           "rotation_log"]
