@@ -33,6 +33,7 @@ nav:
   - Loading, checking, writing: loading.md
   - Forward kinematics: kinematics.md
   - DH tables: dh.md
+  - Inverse kinematics: ik.md
   - xacro: xacro.md
   - Plotting: plotting.md
   - Testing your URDF: testing.md

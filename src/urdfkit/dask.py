@@ -3,7 +3,7 @@
 ``fk(robot, q)`` and ``ik(robot, targets, link, ...)`` take dask arrays chunked along
 the first axis (configurations or targets) and return dask arrays, built with
 ``map_blocks``: each block is solved by the batched numpy code of
-[`urdfkit.ik`][urdfkit.ik] and [`urdfkit.kinematics`][urdfkit.kinematics].  The same
+[`urdfkit.ik`][urdfkit.ik] and [`urdfkit.kinematics.forward`][urdfkit.kinematics.forward].  The same
 graph runs on the threaded scheduler or unchanged on a ``dask.distributed`` cluster
 (``Client("tcp://scheduler:8786")``).  The robot travels to the workers as its URDF
 text (a few kilobytes), not as a compiled tree; each worker process parses it once.

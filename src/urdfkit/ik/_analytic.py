@@ -18,7 +18,7 @@ Every solution is checked by forward kinematics of the URDF (not the table) and
 kept only when it matches the pose to ``tol`` (1e-9 by default, m and rad); joint
 values are moved by whole turns into the joint limits where that is possible and
 dropped where it is not.  Other geometries raise
-[`NotAnalytic`][urdfkit.ik.NotAnalytic] with the reason.
+[`NotAnalytic`][urdfkit.errors.NotAnalytic] with the reason.
 """
 
 from __future__ import annotations

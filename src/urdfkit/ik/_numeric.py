@@ -661,8 +661,9 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
     if len(setup.wrap_q):
         Q0[:, setup.wrap_q] = _wrap(Q0[:, setup.wrap_q])
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
-    q, ok, perr, rerr, nit, nrs = _solve(setup, T, Q0, w, pose, tol_p, tol_r, iters,
-                                         n_restarts, rng)
+    one = _solve_one if N == 1 and setup.base is None and not setup.quats else _solve
+    q, ok, perr, rerr, nit, nrs = one(setup, T, Q0, w, pose, tol_p, tol_r, iters,
+                                      n_restarts, rng)
     if not batch:
         return IKResult(q=q[0], success=bool(ok[0]), pos_error=float(perr[0]),
                         rot_error=float(rerr[0]), iterations=int(nit[0]),
@@ -814,6 +815,170 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
     inside = np.all((best_q >= t.lower) & (best_q <= t.upper), axis=-1)
     ok = (final.pos <= tol_p) & ((final.rot <= tol_r) if pose else True) & inside
     return best_q, ok, final.pos, final.rot, nit, nrs
+
+
+# -- one problem: the same algorithm without the batch bookkeeping ----------------------
+
+def _log3(R: F64) -> tuple[list[float], float]:
+    """Rotation vector and angle of one rotation matrix (Shepperd's method, floats)."""
+    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = R.tolist()
+    tr = m00 + m11 + m22
+    if tr >= m00 and tr >= m11 and tr >= m22:
+        s = 2.0 * math.sqrt(max(1.0 + tr, 1e-300))
+        x, y, z, w = (m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s, 0.25 * s
+    elif m00 >= m11 and m00 >= m22:
+        s = 2.0 * math.sqrt(max(1.0 + m00 - m11 - m22, 1e-300))
+        x, y, z, w = 0.25 * s, (m01 + m10) / s, (m02 + m20) / s, (m21 - m12) / s
+    elif m11 >= m22:
+        s = 2.0 * math.sqrt(max(1.0 + m11 - m00 - m22, 1e-300))
+        x, y, z, w = (m01 + m10) / s, 0.25 * s, (m12 + m21) / s, (m02 - m20) / s
+    else:
+        s = 2.0 * math.sqrt(max(1.0 + m22 - m00 - m11, 1e-300))
+        x, y, z, w = (m02 + m20) / s, (m12 + m21) / s, 0.25 * s, (m10 - m01) / s
+    if w < 0.0:
+        x, y, z, w = -x, -y, -z, -w
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    x, y, z, w = x / n, y / n, z / n, w / n
+    sv = math.sqrt(x * x + y * y + z * z)
+    angle = 2.0 * math.atan2(sv, w)
+    k = angle / sv if sv > 1e-300 else 2.0
+    return [x * k, y * k, z * k], angle
+
+
+def _cross(a: F64, b: F64) -> F64:
+    """Row-wise cross products of (n, 3) arrays (np.cross costs more for small n)."""
+    a0, a1, a2 = a[:, 0], a[:, 1], a[:, 2]
+    b0, b1, b2 = b[:, 0], b[:, 1], b[:, 2]
+    out: F64 = np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=1)
+    return out
+
+
+def _evaluate_one(s: _Setup, q: F64, T: F64, pose: bool, XB_inv: F64 | None
+                  ) -> tuple[F64, F64, float, float]:
+    """Residual (m,), Jacobian (m, nc), max position and rotation error at one q."""
+    X = fk_links(s.tree, q, s.links)                          # (L, 4, 4)
+    es: list[float] = []
+    Js: list[F64] = []
+    pos = rot = 0.0
+    for k, f in enumerate(s.frames):
+        Xt = X[f.tip_slot] if XB_inv is None else XB_inv @ X[f.tip_slot]
+        ep = T[k, :3, 3] - Xt[:3, 3]
+        pos = max(pos, math.sqrt(float(ep @ ep)))
+        rv, ang = _log3(T[k, :3, :3] @ Xt[:3, :3].T)
+        rot = max(rot, ang)
+        es.extend(ep.tolist())
+        if pose:
+            es.extend(rv)
+        if f.compound.any():
+            J = _frame_jacobian(f, X[None])[0]
+        elif len(f.slot):
+            Rj = X[f.slot, :3, :3]
+            w = np.matmul(Rj, f.ang[:, :, None])[:, :, 0]
+            v = np.matmul(Rj, f.lin[:, :, None])[:, :, 0]
+            v += _cross(w, X[f.tip_slot, :3, 3] - X[f.slot, :3, 3])
+            J = np.concatenate([v, w], axis=1).T @ f.select
+        else:
+            J = np.zeros((6, s.nc))
+        if XB_inv is not None:
+            RBt = XB_inv[:3, :3]
+            J = np.concatenate([RBt @ J[:3], RBt @ J[3:]])
+        Js.append(J if pose else J[:3])
+    return np.array(es), np.concatenate(Js), pos, rot
+
+
+def _step_one(s: _Setup, q: F64, e: F64, J: F64, w: F64, lam: float) -> F64:
+    """The damped least-squares step for one problem (see `_step`)."""
+    Jw = J * w[:, None]
+    ew = e * w
+    m, nc = Jw.shape
+
+    def solve(Jm: F64) -> F64:
+        if m <= nc:
+            A = Jm @ Jm.T
+            A.flat[::m + 1] += lam
+            out: F64 = Jm.T @ np.linalg.solve(A, ew)
+            return out
+        A = Jm.T @ Jm
+        A.flat[::nc + 1] += lam
+        res: F64 = np.linalg.solve(A, Jm.T @ ew)
+        return res
+
+    dv = solve(Jw)
+    out = q.copy()
+    if len(s.lin_q):
+        qv = q[s.lin_q]
+        d = dv[s.lin_cols]
+        blocked = ((qv <= s.lo + 1e-12) & (d < 0.0)) | ((qv >= s.hi - 1e-12) & (d > 0.0))
+        if blocked.any():
+            Jb = Jw.copy()
+            Jb[:, s.lin_cols[blocked]] = 0.0
+            dv = solve(Jb)
+        out[s.lin_q] = np.clip(qv + dv[s.lin_cols], s.lo, s.hi)
+    if len(s.wrap_q):
+        out[s.wrap_q] = _wrap(out[s.wrap_q])
+    return out
+
+
+def _solve_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: float,
+               max_iter: int, restarts: int, rng: np.random.Generator
+               ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64], NDArray[np.int64]]:
+    """`_solve` for one problem whose base does not move with the solved joints and that
+    has no free floating joint: the same steps, restarts one after another."""
+    t = s.tree
+    q0 = Q0[0]
+    Tk = T[0]
+    XB_inv = None
+    if s.base_slot >= 0:
+        XB_inv = _inv_one(fk_links(t, q0, (s.links[s.base_slot],))[0])
+    best_q, best_cost = q0.copy(), math.inf
+    done = False
+    nit = nrs = 0
+    start = q0
+    while True:
+        q = start
+        e, J, pos, rot = _evaluate_one(s, q, Tk, pose, XB_inv)
+        nit += 1
+        cost = float(np.sum((e * w) ** 2))
+        lam, ref = _LAMBDA0, math.inf
+        att = 1
+        while True:
+            if cost < best_cost:
+                best_q, best_cost = q, cost
+            if pos <= tol_p and (rot <= tol_r or not pose):
+                best_q, done = q, True
+                break
+            if att % _STALL_EVERY == 0:
+                if cost > _STALL_RATIO * ref:
+                    break
+                ref = cost
+            if lam > _LAMBDA_MAX or att >= max_iter:
+                break
+            trial = _step_one(s, q, e, J, w, lam)
+            e_t, J_t, pos_t, rot_t = _evaluate_one(s, trial, Tk, pose, XB_inv)
+            nit += 1
+            att += 1
+            c_t = float(np.sum((e_t * w) ** 2))
+            if c_t < cost:
+                q, e, J, pos, rot, cost = trial, e_t, J_t, pos_t, rot_t, c_t
+                lam = max(lam * _SHRINK, _LAMBDA_MIN)
+            else:
+                lam *= _GROW
+        if done or nrs >= restarts:
+            break
+        nrs += 1
+        start = _random_starts(s, q0[None], rng)[0]
+    final = _evaluate(s, best_q[None], T, pose, want_j=False)
+    inside = bool(np.all((best_q >= t.lower) & (best_q <= t.upper)))
+    ok = (final.pos <= tol_p) & ((final.rot <= tol_r) if pose else True) & inside
+    return (best_q[None], np.asarray(ok, dtype=bool).reshape(1), final.pos, final.rot,
+            np.array([nit]), np.array([nrs]))
+
+
+def _inv_one(X: F64) -> F64:
+    out = np.eye(4)
+    out[:3, :3] = X[:3, :3].T
+    out[:3, 3] = -X[:3, :3].T @ X[:3, 3]
+    return out
 
 
 def _random_starts(s: _Setup, base: F64, rng: np.random.Generator) -> F64:
