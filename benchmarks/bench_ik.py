@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 import time
 import warnings
 from collections.abc import Callable
@@ -186,7 +187,7 @@ def pink_solve(case: Case, k: int) -> NDArray:
         raise ImportError(c.NOT_INSTALLED + " (pink or a QP solver)")
     from pink.tasks import FrameTask
 
-    pin, model, idx, fid = _pin_reduced(case)
+    pin, model, idx, _fid = _pin_reduced(case)
     data = model.createData()
     XB = _base_pose(case)
     solver = qpsolvers.available_solvers[0]
@@ -256,6 +257,7 @@ def bench_robot(key: str, n: int, n_slow: int) -> list[list[str]]:
     rows = []
     for name, (fn, slow) in TOOLS.items():
         k = n_slow if slow else n
+        print(f"  {key}: {name} on {k} targets ...", file=sys.stderr, flush=True)
         try:
             t0 = time.perf_counter()
             q = fn(case, k)

@@ -127,11 +127,11 @@ def _ik_block(flat: NDArray[np.float64], q0: NDArray[np.float64] | None = None, 
               tail: tuple[int, ...], block_id: tuple[int, ...] | None = None
               ) -> NDArray[np.float64]:
     # One seed per block, so a run gives the same answer on any scheduler.
-    index = 0 if block_id is None else block_id[0]
+    index = 0 if not block_id else int(block_id[0])
     T = flat.reshape((flat.shape[0],) + tail)
     res = _ik(ref.robot().tree(), T, link, q0=q0, seed=np.random.default_rng([seed, index]),
               **kwargs)
-    n = T.shape[0]
+    n = len(flat)
     return np.concatenate([res.q.reshape(n, -1), np.asarray(res.success, float).reshape(n, 1),
                            np.asarray(res.pos_error).reshape(n, 1),
                            np.asarray(res.rot_error).reshape(n, 1),

@@ -71,7 +71,7 @@ def _inv(T: F64) -> F64:
     return out
 
 
-def _two_angles(a: F64, b: F64, c: F64) -> tuple[F64, F64, F64]:
+def _two_angles(a: F64, b: F64, c: F64) -> tuple[F64, F64, NDArray[np.bool_]]:
     """Both roots phi of a cos(phi) + b sin(phi) = c, and whether they exist."""
     r = np.hypot(a, b)
     ratio = c / np.where(r > 0.0, r, 1.0)
@@ -152,7 +152,7 @@ class AnalyticIK:
         joints from ``q`` (default neutral)."""
         s = np.asarray(solutions, dtype=np.float64)
         base = neutral(self._tree) if q is None else np.asarray(q, dtype=np.float64)
-        out = np.broadcast_to(base, s.shape[:-1] + (self._tree.dof,)).copy()
+        out: F64 = np.broadcast_to(base, s.shape[:-1] + (self._tree.dof,)).copy()
         out[..., self._cols] = s
         return out
 
@@ -187,7 +187,7 @@ def _params(tb: DHTable) -> tuple[F64, F64, F64]:
     return d, a, al
 
 
-def _joint1(d: F64, al: F64, p: F64, h: float) -> tuple[F64, F64, F64]:
+def _joint1(d: F64, al: F64, p: F64, h: float) -> tuple[F64, F64, NDArray[np.bool_]]:
     """phi1 such that the component of p - o1 along axis 2 is h (two roots)."""
     s1, c1 = math.sin(al[0]), math.cos(al[0])
     # sin(al1) (sin(phi) px - cos(phi) py) = h - cos(al1) (pz - d1)

@@ -313,7 +313,7 @@ def _compile(t: KinematicTree, tips: tuple[int, ...], base: int,
             compound=np.array([r[5] for r in rows], dtype=bool),
             select=select)
 
-    frames = tuple(frame(c, k) for c, k in zip(chains, tips))
+    frames = tuple(frame(c, k) for c, k in zip(chains, tips, strict=False))
     base_frame = None
     if base >= 0:
         bf = frame(base_chain, base)
@@ -417,7 +417,7 @@ def _step(s: _Setup, q: F64, ev: _Eval, w: F64, lam: F64) -> F64:
     """The damped least-squares step from q (n, dof): a new configuration (n, dof)."""
     Jw = ev.J * w[None, :, None]
     ew = ev.e * w[None, :]
-    n, m, nc = Jw.shape
+    _n, m, nc = Jw.shape
     small = m <= nc
     dv = _Step(Jw, ew, lam).solve(small)
     if len(s.lin_q):
@@ -434,7 +434,7 @@ def _step(s: _Setup, q: F64, ev: _Eval, w: F64, lam: F64) -> F64:
             Jb[np.broadcast_to(colmask[:, None, :], Jb.shape)] = 0.0
             sub = _Step(Jb, ew[rows], lam[rows])
             dv[rows] = sub.solve(small)
-    out = q.copy()
+    out: F64 = q.copy()
     if len(s.lin_q):
         out[:, s.lin_q] = np.clip(q[:, s.lin_q] + dv[:, s.lin_cols], s.lo, s.hi)
     for c, qi in s.quats:
@@ -452,7 +452,7 @@ class _Step:
 
     def solve(self, small: bool) -> F64:
         J, e, lam = self.J, self.e, self.lam
-        n, m, nc = J.shape
+        _n, m, nc = J.shape
         Jt = np.swapaxes(J, 1, 2)
         if small:
             A = J @ Jt
@@ -461,7 +461,7 @@ class _Step:
             return out
         A = Jt @ J
         A[:, np.arange(nc), np.arange(nc)] += lam[:, None]
-        res: F64 = np.linalg.solve(A, Jt @ e[..., None])[..., 0]
+        res: F64 = np.asarray(np.linalg.solve(A, Jt @ e[..., None])[..., 0], dtype=np.float64)
         return res
 
 
@@ -501,7 +501,7 @@ def _as_poses(name: str, value: ArrayLike, pose: bool) -> F64:
     if not np.all(np.isfinite(a)):
         raise BadArgumentError(f"target for {name!r} holds NaN or infinite values",
                                code=BAD_POSE)
-    T = np.broadcast_to(np.eye(4), a.shape[:-1] + (4, 4)).copy()
+    T: F64 = np.broadcast_to(np.eye(4), a.shape[:-1] + (4, 4)).copy()
     T[..., :3, 3] = a
     return T
 
@@ -904,7 +904,7 @@ def _step_one(s: _Setup, q: F64, e: F64, J: F64, w: F64, lam: float) -> F64:
         return res
 
     dv = solve(Jw)
-    out = q.copy()
+    out: F64 = q.copy()
     if len(s.lin_q):
         qv = q[s.lin_q]
         d = dv[s.lin_cols]
@@ -984,7 +984,7 @@ def _inv_one(X: F64) -> F64:
 def _random_starts(s: _Setup, base: F64, rng: np.random.Generator) -> F64:
     """``base`` (n, dof) with the solved entries drawn uniformly inside the limits."""
     fresh = random_configuration(s.tree, len(base), rng)
-    out = base.copy()
+    out: F64 = base.copy()
     out[:, s.active_q] = fresh[:, s.active_q]
     return out
 
