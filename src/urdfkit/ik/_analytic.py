@@ -34,7 +34,6 @@ from ..dh import DHTable
 from ..errors import BAD_POSE, NOT_ANALYTIC, BadArgumentError, NotAnalytic
 from ..kinematics import KinematicTree, fk_links, neutral
 from ..model import Robot
-from ._numeric import rotation_error
 
 __all__ = ["AnalyticIK", "analytic"]
 
@@ -91,7 +90,9 @@ class AnalyticIK:
         joints: The chain's six joint names, the columns of each solution.
         base_link: The frame the poses are given in.
         tip_link: The link placed at the pose.
-        tol: The FK check every returned solution passes (m and rad).
+        tol: The FK check every returned solution passes: the largest entry of the
+            difference of the URDF's tip pose and the target (m, and unitless for the
+            rotation entries, which bounds the rotation error in rad).
     """
 
     family: Literal["spherical-wrist", "three-parallel"]
@@ -136,12 +137,15 @@ class AnalyticIK:
         full = np.broadcast_to(neutral(self._tree), (N * 8, self._tree.dof)).copy()
         flat = np.where(valid[..., None], q, 0.0).reshape(N * 8, 6)
         full[:, self._cols] = flat
-        X = fk_links(self._tree, full, (self.base_link, self.tip_link))
-        X_BT = _inv(X[:, 0]) @ X[:, 1]
-        goal = np.repeat(a, 8, axis=0)
-        pos = np.linalg.norm(X_BT[:, :3, 3] - goal[:, :3, 3], axis=-1)
-        rot = rotation_error(X_BT[:, :3, :3], goal[:, :3, :3])
-        good = ((pos <= self.tol) & (rot <= self.tol)).reshape(N, 8)
+        if self.base_link == self._tree.root:
+            X_BT = fk_links(self._tree, full, (self.tip_link,))[:, 0]
+        else:
+            X = fk_links(self._tree, full, (self.base_link, self.tip_link))
+            X_BT = _inv(X[:, 0]) @ X[:, 1]
+        # Every entry of the pose within tol: positions in m, rotation entries (a
+        # rotation error of angle e changes entries by at most e).
+        diff = np.abs(X_BT.reshape(N, 8, 4, 4) - a[:, None]).max(axis=(-2, -1))
+        good = diff <= self.tol
         valid &= good
         valid &= ~_duplicates(q, valid)
         q = np.where(valid[..., None], q, np.nan)
