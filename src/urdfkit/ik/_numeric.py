@@ -130,6 +130,27 @@ def _quat_from_matrix(R: F64) -> F64:
     return out
 
 
+def _log_batch(R: F64) -> tuple[F64, F64]:
+    """Rotation vectors (n, 3) and angles (n,) of rotations (n, 3, 3).
+
+    From the skew part v = sin(angle) u and the trace, angle = atan2(|v|, (tr - 1) / 2),
+    accurate except near pi, where v vanishes: those (angle > 3) go through the
+    quaternion (`_quat_from_matrix`)."""
+    vx = 0.5 * (R[:, 2, 1] - R[:, 1, 2])
+    vy = 0.5 * (R[:, 0, 2] - R[:, 2, 0])
+    vz = 0.5 * (R[:, 1, 0] - R[:, 0, 1])
+    sv = np.sqrt(vx * vx + vy * vy + vz * vz)
+    c = 0.5 * (R[:, 0, 0] + R[:, 1, 1] + R[:, 2, 2] - 1.0)
+    ang = np.arctan2(sv, c)
+    k = np.where(sv > 1e-300, ang / np.where(sv > 1e-300, sv, 1.0), 1.0)
+    rv = np.stack([vx * k, vy * k, vz * k], axis=-1)
+    far = np.nonzero(ang > 3.0)[0]
+    if len(far):
+        rv[far] = rotation_log(R[far])
+        ang[far] = np.linalg.norm(rv[far], axis=-1)
+    return rv, ang
+
+
 def rotation_log(R: ArrayLike) -> F64:
     """The rotation vectors (..., 3) (axis times angle, rad, angle in [0, pi]) of
     rotation matrices (..., 3, 3): the inverse of the exponential map."""
@@ -388,14 +409,11 @@ def _evaluate(s: _Setup, q: F64, T: F64, pose: bool, want_j: bool = True) -> _Ev
             p = np.einsum("nij,nj->ni", RBt, p - pB)
             R = RBt @ R
         ep = T[:, k, :3, 3] - p
-        qe = _quat_from_matrix(T[:, k, :3, :3] @ np.swapaxes(R, -1, -2))
-        sv = np.linalg.norm(qe[:, :3], axis=-1)
-        ang = 2.0 * np.arctan2(sv, qe[:, 3])
-        pos = np.maximum(pos, np.linalg.norm(ep, axis=-1))
+        rv, ang = _log_batch(T[:, k, :3, :3] @ np.swapaxes(R, -1, -2))
+        pos = np.maximum(pos, np.sqrt(np.einsum("ni,ni->n", ep, ep)))
         rot = np.maximum(rot, ang)
         if pose:
-            scale = np.where(sv > 1e-300, ang / np.where(sv > 1e-300, sv, 1.0), 2.0)
-            es.append(np.concatenate([ep, qe[:, :3] * scale[:, None]], axis=-1))
+            es.append(np.concatenate([ep, rv], axis=-1))
         else:
             es.append(ep)
         if want_j:
