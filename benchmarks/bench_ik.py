@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import signal
 import sys
 import time
 import warnings
@@ -249,7 +250,26 @@ TOOLS: dict[str, tuple[Callable[[Case, int], NDArray], bool]] = {
 }
 
 
-def bench_robot(key: str, n: int, n_slow: int) -> list[list[str]]:
+class _Budget:
+    """Interrupt a tool that runs longer than ``seconds`` (SIGALRM; Unix main thread)."""
+
+    def __init__(self, seconds: float) -> None:
+        self.seconds = seconds
+
+    def __enter__(self) -> None:
+        if hasattr(signal, "SIGALRM"):
+            signal.signal(signal.SIGALRM, self._fire)
+            signal.setitimer(signal.ITIMER_REAL, self.seconds)
+
+    def __exit__(self, *exc: object) -> None:
+        if hasattr(signal, "SIGALRM"):
+            signal.setitimer(signal.ITIMER_REAL, 0.0)
+
+    def _fire(self, signum: int, frame: object) -> None:
+        raise TimeoutError(f"over the {self.seconds:g} s budget")
+
+
+def bench_robot(key: str, n: int, n_slow: int, budget: float) -> list[list[str]]:
     try:
         case = Case(key, n)
     except FileNotFoundError:
@@ -260,7 +280,8 @@ def bench_robot(key: str, n: int, n_slow: int) -> list[list[str]]:
         print(f"  {key}: {name} on {k} targets ...", file=sys.stderr, flush=True)
         try:
             t0 = time.perf_counter()
-            q = fn(case, k)
+            with _Budget(budget):
+                q = fn(case, k)
             dt = time.perf_counter() - t0
         except Exception as err:  # a peer that is missing or fails
             rows.append([key, name, str(k), c.short_error(err) if not isinstance(err, ImportError)
@@ -312,7 +333,7 @@ def main(argv: list[str] | None = None) -> int:
           "every joint inside its limits\n")
     rows: list[list[str]] = []
     for key in args.robot or list(ROBOTS):
-        rows += bench_robot(key, n, n_slow)
+        rows += bench_robot(key, n, n_slow, 60.0 if args.quick else 600.0)
     rows += bench_analytic(100 if args.quick else 1000)
     print(c.table(["robot", "tool", "n", "success", "median pos err (m)",
                    "median rot err (rad)", "solves/s", "ms/solve"], rows))

@@ -475,12 +475,55 @@ class _Step:
         if small:
             A = J @ Jt
             A[:, np.arange(m), np.arange(m)] += lam[:, None]
-            out: F64 = (Jt @ np.linalg.solve(A, e[..., None]))[..., 0]
+            out: F64 = np.einsum("nij,nj->ni", Jt, _spd_solve(A, e))
             return out
         A = Jt @ J
         A[:, np.arange(nc), np.arange(nc)] += lam[:, None]
-        res: F64 = np.asarray(np.linalg.solve(A, Jt @ e[..., None])[..., 0], dtype=np.float64)
+        return _spd_solve(A, np.einsum("nij,nj->ni", Jt, e))
+
+
+#: Up to this size the batched solves use the column-wise Cholesky below; larger
+#: systems go to LAPACK.
+_SOA_MAX = 8
+
+
+def _spd_solve(A: F64, b: F64) -> F64:
+    """x with A x = b for symmetric positive definite A (n, m, m), b (n, m).
+
+    For small m a Cholesky factorization written over (n,) vectors, entry by entry:
+    numpy's batched solve pays a per-matrix overhead that dominates 6 x 6 systems."""
+    n, m, _ = A.shape
+    if m > _SOA_MAX or n < 16:
+        res: F64 = np.linalg.solve(A, b[..., None])[..., 0]
         return res
+    a = [[np.ascontiguousarray(A[:, i, j]) for j in range(i + 1)] for i in range(m)]
+    L: list[list[F64]] = [[] for _ in range(m)]
+    inv_d: list[F64] = []
+    for i in range(m):
+        for j in range(i + 1):
+            acc = a[i][j].copy()
+            for k in range(j):
+                acc -= L[i][k] * L[j][k]
+            if i == j:
+                d = np.sqrt(np.maximum(acc, 1e-300))
+                L[i].append(d)
+                inv_d.append(1.0 / d)
+            else:
+                L[i].append(acc * inv_d[j])
+    y: list[F64] = []
+    for i in range(m):
+        acc = b[:, i].copy()
+        for k in range(i):
+            acc -= L[i][k] * y[k]
+        y.append(acc * inv_d[i])
+    x: list[F64] = [np.empty(0)] * m
+    for i in reversed(range(m)):
+        acc = y[i].copy()
+        for k in range(i + 1, m):
+            acc -= L[k][i] * x[k]
+        x[i] = acc * inv_d[i]
+    out: F64 = np.stack(x, axis=-1)
+    return out
 
 
 def _wrap(a: F64) -> F64:

@@ -267,7 +267,7 @@ class Robot(_Derived):
            targets: Mapping[str, Any] | None = None, q0: Any = None,
            mode: Literal["pose", "position"] = "pose",
            weights: float | Mapping[str, float] | None = None, tol_pos: float = 1e-6,
-           tol_rot: float = 1e-6, max_iter: int = 30, restarts: int = 20,
+           tol_rot: float = 1e-6, max_iter: int = 30, restarts: int = 50,
            seed: int | np.random.Generator | None = None, base: str | None = None,
            free: Sequence[str] | str | None = None,
            locked: Sequence[str] | str | None = None) -> IKResult:
