@@ -610,7 +610,7 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
        mode: Literal["pose", "position"] = "pose",
        weights: float | Mapping[str, float] | None = None,
        tol_pos: float = 1e-6, tol_rot: float = 1e-6, max_iter: int = 30,
-       restarts: int = 20, seed: int | np.random.Generator | None = None,
+       restarts: int = 50, seed: int | np.random.Generator | None = None,
        base: str | None = None, free: Sequence[str] | str | None = None,
        locked: Sequence[str] | str | None = None) -> IKResult:
     """Solve inverse kinematics for one target or a batch of targets.
