@@ -10,9 +10,12 @@ all), never from the target's q.
 Every tool's answer is judged the same way, by urdfkit's FK of the returned q: a solve
 succeeds when the position error is <= 1e-6 m, the rotation error <= 1e-6 rad and every
 joint is inside its limits.  ``solves/s`` is targets divided by wall time (batched tools:
-one call on all targets; the others: a loop).  Slow peers run on the first targets only
-(the ``n`` column).  The analytic rows solve every branch (up to 8) of UR5 and Puma 560
-poses and count a pose as solved when its own configuration is among the solutions.
+one call on all targets; the others: a loop); ``cpu ms/solve`` is the process's CPU
+time per solve, which other work on a shared machine inflates less than wall time.
+Slow peers run on the first targets only (the ``n`` column).  The analytic
+rows solve every branch (up to 8, joint limits off) of UR5 and Puma 560 poses; a pose
+counts as solved when it has a solution that the URDF's FK verifies to 1e-9, and "own q"
+is how often the configuration the pose came from is among the solutions.
 
 Run:  python benchmarks/bench_ik.py [--quick] [--robot panda|ur5|iiwa14|talos_arm]
 """
@@ -119,7 +122,12 @@ def ikpy_solve(case: Case, k: int) -> NDArray:
         raise ImportError(c.NOT_INSTALLED)
     with c.silenced(), warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        chain = chain_mod.Chain.from_urdf_file(str(case.path), base_elements=[case.base_link],
+        # The whole path as base_elements (link, joint, link, ...): ikpy otherwise
+        # follows the first child at every branch.
+        elements = [case.base_link]
+        for j in case.tree.chain(case.base_link, case.tip):
+            elements += [j, case.robot.joint(j).child]
+        chain = chain_mod.Chain.from_urdf_file(str(case.path), base_elements=elements,
                                                last_link_vector=None)
     names = [lk.name for lk in chain.links]
     mask = [n in case.chain for n in names]
@@ -220,6 +228,7 @@ def pytorch_kinematics_solve(case: Case, k: int) -> NDArray:
         warnings.simplefilter("ignore")
         chain = pk.build_serial_chain_from_urdf(Path(case.path).read_bytes(), case.tip,
                                                 case.base_link)
+    torch.set_num_threads(1)   # like every other tool here: one thread
     chain = chain.to(dtype=torch.float64)
     names = chain.get_joint_parameter_names()
     idx = [names.index(j) for j in case.chain]
@@ -246,7 +255,7 @@ TOOLS: dict[str, tuple[Callable[[Case, int], NDArray], bool]] = {
     "pinocchio CLIK": (pin_clik, True),
     "pink": (pink_solve, True),
     "ikpy": (ikpy_solve, True),
-    "pytorch_kinematics": (pytorch_kinematics_solve, False),
+    "pytorch_kinematics": (pytorch_kinematics_solve, True),
 }
 
 
@@ -273,24 +282,24 @@ def bench_robot(key: str, n: int, n_slow: int, budget: float) -> list[list[str]]
     try:
         case = Case(key, n)
     except FileNotFoundError:
-        return [[key, name, "-", c.NOT_INSTALLED, "", "", "", ""] for name in TOOLS]
+        return [[key, name, "-", c.NOT_INSTALLED, "", "", "", "", ""] for name in TOOLS]
     rows = []
     for name, (fn, slow) in TOOLS.items():
         k = n_slow if slow else n
         print(f"  {key}: {name} on {k} targets ...", file=sys.stderr, flush=True)
         try:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             with _Budget(budget):
                 q = fn(case, k)
-            dt = time.perf_counter() - t0
+            dt, cpu = time.perf_counter() - t0, time.process_time() - c0
         except Exception as err:  # a peer that is missing or fails
             rows.append([key, name, str(k), c.short_error(err) if not isinstance(err, ImportError)
-                         else str(err), "", "", "", ""])
+                         else str(err), "", "", "", "", ""])
             continue
         ok, pos, rot = case.judge(q, k)
         rows.append([key, name, str(k), f"{100 * ok.mean():.2f} %", f"{np.median(pos):.2g}",
                      f"{np.median(rot):.2g}", c.fmt_rate(k / dt),
-                     c.fmt_ms(dt / k)])
+                     c.fmt_ms(dt / k), c.fmt_ms(cpu / k)])
     return rows
 
 
@@ -301,7 +310,7 @@ def bench_analytic(n: int) -> list[list[str]]:
             ("puma560", puma, None)]
     for key, path, tip in arms:
         if path is None:
-            rows.append([key, "urdfkit analytic", "-", c.NOT_INSTALLED, "", "", "", ""])
+            rows.append([key, "urdfkit analytic", "-", c.NOT_INSTALLED, "", "", "", "", ""])
             continue
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -309,14 +318,18 @@ def bench_analytic(n: int) -> list[list[str]]:
         solver = analytic(robot, None, tip, limits=False)
         q = random_configuration(robot, n, rng=0)
         T = robot.fk(q, solver.tip_link, base=solver.base_link)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         Q, valid = solver.solve_batch(T)
-        dt = time.perf_counter() - t0
+        dt, cpu = time.perf_counter() - t0, time.process_time() - c0
         d = np.abs((Q - q[:, None, solver._cols] + math.pi) % (2 * math.pi) - math.pi)
         own = np.nanmin(d.max(axis=-1), axis=1) < 1e-6
-        rows.append([key, "urdfkit analytic", str(n), f"{100 * own.mean():.2f} %",
-                     f"{valid.sum() / n:.2f} sol/pose", f"8 sol: {np.mean(valid.sum(1) == 8):.0%}",
-                     c.fmt_rate(n / dt), c.fmt_ms(dt / n)])
+        # A pose is solved when it has a solution verified by the URDF's FK (to 1e-9);
+        # "own q" says how often the configuration it came from is among them (near a
+        # singularity another configuration can reach the pose as well).
+        rows.append([key, "urdfkit analytic", str(n), f"{100 * valid.any(axis=1).mean():.2f} %",
+                     f"{valid.sum() / n:.2f} sol/pose, 8: {np.mean(valid.sum(1) == 8):.0%}",
+                     f"own q: {own.mean():.1%}", c.fmt_rate(n / dt), c.fmt_ms(dt / n),
+                     c.fmt_ms(cpu / n)])
     return rows
 
 
@@ -336,7 +349,7 @@ def main(argv: list[str] | None = None) -> int:
         rows += bench_robot(key, n, n_slow, 60.0 if args.quick else 600.0)
     rows += bench_analytic(100 if args.quick else 1000)
     print(c.table(["robot", "tool", "n", "success", "median pos err (m)",
-                   "median rot err (rad)", "solves/s", "ms/solve"], rows))
+                   "median rot err (rad)", "solves/s", "ms/solve", "cpu ms/solve"], rows))
     c.exit_now(0)
     return 0
 
