@@ -338,15 +338,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quick", action="store_true", help="few targets (a smoke run)")
     ap.add_argument("--robot", choices=list(ROBOTS), action="append")
     ap.add_argument("-n", type=int, default=None, help="targets for the batched tools")
+    ap.add_argument("--n-slow", type=int, default=None, help="targets for the slow tools")
+    ap.add_argument("--budget", type=float, default=None, help="seconds per tool and robot")
     args = ap.parse_args(argv)
     n = args.n or (100 if args.quick else 10_000)
-    n_slow = 5 if args.quick else 100
+    n_slow = args.n_slow or (5 if args.quick else 100)
     print(c.environment(["urdfkit", "ikpy", "pin-pink", "pin", "pytorch-kinematics", "torch"]))
     print(f"\nsuccess: FK of the returned q within {TOL:g} m and {TOL:g} rad of the target, "
           "every joint inside its limits\n")
     rows: list[list[str]] = []
     for key in args.robot or list(ROBOTS):
-        rows += bench_robot(key, n, n_slow, 60.0 if args.quick else 600.0)
+        rows += bench_robot(key, n, n_slow, args.budget or (60.0 if args.quick else 600.0))
     rows += bench_analytic(100 if args.quick else 1000)
     print(c.table(["robot", "tool", "n", "success", "median pos err (m)",
                    "median rot err (rad)", "solves/s", "ms/solve", "cpu ms/solve"], rows))
