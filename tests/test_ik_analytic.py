@@ -94,3 +94,30 @@ def test_other_geometries_raise_not_analytic() -> None:
     with pytest.raises(NotAnalytic) as info:
         analytic(panda, None, "panda_link8")
     assert info.value.code == "not-analytic" and "7 joints" in str(info.value)
+
+
+def test_cli_all_solutions_prints_every_verified_solution(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    from urdfkit._so3 import matrix_to_rpy
+    from urdfkit.cli import main
+
+    path = erd_file("ur5_robot.urdf")
+    robot = load_quiet(path)
+    T = robot.fk(random_configuration(robot, rng=21), "tool0")
+    xyz = ",".join(repr(float(v)) for v in T[:3, 3])
+    rpy = ",".join(repr(float(v)) for v in matrix_to_rpy(T[:3, :3]))
+    code = main(["ik", str(path), "--link", "tool0", f"--xyz={xyz}", f"--rpy={rpy}",
+                 "--all-solutions", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and out["success"] is True and 2 <= len(out["solutions"]) <= 8
+    Q = np.array([[s[j] for j in robot.joint_order] for s in out["solutions"]])
+    X = robot.fk(Q, "tool0")
+    assert np.abs(X - T).max() <= 1e-9
+    # Not analytic: a clean coded error, exit 1.
+    panda = erd_file("panda.urdf")
+    code = main(["ik", str(panda), "--link", "panda_link8", "--xyz=0.3,0,0.5",
+                 "--rpy=0,0,0", "--all-solutions"])
+    err = capsys.readouterr().err
+    assert code == 1 and "[not-analytic]" in err and "Traceback" not in err
