@@ -402,3 +402,39 @@ def test_cli_ik_bad_options_exit_2(extra: list[str], capsys: pytest.CaptureFixtu
     code = main(["ik", str(erd_file("ur5_robot.urdf")), "--link", "tool0", *extra])
     err = capsys.readouterr().err
     assert code == 2 and "error: [" in err and "Traceback" not in err
+
+
+PLANAR_BASE = """<robot name="rover">
+  <link name="world"/><link name="body"/><link name="arm"/><link name="tip"/>
+  <joint name="base" type="planar"><parent link="world"/><child link="body"/>
+    <axis xyz="0 0 1"/></joint>
+  <joint name="q1" type="revolute"><parent link="body"/><child link="arm"/>
+    <origin xyz="0.2 0 0.1"/><axis xyz="0 1 0"/>
+    <limit lower="-1.5" upper="1.5" effort="1" velocity="1"/></joint>
+  <joint name="tool" type="fixed"><parent link="arm"/><child link="tip"/>
+    <origin xyz="0.5 0 0"/></joint>
+</robot>"""
+
+
+def test_planar_base_joints_are_solved() -> None:
+    robot = loads_quiet(PLANAR_BASE)
+    assert robot.dof == 4        # x, y, angle of the plane joint, then q1
+
+    def tip(x: np.ndarray) -> np.ndarray:
+        """Tx(x) Ty(y) Rz(angle), then the arm: T(0.2, 0, 0.1) Ry(q1) Tx(0.5), by hand."""
+        c, s = math.cos(x[3]), math.sin(x[3])
+        Ry = np.array([[c, 0, s, 0], [0, 1, 0, 0], [-s, 0, c, 0], [0, 0, 0, 1.0]])
+        B = rz(x[2])
+        B[:2, 3] = x[:2]
+        off = np.eye(4)
+        off[:3, 3] = (0.2, 0.0, 0.1)
+        return B @ off @ Ry @ tx(0.5)
+
+    goal = np.array([1.5, -0.7, 2.0, 0.6])
+    T = tip(goal)
+    res = robot.ik(T, "tip", seed=0)
+    assert res.success
+    X = tip(res.q)
+    assert np.linalg.norm(X[:3, 3] - T[:3, 3]) <= 1e-6
+    assert _angle(X[:3, :3], T[:3, :3]) <= 2e-6
+    assert -math.pi <= res.q[2] < math.pi
