@@ -24,6 +24,8 @@ USAGE = {
     "info": {"-h", "--package", "--json", "FILE", "NAME:=VALUE"},
     "tree": {"-h", "--package", "--dot", "-o", "--strict", "FILE", "NAME:=VALUE"},
     "fk": {"-h", "--package", "--q", "--q-name", "--link", "--json", "FILE", "NAME:=VALUE"},
+    "ik": {"-h", "--package", "--link", "--xyz", "--rpy", "--quat", "--base", "--q0", "--tol",
+           "--seed", "--all-solutions", "--json", "FILE", "NAME:=VALUE"},
     "xacro": {"-h", "--package", "-o", "FILE", "NAME:=VALUE"},
     "plot": {"-h", "--package", "--q", "--q-name", "-o", "--geometry", "--no-frames", "--elev",
              "--azim", "--dpi", "--title", "FILE", "NAME:=VALUE"},
@@ -70,7 +72,7 @@ def test_top_level_help_lists_every_command_in_order() -> None:
                          text=True, check=False, env={**os.environ, "COLUMNS": "100"})
     assert res.returncode == 0, res.stderr
     listed = re.findall(r"^    (\S+)  ", res.stdout, re.M)
-    assert listed == ["check", "info", "tree", "fk", "xacro", "plot", "dh", "dh2urdf"]
+    assert listed == ["check", "info", "tree", "fk", "ik", "xacro", "plot", "dh", "dh2urdf"]
 
 
 def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str]) -> None:
@@ -92,7 +94,7 @@ def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str])
 
 # Lower layers a CLI module may import from (``from ..X import``); ``from .. import`` is the
 # top-level package, an upward import.
-_LOWER = {"errors", "model", "parse", "resolve", "write", "kinematics", "dh", "plot",
+_LOWER = {"errors", "model", "parse", "resolve", "write", "kinematics", "dh", "ik", "plot",
           "_version"}
 
 

@@ -10,10 +10,10 @@ from typing import Any
 
 import numpy as np
 
-from .._so3 import quat_to_matrix, rpy_to_matrix
 from ..errors import USAGE, BadArgumentError
 from ..ik import ik
 from ..kinematics.configuration import parse_configuration, parse_values
+from ..model import Origin
 from ._common import EXIT_INVALID, EXIT_OK, add_file_arguments, load_robot
 
 __all__ = ["register"]
@@ -54,18 +54,17 @@ def _vector(text: str, n: int, what: str) -> list[float]:
 
 def _target(args: argparse.Namespace) -> tuple[Any, bool]:
     """The target (4, 4) and whether the orientation counts."""
-    T = np.eye(4)
-    T[:3, 3] = _vector(args.xyz, 3, "xyz")
+    x, y, z = _vector(args.xyz, 3, "xyz")
     if args.rpy is not None:
-        T[:3, :3] = rpy_to_matrix(_vector(args.rpy, 3, "rpy"))
-        return T, True
+        r, p, w = _vector(args.rpy, 3, "rpy")
+        return Origin(xyz=(x, y, z), rpy=(r, p, w)).matrix(), True
     if args.quat is not None:
-        qv = _vector(args.quat, 4, "quat")
-        if not math.isfinite(sum(x * x for x in qv)) or sum(x * x for x in qv) == 0.0:
+        qx, qy, qz, qw = _vector(args.quat, 4, "quat")
+        n2 = qx * qx + qy * qy + qz * qz + qw * qw
+        if not math.isfinite(n2) or n2 == 0.0:
             raise BadArgumentError("--quat must be a nonzero quaternion x,y,z,w", code=USAGE)
-        T[:3, :3] = quat_to_matrix(qv)
-        return T, True
-    return T, False
+        return Origin(xyz=(x, y, z), quat_xyzw=(qx, qy, qz, qw)).matrix(), True
+    return Origin(xyz=(x, y, z)).matrix(), False
 
 
 def _cmd_ik(args: argparse.Namespace) -> int:
