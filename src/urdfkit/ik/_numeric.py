@@ -59,6 +59,9 @@ _SHRINK = 0.5
 _GROW = 4.0
 #: How many attempts from random configurations replace a stuck first attempt.
 _FAN = 2
+#: ... and how many when at most `_FEW` attempts are in progress.
+_FAN_FEW = 8
+_FEW = 64
 #: An attempt counts as stuck when its cost has not halved in this many evaluations.
 _STALL_EVERY = 4
 _STALL_RATIO = 0.5
@@ -825,8 +828,17 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
         ref = np.where(check, cost, ref)
         stuck = ~done & ((lam > _LAMBDA_MAX) | (att >= max_iter) | slow)
         budget = restarts - nrs[own]
-        fan = stuck & first & (budget > 0)
-        again = stuck & ~first & (budget > 0)
+        cand = stuck & (budget > 0)
+        # A stuck first attempt fans out; so does any stuck attempt once few are left
+        # (then the loop's cost is its fixed overhead).  One fan per problem at a time;
+        # the problem's other stuck attempts stop.
+        fan = cand & (first | (len(own) <= _FEW))
+        if fan.any():
+            fi = np.nonzero(fan)[0]
+            fan[fi[_rank_in_owner(own[fi]) > 0]] = False
+        fanned = np.zeros(N, dtype=bool)
+        fanned[own[fan]] = True
+        again = cand & ~fan & ~fanned[own]
         if again.any():
             # Several attempts of one problem may stop at once: only as many restart
             # as its budget allows.
@@ -849,7 +861,10 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
         extra = np.zeros(0, dtype=np.int64)
         if fan.any():
             fi = np.nonzero(fan)[0]
-            width = np.minimum(_FAN, budget[fi])
+            # Few problems left: the loop's cost is its fixed overhead, so run more
+            # attempts side by side.
+            fan_width = _FAN if len(own) > _FEW else _FAN_FEW
+            width = np.minimum(fan_width, budget[fi])
             rep = np.repeat(fi, width - 1)
             extra = rep
             nxt[fi] = _random_starts(s, Q0[own[fi]], rng)
