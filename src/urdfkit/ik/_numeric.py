@@ -39,6 +39,7 @@ from ..errors import (
     BadArgumentTypeError,
 )
 from ..kinematics import KinematicTree, as_configuration, fk_links, random_configuration
+from ..kinematics._plan import Plan, get_plan, run_single
 from ..kinematics.forward import TreeLike
 from ..model import Robot
 from ..model._services import provide
@@ -229,6 +230,7 @@ class _Setup:
     lo: F64                       # (len(lin_q),) limits of lin_q entries
     hi: F64
     active_q: NDArray[np.bool_]   # (dof,) entries the solver may change
+    plan: Plan                    # the FK program of ``links``
 
 
 def _ancestors_joints(t: KinematicTree, link: int) -> list[int]:
@@ -350,7 +352,8 @@ def _compile(t: KinematicTree, tips: tuple[int, ...], base: int,
     return _Setup(tree=t, links=links, frames=frames, base=base_frame, base_slot=base_slot,
                   nc=nc, lin_cols=np.array(lin_cols, dtype=np.int64), lin_q=lq,
                   quats=tuple(quats), wrap_q=np.array(wrap_q, dtype=np.int64),
-                  lo=np.asarray(t.lower)[lq], hi=np.asarray(t.upper)[lq], active_q=active_q)
+                  lo=np.asarray(t.lower)[lq], hi=np.asarray(t.upper)[lq], active_q=active_q,
+                  plan=get_plan(t, tuple(t.link_index(n) for n in links)))
 
 
 def _frame_jacobian(f: _Frame, X: F64) -> F64:
@@ -932,7 +935,8 @@ def _cross(a: F64, b: F64) -> F64:
 def _evaluate_one(s: _Setup, q: F64, T: F64, pose: bool, XB_inv: F64 | None
                   ) -> tuple[F64, F64, float, float]:
     """Residual (m,), Jacobian (m, nc), max position and rotation error at one q."""
-    X = fk_links(s.tree, q, s.links)                          # (L, 4, 4)
+    # The single-configuration FK engine directly (q is already checked).
+    X = run_single(s.tree, s.plan, q)                         # (L, 4, 4)
     es: list[float] = []
     Js: list[F64] = []
     pos = rot = 0.0
