@@ -500,7 +500,7 @@ def _spd_solve(A: F64, b: F64) -> F64:
     numpy's batched solve pays a per-matrix overhead that dominates 6 x 6 systems."""
     n, m, _ = A.shape
     if m > _SOA_MAX or n < 16:
-        res: F64 = np.linalg.solve(A, b[..., None])[..., 0]
+        res: F64 = np.asarray(np.linalg.solve(A, b[..., None])[..., 0], dtype=np.float64)
         return res
     a = [[np.ascontiguousarray(A[:, i, j]) for j in range(i + 1)] for i in range(m)]
     L: list[list[F64]] = [[] for _ in range(m)]
