@@ -34,6 +34,7 @@ nav:
   - Editing robots: editing.md
   - Forward kinematics: kinematics.md
   - DH tables: dh.md
+  - Inverse kinematics: ik.md
   - xacro: xacro.md
   - Plotting: plotting.md
   - MuJoCo (MJCF): mjcf.md

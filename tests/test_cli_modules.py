@@ -25,6 +25,8 @@ USAGE = {
     "tree": {"-h", "--package", "--dot", "-o", "--strict", "FILE", "NAME:=VALUE"},
     "fk": {"-h", "--package", "--q", "--q-name", "--link", "--format", "--json", "FILE",
            "NAME:=VALUE"},
+    "ik": {"-h", "--package", "--link", "--xyz", "--rpy", "--quat", "--base", "--q0", "--tol",
+           "--seed", "--all-solutions", "--json", "FILE", "NAME:=VALUE"},
     "xacro": {"-h", "--package", "-o", "FILE", "NAME:=VALUE"},
     "plot": {"-h", "--package", "--q", "--q-name", "-o", "--geometry", "--no-frames", "--view",
              "--elev", "--azim", "--dpi", "--title", "FILE", "NAME:=VALUE"},
@@ -46,7 +48,7 @@ USAGE = {
              "--collision", "--link", "--export", "FILE", "NAME:=VALUE"},
 }
 # Every command that reads a URDF or xacro file limits xacro expansion the same way.
-for _command in ("check", "info", "tree", "fk", "xacro", "plot", "dh", "mjcf", "view"):
+for _command in ("check", "info", "tree", "fk", "ik", "xacro", "plot", "dh", "mjcf", "view"):
     USAGE[_command] |= {"--xacro-timeout", "--xacro-memory"}
 LONG = {"check": {"--help", "--quiet"}, "tree": {"--output"}, "xacro": {"--output"},
         "plot": {"--output"}, "dh2urdf": {"--output"}, "attach": {"--output"},
@@ -90,7 +92,8 @@ def test_top_level_help_lists_every_command_in_order() -> None:
                          text=True, check=False, env={**os.environ, "COLUMNS": "100"})
     assert res.returncode == 0, res.stderr
     listed = re.findall(r"^    (\S+)(?:  |$)", res.stdout, re.M)  # a long name wraps
-    assert listed == ["check", "info", "tree", "fk", "xacro", "plot", "view", "dh", "dh2urdf", "attach",
+    assert listed == ["check", "info", "tree", "fk", "ik", "xacro", "plot", "view", "dh",
+                      "dh2urdf", "attach",
                       "reroot", "merge-fixed", "prefix", "rename", "scale", "diff", "mjcf"]
 
 
@@ -113,7 +116,7 @@ def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str])
 
 # Lower layers a CLI module may import from (``from ..X import``); ``from .. import`` is the
 # top-level package, an upward import.
-_LOWER = {"errors", "model", "parse", "resolve", "write", "kinematics", "dh", "plot",
+_LOWER = {"errors", "model", "parse", "resolve", "write", "kinematics", "dh", "ik", "plot",
           "_version", "_so3", "_fileio", "_json", "diff", "edit", "mjcf", "view"}
 
 

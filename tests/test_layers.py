@@ -25,6 +25,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     # urdfkit.tree and urdfkit.se3: the 0.1 names of two kinematics modules
     ("urdfkit.kinematics", "urdfkit.tree", "urdfkit.se3"),
     ("urdfkit.dh",),
+    ("urdfkit.ik", "urdfkit.dask"),
     ("urdfkit.plot", "urdfkit.view", "urdfkit.testing", "urdfkit.diff", "urdfkit.mjcf"),
     ("urdfkit.cli", "urdfkit.__main__"),
 )

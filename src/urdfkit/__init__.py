@@ -25,6 +25,7 @@ from .errors import (
     WriteError,
     XacroError,
 )
+from .ik import IKResult
 from .kinematics.tree import KinematicTree
 from .mjcf import to_mjcf
 from .model import (
@@ -92,6 +93,7 @@ __all__ = [
     "DHTable",
     "Diagnostic",
     "Dynamics",
+    "IKResult",
     "Inertia",
     "Inertial",
     "Joint",

@@ -29,6 +29,7 @@ __all__ = [
     "Code",
     "Diagnostic",
     "MissingExtraError",
+    "NotAnalytic",
     "NotDHExpressible",
     "ResolveError",
     "Severity",
@@ -104,6 +105,8 @@ DH_ILL_CONDITIONED = "dh-ill-conditioned"
 BAD_DH_TABLE = "bad-dh-table"
 #: Code of a transform string (ETS, ``urdfkit.dh.factor``) that cannot be read.
 ETS_SYNTAX = "ets-syntax"
+#: Code of [`NotAnalytic`][urdfkit.errors.NotAnalytic]: a chain without a closed-form IK.
+NOT_ANALYTIC = "not-analytic"
 MISSING_EXTRA = "missing-extra"
 #: Code of a robot that MJCF cannot express (urdfkit.mjcf).
 MJCF_UNSUPPORTED = "mjcf-unsupported"
@@ -312,6 +315,10 @@ CODES: dict[str, Code] = {
              "1e-9 FK check in float64; the error names them, their angle and the snap "
              "value that makes them parallel.",
              'robot.dh() with rpy="0 1e-8 0" between parallel axes 0.5 m apart'),
+        Code(NOT_ANALYTIC, _E, True,
+             "A chain has no closed-form inverse kinematics (not six revolute joints, or "
+             "neither a spherical wrist nor three parallel axes in its DH table).",
+             'urdfkit.ik.analytic(panda)'),
         # --- files -------------------------------------------------------------
         Code("unresolved-path", _E, False,
              "A mesh or texture filename does not resolve to an existing file.",
@@ -446,7 +453,7 @@ RAISED_CODES: frozenset[str] = frozenset({
     CONFIG_COUNT, CONFIG_VALUE, CONFIG_JOINT, CONFIG_DUPLICATE, UNKNOWN_NAME,
     NOT_DESCENDANT, MIMIC_TYPE, DH_NOT_EXPRESSIBLE, DH_ILL_CONDITIONED, BAD_DH_TABLE,
     MISSING_EXTRA, ETS_SYNTAX, WRITE_FAILED, UNENCODABLE, XML_CHAR,
-    EDIT_NOT_TREE, EDIT_NAME_CLASH, REROOT_JOINT, MJCF_UNSUPPORTED,
+    EDIT_NOT_TREE, EDIT_NAME_CLASH, REROOT_JOINT, MJCF_UNSUPPORTED, NOT_ANALYTIC,
 })
 """Codes of errors raised for an argument or a use of a robot (a configuration, a name,
 a DH chain, a missing extra); they are never collected as a document's diagnostics."""
@@ -723,3 +730,10 @@ class NotDHExpressible(URDFError):
         # The default would call NotDHExpressible(message) and prefix it a second time.
         return (type(self), (self.reason, self.joint, self.diagnostics, self.joints,
                              self.angle, self.snap, self.fk_change, self.code))
+
+
+class NotAnalytic(URDFError):
+    """A chain has no closed-form inverse kinematics; the message says why (use the
+    numeric solver, ``robot.ik``, instead)."""
+
+    default_code = NOT_ANALYTIC

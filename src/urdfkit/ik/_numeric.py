@@ -1,0 +1,1073 @@
+"""Numeric inverse kinematics: batched Levenberg-Marquardt on the geometric Jacobian.
+
+One solver serves one problem and N problems: every array carries a leading batch
+axis, and each problem has its own damping, its own convergence test and its own
+restart count.  Problems leave the working set as soon as they converge (or run out of
+restarts), so the vectorized loop only ever touches the unsolved ones.
+
+Per iteration, for each unsolved problem: the poses of the links the tasks depend on
+come from one batched FK call on the compiled tree; the residual is the position error
+(m) and the rotation error log(R_target R^T) (rad), both in the base frame; the
+geometric Jacobian is assembled from those poses; the step solves
+(J^T J + lambda I) dv = J^T e (in the smaller of the two equivalent forms); joints that
+sit on a limit and are pushed past it are taken out of that step; the result is clipped
+to the limits, continuous angles are wrapped to [-pi, pi), floating-base quaternions are
+integrated on the sphere.  A step that lowers the cost is kept and lambda shrinks; one
+that does not is refused and lambda grows.  When lambda explodes (a local minimum, or a
+limit the solver cannot leave) or ``max_iter`` evaluations pass, the problem restarts
+from a uniformly random configuration inside the limits.  ``success`` is only ever
+True when every task's position error is <= ``tol_pos`` and (in pose mode) its rotation
+error <= ``tol_rot`` at the returned ``q``, checked by forward kinematics.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Literal, Union
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import (
+    BAD_ARGUMENT,
+    BAD_ARGUMENT_TYPE,
+    BAD_POSE,
+    CONFIG_JOINT,
+    BadArgumentError,
+    BadArgumentTypeError,
+)
+from ..kinematics import KinematicTree, as_configuration, fk_links, random_configuration
+from ..kinematics._plan import Plan, get_plan, run_single
+from ..kinematics.forward import TreeLike
+from ..model import Robot
+from ..model._services import provide
+from ..model.joint_types import JointKind, joint_spec
+
+__all__ = ["IKResult", "ik", "rotation_error", "rotation_log"]
+
+F64 = NDArray[np.float64]
+Target = Union[ArrayLike, Mapping[str, ArrayLike]]
+
+#: Damping at the start of each attempt, its floor and the value past which an attempt
+#: counts as stuck (a local minimum, or limits it cannot leave).
+_LAMBDA0 = 1e-1
+_LAMBDA_MIN = 1e-12
+_LAMBDA_MAX = 1e6
+#: How lambda changes after a kept and after a refused step.
+_SHRINK = 0.5
+_GROW = 4.0
+#: How many attempts from random configurations replace a stuck first attempt.
+_FAN = 2
+#: ... and how many when at most `_FEW` attempts are in progress.
+_FAN_FEW = 8
+_FEW = 64
+#: An attempt counts as stuck when its cost has not halved in this many evaluations.
+_STALL_EVERY = 4
+_STALL_RATIO = 0.5
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class IKResult:
+    """What an IK solve returned.
+
+    For one target the fields are a (dof,) array and Python scalars; for a batch of
+    targets (..., 4, 4) they are arrays with that batch shape.
+
+    Attributes:
+        q: The configuration(s) reached, (..., dof) in ``joint_order``; every entry
+            within the joint limits, continuous angles in [-pi, pi).  When a solve
+            fails, the best configuration found (lowest weighted error).
+        success: True only where every task's error meets the tolerances at ``q``.
+        pos_error: The largest position error over the tasks (m), by FK at ``q``.
+        rot_error: The largest rotation error over the tasks (rad), by FK at ``q``
+            (reported in position mode too, where it does not decide success).
+        iterations: Forward-kinematics evaluations spent, restarts included.
+        restarts: How many times the solve started again from a random configuration.
+    """
+
+    q: F64
+    success: Any
+    pos_error: Any
+    rot_error: Any
+    iterations: Any
+    restarts: Any
+
+    @property
+    def success_rate(self) -> float:
+        """The fraction of problems solved (1.0 or 0.0 for a single one)."""
+        return float(np.mean(self.success))
+
+
+# -- rotations -------------------------------------------------------------------------
+
+def _quat_from_matrix(R: F64) -> F64:
+    """Unit quaternions (..., 4), (x, y, z, w) with w >= 0, of rotations (..., 3, 3).
+
+    Shepperd's method, vectorized: the largest of the four candidate denominators is
+    used, so the result is accurate for every rotation (also near pi).
+    """
+    m00, m11, m22 = R[..., 0, 0], R[..., 1, 1], R[..., 2, 2]
+    tr = m00 + m11 + m22
+    cand = np.stack([tr, m00, m11, m22], axis=-1)
+    k = np.argmax(cand, axis=-1)
+    q = np.empty(R.shape[:-2] + (4,))
+    # w largest
+    s0 = np.sqrt(np.maximum(1.0 + tr, 1e-300)) * 2.0
+    q0 = np.stack([(R[..., 2, 1] - R[..., 1, 2]) / s0, (R[..., 0, 2] - R[..., 2, 0]) / s0,
+                   (R[..., 1, 0] - R[..., 0, 1]) / s0, 0.25 * s0], axis=-1)
+    s1 = np.sqrt(np.maximum(1.0 + m00 - m11 - m22, 1e-300)) * 2.0
+    q1 = np.stack([0.25 * s1, (R[..., 0, 1] + R[..., 1, 0]) / s1,
+                   (R[..., 0, 2] + R[..., 2, 0]) / s1, (R[..., 2, 1] - R[..., 1, 2]) / s1],
+                  axis=-1)
+    s2 = np.sqrt(np.maximum(1.0 + m11 - m00 - m22, 1e-300)) * 2.0
+    q2 = np.stack([(R[..., 0, 1] + R[..., 1, 0]) / s2, 0.25 * s2,
+                   (R[..., 1, 2] + R[..., 2, 1]) / s2, (R[..., 0, 2] - R[..., 2, 0]) / s2],
+                  axis=-1)
+    s3 = np.sqrt(np.maximum(1.0 + m22 - m00 - m11, 1e-300)) * 2.0
+    q3 = np.stack([(R[..., 0, 2] + R[..., 2, 0]) / s3, (R[..., 1, 2] + R[..., 2, 1]) / s3,
+                   0.25 * s3, (R[..., 1, 0] - R[..., 0, 1]) / s3], axis=-1)
+    q = np.choose(k[..., None], [q0, q1, q2, q3])
+    q = q * np.where(q[..., 3:4] < 0.0, -1.0, 1.0)
+    out: F64 = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    return out
+
+
+def _log_batch(R: F64) -> tuple[F64, F64]:
+    """Rotation vectors (n, 3) and angles (n,) of rotations (n, 3, 3).
+
+    From the skew part v = sin(angle) u and the trace, angle = atan2(|v|, (tr - 1) / 2),
+    accurate except near pi, where v vanishes: those (angle > 3) go through the
+    quaternion (`_quat_from_matrix`)."""
+    vx = 0.5 * (R[:, 2, 1] - R[:, 1, 2])
+    vy = 0.5 * (R[:, 0, 2] - R[:, 2, 0])
+    vz = 0.5 * (R[:, 1, 0] - R[:, 0, 1])
+    sv = np.sqrt(vx * vx + vy * vy + vz * vz)
+    c = 0.5 * (R[:, 0, 0] + R[:, 1, 1] + R[:, 2, 2] - 1.0)
+    ang = np.arctan2(sv, c)
+    k = np.where(sv > 1e-300, ang / np.where(sv > 1e-300, sv, 1.0), 1.0)
+    rv = np.stack([vx * k, vy * k, vz * k], axis=-1)
+    far = np.nonzero(ang > 3.0)[0]
+    if len(far):
+        rv[far] = rotation_log(R[far])
+        ang[far] = np.linalg.norm(rv[far], axis=-1)
+    return rv, ang
+
+
+def rotation_log(R: ArrayLike) -> F64:
+    """The rotation vectors (..., 3) (axis times angle, rad, angle in [0, pi]) of
+    rotation matrices (..., 3, 3): the inverse of the exponential map."""
+    q = _quat_from_matrix(np.asarray(R, dtype=np.float64))
+    v = q[..., :3]
+    s = np.linalg.norm(v, axis=-1)
+    angle = 2.0 * np.arctan2(s, q[..., 3])
+    # angle / s -> 2 as s -> 0 (the first-order term of 2 atan2(s, w) / s with w ~ 1).
+    scale = np.where(s > 1e-300, angle / np.where(s > 1e-300, s, 1.0), 2.0)
+    out: F64 = v * scale[..., None]
+    return out
+
+
+def rotation_error(R_a: ArrayLike, R_b: ArrayLike) -> F64:
+    """The angle (rad) of the rotation between ``R_a`` and ``R_b`` (..., 3, 3),
+    accurate to the last bits for small angles (no arccos)."""
+    a = np.asarray(R_a, dtype=np.float64)
+    b = np.asarray(R_b, dtype=np.float64)
+    q = _quat_from_matrix(a @ np.swapaxes(b, -1, -2))
+    out: F64 = 2.0 * np.arctan2(np.linalg.norm(q[..., :3], axis=-1), q[..., 3])
+    return out
+
+
+def _quat_exp_mul(omega: F64, quat: F64) -> F64:
+    """exp(omega) (a rotation vector (n, 3) in the parent frame) times the unit
+    quaternions ``quat`` (n, 4) (x, y, z, w), normalized."""
+    th = np.linalg.norm(omega, axis=-1)
+    half = 0.5 * th
+    k = np.where(th > 1e-300, np.sin(half) / np.where(th > 1e-300, th, 1.0), 0.5)
+    ax, ay, az = (omega * k[:, None]).T
+    aw = np.cos(half)
+    bx, by, bz, bw = quat.T
+    out = np.stack([aw * bx + ax * bw + ay * bz - az * by,
+                    aw * by - ax * bz + ay * bw + az * bx,
+                    aw * bz + ax * by - ay * bx + az * bw,
+                    aw * bw - ax * bx - ay * by - az * bz], axis=-1)
+    res: F64 = out / np.linalg.norm(out, axis=-1, keepdims=True)
+    return res
+
+
+# -- the compiled problem --------------------------------------------------------------
+
+@dataclass(frozen=True, slots=True)
+class _Frame:
+    """How one frame's (a task tip's or the base's) Jacobian is assembled.
+
+    ``slot``/``axis``/``cols``/``scale`` list the contributing motion columns: one per
+    revolute or prismatic joint, one per column of a compound joint's subspace.
+    """
+
+    tip_slot: int
+    slot: NDArray[np.int64]         # (R,) slot of the joint's child link pose
+    parent_slot: NDArray[np.int64]  # (R,) slot of the parent link (-1: the root)
+    R_PJ: F64                       # (R, 3, 3) joint origin rotation (compound only)
+    ang: F64                        # (R, 3) angular part in the frame used
+    lin: F64                        # (R, 3) linear part
+    compound: NDArray[np.bool_]     # (R,) whether the joint frame is the parent's @ X_PJ
+    select: F64                     # (R, nc) column map with mimic multipliers
+
+
+@dataclass(frozen=True, slots=True)
+class _Setup:
+    tree: KinematicTree
+    links: tuple[str, ...]        # the FK links, slot order
+    frames: tuple[_Frame, ...]    # one per task
+    base: _Frame | None           # None: the base does not move with the active joints
+    base_slot: int                # -1: the root
+    nc: int                       # active velocity columns
+    lin_cols: NDArray[np.int64]   # active columns that add to one q entry
+    lin_q: NDArray[np.int64]      # ... the q entry of each
+    quats: tuple[tuple[int, int], ...]  # (first angular column, q index of x) per free floating joint
+    wrap_q: NDArray[np.int64]     # q entries that are unlimited angles
+    lo: F64                       # (len(lin_q),) limits of lin_q entries
+    hi: F64
+    active_q: NDArray[np.bool_]   # (dof,) entries the solver may change
+    plan: Plan                    # the FK program of ``links``
+
+
+def _ancestors_joints(t: KinematicTree, link: int) -> list[int]:
+    return t.joint_path(link)
+
+
+def _compile(t: KinematicTree, tips: tuple[int, ...], base: int,
+             free: frozenset[int], locked: frozenset[int]) -> _Setup:
+    base_path = _ancestors_joints(t, base) if base >= 0 else []
+    tip_paths = [_ancestors_joints(t, k) for k in tips]
+    # Joints above both the base and a tip move both together: they do not change the
+    # tip's pose in the base frame and are left out.
+    base_set = set(base_path)
+
+    def relevant(path: list[int]) -> list[int]:
+        return [j for j in path if j not in base_set]
+
+    chains = [relevant(p) for p in tip_paths]
+    common = set.union(*(set(p) for p in tip_paths)) if tip_paths else set()
+    base_chain = [j for j in base_path if j not in common]
+
+    def credited(j: int) -> tuple[int, float] | None:
+        """(independent joint, multiplier) whose column joint j's motion goes to."""
+        if t.q_index[j] >= 0:
+            src, mult = j, 1.0
+        else:
+            src = int(t.mimic_src[j])
+            if src < 0:
+                return None
+            mult = float(t.mimic_mult[j])
+        spec = joint_spec(t.joint_types[src])
+        if src in locked or (spec.quaternion is not None and src not in free):
+            return None
+        return src, mult
+
+    moving: list[int] = []  # independent joints solved, in joint order
+    for j in sorted({j for c in chains + [base_chain] for j in c}):
+        spec = joint_spec(t.joint_types[j])
+        if not spec.moves(t.axis[j]):
+            continue
+        got = credited(j)
+        if got is not None and got[0] not in moving:
+            moving.append(got[0])
+    moving.sort(key=lambda j: int(t.v_index[j]))
+    col0: dict[int, int] = {}
+    nc = 0
+    lin_cols: list[int] = []
+    lin_q: list[int] = []
+    quats: list[tuple[int, int]] = []
+    wrap_q: list[int] = []
+    active_q = np.zeros(t.dof, dtype=bool)
+    for j in moving:
+        spec = joint_spec(t.joint_types[j])
+        col0[j] = nc
+        qi = int(t.q_index[j])
+        active_q[qi:qi + spec.nq] = True
+        qa = spec.quaternion
+        for c in range(spec.nv):
+            if qa is not None and c >= qa:
+                continue
+            lin_cols.append(nc + c)
+            lin_q.append(qi + c)
+            if spec.units[c] == "rad" and not (math.isfinite(float(t.lower[qi + c]))
+                                               and math.isfinite(float(t.upper[qi + c]))):
+                wrap_q.append(qi + c)
+        if qa is not None:
+            quats.append((nc + qa, qi + qa))
+        nc += spec.nv
+
+    slots: dict[int, int] = {}
+
+    def slot(link: int) -> int:
+        if link not in slots:
+            slots[link] = len(slots)
+        return slots[link]
+
+    def frame(chain: list[int], tip: int) -> _Frame:
+        rows: list[tuple[int, int, F64, F64, F64, bool, int, float]] = []
+        for j in chain:
+            spec = joint_spec(t.joint_types[j])
+            if not spec.moves(t.axis[j]):
+                continue
+            got = credited(j)
+            if got is None:
+                continue
+            src, mult = got
+            S = spec.motion_subspace(t.axis[j])
+            comp = spec.kind is JointKind.COMPOUND
+            child = slot(int(t.joint_child[j]))
+            # The root's pose from FK is the identity, so it needs no special case.
+            pslot = slot(int(t.joint_parent[j])) if comp else -1
+            for c in range(S.shape[1]):
+                rows.append((child, pslot, t.X_PJ[j][:3, :3].copy(), S[3:, c].copy(),
+                             S[:3, c].copy(), comp, col0[src] + c, mult))
+        n = len(rows)
+        select = np.zeros((n, nc))
+        for r, row in enumerate(rows):
+            select[r, row[6]] += row[7]
+        return _Frame(
+            tip_slot=slot(tip),
+            slot=np.array([r[0] for r in rows], dtype=np.int64),
+            parent_slot=np.array([r[1] for r in rows], dtype=np.int64),
+            R_PJ=np.array([r[2] for r in rows]).reshape(n, 3, 3),
+            ang=np.array([r[3] for r in rows]).reshape(n, 3),
+            lin=np.array([r[4] for r in rows]).reshape(n, 3),
+            compound=np.array([r[5] for r in rows], dtype=bool),
+            select=select)
+
+    frames = tuple(frame(c, k) for c, k in zip(chains, tips, strict=False))
+    base_frame = None
+    if base >= 0:
+        bf = frame(base_chain, base)
+        base_frame = bf if len(bf.slot) else None
+        base_slot = bf.tip_slot
+    else:
+        base_slot = -1
+    links = tuple(t.link_names[k] for k, _ in sorted(slots.items(), key=lambda kv: kv[1]))
+    lq = np.array(lin_q, dtype=np.int64)
+    return _Setup(tree=t, links=links, frames=frames, base=base_frame, base_slot=base_slot,
+                  nc=nc, lin_cols=np.array(lin_cols, dtype=np.int64), lin_q=lq,
+                  quats=tuple(quats), wrap_q=np.array(wrap_q, dtype=np.int64),
+                  lo=np.asarray(t.lower)[lq], hi=np.asarray(t.upper)[lq], active_q=active_q,
+                  plan=get_plan(t, tuple(t.link_index(n) for n in links)))
+
+
+def _frame_jacobian(f: _Frame, X: F64) -> F64:
+    """Jacobian (n, 6, nc) of frame ``f``'s origin, world frame, from slot poses X
+    (n, L, 4, 4).  Computed component-wise over (columns, n) vectors."""
+    n = X.shape[0]
+    if len(f.slot) == 0:
+        return np.zeros((n, 6, f.select.shape[1]))
+    Xs = np.moveaxis(X, 0, -1)                               # (L, 4, 4, n) view
+    Rj = Xs[f.slot, :3, :3]                                  # (R, 3, 3, n)
+    if f.compound.any():
+        # Compound joints: their subspace is in the joint frame (parent pose @ origin).
+        c = np.nonzero(f.compound)[0]
+        Rp = Xs[f.parent_slot[c], :3, :3]
+        Rj[c] = np.einsum("rikn,rkj->rijn", Rp, f.R_PJ[c])
+    w = (Rj * f.ang[:, None, :, None]).sum(axis=2)           # (R, 3, n)
+    v = (Rj * f.lin[:, None, :, None]).sum(axis=2)
+    r = Xs[f.tip_slot, None, :3, 3] - Xs[f.slot, :3, 3]      # (R, 3, n)
+    C = np.empty((6,) + w.shape[::2])                        # (6, R, n)
+    C[0] = v[:, 0] + w[:, 1] * r[:, 2] - w[:, 2] * r[:, 1]
+    C[1] = v[:, 1] + w[:, 2] * r[:, 0] - w[:, 0] * r[:, 2]
+    C[2] = v[:, 2] + w[:, 0] * r[:, 1] - w[:, 1] * r[:, 0]
+    C[3:] = np.moveaxis(w, 1, 0)
+    J: F64 = np.tensordot(C, f.select, axes=([1], [0])).transpose(1, 0, 2)
+    return J
+
+
+@dataclass(frozen=True, slots=True)
+class _Eval:
+    e: F64          # (n, m) residual in the base frame, unweighted
+    J: F64          # (n, m, nc)
+    pos: F64        # (n,) max position error (m)
+    rot: F64        # (n,) max rotation error (rad)
+
+
+def _evaluate(s: _Setup, q: F64, T: F64, pose: bool, want_j: bool = True) -> _Eval:
+    """Residuals, Jacobians and errors for configurations q (n, dof), targets T
+    (n, k, 4, 4) (position mode: only the translations are used)."""
+    X = fk_links(s.tree, q, s.links)                         # (n, L, 4, 4)
+    n = q.shape[0]
+    if s.base_slot >= 0:
+        XB = X[:, s.base_slot]
+        RBt = np.swapaxes(XB[:, :3, :3], -1, -2)
+        pB = XB[:, :3, 3]
+    else:
+        RBt = None
+        pB = None
+    JB = _frame_jacobian(s.base, X) if (want_j and s.base is not None) else None
+    es: list[F64] = []
+    Js: list[F64] = []
+    pos = np.zeros(n)
+    rot = np.zeros(n)
+    for k, f in enumerate(s.frames):
+        Xt = X[:, f.tip_slot]
+        p = Xt[:, :3, 3]
+        R = Xt[:, :3, :3]
+        if RBt is not None:
+            assert pB is not None
+            p = np.einsum("nij,nj->ni", RBt, p - pB)
+            R = RBt @ R
+        ep = T[:, k, :3, 3] - p
+        rv, ang = _log_batch(T[:, k, :3, :3] @ np.swapaxes(R, -1, -2))
+        pos = np.maximum(pos, np.sqrt(np.einsum("ni,ni->n", ep, ep)))
+        rot = np.maximum(rot, ang)
+        if pose:
+            es.append(np.concatenate([ep, rv], axis=-1))
+        else:
+            es.append(ep)
+        if want_j:
+            J = _frame_jacobian(f, X)
+            if JB is not None:
+                assert pB is not None
+                rr = Xt[:, :3, 3] - pB
+                lin = J[:, :3] - JB[:, :3] + np.cross(rr[:, :, None], JB[:, 3:], axis=1)
+                J = np.concatenate([lin, J[:, 3:] - JB[:, 3:]], axis=1)
+            if RBt is not None:
+                J = np.concatenate([RBt @ J[:, :3], RBt @ J[:, 3:]], axis=1)
+            Js.append(J if pose else J[:, :3])
+    e = np.concatenate(es, axis=-1)
+    Jall = np.concatenate(Js, axis=1) if want_j else np.zeros((n, 0, s.nc))
+    return _Eval(e=e, J=Jall, pos=pos, rot=rot)
+
+
+def _step(s: _Setup, q: F64, ev: _Eval, w: F64, lam: F64) -> F64:
+    """The damped least-squares step from q (n, dof): a new configuration (n, dof)."""
+    Jw = ev.J * w[None, :, None]
+    ew = ev.e * w[None, :]
+    _n, m, nc = Jw.shape
+    small = m <= nc
+    dv = _Step(Jw, ew, lam).solve(small)
+    if len(s.lin_q):
+        # Joints on a limit that the step pushes further out are held for this step.
+        qv = q[:, s.lin_q]
+        d = dv[:, s.lin_cols]
+        tol = 1e-12
+        blocked = (((qv <= s.lo + tol) & (d < 0.0)) | ((qv >= s.hi - tol) & (d > 0.0)))
+        rows = np.nonzero(blocked.any(axis=1))[0]
+        if len(rows):
+            Jb = Jw[rows].copy()
+            colmask = np.zeros((len(rows), nc), dtype=bool)
+            colmask[:, s.lin_cols] = blocked[rows]
+            Jb[np.broadcast_to(colmask[:, None, :], Jb.shape)] = 0.0
+            sub = _Step(Jb, ew[rows], lam[rows])
+            dv[rows] = sub.solve(small)
+    out: F64 = q.copy()
+    if len(s.lin_q):
+        out[:, s.lin_q] = np.clip(q[:, s.lin_q] + dv[:, s.lin_cols], s.lo, s.hi)
+    for c, qi in s.quats:
+        out[:, qi:qi + 4] = _quat_exp_mul(dv[:, c:c + 3], q[:, qi:qi + 4])
+    if len(s.wrap_q):
+        out[:, s.wrap_q] = _wrap(out[:, s.wrap_q])
+    return out
+
+
+@dataclass(frozen=True, slots=True)
+class _Step:
+    J: F64
+    e: F64
+    lam: F64
+
+    def solve(self, small: bool) -> F64:
+        J, e, lam = self.J, self.e, self.lam
+        _n, m, nc = J.shape
+        Jt = np.swapaxes(J, 1, 2)
+        if small:
+            A = J @ Jt
+            A[:, np.arange(m), np.arange(m)] += lam[:, None]
+            out: F64 = np.einsum("nij,nj->ni", Jt, _spd_solve(A, e))
+            return out
+        A = Jt @ J
+        A[:, np.arange(nc), np.arange(nc)] += lam[:, None]
+        return _spd_solve(A, np.einsum("nij,nj->ni", Jt, e))
+
+
+#: Up to this size the batched solves use the column-wise Cholesky below; larger
+#: systems go to LAPACK.
+_SOA_MAX = 8
+
+
+def _spd_solve(A: F64, b: F64) -> F64:
+    """x with A x = b for symmetric positive definite A (n, m, m), b (n, m).
+
+    For small m a Cholesky factorization written over (n,) vectors, entry by entry:
+    numpy's batched solve pays a per-matrix overhead that dominates 6 x 6 systems."""
+    n, m, _ = A.shape
+    if m > _SOA_MAX or n < 16:
+        res: F64 = np.asarray(np.linalg.solve(A, b[..., None])[..., 0], dtype=np.float64)
+        return res
+    a = [[np.ascontiguousarray(A[:, i, j]) for j in range(i + 1)] for i in range(m)]
+    L: list[list[F64]] = [[] for _ in range(m)]
+    inv_d: list[F64] = []
+    for i in range(m):
+        for j in range(i + 1):
+            acc = a[i][j].copy()
+            for k in range(j):
+                acc -= L[i][k] * L[j][k]
+            if i == j:
+                d = np.sqrt(np.maximum(acc, 1e-300))
+                L[i].append(d)
+                inv_d.append(1.0 / d)
+            else:
+                L[i].append(acc * inv_d[j])
+    y: list[F64] = []
+    for i in range(m):
+        acc = b[:, i].copy()
+        for k in range(i):
+            acc -= L[i][k] * y[k]
+        y.append(acc * inv_d[i])
+    x: list[F64] = [np.empty(0)] * m
+    for i in reversed(range(m)):
+        acc = y[i].copy()
+        for k in range(i + 1, m):
+            acc -= L[k][i] * x[k]
+        x[i] = acc * inv_d[i]
+    out: F64 = np.stack(x, axis=-1)
+    return out
+
+
+def _wrap(a: F64) -> F64:
+    """Angles wrapped to [-pi, pi)."""
+    out: F64 = np.remainder(a + math.pi, 2.0 * math.pi) - math.pi
+    return out
+
+
+# -- arguments ---------------------------------------------------------------------------
+
+def _as_poses(name: str, value: ArrayLike, pose: bool) -> F64:
+    try:
+        a = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise BadArgumentTypeError(f"target for {name!r} is not an array of numbers",
+                                   code=BAD_ARGUMENT_TYPE) from None
+    if pose or a.shape[-2:] == (4, 4):
+        if a.ndim < 2 or a.shape[-2:] != (4, 4):
+            want = "(..., 4, 4) poses" if pose else "(..., 3) positions or (..., 4, 4) poses"
+            raise BadArgumentError(f"target for {name!r} has shape {a.shape}, expected "
+                                   f"{want} (metres)", code=BAD_POSE)
+        if not np.all(np.isfinite(a)):
+            raise BadArgumentError(f"target for {name!r} holds NaN or infinite values",
+                                   code=BAD_POSE)
+        R = a[..., :3, :3]
+        dev = np.abs(R @ np.swapaxes(R, -1, -2) - np.eye(3)).max(initial=0.0)
+        det = np.linalg.det(R) if R.size else np.ones(())
+        if pose and (dev > 1e-6 or np.any(det < 0.0)):
+            raise BadArgumentError(f"target for {name!r} is not a rigid transform: its "
+                                   f"rotation part is off orthonormal by {dev:.2g} "
+                                   "(expected R R^T = I, det R = 1)", code=BAD_POSE)
+        return a
+    if a.ndim < 1 or a.shape[-1] != 3:
+        raise BadArgumentError(f"target for {name!r} has shape {a.shape}, expected (..., 3) "
+                               "positions or (..., 4, 4) poses (metres)", code=BAD_POSE)
+    if not np.all(np.isfinite(a)):
+        raise BadArgumentError(f"target for {name!r} holds NaN or infinite values",
+                               code=BAD_POSE)
+    T: F64 = np.broadcast_to(np.eye(4), a.shape[:-1] + (4, 4)).copy()
+    T[..., :3, 3] = a
+    return T
+
+
+def _positive(name: str, value: float) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise BadArgumentTypeError(f"{name} must be a number, got {value!r}",
+                                   code=BAD_ARGUMENT_TYPE) from None
+    if not (v > 0.0 and math.isfinite(v)):
+        raise BadArgumentError(f"{name} must be a positive finite number, got {value!r}",
+                               code=BAD_ARGUMENT)
+    return v
+
+
+def _count(name: str, value: int, least: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise BadArgumentTypeError(f"{name} must be an integer, got {value!r}",
+                                   code=BAD_ARGUMENT_TYPE)
+    if value < least:
+        raise BadArgumentError(f"{name} must be >= {least}, got {value}", code=BAD_ARGUMENT)
+    return int(value)
+
+
+def _joints(t: KinematicTree, names: Sequence[str] | str | None, what: str) -> frozenset[int]:
+    if names is None:
+        return frozenset()
+    if isinstance(names, str):
+        names = (names,)
+    out: set[int] = set()
+    for n in names:
+        j = t.joint_index(n)
+        if t.q_index[j] < 0:
+            raise BadArgumentError(f"{what}: joint {n!r} takes no value in q (fixed or mimic); "
+                                   f"q holds: {', '.join(t.joint_order)}", code=CONFIG_JOINT)
+        out.add(j)
+    return frozenset(out)
+
+
+# -- the solver --------------------------------------------------------------------------
+
+def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
+       targets: Mapping[str, ArrayLike] | None = None, q0: Any = None,
+       mode: Literal["pose", "position"] = "pose",
+       weights: float | Mapping[str, float] | None = None,
+       tol_pos: float = 1e-6, tol_rot: float = 1e-6, max_iter: int = 30,
+       restarts: int = 50, seed: int | np.random.Generator | None = None,
+       base: str | None = None, free: Sequence[str] | str | None = None,
+       locked: Sequence[str] | str | None = None) -> IKResult:
+    """Solve inverse kinematics for one target or a batch of targets.
+
+    Args:
+        tree: The kinematic tree (or a robot).
+        target: The pose of ``link``: (4, 4) or a batch (..., 4, 4), in the frame of
+            ``base`` (metres); in position mode also (3,) or (..., 3).
+        link: The link whose origin should reach ``target``.
+        targets: Instead of ``target``/``link``: ``{link: pose(s)}``, one task per link
+            (trees: both feet, both hands), all with the same batch shape.
+        q0: Starting configuration(s), (dof,) or (..., dof) (or a mapping, see
+            [`as_configuration`][urdfkit.kinematics.forward.as_configuration]); None:
+            the neutral configuration.  Joints the solver does not move keep their q0
+            values.
+        mode: ``"pose"`` (position and orientation) or ``"position"`` (orientation free).
+        weights: A weight per task (a float for one task, ``{link: weight}`` for
+            several): how much its residual counts in the step when tasks conflict.
+        tol_pos: Position tolerance (m) every task must meet for success.
+        tol_rot: Rotation tolerance (rad), pose mode only.
+        max_iter: FK evaluations per attempt before a restart.
+        restarts: Random restarts (inside the limits) allowed per problem.
+        seed: Seed or Generator for the restarts (reproducible results).
+        base: The link whose frame targets are given in (None: the root).  Only joints
+            that move a tip relative to the base are solved.
+        free: Floating joints to solve too (by default a floating base is held at q0).
+        locked: Joints to hold at their q0 values.
+
+    Returns:
+        An [`IKResult`][urdfkit.ik.IKResult]: scalars for one target, arrays with the
+        targets' batch shape for many.
+
+    Raises:
+        BadArgumentError: A malformed target or option, an unknown link or joint.
+    """
+    t = tree if isinstance(tree, KinematicTree) else _as_tree(tree)
+    if mode not in ("pose", "position"):
+        raise BadArgumentError(f"mode must be 'pose' or 'position', got {mode!r}",
+                               code=BAD_ARGUMENT)
+    pose = mode == "pose"
+    if targets is None:
+        if target is None or link is None:
+            raise BadArgumentError("give target and link, or targets={link: pose}",
+                                   code=BAD_ARGUMENT)
+        if isinstance(target, Mapping):
+            raise BadArgumentTypeError("a mapping of targets goes in targets=, not target=",
+                                       code=BAD_ARGUMENT_TYPE)
+        tasks: dict[str, ArrayLike] = {link: target}
+    else:
+        if target is not None or link is not None:
+            raise BadArgumentError("give either target and link, or targets, not both",
+                                   code=BAD_ARGUMENT)
+        if not isinstance(targets, Mapping) or not targets:
+            raise BadArgumentError("targets must be a non-empty mapping {link: pose}",
+                                   code=BAD_ARGUMENT)
+        tasks = dict(targets)
+    poses = {name: _as_poses(name, v, pose) for name, v in tasks.items()}
+    shapes = {p.shape[:-2] for p in poses.values()}
+    if len(shapes) != 1:
+        raise BadArgumentError(f"targets have different batch shapes {sorted(shapes)}",
+                               code=BAD_POSE)
+    batch = shapes.pop()
+    tips = tuple(t.link_index(name) for name in poses)
+    base_i = -1 if base is None or base == t.root else t.link_index(base)
+    tol_p = _positive("tol_pos", tol_pos)
+    tol_r = _positive("tol_rot", tol_rot)
+    iters = _count("max_iter", max_iter, 1)
+    n_restarts = _count("restarts", restarts, 0)
+    if weights is None:
+        wt = {name: 1.0 for name in poses}
+    elif isinstance(weights, Mapping):
+        for name in weights:
+            if name not in poses:
+                raise BadArgumentError(f"weights names {name!r}, which is not a task "
+                                       f"({', '.join(poses)})", code=BAD_ARGUMENT)
+        wt = {name: _positive(f"weight of {name!r}", weights.get(name, 1.0)) for name in poses}
+    else:
+        if len(poses) != 1:
+            raise BadArgumentError("with several targets give weights={link: weight}",
+                                   code=BAD_ARGUMENT)
+        wt = {name: _positive("weights", weights) for name in poses}
+    rows = 6 if pose else 3
+    w = np.repeat(np.array([wt[name] for name in poses]), rows)
+
+    free_j = _joints(t, free, "free")
+    for j in free_j:
+        if joint_spec(t.joint_types[j]).quaternion is None:
+            raise BadArgumentError(f"free: joint {t.joint_names[j]!r} is not a floating "
+                                   "joint (other joints are solved unless locked)",
+                                   code=BAD_ARGUMENT)
+    key = ("ik-setup", tips, base_i, free_j, _joints(t, locked, "locked"))
+    setup: _Setup | None = t._cache.get(key)
+    if setup is None:
+        setup = t._cache[key] = _compile(t, tips, base_i, free_j, key[4])
+
+    N = int(np.prod(batch)) if batch else 1
+    T = np.stack([poses[name].reshape(N, 4, 4) for name in poses], axis=1)  # (N, k, 4, 4)
+    start = as_configuration(t, q0)
+    if start.ndim == 1:
+        Q0 = np.broadcast_to(start, (N, t.dof)).copy()
+    else:
+        try:
+            Q0 = np.broadcast_to(start, batch + (t.dof,)).reshape(N, t.dof).copy()
+        except ValueError:
+            raise BadArgumentError(f"q0 has shape {start.shape}, which does not fit the "
+                                   f"targets' batch shape {batch}", code=BAD_ARGUMENT) from None
+    if len(setup.lin_q):
+        Q0[:, setup.lin_q] = np.clip(Q0[:, setup.lin_q], setup.lo, setup.hi)
+    if len(setup.wrap_q):
+        Q0[:, setup.wrap_q] = _wrap(Q0[:, setup.wrap_q])
+    rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+    one = _solve_one if N == 1 and setup.base is None and not setup.quats else _solve
+    q, ok, perr, rerr, nit, nrs = one(setup, T, Q0, w, pose, tol_p, tol_r, iters,
+                                      n_restarts, rng)
+    if not batch:
+        return IKResult(q=q[0], success=bool(ok[0]), pos_error=float(perr[0]),
+                        rot_error=float(rerr[0]), iterations=int(nit[0]),
+                        restarts=int(nrs[0]))
+    return IKResult(q=q.reshape(batch + (t.dof,)), success=ok.reshape(batch),
+                    pos_error=perr.reshape(batch), rot_error=rerr.reshape(batch),
+                    iterations=nit.reshape(batch), restarts=nrs.reshape(batch))
+
+
+def _as_tree(obj: Any) -> KinematicTree:
+    if isinstance(obj, Robot):
+        tree: KinematicTree = obj.tree()
+        return tree
+    raise BadArgumentTypeError(f"expected a KinematicTree or Robot, got {type(obj).__name__}",
+                               code=BAD_ARGUMENT_TYPE)
+
+
+def _first_per_owner(own: NDArray[np.int64], key: F64) -> NDArray[np.int64]:
+    """Positions of the entry with the smallest ``key`` for each distinct owner."""
+    order = np.lexsort((key, own))
+    o = own[order]
+    first = np.ones(len(o), dtype=bool)
+    first[1:] = o[1:] != o[:-1]
+    out: NDArray[np.int64] = order[first]
+    return out
+
+
+def _rank_in_owner(own: NDArray[np.int64]) -> NDArray[np.int64]:
+    """For each entry, how many earlier entries have the same owner."""
+    order = np.argsort(own, kind="stable")
+    o = own[order]
+    start = np.r_[0, np.nonzero(o[1:] != o[:-1])[0] + 1]
+    counts = np.diff(np.r_[start, len(o)])
+    rank_sorted = np.arange(len(o)) - np.repeat(start, counts)
+    out = np.empty(len(o), dtype=np.int64)
+    out[order] = rank_sorted
+    return out
+
+
+def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: float,
+           max_iter: int, restarts: int, rng: np.random.Generator
+           ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64], NDArray[np.int64]]:
+    N = Q0.shape[0]
+    t = s.tree
+    best_q = Q0.copy()
+    best_cost = np.full(N, np.inf)
+    ok = np.zeros(N, dtype=bool)
+    nit = np.zeros(N, dtype=np.int64)
+    nrs = np.zeros(N, dtype=np.int64)
+    if s.nc == 0:  # nothing can move: evaluate q0 once
+        ev0 = _evaluate(s, Q0, T, pose, want_j=False)
+        ok = (ev0.pos <= tol_p) & ((ev0.rot <= tol_r) if pose else True)
+        return Q0, ok, ev0.pos, ev0.rot, np.ones(N, dtype=np.int64), nrs
+
+    # The working set: one entry per attempt in progress.  An entry belongs to a
+    # problem (``own``); a problem's first attempt starts from q0 and, when it gets
+    # stuck, fans out into `_FAN` attempts from random configurations that run side by
+    # side (each restart after that replaces one attempt), so the last unsolved
+    # problems need few loop iterations.
+    own = np.arange(N)
+    first = np.ones(N, dtype=bool)
+    q = Q0.copy()                      # each entry's accepted configuration
+    cost = np.full(N, np.inf)
+    lam = np.full(N, _LAMBDA0)
+    att = np.zeros(N, dtype=np.int64)  # evaluations in this attempt
+    ref = np.full(N, np.inf)           # the cost at the last progress check
+    ev: _Eval | None = None
+    trial = Q0.copy()                  # what to evaluate next
+    while len(own):
+        ev_t = _evaluate(s, trial, T[own], pose)
+        c_t = np.sum((ev_t.e * w) ** 2, axis=-1)
+        np.add.at(nit, own, 1)
+        att += 1
+        keep = c_t < cost
+        q = np.where(keep[:, None], trial, q)
+        cost = np.where(keep, c_t, cost)
+        if ev is None:
+            ev = ev_t
+        else:
+            for name in ("e", "J", "pos", "rot"):
+                getattr(ev, name)[keep] = getattr(ev_t, name)[keep]
+        lam = np.where(keep, np.maximum(lam * _SHRINK, _LAMBDA_MIN), lam * _GROW)
+        better = np.nonzero(cost < best_cost[own])[0]
+        if len(better):
+            sel = better[_first_per_owner(own[better], cost[better])]
+            best_q[own[sel]] = q[sel]
+            best_cost[own[sel]] = cost[sel]
+        conv = (ev.pos <= tol_p) & ((ev.rot <= tol_r) if pose else True)
+        if conv.any():
+            ci = np.nonzero(conv)[0]
+            sel = ci[_first_per_owner(own[ci], cost[ci])]
+            best_q[own[sel]] = q[sel]
+            best_cost[own[sel]] = -1.0
+            ok[own[sel]] = True
+        done = ok[own]
+        check = att % _STALL_EVERY == 0
+        slow = check & (cost > _STALL_RATIO * ref)
+        ref = np.where(check, cost, ref)
+        stuck = ~done & ((lam > _LAMBDA_MAX) | (att >= max_iter) | slow)
+        budget = restarts - nrs[own]
+        cand = stuck & (budget > 0)
+        # A stuck first attempt fans out; so does any stuck attempt once few are left
+        # (then the loop's cost is its fixed overhead).  One fan per problem at a time;
+        # the problem's other stuck attempts stop.
+        fan = cand & (first | (len(own) <= _FEW))
+        if fan.any():
+            fi = np.nonzero(fan)[0]
+            fan[fi[_rank_in_owner(own[fi]) > 0]] = False
+        fanned = np.zeros(N, dtype=bool)
+        fanned[own[fan]] = True
+        again = cand & ~fan & ~fanned[own]
+        if again.any():
+            # Several attempts of one problem may stop at once: only as many restart
+            # as its budget allows.
+            ai = np.nonzero(again)[0]
+            again[ai[_rank_in_owner(own[ai]) >= budget[ai]]] = False
+        stay = ~done & ~(stuck & ~fan & ~again)
+        nxt = _step(s, q, ev, w, lam)
+        # Restarts: replace a stuck attempt by one from a random configuration ...
+        if again.any():
+            ri = np.nonzero(again)[0]
+            nxt[ri] = _random_starts(s, Q0[own[ri]], rng)
+            cost[ri] = np.inf
+            ref[ri] = np.inf
+            lam[ri] = _LAMBDA0
+            att[ri] = 0
+            np.add.at(nrs, own[ri], 1)
+        keep_idx = np.nonzero(stay)[0]
+        parts = [keep_idx]
+        # ... and a stuck first attempt by up to _FAN of them.
+        extra = np.zeros(0, dtype=np.int64)
+        if fan.any():
+            fi = np.nonzero(fan)[0]
+            # Few problems left: the loop's cost is its fixed overhead, so run more
+            # attempts side by side.
+            fan_width = _FAN if len(own) > _FEW else _FAN_FEW
+            width = np.minimum(fan_width, budget[fi])
+            rep = np.repeat(fi, width - 1)
+            extra = rep
+            nxt[fi] = _random_starts(s, Q0[own[fi]], rng)
+            cost[fi] = np.inf
+            ref[fi] = np.inf
+            lam[fi] = _LAMBDA0
+            att[fi] = 0
+            first[fi] = False
+            np.add.at(nrs, own[fi], width)
+            parts.append(rep)
+        sel_all = np.concatenate(parts)
+        own, q, cost, lam, att, first, ref = (own[sel_all], q[sel_all], cost[sel_all],
+                                              lam[sel_all], att[sel_all], first[sel_all],
+                                              ref[sel_all])
+        trial = nxt[sel_all]
+        if len(extra):
+            # The copies need their own random starts.
+            trial[len(keep_idx):] = _random_starts(s, Q0[own[len(keep_idx):]], rng)
+        ev = _Eval(e=ev.e[sel_all], J=ev.J[sel_all], pos=ev.pos[sel_all],
+                   rot=ev.rot[sel_all])
+
+    # The honest check: errors of the returned configurations, by FK.
+    final = _evaluate(s, best_q, T, pose, want_j=False)
+    inside = np.all((best_q >= t.lower) & (best_q <= t.upper), axis=-1)
+    ok = (final.pos <= tol_p) & ((final.rot <= tol_r) if pose else True) & inside
+    return best_q, ok, final.pos, final.rot, nit, nrs
+
+
+# -- one problem: the same algorithm without the batch bookkeeping ----------------------
+
+def _log3(R: F64) -> tuple[list[float], float]:
+    """Rotation vector and angle of one rotation matrix (Shepperd's method, floats)."""
+    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = R.tolist()
+    tr = m00 + m11 + m22
+    if tr >= m00 and tr >= m11 and tr >= m22:
+        s = 2.0 * math.sqrt(max(1.0 + tr, 1e-300))
+        x, y, z, w = (m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s, 0.25 * s
+    elif m00 >= m11 and m00 >= m22:
+        s = 2.0 * math.sqrt(max(1.0 + m00 - m11 - m22, 1e-300))
+        x, y, z, w = 0.25 * s, (m01 + m10) / s, (m02 + m20) / s, (m21 - m12) / s
+    elif m11 >= m22:
+        s = 2.0 * math.sqrt(max(1.0 + m11 - m00 - m22, 1e-300))
+        x, y, z, w = (m01 + m10) / s, 0.25 * s, (m12 + m21) / s, (m02 - m20) / s
+    else:
+        s = 2.0 * math.sqrt(max(1.0 + m22 - m00 - m11, 1e-300))
+        x, y, z, w = (m02 + m20) / s, (m12 + m21) / s, 0.25 * s, (m10 - m01) / s
+    if w < 0.0:
+        x, y, z, w = -x, -y, -z, -w
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    x, y, z, w = x / n, y / n, z / n, w / n
+    sv = math.sqrt(x * x + y * y + z * z)
+    angle = 2.0 * math.atan2(sv, w)
+    k = angle / sv if sv > 1e-300 else 2.0
+    return [x * k, y * k, z * k], angle
+
+
+def _cross(a: F64, b: F64) -> F64:
+    """Row-wise cross products of (n, 3) arrays (np.cross costs more for small n)."""
+    a0, a1, a2 = a[:, 0], a[:, 1], a[:, 2]
+    b0, b1, b2 = b[:, 0], b[:, 1], b[:, 2]
+    out: F64 = np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=1)
+    return out
+
+
+def _evaluate_one(s: _Setup, q: F64, T: F64, pose: bool, XB_inv: F64 | None
+                  ) -> tuple[F64, F64, float, float]:
+    """Residual (m,), Jacobian (m, nc), max position and rotation error at one q."""
+    # The single-configuration FK engine directly (q is already checked).
+    X = run_single(s.tree, s.plan, q)                         # (L, 4, 4)
+    es: list[float] = []
+    Js: list[F64] = []
+    pos = rot = 0.0
+    for k, f in enumerate(s.frames):
+        Xt = X[f.tip_slot] if XB_inv is None else XB_inv @ X[f.tip_slot]
+        ep = T[k, :3, 3] - Xt[:3, 3]
+        pos = max(pos, math.sqrt(float(ep @ ep)))
+        rv, ang = _log3(T[k, :3, :3] @ Xt[:3, :3].T)
+        rot = max(rot, ang)
+        es.extend(ep.tolist())
+        if pose:
+            es.extend(rv)
+        if f.compound.any():
+            J = _frame_jacobian(f, X[None])[0]
+        elif len(f.slot):
+            Rj = X[f.slot, :3, :3]
+            w = np.matmul(Rj, f.ang[:, :, None])[:, :, 0]
+            v = np.matmul(Rj, f.lin[:, :, None])[:, :, 0]
+            v += _cross(w, X[f.tip_slot, :3, 3] - X[f.slot, :3, 3])
+            J = np.concatenate([v, w], axis=1).T @ f.select
+        else:
+            J = np.zeros((6, s.nc))
+        if XB_inv is not None:
+            RBt = XB_inv[:3, :3]
+            J = np.concatenate([RBt @ J[:3], RBt @ J[3:]])
+        Js.append(J if pose else J[:3])
+    return np.array(es), np.concatenate(Js), pos, rot
+
+
+def _step_one(s: _Setup, q: F64, e: F64, J: F64, w: F64, lam: float) -> F64:
+    """The damped least-squares step for one problem (see `_step`)."""
+    Jw = J * w[:, None]
+    ew = e * w
+    m, nc = Jw.shape
+
+    def solve(Jm: F64) -> F64:
+        if m <= nc:
+            A = Jm @ Jm.T
+            A.flat[::m + 1] += lam
+            out: F64 = Jm.T @ np.linalg.solve(A, ew)
+            return out
+        A = Jm.T @ Jm
+        A.flat[::nc + 1] += lam
+        res: F64 = np.linalg.solve(A, Jm.T @ ew)
+        return res
+
+    dv = solve(Jw)
+    out: F64 = q.copy()
+    if len(s.lin_q):
+        qv = q[s.lin_q]
+        d = dv[s.lin_cols]
+        blocked = ((qv <= s.lo + 1e-12) & (d < 0.0)) | ((qv >= s.hi - 1e-12) & (d > 0.0))
+        if blocked.any():
+            Jb = Jw.copy()
+            Jb[:, s.lin_cols[blocked]] = 0.0
+            dv = solve(Jb)
+        out[s.lin_q] = np.clip(qv + dv[s.lin_cols], s.lo, s.hi)
+    if len(s.wrap_q):
+        out[s.wrap_q] = _wrap(out[s.wrap_q])
+    return out
+
+
+def _solve_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: float,
+               max_iter: int, restarts: int, rng: np.random.Generator
+               ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64], NDArray[np.int64]]:
+    """`_solve` for one problem whose base does not move with the solved joints and that
+    has no free floating joint: the same steps, restarts one after another."""
+    t = s.tree
+    q0 = Q0[0]
+    Tk = T[0]
+    XB_inv = None
+    if s.base_slot >= 0:
+        XB_inv = _inv_one(fk_links(t, q0, (s.links[s.base_slot],))[0])
+    best_q, best_cost = q0.copy(), math.inf
+    done = False
+    nit = nrs = 0
+    start = q0
+    while True:
+        q = start
+        e, J, pos, rot = _evaluate_one(s, q, Tk, pose, XB_inv)
+        nit += 1
+        cost = float(np.sum((e * w) ** 2))
+        lam, ref = _LAMBDA0, math.inf
+        att = 1
+        while True:
+            if cost < best_cost:
+                best_q, best_cost = q, cost
+            if pos <= tol_p and (rot <= tol_r or not pose):
+                best_q, done = q, True
+                break
+            if att % _STALL_EVERY == 0:
+                if cost > _STALL_RATIO * ref:
+                    break
+                ref = cost
+            if lam > _LAMBDA_MAX or att >= max_iter:
+                break
+            trial = _step_one(s, q, e, J, w, lam)
+            e_t, J_t, pos_t, rot_t = _evaluate_one(s, trial, Tk, pose, XB_inv)
+            nit += 1
+            att += 1
+            c_t = float(np.sum((e_t * w) ** 2))
+            if c_t < cost:
+                q, e, J, pos, rot, cost = trial, e_t, J_t, pos_t, rot_t, c_t
+                lam = max(lam * _SHRINK, _LAMBDA_MIN)
+            else:
+                lam *= _GROW
+        if done or nrs >= restarts:
+            break
+        nrs += 1
+        start = _random_starts(s, q0[None], rng)[0]
+    final = _evaluate(s, best_q[None], T, pose, want_j=False)
+    inside = bool(np.all((best_q >= t.lower) & (best_q <= t.upper)))
+    ok = (final.pos <= tol_p) & ((final.rot <= tol_r) if pose else True) & inside
+    return (best_q[None], np.asarray(ok, dtype=bool).reshape(1), final.pos, final.rot,
+            np.array([nit]), np.array([nrs]))
+
+
+def _inv_one(X: F64) -> F64:
+    out = np.eye(4)
+    out[:3, :3] = X[:3, :3].T
+    out[:3, 3] = -X[:3, :3].T @ X[:3, 3]
+    return out
+
+
+def _random_starts(s: _Setup, base: F64, rng: np.random.Generator) -> F64:
+    """``base`` (n, dof) with the solved entries drawn uniformly inside the limits."""
+    fresh = random_configuration(s.tree, len(base), rng)
+    out: F64 = base.copy()
+    out[:, s.active_q] = fresh[:, s.active_q]
+    return out
+
+
+# The Robot method of the same name calls this (urdfkit.model._services).
+provide("ik", ik)
