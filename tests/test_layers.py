@@ -19,7 +19,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "urdfkit"
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("urdfkit.errors", "urdfkit._so3", "urdfkit._version"),
     ("urdfkit.model",),
-    ("urdfkit.resolve", "urdfkit.write"),
+    ("urdfkit.resolve", "urdfkit.write", "urdfkit._preserve"),
     ("urdfkit.parse",),
     # urdfkit.tree and urdfkit.se3: the 0.1 names of two kinematics modules
     ("urdfkit.kinematics", "urdfkit.tree", "urdfkit.se3"),

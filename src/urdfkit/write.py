@@ -14,6 +14,10 @@ import os
 import re
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Literal
+
+from ._preserve import preserve
+from .errors import BAD_ARGUMENT, BadArgumentError
 
 from .model import (
     Actuator,
@@ -361,22 +365,54 @@ def _ordered(robot: Robot) -> list[tuple[str, object]]:
     return [(k, item) for k in "mljtx" for item in groups[k]]
 
 
-def dumps(robot: Robot, *, indent: str = "  ", xml_declaration: bool = True) -> str:
-    """The robot as URDF text.
+def _robot_head(robot: Robot) -> str:
+    """The ``<robot ...>`` start tag of the canonical style."""
+    ns = "".join(_attr("xmlns" if k is None else f"xmlns:{k}", v) for k, v in robot.namespaces)
+    version = _attr("version", robot.version) if robot.version is not None else ""
+    name = _attr("name", robot.name) if robot.name is not None else ""
+    return f"<robot{name}{version}{ns}{_extra(robot.extra_attrib)}>"
 
-    Args:
-        robot: The model to write.
-        indent: The indentation of one nesting level.
-        xml_declaration: Start with ``<?xml version="1.0" encoding="utf-8"?>``.
-    """
+
+def _canon(obj: object, kind: str, indent: str, robot: Robot) -> str:
+    """One top-level element (kind ``m``, ``l``, ``j``, ``t`` or ``x``) in the canonical
+    style, at depth 0: what the format-preserving writer merges into the file's text."""
+    w = _Writer(indent, {k: v for k, v in robot.namespaces if k is not None})
+    if kind == "m":
+        w.material(0, obj)  # type: ignore[arg-type]
+    elif kind == "l":
+        w.link(0, obj)  # type: ignore[arg-type]
+    elif kind == "j":
+        w.joint(0, obj)  # type: ignore[arg-type]
+    elif kind == "t":
+        w.transmission(0, obj)  # type: ignore[arg-type]
+    else:
+        w.raw(0, obj)  # type: ignore[arg-type]
+    return "\n".join(w.out)
+
+
+Style = Literal["preserve", "canonical"]
+_STYLES = ("preserve", "canonical")
+
+
+def _render(robot: Robot, style: Style = "preserve", indent: str = "  ",
+            xml_declaration: bool = True) -> tuple[str, str]:
+    """The text and the encoding its file should have."""
+    if style not in _STYLES:
+        raise BadArgumentError(f"style {style!r} is not a writer style (expected "
+                               "'preserve' or 'canonical')", code=BAD_ARGUMENT)
+    if style == "preserve" and robot._doc is not None:
+        kept = preserve(robot, _canon, _robot_head)
+        if kept is not None:
+            return kept
+    return _canonical(robot, indent, xml_declaration), "utf-8"
+
+
+def _canonical(robot: Robot, indent: str, xml_declaration: bool) -> str:
     root_ns = {k: v for k, v in robot.namespaces if k is not None}
     w = _Writer(indent, root_ns)
     if xml_declaration:
         w.out.append('<?xml version="1.0" encoding="utf-8"?>')
-    ns = "".join(_attr("xmlns" if k is None else f"xmlns:{k}", v) for k, v in robot.namespaces)
-    version = _attr("version", robot.version) if robot.version is not None else ""
-    name = _attr("name", robot.name) if robot.name is not None else ""
-    w.out.append(f"<robot{name}{version}{ns}{_extra(robot.extra_attrib)}>")
+    w.out.append(_robot_head(robot))
     for kind, item in _ordered(robot):
         if kind == "m":
             w.material(1, item)  # type: ignore[arg-type]
@@ -392,9 +428,32 @@ def dumps(robot: Robot, *, indent: str = "  ", xml_declaration: bool = True) -> 
     return "\n".join(w.out) + "\n"
 
 
+def dumps(robot: Robot, *, style: Style = "preserve", indent: str = "  ",
+          xml_declaration: bool = True) -> str:
+    """The robot as URDF text.
+
+    With ``style="preserve"`` (the default) a robot read from text is written over that
+    text: an unedited robot gives the file back exactly (declaration, comments, blank
+    lines, attribute order, quotes, number spelling, line ends), and after edits only
+    the edited elements change (see docs/writing.md).  A robot built in code, and
+    ``style="canonical"``, are written in the normalized style: ``indent`` per level,
+    links before joints, numbers as ``repr`` writes them.
+
+    Args:
+        robot: The model to write.
+        style: ``"preserve"`` or ``"canonical"``.
+        indent: The indentation of one nesting level (canonical style).
+        xml_declaration: Start with ``<?xml version="1.0" encoding="utf-8"?>``
+            (canonical style).
+    """
+    return _render(robot, style, indent, xml_declaration)[0]
+
+
 def dump(robot: Robot, path: str | os.PathLike[str], **kwargs: object) -> None:
-    """Write the robot as a UTF-8 URDF file at ``path`` (see [`dumps`][urdfkit.write.dumps])."""
-    Path(path).write_text(dumps(robot, **kwargs), encoding="utf-8")  # type: ignore[arg-type]
+    """Write the robot as a URDF file at ``path`` (see [`dumps`][urdfkit.write.dumps]): UTF-8,
+    or the encoding of the file a preserved robot was read from."""
+    text, encoding = _render(robot, **kwargs)  # type: ignore[arg-type]
+    Path(path).write_bytes(text.encode(encoding, "xmlcharrefreplace"))
 
 
 # The Robot method of the same name calls this (urdfkit.model._services).

@@ -12,6 +12,7 @@ from ._common import _LINE, Attrib
 from ._services import service
 from .joint import Joint, independent_joints
 from .link import Collision, Link, Material, Visual
+from ._source import SourceDoc
 from .raw import RawElement
 from .transmission import Transmission
 
@@ -75,6 +76,8 @@ class Robot(_Derived):
     packages: tuple[tuple[str, str], ...] = field(default=(), compare=False, repr=False)
     display_source: str | None = field(default=None, compare=False, repr=False)
     line: int | None = _LINE
+    #: The text the robot was read from (format-preserving writing; see docs/writing.md).
+    _doc: SourceDoc | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         _set = object.__setattr__

@@ -35,6 +35,7 @@ from ..errors import (
     URDFWarning,
 )
 from ..model import Robot
+from ..model._source import SourceDoc
 from . import _xml
 from ._build import SUPPORTED_VERSIONS, _Parser
 from ._reader import _Fatal
@@ -99,9 +100,19 @@ def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None
         if collecting:
             gc.enable()
     all_diags = diags + more
-    if robot is not None and diags:
-        _settle(robot, diagnostics=tuple(all_diags))
+    if robot is not None:
+        if diags:
+            _settle(robot, diagnostics=tuple(all_diags))
+        _keep_text(robot, data)
     return robot, all_diags
+
+
+def _keep_text(robot: Robot, data: str | bytes) -> None:
+    """Keep the text a robot was read from, and its parsed top-level objects by identity,
+    for the format-preserving writer (a reference to text already in memory: no copy)."""
+    top = (robot.materials, robot.links, robot.joints, robot.transmissions, robot.extras,
+           robot.layout, robot.name, robot.version, robot.extra_attrib, robot.namespaces)
+    _settle(robot, _doc=SourceDoc(data, top))
 
 
 def loads(text: str | bytes, *, strict: bool = False, source: str = "<string>",
@@ -120,6 +131,8 @@ def loads(text: str | bytes, *, strict: bool = False, source: str = "<string>",
     """
     data = _to_bytes(text)
     robot, diags = _parse_bytes(data, source, max_bytes)
+    if robot is not None and isinstance(text, str):
+        _keep_text(robot, text)  # the text as given (its declaration not rewritten)
     return _finish(robot, diags, strict)
 
 
