@@ -308,7 +308,7 @@ def _state(x: Any) -> Any:
     if dataclasses.is_dataclass(x) and not isinstance(x, type):
         return (type(x).__name__, *((f.name, _state(getattr(x, f.name)))
                                     for f in dataclasses.fields(x)
-                                    if f.name != "diagnostics"))
+                                    if f.name != "diagnostics" and f.name != "_doc"))
     if isinstance(x, tuple):
         return tuple(_state(v) for v in x)
     if isinstance(x, float):

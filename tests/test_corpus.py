@@ -96,11 +96,11 @@ def test_matches_urdf_parser_py(path: Path) -> None:
 @pytest.mark.parametrize("path", FILES, ids=IDS)
 def test_exact_round_trip(path: Path) -> None:
     robot = load_quiet(path)
-    text = urdfkit.dumps(robot)
+    text = urdfkit.dumps(robot, style="canonical")
     again = loads_quiet(text)
     assert again == robot
     # Writing is a fixed point: the second write is byte-identical to the first.
-    assert urdfkit.dumps(again) == text
+    assert urdfkit.dumps(again, style="canonical") == text
     # Everything the file holds survives, counted on the raw XML: every element and
     # every attribute (comments and whitespace aside).
     src = etree.parse(str(path)).getroot()
@@ -123,7 +123,7 @@ def test_comments_stay_where_they_were(path: Path) -> None:
     inertials, visuals and collisions in this corpus used to get their comments moved
     to the end)."""
     src = etree.parse(str(path)).getroot()
-    out = etree.fromstring(urdfkit.dumps(load_quiet(path)).encode()).getroottree()
+    out = etree.fromstring(urdfkit.dumps(load_quiet(path), style="canonical").encode()).getroottree()
     for el in src.iter("link", "joint", "inertial", "visual", "collision", "geometry",
                        "material", "transmission"):
         if any(isinstance(c, etree._Comment) for c in el):

@@ -49,7 +49,7 @@ def _equal_models(a: urdfkit.Robot, b: urdfkit.Robot) -> bool:
     if a == b:
         return True
     # NaN != NaN: a model holding NaN compares unequal to itself; its text is the fixed point.
-    ta, tb = urdfkit.dumps(a), urdfkit.dumps(b)
+    ta, tb = urdfkit.dumps(a, style="canonical"), urdfkit.dumps(b, style="canonical")
     return ta == tb and "nan" in ta.lower()
 
 
@@ -73,7 +73,7 @@ def check_contract(data: bytes) -> None:
         if robot is None:
             return
         _counts["loaded"] += 1
-        text = urdfkit.dumps(robot)
+        text = urdfkit.dumps(robot, style="canonical")
         again = urdfkit.loads(text, source="fuzz-written.urdf")
     assert _equal_models(again, robot), "loads(dumps(robot)) != robot"
     assert math.isfinite(len(robot.links))

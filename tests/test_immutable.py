@@ -144,8 +144,8 @@ def test_edited_robot_gets_new_fk_and_original_keeps_old() -> None:
     assert np.allclose(edited.fk(link="end")[:3, 3], [6.0, 0.0, 0.0], atol=1e-15)
     assert np.allclose(edited.fk([0.0, np.pi / 2], link="end")[:3, 3], [5.0, 1.0, 0.0],
                        atol=1e-12)
-    assert 'xyz="5.0 0.0 0.0"' in urdfkit.dumps(edited) or 'xyz="5 0 0"' in \
-        urdfkit.dumps(edited)
+    assert 'xyz="5.0 0.0 0.0"' in urdfkit.dumps(edited, style="canonical") or 'xyz="5 0 0"' in \
+        urdfkit.dumps(edited, style="canonical")
     # The original, computed after the edited one, still has its own tree: the old FK,
     # (1 + cos(pi/2), sin(pi/2)) = (1, 1) at q = (0, pi/2).
     assert np.allclose(robot.fk(link="end")[:3, 3], [2.0, 0.0, 0.0], atol=1e-15)
@@ -268,7 +268,7 @@ def test_pickle_round_trip_is_equal_and_small() -> None:
     back = pickle.loads(data)
     assert back == robot
     assert back.source == "r.urdf" and back.diagnostics == robot.diagnostics
-    assert urdfkit.dumps(back) == urdfkit.dumps(robot)  # comments, PI and vendor tags kept
+    assert urdfkit.dumps(back, style="canonical") == urdfkit.dumps(robot, style="canonical")  # comments, PI and vendor tags kept
     kept = [x.tag for x in back.extras]
     assert kept == ["!comment", "gazebo", "!pi"]
     assert back.link("a").extras[0].tag == "{http://example.com/vendor}tag"
@@ -289,7 +289,7 @@ def test_unnamed_robot_round_trip() -> None:
     robot = _quiet_loads('<robot><link name="a"/></robot>')
     assert robot.name is None
     assert "unnamed-robot" in [d.code for d in robot.diagnostics]
-    out = urdfkit.dumps(robot)
+    out = urdfkit.dumps(robot, style="canonical")
     assert "name=" not in out.split("<robot", 1)[1].split(">", 1)[0]
     again = _quiet_loads(out)
     assert again.name is None and again == robot

@@ -82,7 +82,7 @@ def test_word_as_mechanical_reduction_loads_kept_as_written() -> None:
     assert [x.xml for x in act.extras] == [MECH]  # the element itself, byte for byte
     assert t.joints[0].name == "j" and t.type == "transmission_interface/SimpleTransmission"
     assert robot.joint("j").limit is not None and robot.link("arm").collisions
-    out = urdfkit.dumps(robot)
+    out = urdfkit.dumps(robot, style="canonical")
     assert MECH in out
     assert lenient(out) == robot  # and it reads back to the same model
     with pytest.raises(URDFError) as info:
@@ -97,7 +97,7 @@ def test_transmission_level_reduction_kept_in_place() -> None:
     t = robot.transmissions[0]
     assert t.mechanical_reduction is None and t.joints[0].name == "j"
     assert [x.xml for x in t.extras] == ["<mechanicalReduction>fifty</mechanicalReduction>"]
-    out = urdfkit.dumps(robot)
+    out = urdfkit.dumps(robot, style="canonical")
     # in place: after <type>, before <joint>, as in the file
     assert out.index("<type>x</type>") < out.index("fifty") < out.index('<joint name="j"/>')
 
@@ -118,7 +118,7 @@ def test_four_value_mesh_scale_loads_kept_as_written() -> None:
     assert [x.xml for x in arm.extras] == [MESH_VISUAL]  # byte for byte
     (col,) = arm.collisions  # the rest of the link is typed
     assert col.geometry is not None and col.geometry.size == (0.1, 0.2, 0.3)  # type: ignore[union-attr]
-    out = urdfkit.dumps(robot)
+    out = urdfkit.dumps(robot, style="canonical")
     assert MESH_VISUAL in out
     assert out.index("scale=") < out.index("<collision>")  # in its place, before the collision
     assert lenient(out) == robot
@@ -146,7 +146,7 @@ def test_bad_value_in_a_link_part_keeps_that_part(where: str, body: str, code: s
     arm = robot.link("arm")
     assert [x.xml for x in arm.extras] == [body]
     assert arm.inertial is None and len(arm.collisions) == 1
-    assert body in urdfkit.dumps(robot)
+    assert body in urdfkit.dumps(robot, style="canonical")
     with pytest.raises(URDFError):
         urdfkit.loads(text, strict=True)
 
@@ -160,7 +160,7 @@ def test_bad_colour_keeps_the_colour_and_types_the_material() -> None:
     (m,) = robot.materials
     assert m.name == "red" and m.rgba is None and m.texture == "t.png"
     assert [x.xml for x in m.extras] == [color]
-    out = urdfkit.dumps(robot)
+    out = urdfkit.dumps(robot, style="canonical")
     assert out.index(color) < out.index("t.png")  # written back first, where it was
 
 
@@ -178,8 +178,8 @@ def test_bad_joint_part_outside_kinematics_is_kept(part: str) -> None:
     assert j.dynamics is None and j.calibration is None and j.safety_controller is None
     assert j.limit is not None and j.limit.upper == 1.0  # the kinematics stay typed
     assert [x.xml for x in j.extras] == [part]
-    assert part in urdfkit.dumps(robot)
-    assert lenient(urdfkit.dumps(robot)) == robot
+    assert part in urdfkit.dumps(robot, style="canonical")
+    assert lenient(urdfkit.dumps(robot, style="canonical")) == robot
 
 
 def test_limit_of_a_fixed_joint_is_kept_but_of_a_revolute_joint_is_fatal() -> None:
@@ -248,7 +248,7 @@ def test_stray_text_is_kept_in_place_and_reported() -> None:
     assert [x.xml for x in arm.extras] == ['name="arm">']
     assert [x.tag for x in arm.extras] == ["!text"]
     assert [x.xml for x in arm.collisions[0].extras] == ["leftover &amp; more"]
-    out = urdfkit.dumps(robot)
+    out = urdfkit.dumps(robot, style="canonical")
     lines = [ln.strip() for ln in out.splitlines()]
     # written back where it was: first in the link, and after the collision's geometry
     assert lines[lines.index('<link name="arm">') + 1] == 'name="arm">'
@@ -289,7 +289,7 @@ def test_stray_text_in_leaves_and_joints() -> None:
     assert stray == [(9, "/robot/joint[@name='j']/origin/text()"),
                      (10, "/robot/joint[@name='j']/axis/text()"),
                      (12, "/robot/joint[@name='j']/text()")]  # in document order
-    assert lenient(urdfkit.dumps(robot)) == robot
+    assert lenient(urdfkit.dumps(robot, style="canonical")) == robot
 
 
 # -- 3. check reports everything --------------------------------------------------

@@ -129,7 +129,7 @@ def test_addition_is_kept_in_place(path: str, kind: str) -> None:
     # whole as unknown elements of their parent.
     if path.rsplit("/", 1)[-1].split("[")[0] not in _TEXT_VALUED:
         assert _typed(robot) == _typed(_load(BASE))
-    out = urdfkit.dumps(robot)
+    out = urdfkit.dumps(robot, style="canonical")
     written = etree.fromstring(out.encode())
     # Same path, same element: the writer keeps the order of same-named siblings.
     (el,) = written.getroottree().xpath(path, namespaces={"v": "urn:vendor"})
@@ -139,7 +139,7 @@ def test_addition_is_kept_in_place(path: str, kind: str) -> None:
     again = _load(out)
     assert again == robot
     assert _codes(again) == []
-    assert urdfkit.dumps(again) == out
+    assert urdfkit.dumps(again, style="canonical") == out
     assert_same(text.encode())
 
 
@@ -151,7 +151,7 @@ def test_edited_value_is_written_with_the_kept_children() -> None:
     assert j.limit is not None and len(j.limit.extras) == 1
     edited = dataclasses.replace(j, limit=dataclasses.replace(j.limit, upper=0.5))
     robot2 = dataclasses.replace(robot, joints=(edited, *robot.joints[1:]))
-    out = urdfkit.dumps(robot2)
+    out = urdfkit.dumps(robot2, style="canonical")
     (lim,) = etree.fromstring(out.encode()).xpath("/robot/joint[1]/limit")
     assert lim.get("upper") == "0.5"
     assert _addition(lim, "comment") == 1
@@ -183,7 +183,7 @@ def _order(text: str, xpath: str) -> list[str]:
 
 
 def test_children_are_written_in_the_file_order() -> None:
-    out = urdfkit.dumps(_load(ORDERED))
+    out = urdfkit.dumps(_load(ORDERED), style="canonical")
     assert _order(out, "/robot/link[1]") == [
         "<!-- the body -->", "visual", "<!-- its collision -->", "collision"]
     assert _order(out, "/robot/joint") == ["parent", "<!-- from a -->", "child", "origin"]
@@ -196,7 +196,7 @@ def test_an_edit_keeps_the_order_while_it_still_fits() -> None:
     robot = _load(ORDERED)
     j = robot.joint("j")
     moved = dataclasses.replace(j, origin=urdfkit.Origin(xyz=(0.0, 0.0, 2.0)))
-    out = urdfkit.dumps(dataclasses.replace(robot, joints=(moved,)))
+    out = urdfkit.dumps(dataclasses.replace(robot, joints=(moved,)), style="canonical")
     assert _order(out, "/robot/joint") == ["parent", "<!-- from a -->", "child", "origin"]
     assert 'xyz="0 0 2"' in out
 
@@ -209,7 +209,7 @@ def test_an_edit_that_changes_the_children_falls_back_to_the_usual_order() -> No
     box = urdfkit.Visual(geometry=urdfkit.Box(size=(2.0, 2.0, 2.0)))
     for link in (dataclasses.replace(a, extras=a.extras[:1]),
                  dataclasses.replace(a, visuals=(*a.visuals, box))):
-        out = urdfkit.dumps(dataclasses.replace(robot, links=(link, robot.links[1])))
+        out = urdfkit.dumps(dataclasses.replace(robot, links=(link, robot.links[1])), style="canonical")
         kids = _order(out, "/robot/link[1]")
         assert kids == ["visual"] * len(link.visuals) + ["collision"] + [
             x.xml for x in link.extras]

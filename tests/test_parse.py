@@ -165,7 +165,7 @@ def test_transmissions_both_styles() -> None:
     assert t1.actuators[0].mechanical_reduction == 50.0
     assert (t2.type, t2.legacy, t2.mechanical_reduction) == (
         "pr2_mechanism_model/SimpleTransmission", True, 2.5)
-    again = urdfkit.loads(urdfkit.dumps(r))
+    again = urdfkit.loads(urdfkit.dumps(r, style="canonical"))
     assert again == r
 
 
@@ -181,7 +181,7 @@ def test_unknown_content_is_kept_everywhere() -> None:
     assert lk.extra_attrib == (("vendor", "x"),)
     assert lk.extras[0].tag == "{urn:my}thing" and lk.extras[0].get("value") == "1"
     assert lk.visuals[0].geometry_extras[0].tag == "!comment"
-    out = urdfkit.dumps(r)
+    out = urdfkit.dumps(r, style="canonical")
     assert "<mu1>0.5</mu1>" in out and "<!-- top comment -->" in out
     assert urdfkit.loads(out) == r
 
@@ -190,7 +190,7 @@ def test_layout_is_kept() -> None:
     text = wrap('<link name="a"/><joint name="j" type="fixed"><parent link="a"/>'
                 '<child link="b"/></joint><material name="m"><color rgba="1 0 0 1"/></material>'
                 '<link name="b"/>')
-    out = urdfkit.dumps(urdfkit.loads(text))
+    out = urdfkit.dumps(urdfkit.loads(text), style="canonical")
     tags = [line.strip().split()[0] for line in out.splitlines()[2:-1]
             if line.strip().startswith(("<link", "<joint", "<material"))]
     assert tags == ["<link", "<joint", "<material", "<link"]
@@ -202,7 +202,7 @@ def test_floats_round_trip_bit_identical() -> None:
                 f'rpy="{vals[3]!r} 0 0"/><geometry><sphere radius="0.3"/></geometry></visual>'
                 "</link>")
     r = urdfkit.loads(text)
-    r2 = urdfkit.loads(urdfkit.dumps(r))
+    r2 = urdfkit.loads(urdfkit.dumps(r, style="canonical"))
     assert r2.link("a").visuals[0].origin.xyz == vals[:3]
     assert r2.link("a").visuals[0].origin.rpy[0] == vals[3]
 
@@ -216,7 +216,7 @@ def test_programmatic_robot_writes_and_reads() -> None:
                               limit=urdfkit.Limit(lower=0.0, upper=0.5, effort=1.0,
                                                   velocity=1.0))])
     assert isinstance(robot.links, tuple)
-    back = urdfkit.loads(urdfkit.dumps(robot))
+    back = urdfkit.loads(urdfkit.dumps(robot, style="canonical"))
     assert back == robot and back.diagnostics == ()
 
 
@@ -352,7 +352,7 @@ def test_undeclared_prefix_is_declared_and_kept() -> None:
         r = urdfkit.loads(text)
     assert r.joint("j").limit is not None
     assert r.joint("j").limit.extra_attrib == (("drake:acceleration", "3"),)
-    out = urdfkit.dumps(r)
+    out = urdfkit.dumps(r, style="canonical")
     assert 'drake:acceleration="3"' in out
     assert urdfkit.loads(out) == r
 
@@ -406,7 +406,7 @@ def test_threads_parse_independently() -> None:
 
     def outcome(data: bytes) -> object:
         try:
-            return urdfkit.dumps(urdfkit.loads(data))
+            return urdfkit.dumps(urdfkit.loads(data), style="canonical")
         except URDFError as err:
             return str(err)
 
@@ -441,7 +441,7 @@ def test_children_of_joint_elements_are_kept(tag: str, attrs: str) -> None:
     assert element is not None and not j.extras  # kept in the element, not beside it
     kept = [x.xml for x in element.extras]
     assert kept[0] == "<!-- note -->" and "urn:v" in kept[1] and len(kept) == 2, kept
-    text = urdfkit.dumps(robot)
+    text = urdfkit.dumps(robot, style="canonical")
     assert "urn:v" in text and "<!-- note -->" in text
     again = loads_quiet(text)
     assert again == robot and again.diagnostics == ()
@@ -456,6 +456,6 @@ def test_attributes_of_geometry_are_kept() -> None:
     lk = robot.link("a")
     assert lk.visuals[0].geometry_attrib == (("v:quality", "high"), ("lod", "2"))
     assert lk.collisions[0].geometry_attrib == (("lod", "0"),)
-    text = urdfkit.dumps(robot)
+    text = urdfkit.dumps(robot, style="canonical")
     assert 'v:quality="high"' in text and 'lod="0"' in text
     assert loads_quiet(text) == robot

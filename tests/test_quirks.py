@@ -38,7 +38,7 @@ def _load(name: str, *, strict: bool = False) -> urdfkit.Robot:
 
 
 def _has_nan(robot: urdfkit.Robot) -> bool:
-    return "nan" in urdfkit.dumps(robot).lower()
+    return "nan" in urdfkit.dumps(robot, style="canonical").lower()
 
 
 def test_corpus_is_complete() -> None:
@@ -106,11 +106,11 @@ def test_loaded_quirks_round_trip(name: str) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", URDFWarning)
         robot = _load(name)
-        text = urdfkit.dumps(robot)
+        text = urdfkit.dumps(robot, style="canonical")
         again = urdfkit.loads(text, source=f"{name}.urdf")
     if _has_nan(robot):
         # NaN != NaN, so equal models compare unequal; the written text is the fixed point.
-        assert urdfkit.dumps(again) == text
+        assert urdfkit.dumps(again, style="canonical") == text
         assert any(isinstance(v, float) and math.isnan(v)
                    for j in again.joints if j.limit for v in (j.limit.effort,))
     else:
@@ -153,7 +153,7 @@ def test_fragment_and_vendor_content_survive() -> None:
         frag = _load("fragment_unknown_link")
     assert frag.joint("mount").parent == "arm_tip"
     robot = _load("vendor_tags_every_level", strict=True)
-    text = urdfkit.dumps(robot)
+    text = urdfkit.dumps(robot, style="canonical")
     for piece in ("drake:collision_filter_group", "mj:hint", "ros2_control", 'mj:armature="0.1"',
                   'drake:acceleration="3"', "drake:rotor_inertia"):
         assert piece in text, piece

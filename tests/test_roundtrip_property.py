@@ -110,7 +110,7 @@ def robots(draw: st.DrawFn) -> urdfkit.Robot:
 def test_random_robots_round_trip(robot: urdfkit.Robot) -> None:
     import warnings
 
-    text = urdfkit.dumps(robot)
+    text = urdfkit.dumps(robot, style="canonical")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", urdfkit.URDFWarning)
         back = urdfkit.loads(text)

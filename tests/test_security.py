@@ -256,9 +256,9 @@ def test_nesting_within_the_limit_loads_and_round_trips() -> None:
     doc = ('<robot name="r"><link name="a"/><gazebo>' + "<x>" * 200 + "</x>" * 200
            + "</gazebo></robot>")
     robot = urdfkit.loads(doc, strict=True)
-    again = urdfkit.loads(urdfkit.dumps(robot), strict=True)
+    again = urdfkit.loads(urdfkit.dumps(robot, style="canonical"), strict=True)
     assert again == robot
-    assert urdfkit.dumps(again).count("<x") == 200  # the innermost is written <x/>
+    assert urdfkit.dumps(again, style="canonical").count("<x") == 200  # the innermost is written <x/>
 
 
 def _chain(n: int) -> str:
@@ -283,7 +283,7 @@ def test_10000_link_chain_loads() -> None:
     assert robot.root == "l0"
     assert robot.dof == n - 1
     assert robot.leaves == ("l9999",)
-    assert urdfkit.loads(urdfkit.dumps(robot)) == robot
+    assert urdfkit.loads(urdfkit.dumps(robot, style="canonical")) == robot
 
 
 def test_10000_link_chain_compiles_and_moves() -> None:
@@ -307,5 +307,5 @@ def test_xinclude_is_not_processed(secret_file: Path) -> None:
     doc = ('<robot name="r" xmlns:xi="http://www.w3.org/2001/XInclude">'
            f'<xi:include href="{secret_file}" parse="text"/><link name="a"/></robot>')
     robot = urdfkit.loads(doc, strict=True)
-    assert SECRET not in urdfkit.dumps(robot)
+    assert SECRET not in urdfkit.dumps(robot, style="canonical")
     assert len(robot.extras) == 1  # kept as an opaque element

@@ -34,7 +34,7 @@ def test_a_new_shape_needs_only_a_class_and_an_entry(monkeypatch: pytest.MonkeyP
     robot = urdfkit.loads(DOC)
     g = robot.link("a").visuals[0].geometry
     assert g == Ellipsoid(radii=(0.1, 0.2, 0.3), extra_attrib=(("vendor", "x"),))
-    text = urdfkit.dumps(robot)
+    text = urdfkit.dumps(robot, style="canonical")
     assert '<ellipsoid radii="0.1 0.2 0.3" vendor="x"/>' in text
     assert urdfkit.loads(text) == robot
     # the checks come with the entry: a missing or non-positive attribute is reported
@@ -63,4 +63,4 @@ def test_every_entry_round_trips(tag: str) -> None:
     assert type(g) is spec.cls
     for a in spec.attrs:
         assert getattr(g, a.name) == ((0.5,) * 3 if a.count == 3 else 0.5)
-    assert urdfkit.loads(urdfkit.dumps(robot), strict=True) == robot
+    assert urdfkit.loads(urdfkit.dumps(robot, style="canonical"), strict=True) == robot
