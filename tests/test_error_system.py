@@ -47,6 +47,9 @@ ALLOWED: dict[tuple[str, str], str] = {
                                "as bad-number",
     ("parse._xacro", "_PackageNotFound"): "raised inside xacro's $(find) callback; _to_error turns "
                                     "it into a XacroError (xacro-error)",
+    ("_preserve", "_Unreadable"): "the format-preserving writer's internal signal that the "
+                                  "text cannot be reused; caught in the module, which then "
+                                  "writes canonically",
     ("model.raw", "FrozenInstanceError"): "RawElement refuses assignment as the frozen dataclasses "
                                       "do: the same class, so one except clause catches both",
 }

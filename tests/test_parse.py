@@ -175,7 +175,8 @@ def test_unknown_content_is_kept_everywhere() -> None:
         '<link name="a" vendor="x"><my:thing xmlns:my="urn:my" value="1"/>'
         "<visual><geometry><!-- note --><box size=\"1 1 1\"/></geometry></visual></link>"
         "<!-- top comment --><ros2_control name=\"rc\" type=\"system\"/>")
-    r = urdfkit.loads(text)
+    with pytest.warns(urdfkit.URDFWarning, match=r"unknown-attribute.*'vendor'"):
+        r = urdfkit.loads(text)  # the plain vendor= is linted, the namespaced tag is not
     assert [x.tag for x in r.extras] == ["gazebo", "!comment", "ros2_control"]
     lk = r.link("a")
     assert lk.extra_attrib == (("vendor", "x"),)
@@ -183,7 +184,8 @@ def test_unknown_content_is_kept_everywhere() -> None:
     assert lk.visuals[0].geometry_extras[0].tag == "!comment"
     out = urdfkit.dumps(r, style="canonical")
     assert "<mu1>0.5</mu1>" in out and "<!-- top comment -->" in out
-    assert urdfkit.loads(out) == r
+    with pytest.warns(urdfkit.URDFWarning, match="unknown-attribute"):
+        assert urdfkit.loads(out) == r
 
 
 def test_layout_is_kept() -> None:

@@ -180,6 +180,16 @@ CODES: dict[str, Code] = {
              "Text inside an element that holds only elements (a leftover of hand editing); "
              "it is kept and written back in place.",
              '<link name="a">name="x"><visual>...'),
+        Code("unknown-element", _W, False,
+             "An element of URDF holds a plain element URDF does not know there (a typo such "
+             "as <orgin>); it is kept and written back, and the message suggests the known "
+             "name closest to it.",
+             '<joint ...><orgin xyz="1 0 0"/>'),
+        Code("unknown-attribute", _W, False,
+             "An element of URDF has a plain attribute URDF does not know there (a typo such "
+             "as xzy=); it is kept and written back, and the message suggests the known name "
+             "closest to it.",
+             '<origin xzy="1 0 0"/>'),
         Code("duplicate-element", _W, False,
              "An element that may appear once appears again; the first is used and the rest "
              "kept as unknown elements.",

@@ -361,7 +361,7 @@ class _Parser(_PartBuilder):
                 ifaces, ex = self._interfaces(c)
                 joints.append(TransmissionJoint(name=c.get("name") or "", hardware_interfaces=ifaces,
                                                 extras=ex, extra_attrib=self.extra_attrib(
-                                                    c, _NAME_ATTRS), line=c.sourceline))
+                                                    c, _NAME_ATTRS, False), line=c.sourceline))
             elif tag in _ACTUATORS:
                 ifaces, ex = self._interfaces(c, reduction=True)
                 red = None
@@ -383,7 +383,8 @@ class _Parser(_PartBuilder):
                 actuators.append(Actuator(name=c.get("name") or "", mechanical_reduction=red,
                                           hardware_interfaces=ifaces, tag=tag,
                                           extras=tuple(rest),
-                                          extra_attrib=self.extra_attrib(c, _NAME_ATTRS),
+                                          extra_attrib=self.extra_attrib(c, _NAME_ATTRS,
+                                                                         False),
                                           line=c.sourceline))
             elif tag == "mechanicalReduction" and reduction is None and not len(c) \
                     and not c.attrib and not kept:
@@ -399,7 +400,7 @@ class _Parser(_PartBuilder):
         return Transmission(name=name or "", type=ttype, legacy=legacy_type is not None,
                             joints=tuple(joints), actuators=tuple(actuators),
                             mechanical_reduction=reduction, extras=tuple(extras),
-                            extra_attrib=self.extra_attrib(el, _TRANS_ATTRS), line=el.sourceline,
+                            extra_attrib=self.extra_attrib(el, _TRANS_ATTRS, False), line=el.sourceline,
                             layout=layout(el, _TRANSMISSION_LETTERS, "ja", self.stray.get(el),
                                           kept) if extras else None)
 

@@ -48,6 +48,7 @@ from ._construct import (
     _TransmissionJoint,
     _Visual,
 )
+from ._reader import TOLERATED_ATTRS
 
 if TYPE_CHECKING:
     from ._reader import _Reader
@@ -442,11 +443,12 @@ def _limit(p: _Reader, el: Any) -> model.Limit | None:
     return _Limit(lower, upper, effort, velocity, el.sourceline)
 
 
-def _extra(d: dict[str, str]) -> tuple[tuple[str, str], ...] | None:
+def _extra(d: dict[str, str], tag: str) -> tuple[tuple[str, str], ...] | None:
     """Attributes left over, in file order; None for a namespaced one (the general
-    builder names its prefix)."""
+    builder names its prefix) and for an unknown one that the lint reports (the general
+    builder does), unless a vendor vocabulary URDF tolerates."""
     for k in d:
-        if k[0] == "{":
+        if k[0] == "{" or (tag, k) not in TOLERATED_ATTRS:
             return None
     return tuple(d.items())
 
@@ -460,7 +462,7 @@ def _dynamics(p: _Reader, el: Any) -> model.Dynamics | None:
     fs = d.pop("friction", None)
     if ds is None and fs is None:
         return None
-    extra = _extra(d) if d else ()
+    extra = _extra(d, "dynamics") if d else ()
     if extra is None:
         return None
     fc = p.fcache
@@ -539,14 +541,14 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
         elif tag == "calibration" and calibration is None:
             d = dict(c.items())
             vals = _floats(p, c, d, _CALIBRATION)
-            extra = _extra(d) if d else ()
+            extra = _extra(d, "calibration") if d else ()
             if vals is None or extra is None or len(c) or c.text is not None:
                 return None
             calibration = _Calibration(*vals, extra, c.sourceline)
         elif tag == "safety_controller" and safety is None:
             d = dict(c.items())
             vals = _floats(p, c, d, _SAFETY)
-            extra = _extra(d) if d else ()
+            extra = _extra(d, "safety_controller") if d else ()
             if vals is None or vals[3] is None or extra is None or len(c) \
                     or c.text is not None:
                 return None
@@ -600,7 +602,7 @@ def _mimic(p: _Reader, el: Any) -> model.Mimic | None:
     if target is None:
         return None
     vals = _floats(p, el, d, _MIMIC)
-    extra = _extra(d) if d else ()
+    extra = _extra(d, "mimic") if d else ()
     if vals is None or extra is None:
         return None
     return _Mimic(target, vals[0], vals[1], extra, el.sourceline)

@@ -10,6 +10,7 @@ problem with the file, the line and the element path
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 from collections.abc import Iterable
 from typing import Any
@@ -56,8 +57,8 @@ class _Reader:
     per-document caches of number text.
     """
 
-    __slots__ = ("diags", "failed", "fcache", "namespaces", "rgba_cache", "seen", "source",
-                 "stray", "v3cache", "vcache", "version")
+    __slots__ = ("diags", "failed", "fcache", "linted", "namespaces", "rgba_cache", "seen",
+                 "source", "stray", "v3cache", "vcache", "version")
 
     def __init__(self, source: str) -> None:
         self.source = source
@@ -77,6 +78,9 @@ class _Reader:
         # Typed elements holding stray text -> their children with the text where it sits
         # (the fast builders leave such elements to the general ones, which fill this).
         self.stray: dict[Any, list[Any]] = {}
+        # (element, unknown name) already linted: only the first of each is reported, so
+        # a vendor vocabulary repeated on every joint gives one warning, not hundreds
+        self.linted: set[tuple[str, str]] = set()
 
     # -- reporting -------------------------------------------------------------
     def report(self, code: str, el: Any, message: str, attr: str | None = None) -> None:
@@ -229,8 +233,58 @@ class _Reader:
         cache[s] = vals  # only clean values: a cached hit reports nothing
         return vals
 
-    def extra_attrib(self, el: Any, known: frozenset[str]) -> Attrib:
-        return tuple((self.qname(el, k), v) for k, v in el.attrib.items() if k not in known)
+    def extra_attrib(self, el: Any, known: frozenset[str], lint: bool = True) -> Attrib:
+        """The attributes of ``el`` not in ``known``, kept as written; a plain (not
+        namespaced) one is reported as ``unknown-attribute`` unless ``lint`` is off
+        (transmission contents: a vocabulary of their own)."""
+        out = tuple((self.qname(el, k), v) for k, v in el.attrib.items() if k not in known)
+        if lint:
+            for k, _v in out:
+                if ":" not in k:
+                    self.unknown_attribute(el, k, known)
+        return out
+
+    def unknown_attribute(self, el: Any, key: str, known: frozenset[str]) -> None:
+        tag = _local(el.tag)
+        if (tag, key) in TOLERATED_ATTRS or (tag, "@" + key) in self.linted:
+            return
+        self.linted.add((tag, "@" + key))
+        hint = difflib.get_close_matches(key, sorted(known), n=1, cutoff=0.6)
+        expected = f"expected {_one_of(known)}" if known else "it takes no attributes"
+        self.report("unknown-attribute", el, f"<{tag}> has no attribute {key!r}"
+                    f"{f'; did you mean {hint[0]!r}?' if hint else ''} ({expected}; kept "
+                    "and written back, but URDF ignores it; further ones like it are not "
+                    "reported)", key)
+
+    def lint_element(self, el: Any, tag: str) -> None:
+        """Report a plain element that the URDF element holding it does not know
+        (``unknown-element``, with a did-you-mean); called only for content the builders
+        keep as unknown, so the known path pays nothing."""
+        parent = el.getparent()
+        if parent is None:
+            return
+        known = _KNOWN_CHILDREN.get(parent.tag)
+        if known is None or tag in known:
+            return  # not a URDF element's child (gazebo, transmission...), or a repeat
+        up = parent.getparent()
+        while up is not None:  # inside an extension vocabulary: not URDF's business
+            ut = up.tag
+            if not isinstance(ut, str) or ut[0] == "{" or ut in _OPAQUE:
+                return
+            up = up.getparent()
+        if parent.tag == "robot" and (tag in TOP_LEVEL_EXTRAS or tag == "robot"):
+            return  # an extension vocabulary; a nested <robot> has a code of its own
+        ptag = parent.tag
+        if (ptag, tag) in self.linted:
+            return
+        self.linted.add((ptag, tag))
+        pool = known if known else _ALL_TAGS
+        hint = difflib.get_close_matches(tag, sorted(pool), n=1, cutoff=0.6)
+        expected = f"expected {_one_of(known)}" if known else "it holds no elements"
+        self.report("unknown-element", el, f"<{ptag}> holds an unknown element <{tag}>"
+                    f"{f'; did you mean <{hint[0]}>?' if hint else ''} ({expected}; kept "
+                    "and written back, but URDF ignores it; further ones like it are not "
+                    "reported)")
 
     def qname(self, el: Any, key: str) -> str:
         """``{uri}local`` -> ``prefix:local``, using the element's namespace map."""
@@ -251,6 +305,9 @@ class _Reader:
         if type(el) is _Text:
             self.flush_stray(el)  # reported here, in document order
             return RawElement(_escape_text(el.text))
+        tag = el.tag
+        if type(tag) is str and tag[0] != "{":  # not a comment, PI or namespaced tag
+            self.lint_element(el, tag)
         return _Raw(el)
 
     def kids(self, el: Any) -> tuple[RawElement, ...]:
@@ -325,6 +382,49 @@ class _Reader:
         if what is not None:
             self.report("bad-inertia", el, f"inertia (ixx ixy ixz iyy iyz izz) = {_fmt(t)} "
                         f"{what}")
+
+
+#: Top-level elements of extension vocabularies that urdfkit keeps without a warning
+#: (docs/loading.md lists them).
+TOP_LEVEL_EXTRAS = frozenset({"gazebo", "ros2_control", "sensor", "mujoco", "klampt", "drake",
+                              "plugin", "group", "group_state"})
+
+_OPAQUE = frozenset({"gazebo", "transmission", "ros2_control", "sensor"} | TOP_LEVEL_EXTRAS)
+
+_LEAVES: frozenset[str] = frozenset()
+
+#: Plain attributes the lint does not report: PR2's <link type=...> (in the URDF wiki), and
+#: the vendor vocabularies of example-robot-data's robots: Franka's <dynamics D K mu_coulomb
+#: mu_viscous> and ANYbotics' <limit command_effort current gear_velocity>.
+TOLERATED_ATTRS = frozenset({
+    ("link", "type"), ("dynamics", "D"), ("dynamics", "K"), ("dynamics", "mu_coulomb"),
+    ("dynamics", "mu_viscous"), ("limit", "command_effort"), ("limit", "current"),
+    ("limit", "gear_velocity")})
+
+# The child elements each URDF element knows (a geometry's unknown shape has its own code).
+_KNOWN_CHILDREN: dict[str, frozenset[str]] = {
+    "robot": frozenset({"link", "joint", "material", "transmission"}),
+    # and what the wiki (collision_checking, self_collision_checking) and PyBullet (contact)
+    # put in a link
+    "link": frozenset({"inertial", "visual", "collision", "contact", "collision_checking",
+                       "self_collision_checking"}),
+    "joint": frozenset({"origin", "parent", "child", "axis", "limit", "dynamics", "calibration",
+                        "mimic", "safety_controller"}),
+    "inertial": frozenset({"origin", "mass", "inertia"}),
+    # a <material> in a <collision> is a common exporter habit that means nothing: kept quietly
+    "visual": frozenset({"origin", "geometry", "material"}),
+    "collision": frozenset({"origin", "geometry", "material", "verbose"}),  # verbose: wiki
+    "material": frozenset({"color", "texture"}),
+    **{t: _LEAVES for t in ("origin", "parent", "child", "axis", "limit", "dynamics",
+                            "calibration", "mimic", "safety_controller", "mass", "inertia",
+                            "color", "texture", "box", "cylinder", "sphere", "mesh", "capsule")},
+}
+
+_ALL_TAGS = frozenset().union(*_KNOWN_CHILDREN.values())
+
+
+def _one_of(names: frozenset[str]) -> str:
+    return "one of " + ", ".join(sorted(names)) if len(names) > 1 else next(iter(names))
 
 
 def has_text(el: Any) -> bool:

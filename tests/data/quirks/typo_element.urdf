@@ -1,0 +1,10 @@
+<?xml version="1.0"?>
+<robot name="typo_element">
+  <link name="base"/>
+  <link name="arm"/>
+  <joint name="j1" type="fixed">
+    <parent link="base"/>
+    <child link="arm"/>
+    <orgin xyz="1 0 0"/>
+  </joint>
+</robot>
