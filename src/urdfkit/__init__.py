@@ -50,6 +50,7 @@ from .model import (
     Visual,
 )
 from .parse import check, load, loads
+from .parse.fix import Repair, fix
 from .parse._xacro import XacroResult, expand_xacro
 from .plot import PlotResult, plot
 from .resolve import PackageResolver, find_package
@@ -85,6 +86,7 @@ __all__ = [
     "PackageResolver",
     "PlotResult",
     "RawElement",
+    "Repair",
     "ResolveError",
     "Robot",
     "SafetyController",
@@ -105,6 +107,7 @@ __all__ = [
     "expand_xacro",
     "extract_dh",
     "find_package",
+    "fix",
     "load",
     "loads",
     "plot",

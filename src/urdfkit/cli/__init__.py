@@ -1,5 +1,5 @@
 """The ``urdfkit`` command line: ``check``, ``info``, ``tree``, ``fk``, ``dh``, ``dh2urdf``,
-``xacro`` and ``plot``.
+``xacro``, ``plot``, ``fmt`` and ``fix``.
 
 Exit codes: 0 success, 1 invalid input (diagnostics are printed to stderr as
 ``FILE:LINE: severity: [code] message``), 2 usage errors.  Bad input never
@@ -7,7 +7,7 @@ produces a Python traceback.
 
 Each command group is a module with a ``register(sub)`` that adds its subcommands and their
 handlers (``check``; ``inspect``: info, tree; ``fk``; ``xacro``; ``plot``; ``dh``: dh,
-dh2urdf); what they share is in ``_common``.  This module builds the parser, dispatches and
+dh2urdf; ``fmt``: fmt, fix); what they share is in ``_common``.  This module builds the parser, dispatches and
 turns errors into exit codes.
 """
 
@@ -20,7 +20,7 @@ from typing import Any
 
 from .._version import __version__
 from ..errors import USAGE, BadArgumentError, URDFError
-from . import check, dh, fk, inspect, plot, xacro
+from . import check, dh, fk, fmt, inspect, plot, xacro
 from ._common import (
     EXIT_INVALID,
     EXIT_OK,
@@ -34,7 +34,8 @@ __all__ = ["main"]
 
 #: The command groups' ``register`` functions, in the order ``urdfkit --help`` lists them.
 _GROUPS: tuple[Callable[[Any], None], ...] = (check.register, inspect.register, fk.register,
-                                              xacro.register, plot.register, dh.register)
+                                              xacro.register, plot.register, dh.register,
+                                              fmt.register)
 
 
 class _Parser(argparse.ArgumentParser):

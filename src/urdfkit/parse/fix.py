@@ -238,6 +238,10 @@ def _fix_axis_xyz(ed: _Edit, node: _Node, d: Diagnostic, attr: str | None) -> st
         if _add_attr(ed, node, "xyz", "1 0 0") else None
 
 
+# Elements that may appear more than once in their parent.
+_MANY = frozenset({("robot", "link"), ("robot", "joint"), ("robot", "material"),
+                   ("robot", "transmission"), ("link", "visual"), ("link", "collision")})
+
 _MEANT_TAG = re.compile(r"did you mean <([^>]+)>\?")
 _MEANT_ATTR = re.compile(r"did you mean '([^']+)'\?")
 
@@ -249,7 +253,10 @@ def _fix_unknown_element(ed: _Edit, node: _Node, d: Diagnostic, attr: str | None
         return None
     meant = m.group(1)
     parent = _parent_of(ed, node)
-    if parent is None or any(c.kind == "e" and c.tag == meant for c in parent.children):
+    if parent is None:
+        return None
+    if (_local(parent.tag), meant) not in _MANY and any(
+            c.kind == "e" and c.tag == meant for c in parent.children):
         return None  # the right element is there already: renaming would duplicate it
     old = node.tag
     start = node.start + 1
