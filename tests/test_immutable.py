@@ -268,7 +268,8 @@ def test_pickle_round_trip_is_equal_and_small() -> None:
     back = pickle.loads(data)
     assert back == robot
     assert back.source == "r.urdf" and back.diagnostics == robot.diagnostics
-    assert urdfkit.dumps(back, style="canonical") == urdfkit.dumps(robot, style="canonical")  # comments, PI and vendor tags kept
+    # comments, PI and vendor tags kept
+    assert urdfkit.dumps(back, style="canonical") == urdfkit.dumps(robot, style="canonical")
     kept = [x.tag for x in back.extras]
     assert kept == ["!comment", "gazebo", "!pi"]
     assert back.link("a").extras[0].tag == "{http://example.com/vendor}tag"

@@ -12,9 +12,9 @@ import warnings
 from pathlib import Path
 
 import pytest
-from conftest import erd_urdfs, load_quiet, loads_quiet
 
 import urdfkit
+from conftest import erd_urdfs, load_quiet, loads_quiet
 from urdfkit.cli import main
 from urdfkit.parse.fix import FIXABLE
 

@@ -17,12 +17,12 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from conftest import erd_file, erd_urdfs, load_quiet, loads_quiet
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from lxml import etree
 
 import urdfkit
+from conftest import erd_file, erd_urdfs, load_quiet, loads_quiet
 from urdfkit import BadArgumentError, Joint, JointType, Link, Origin
 from urdfkit._preserve import decode, tokenize
 

@@ -50,8 +50,8 @@ from .model import (
     Visual,
 )
 from .parse import check, load, loads
-from .parse.fix import Repair, fix
 from .parse._xacro import XacroResult, expand_xacro
+from .parse.fix import Repair, fix
 from .plot import PlotResult, plot
 from .resolve import PackageResolver, find_package
 from .write import dump, dumps

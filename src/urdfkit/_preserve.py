@@ -369,7 +369,7 @@ def merge(out: _Out, src: _Node, new_t: str, new: _Node, old_t: str, old: _Node,
         if op == "equal":
             continue
         if op == "replace" and i2 - i1 == j2 - j1:
-            for a, b in zip(range(i1, i2), range(j1, j2)):
+            for a, b in zip(range(i1, i2), range(j1, j2), strict=True):
                 merge(out, olds[a], new_t, new.children[b], old_t, old.children[a],
                       out.indent_at(olds[a]) or inner)
             continue
@@ -464,8 +464,9 @@ def _align(new: Sequence[Any], old: Sequence[Any], key: Callable[[Any], object])
                 e += 1
             lo = m[k - 1] if k > 0 else -1
             hi = m[e] if e < len(m) else len(old)
-            free = [i for i in range(lo + 1, hi) if i not in used]  # type: ignore[operator]
-            for a, i in zip(range(k, e), free):
+            assert lo is not None and hi is not None  # the neighbours of a run are paired
+            free = [i for i in range(lo + 1, hi) if i not in used]
+            for a, i in zip(range(k, e), free, strict=False):
                 if type(new[a]) is type(old[i]):
                     m[a] = i
                     used.add(i)
@@ -483,7 +484,7 @@ def preserve(robot: Robot, canon: Canon, head: Callable[[Robot], str]) -> tuple[
     if parsed is None:
         return None
     text, enc, root = parsed
-    (materials, links, joints, transmissions, extras, layout, name, version, extra_attrib,
+    (materials, links, joints, transmissions, extras, _layout, name, version, extra_attrib,
      namespaces) = doc.top
     if (robot.materials is materials and robot.links is links and robot.joints is joints
             and robot.transmissions is transmissions and robot.extras is extras
@@ -507,7 +508,7 @@ def _splice(robot: Robot, canon: Canon, head: Callable[[Robot], str], text: str,
         raise _Unreadable("the layout does not describe the text")
     # the file's node of each parsed object
     nodes: dict[str, list[_Node]] = {k: [] for k in groups_old}
-    for letter, node in zip(layout, root.children):
+    for letter, node in zip(layout, root.children, strict=True):
         want = _KIND_TAG.get(letter)
         if want is not None and (node.kind != "e" or node.tag != want):
             raise _Unreadable("the layout does not describe the text")
@@ -528,7 +529,7 @@ def _splice(robot: Robot, canon: Canon, head: Callable[[Robot], str], text: str,
     groups_new = {"m": robot.materials, "l": robot.links, "j": robot.joints,
                   "t": robot.transmissions, "x": robot.extras}
     placed_end: dict[str, int] = {}  # kind -> end of its last node in the text
-    for letter, node in zip(layout, root.children):
+    for letter, node in zip(layout, root.children, strict=True):
         placed_end[letter] = node.end
     for letter in "mljtx":
         new, old, kind_nodes = groups_new[letter], groups_old[letter], nodes[letter]
@@ -541,8 +542,8 @@ def _splice(robot: Robot, canon: Canon, head: Callable[[Robot], str], text: str,
                 return ("name", o.name)
         m = _align(new, old, key)
         paired = set(i for i in m if i is not None)
-        for i, node in enumerate(kind_nodes):
-            if i not in paired:
+        for n_i, node in enumerate(kind_nodes):
+            if n_i not in paired:
                 out.remove(node)
         pending: list[Any] = []
         anchor: _Node | None = None
@@ -557,7 +558,7 @@ def _splice(robot: Robot, canon: Canon, head: Callable[[Robot], str], text: str,
                 pending = []
             anchor = node
             o = old[i]
-            if x is not o and not (x == o):
+            if x is not o and x != o:
                 node_lead = out.indent_at(node) or lead
                 nt = canon(x, letter, out.unit, robot)
                 ot = canon(o, letter, out.unit, robot)
@@ -566,10 +567,7 @@ def _splice(robot: Robot, canon: Canon, head: Callable[[Robot], str], text: str,
                 except _Unreadable:
                     _replace(out, node, nt, node_lead)
         if pending:
-            if anchor is not None:
-                at = anchor.end
-            else:
-                at = _kind_anchor(letter, layout, root, placed_end)
+            at = anchor.end if anchor is not None else _kind_anchor(letter, root, placed_end)
             added = "".join(out.nl + lead + out.reindent(canon(x, letter, out.unit, robot), lead)
                             for x in pending)
             out.edits.append((at, at, added))
@@ -590,7 +588,7 @@ def _insert_before(out: _Out, node: _Node, items: list[Any], letter: str, canon:
     out.edits.append((at, at, added))
 
 
-def _kind_anchor(letter: str, layout: str, root: _Node, placed_end: dict[str, int]) -> int:
+def _kind_anchor(letter: str, root: _Node, placed_end: dict[str, int]) -> int:
     """Where new elements of a kind the file has none of go: after the last element of
     an earlier kind (in the order materials, links, joints, transmissions, others), or
     after the robot's last child."""

@@ -18,7 +18,6 @@ from typing import Literal
 
 from ._preserve import preserve
 from .errors import BAD_ARGUMENT, BadArgumentError
-
 from .model import (
     Actuator,
     Attrib,

@@ -10,9 +10,9 @@ from typing import TYPE_CHECKING, Any, Literal, Union
 from ..errors import Diagnostic, UnknownNameError
 from ._common import _LINE, Attrib
 from ._services import service
+from ._source import SourceDoc
 from .joint import Joint, independent_joints
 from .link import Collision, Link, Material, Visual
-from ._source import SourceDoc
 from .raw import RawElement
 from .transmission import Transmission
 

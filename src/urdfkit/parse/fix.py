@@ -53,7 +53,7 @@ class _Edit:
         return bisect.bisect_left(self.nl_at, pos) + 1
 
     def overlaps(self, s: int, e: int) -> bool:
-        return any(s < e2 and s2 < e or (s == s2 == e == e2) for s2, e2, _ in self.edits)
+        return any((s < e2 and s2 < e) or (s == s2 == e == e2) for s2, e2, _ in self.edits)
 
     def add(self, s: int, e: int, r: str) -> bool:
         if self.overlaps(s, e):
