@@ -31,6 +31,7 @@ nav:
   - Getting started: getting-started.md
   - URDF concepts: concepts.md
   - Loading, checking, writing: loading.md
+  - Writing, linting, fixing: writing.md
   - Forward kinematics: kinematics.md
   - DH tables: dh.md
   - xacro: xacro.md
