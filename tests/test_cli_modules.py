@@ -70,7 +70,8 @@ def test_top_level_help_lists_every_command_in_order() -> None:
                          text=True, check=False, env={**os.environ, "COLUMNS": "100"})
     assert res.returncode == 0, res.stderr
     listed = re.findall(r"^    (\S+)  ", res.stdout, re.M)
-    assert listed == ["check", "info", "tree", "fk", "xacro", "plot", "dh", "dh2urdf"]
+    assert listed == ["check", "info", "tree", "fk", "xacro", "plot", "dh", "dh2urdf", "fmt",
+                      "fix"]
 
 
 def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str]) -> None:

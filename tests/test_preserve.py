@@ -356,3 +356,11 @@ def test_random_edits_touch_only_the_edited_elements(
     if not adds and not touched:
         assert out == original
     assert math.isfinite(len(out))
+
+
+def test_text_given_as_str_is_written_in_its_declared_encoding(tmp_path: Path) -> None:
+    text = ('<?xml version="1.0" encoding="ISO-8859-1"?>\n'
+            '<robot name="r"><link name="bras_\u00e9"/></robot>\n')
+    robot = loads_quiet(text)
+    assert urdfkit.dumps(robot) == text
+    assert _written_bytes(robot, tmp_path) == text.encode("latin-1")  # as the file says

@@ -16,6 +16,7 @@ with them.
 
 from __future__ import annotations
 
+import codecs
 import difflib
 import re
 from collections.abc import Callable, Sequence
@@ -168,13 +169,20 @@ def _doctype_end(text: str, i: int) -> int:
 # -- decoding ---------------------------------------------------------------------
 
 _DECL_ENC = re.compile(rb"\A\s*<\?xml[^>]*?encoding\s*=\s*[\"']([A-Za-z0-9._-]+)[\"']")
+_DECL_ENC_STR = re.compile(r"\A\s*<\?xml[^>]*?encoding\s*=\s*[\"']([A-Za-z0-9._-]+)[\"']")
 
 
 def decode(data: str | bytes) -> tuple[str, str] | None:
     """The text of a document and the encoding that gives its bytes back (None when the
     bytes cannot be decoded as the document says)."""
-    if isinstance(data, str):
-        return data, "utf-8"
+    if isinstance(data, str):  # text given as str: its file is in the declared encoding
+        m = _DECL_ENC_STR.match(data.lstrip("\ufeff"))
+        enc = m.group(1).lower() if m else "utf-8"
+        try:
+            codecs.lookup(enc)
+        except LookupError:
+            enc = "utf-8"
+        return data, enc
     if data.startswith(b"\xef\xbb\xbf"):
         enc = "utf-8"  # the BOM stays, as U+FEFF
     elif data.startswith(b"\xff\xfe") or data.startswith(b"<\x00?\x00"):
