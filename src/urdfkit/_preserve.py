@@ -176,8 +176,8 @@ def decode(data: str | bytes) -> tuple[str, str] | None:
     """The text of a document and the encoding that gives its bytes back (None when the
     bytes cannot be decoded as the document says)."""
     if isinstance(data, str):  # text given as str: its file is in the declared encoding
-        m = _DECL_ENC_STR.match(data.lstrip("\ufeff"))
-        enc = m.group(1).lower() if m else "utf-8"
+        ms = _DECL_ENC_STR.match(data.lstrip("\ufeff"))
+        enc = ms.group(1).lower() if ms else "utf-8"
         try:
             codecs.lookup(enc)
         except LookupError:
@@ -482,9 +482,11 @@ def _align(new: Sequence[Any], old: Sequence[Any], key: Callable[[Any], object])
     return m
 
 
-def preserve(robot: Robot, canon: Canon, head: Callable[[Robot], str]) -> tuple[str, str] | None:
-    """The robot written over the text it was read from, and that text's encoding; None
-    when the robot has no text (or the text cannot be reused): write canonically."""
+def preserve(robot: Robot, canon: Canon, head: Callable[[Robot], str]
+             ) -> tuple[str, str, bool] | None:
+    """The robot written over the text it was read from, that text's encoding, and
+    whether anything was merged (False: the text as it was); None when the robot has no
+    text (or the text cannot be reused): write canonically."""
     doc = robot._doc
     if doc is None:
         return None
@@ -498,9 +500,9 @@ def preserve(robot: Robot, canon: Canon, head: Callable[[Robot], str]) -> tuple[
             and robot.transmissions is transmissions and robot.extras is extras
             and robot.name == name and robot.version == version
             and robot.extra_attrib == extra_attrib and robot.namespaces == namespaces):
-        return text, enc
+        return text, enc, False
     try:
-        return _splice(robot, canon, head, text, root), enc
+        return _splice(robot, canon, head, text, root), enc, True
     except _Unreadable:
         return None
 

@@ -39,7 +39,7 @@ from .model import (
     Transmission,
     Visual,
 )
-from .model._services import provide
+from .model._services import provide, service
 from .model.geometry import SHAPES
 
 __all__ = ["dump", "dumps", "format_float"]
@@ -401,8 +401,10 @@ def _render(robot: Robot, style: Style = "preserve", indent: str = "  ",
                                "'preserve' or 'canonical')", code=BAD_ARGUMENT)
     if style == "preserve" and robot._doc is not None:
         kept = preserve(robot, _canon, _robot_head)
-        if kept is not None:
-            return kept
+        # What was merged is read back before it is trusted (the canonical text is the
+        # fallback), so an edit can never be written as something else.
+        if kept is not None and (not kept[2] or service("reads_back")(kept[0], robot)):
+            return kept[0], kept[1]
     return _canonical(robot, indent, xml_declaration), "utf-8"
 
 

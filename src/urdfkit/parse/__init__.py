@@ -35,6 +35,7 @@ from ..errors import (
     URDFWarning,
 )
 from ..model import Robot
+from ..model._services import provide
 from ..model._source import SourceDoc
 from . import _xml
 from ._build import SUPPORTED_VERSIONS, _Parser
@@ -105,6 +106,17 @@ def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None
             _settle(robot, diagnostics=tuple(all_diags))
         _keep_text(robot, data)
     return robot, all_diags
+
+
+def _reads_back(text: str, robot: Robot) -> bool:
+    """Whether ``text`` reads back as ``robot``: the format-preserving writer's check of
+    what it merged (it writes canonically otherwise)."""
+    again, _diags = _parse_bytes(_to_bytes(text), "<written>", max(_xml.MAX_BYTES,
+                                                                  4 * len(text)))
+    return again is not None and again == robot
+
+
+provide("reads_back", _reads_back)
 
 
 def _keep_text(robot: Robot, data: str | bytes) -> None:
