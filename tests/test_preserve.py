@@ -378,3 +378,16 @@ def test_what_does_not_read_back_is_written_canonically() -> None:
     out = urdfkit.dumps(edited)
     assert out == urdfkit.dumps(edited, style="canonical")
     assert out.startswith('<?xml version="1.0" encoding="utf-8"?>\n<robot name="r">\n  <link')
+
+
+def test_new_elements_take_the_files_quotes() -> None:
+    text = "<robot name='r'>\n  <link name='a'/>\n  <link name='b'/>\n</robot>\n"
+    robot = loads_quiet(text)
+    joint = Joint(name="j", type=JointType.FIXED, parent="a", child="b",
+                  origin=Origin(xyz=(1.0, 0.0, 0.0)))
+    edited = dataclasses.replace(robot, joints=(joint,))
+    out = urdfkit.dumps(edited)
+    assert _diff(text, out) == ["+  <joint name='j' type='fixed'>\n", "+    <origin xyz='1 0 0'/>\n",
+                                "+    <parent link='a'/>\n", "+    <child link='b'/>\n",
+                                "+  </joint>\n"]
+    assert loads_quiet(out) == edited

@@ -212,12 +212,13 @@ Canon = Callable[[object, str, str, Robot], str]
 class _Out:
     """Edits of the source text: (start, end, replacement), applied at the end."""
 
-    __slots__ = ("edits", "nl", "text", "unit")
+    __slots__ = ("edits", "nl", "quote", "text", "unit")
 
-    def __init__(self, text: str, unit: str, nl: str) -> None:
+    def __init__(self, text: str, unit: str, nl: str, quote: str = '"') -> None:
         self.text = text
         self.unit = unit
         self.nl = nl
+        self.quote = quote
         self.edits: list[tuple[int, int, str]] = []
 
     def apply(self) -> str:
@@ -255,9 +256,46 @@ class _Out:
             self.edits.append((node.start, node.end, ""))
 
     def reindent(self, canon: str, lead: str) -> str:
-        """Canonical text (lines at depth 0) placed at indentation ``lead``."""
-        lines = canon.split("\n")
+        """Canonical text (lines at depth 0) placed at indentation ``lead``, in the file's
+        quotes and line ends."""
+        lines = _requote_all(canon, self.quote).split("\n")
         return (self.nl + lead).join(lines)
+
+
+def _requote_all(canon: str, quote: str) -> str:
+    """Canonical text with its attributes in ``quote`` (the file's usual quote)."""
+    if quote == '"' or "=" not in canon:
+        return canon
+    try:
+        root = tokenize(canon)
+    except _Unreadable:
+        return canon  # a comment or text: no attributes
+    edits: list[tuple[int, int, str]] = []
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        for _name, s, e, q in node.attrs:
+            if q == '"':
+                vs = canon.index('"', canon.index("=", s))
+                edits.append((vs, e, quote + _requote(canon[vs + 1:e - 1], quote) + quote))
+        stack.extend(c for c in node.children if c.kind == "e")
+    out = []
+    pos = 0
+    for s, e, r in sorted(edits):
+        out.append(canon[pos:s])
+        out.append(r)
+        pos = e
+    out.append(canon[pos:])
+    return "".join(out)
+
+
+def _file_quote(text: str, root: _Node) -> str:
+    """The quote most attributes of the robot's first elements use."""
+    counts = {'"': 0, "'": 0}
+    for c in root.children[:20]:
+        for a in c.attrs:
+            counts[a[3]] += 1
+    return "'" if counts["'"] > counts['"'] else '"'
 
 
 def _indent_unit(text: str, root: _Node) -> str:
@@ -526,7 +564,7 @@ def _splice(robot: Robot, canon: Canon, head: Callable[[Robot], str], text: str,
     if any(len(nodes[k]) != len(v) for k, v in groups_old.items()):
         raise _Unreadable("the layout does not describe the text")
     nl = "\r\n" if "\r\n" in text else "\n"
-    out = _Out(text, _indent_unit(text, root), nl)
+    out = _Out(text, _indent_unit(text, root), nl, _file_quote(text, root))
     root_lead = out.indent_at(root) or ""
     lead = _child_indent(out, root, root_lead)
     # the robot's start tag
