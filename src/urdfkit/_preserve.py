@@ -35,24 +35,41 @@ class _Node:
     non-blank text (``t``), with its span; an element also has its start tag's
     attributes and its child nodes."""
 
-    __slots__ = ("attrs", "children", "close", "end", "head_end", "kind", "start", "tag")
+    __slots__ = ("_attrs", "children", "close", "end", "head_end", "kind", "src", "start",
+                 "tag")
 
-    def __init__(self, kind: str, start: int, end: int, tag: str | None = None) -> None:
+    def __init__(self, kind: str, start: int, end: int, tag: str | None = None,
+                 src: str = "") -> None:
         self.kind = kind
         self.start = start
         self.end = end
         self.tag = tag
         self.head_end = end
         self.close = end  # where the end tag starts (== end for an empty element)
-        self.attrs: list[tuple[str, int, int, str]] = []  # name, name start, value end, quote
+        self.src = src  # the text (a reference), for the attributes read on demand
+        self._attrs: list[tuple[str, int, int, str]] | None = None
         self.children: list[_Node] = []
+
+    @property
+    def attrs(self) -> list[tuple[str, int, int, str]]:
+        """The start tag's attributes: (name, name start, value end, quote), read when
+        first asked for (most elements are copied whole and never need them)."""
+        got = self._attrs
+        if got is None:
+            got = self._attrs = []
+            if self.kind == "e":
+                base = self.start + 1 + len(self.tag or "")
+                for a in _ATTR.finditer(self.src, base, self.head_end):
+                    q = '"' if a.group(2) is not None else "'"
+                    got.append((a.group(1), a.start(1), a.end(), q))
+        return got
 
 
 class _Unreadable(Exception):
     """The text is not what the scanner expects; the caller writes canonically."""
 
 
-_START = re.compile(r"<([^\s/>!?]+)((?:\s+[^\s=/>]+\s*=\s*(?:\"[^\"]*\"|'[^']*'))*)\s*(/?)>")
+_START = re.compile(r"<([^\s/>!?]+)(?:\s+[^\s=/>]+\s*=\s*(?:\"[^\"]*\"|'[^']*'))*\s*(/?)>")
 _ATTR = re.compile(r"\s+([^\s=/>]+)\s*=\s*(?:\"([^\"]*)\"|'([^']*)')")
 _END = re.compile(r"</([^\s>]+)\s*>")
 _CDATA_CUT = re.compile(r"<!\[CDATA\[(.*?)\]\]>", re.S)
@@ -110,20 +127,15 @@ def tokenize(text: str) -> _Node:
             m = _START.match(text, lt)
             if m is None:
                 raise _Unreadable("unreadable start tag")
-            el = _Node("e", lt, m.end(), m.group(1))
+            el = _Node("e", lt, m.end(), m.group(1), text)
             el.head_end = m.end()
-            if m.group(2):
-                base = m.start(2)
-                for a in _ATTR.finditer(m.group(2)):
-                    q = '"' if a.group(2) is not None else "'"
-                    el.attrs.append((a.group(1), base + a.start(1), base + a.end(), q))
             if stack:
                 stack[-1].children.append(el)
             elif root is None:
                 root = el
             else:
                 raise _Unreadable("two root elements")
-            if not m.group(3):
+            if not m.group(2):
                 stack.append(el)
             i = m.end()
             continue
@@ -528,17 +540,18 @@ def preserve(robot: Robot, canon: Canon, head: Callable[[Robot], str]
     doc = robot._doc
     if doc is None:
         return None
-    parsed = _parsed(doc)
-    if parsed is None:
-        return None
-    text, enc, root = parsed
     (materials, links, joints, transmissions, extras, _layout, name, version, extra_attrib,
      namespaces) = doc.top
     if (robot.materials is materials and robot.links is links and robot.joints is joints
             and robot.transmissions is transmissions and robot.extras is extras
             and robot.name == name and robot.version == version
             and robot.extra_attrib == extra_attrib and robot.namespaces == namespaces):
-        return text, enc, False
+        dec = decode(doc.data)  # unedited: the text as it is, nothing to tokenize
+        return (dec[0], dec[1], False) if dec is not None else None
+    parsed = _parsed(doc)
+    if parsed is None:
+        return None
+    text, enc, root = parsed
     try:
         return _splice(robot, canon, head, text, root), enc, True
     except _Unreadable:
