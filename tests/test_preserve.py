@@ -391,3 +391,12 @@ def test_new_elements_take_the_files_quotes() -> None:
                                 "+    <parent link='a'/>\n", "+    <child link='b'/>\n",
                                 "+  </joint>\n"]
     assert loads_quiet(out) == edited
+
+
+def test_an_element_inserted_first_goes_before_the_first_of_its_kind() -> None:
+    text = '<robot name="r">\n  <!-- links -->\n  <link name="a"/>\n</robot>\n'
+    robot = loads_quiet(text)
+    edited = dataclasses.replace(robot, links=(Link(name="z"), *robot.links))
+    out = urdfkit.dumps(edited)
+    assert out == '<robot name="r">\n  <!-- links -->\n  <link name="z"/>\n  <link name="a"/>\n</robot>\n'
+    assert loads_quiet(out) == edited
