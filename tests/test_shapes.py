@@ -31,12 +31,14 @@ def test_a_new_shape_needs_only_a_class_and_an_entry(monkeypatch: pytest.MonkeyP
                      (ShapeAttr("radii", 3, "3 numbers a b c, metres", "positive radii"),),
                      'radii="a b c", metres')
     monkeypatch.setitem(SHAPES, "ellipsoid", spec)
-    robot = urdfkit.loads(DOC)
+    with pytest.warns(urdfkit.URDFWarning, match=r"unknown-attribute.*'vendor'"):
+        robot = urdfkit.loads(DOC)  # the lint comes with the entry too
     g = robot.link("a").visuals[0].geometry
     assert g == Ellipsoid(radii=(0.1, 0.2, 0.3), extra_attrib=(("vendor", "x"),))
     text = urdfkit.dumps(robot, style="canonical")
     assert '<ellipsoid radii="0.1 0.2 0.3" vendor="x"/>' in text
-    assert urdfkit.loads(text) == robot
+    with pytest.warns(urdfkit.URDFWarning, match="unknown-attribute"):
+        assert urdfkit.loads(text) == robot
     # the checks come with the entry: a missing or non-positive attribute is reported
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
