@@ -43,7 +43,7 @@ def test_a_new_shape_needs_only_a_class_and_an_entry(monkeypatch: pytest.MonkeyP
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         bad = urdfkit.check(DOC.replace("0.2", "-0.2"), text=True)
-    assert [d.code for d in bad] == ["bad-size"]
+    assert [d.code for d in bad] == ["bad-size", "unknown-attribute"]
     assert "ellipsoid radii (0.1, -0.2, 0.3) is zero or negative (expected positive radii)" \
         in bad[0].message
 
