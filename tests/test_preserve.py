@@ -249,13 +249,17 @@ def _robot(name: str) -> urdfkit.Robot:
 
 
 def _spans(text: str) -> dict[tuple[str, str], tuple[int, int]]:
-    """(tag, name) -> (first line, last line) of each top-level element, from lxml."""
+    """(tag, name) -> (first line, last line) of each top-level element, from lxml: from
+    the line after the previous node's ``sourceline`` to the line before the next one's.
+    (libxml2 gives the line where a start tag *ends*, and files such as go2 spread their
+    start tags over several lines, so a span reaches to its neighbours' lines.)"""
     root = etree.fromstring(text.encode())
+    kids = list(root)
+    lines = [root.sourceline, *(el.sourceline for el in kids), text.count("\n") + 1]
     out: dict[tuple[str, str], tuple[int, int]] = {}
-    for el in root:
+    for i, el in enumerate(kids):
         if isinstance(el.tag, str) and el.get("name") is not None:
-            n = etree.tostring(el, with_tail=False).decode().count("\n")
-            out.setdefault((el.tag, el.get("name")), (el.sourceline, el.sourceline + n))
+            out.setdefault((el.tag, el.get("name")), (lines[i] + 1, lines[i + 2] - 1))
     return out
 
 
