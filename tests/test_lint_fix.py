@@ -8,6 +8,7 @@ it should say (e.g. the axis 0 3 4 normalized is 0 0.6 0.8, a 3-4-5 triangle).
 from __future__ import annotations
 
 import difflib
+import json
 import warnings
 from pathlib import Path
 
@@ -258,3 +259,20 @@ def test_cli_fmt_writes_the_canonical_style(tmp_path: Path,
     assert capsys.readouterr().out == canonical
     assert main(["fmt", str(path), "--in-place"]) == 0
     assert path.read_text() == canonical
+
+
+QUIRKS = Path(__file__).parent / "data" / "quirks"
+_LOADING = [n for n, e in json.loads((QUIRKS / "expectations.json").read_text()).items()
+            if "loads" in e["lenient"]]
+
+
+@pytest.mark.parametrize("name", _LOADING)
+def test_fix_over_the_quirks_corpus_repairs_for_good(name: str) -> None:
+    robot = load_quiet(QUIRKS / f"{name}.urdf")
+    fixed, repairs = urdfkit.fix(robot)
+    done = {r.code for r in repairs if r.fixed}
+    assert not done & {d.code for d in fixed.diagnostics}
+    assert len({d.code for d in fixed.diagnostics} - {d.code for d in robot.diagnostics}) == 0
+    again, more = urdfkit.fix(fixed)
+    assert not any(r.fixed for r in more)
+    assert urdfkit.dumps(again) == urdfkit.dumps(fixed)
