@@ -32,6 +32,7 @@ nav:
   - URDF concepts: concepts.md
   - Loading, checking, writing: loading.md
   - Editing robots: editing.md
+  - Writing, linting, fixing: writing.md
   - Forward kinematics: kinematics.md
   - DH tables: dh.md
   - Inverse kinematics: ik.md

@@ -93,8 +93,8 @@ def test_top_level_help_lists_every_command_in_order() -> None:
     assert res.returncode == 0, res.stderr
     listed = re.findall(r"^    (\S+)(?:  |$)", res.stdout, re.M)  # a long name wraps
     assert listed == ["check", "info", "tree", "fk", "ik", "xacro", "plot", "view", "dh",
-                      "dh2urdf", "attach",
-                      "reroot", "merge-fixed", "prefix", "rename", "scale", "diff", "mjcf"]
+                      "dh2urdf", "attach", "reroot", "merge-fixed", "prefix", "rename",
+                      "scale", "diff", "mjcf", "fmt", "fix"]
 
 
 def test_version_flag_and_hatch_version_file(capsys: pytest.CaptureFixture[str]) -> None:

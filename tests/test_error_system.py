@@ -52,6 +52,9 @@ ALLOWED: dict[tuple[str, str], str] = {
     ("parse._xacro", "_Timeout"): "the same, turned into xacro-timeout",
     ("parse._xacro", "_TooBig"): "the same, turned into xacro-memory",
     ("parse._xacro", "_CannotStart"): "the same, turned into xacro-crash",
+    ("_preserve", "_Unreadable"): "the format-preserving writer's internal signal that the "
+                                  "text cannot be reused; caught in the module, which then "
+                                  "writes canonically",
     ("model.raw", "FrozenInstanceError"): "RawElement refuses assignment as the frozen dataclasses "
                                       "do: the same class, so one except clause catches both",
 }

@@ -20,7 +20,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("urdfkit.errors", "urdfkit._so3", "urdfkit._version", "urdfkit._fileio",
      "urdfkit._xmltext", "urdfkit._json"),
     ("urdfkit.model", "urdfkit.edit"),
-    ("urdfkit.resolve", "urdfkit.write"),
+    ("urdfkit.resolve", "urdfkit.write", "urdfkit._preserve"),
     ("urdfkit.parse",),
     # urdfkit.tree and urdfkit.se3: the 0.1 names of two kinematics modules
     ("urdfkit.kinematics", "urdfkit.tree", "urdfkit.se3"),

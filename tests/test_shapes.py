@@ -31,17 +31,19 @@ def test_a_new_shape_needs_only_a_class_and_an_entry(monkeypatch: pytest.MonkeyP
                      (ShapeAttr("radii", 3, "3 numbers a b c, metres", "positive radii"),),
                      'radii="a b c", metres')
     monkeypatch.setitem(SHAPES, "ellipsoid", spec)
-    robot = urdfkit.loads(DOC)
+    with pytest.warns(urdfkit.URDFWarning, match=r"unknown-attribute.*'vendor'"):
+        robot = urdfkit.loads(DOC)  # the lint comes with the entry too
     g = robot.link("a").visuals[0].geometry
     assert g == Ellipsoid(radii=(0.1, 0.2, 0.3), extra_attrib=(("vendor", "x"),))
-    text = urdfkit.dumps(robot)
+    text = urdfkit.dumps(robot, style="canonical")
     assert '<ellipsoid radii="0.1 0.2 0.3" vendor="x"/>' in text
-    assert urdfkit.loads(text) == robot
+    with pytest.warns(urdfkit.URDFWarning, match="unknown-attribute"):
+        assert urdfkit.loads(text) == robot
     # the checks come with the entry: a missing or non-positive attribute is reported
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         bad = urdfkit.check(DOC.replace("0.2", "-0.2"), text=True)
-    assert [d.code for d in bad] == ["bad-size"]
+    assert [d.code for d in bad] == ["bad-size", "unknown-attribute"]
     assert "ellipsoid radii (0.1, -0.2, 0.3) is zero or negative (expected positive radii)" \
         in bad[0].message
 
@@ -63,4 +65,4 @@ def test_every_entry_round_trips(tag: str) -> None:
     assert type(g) is spec.cls
     for a in spec.attrs:
         assert getattr(g, a.name) == ((0.5,) * 3 if a.count == 3 else 0.5)
-    assert urdfkit.loads(urdfkit.dumps(robot), strict=True) == robot
+    assert urdfkit.loads(urdfkit.dumps(robot, style="canonical"), strict=True) == robot

@@ -56,6 +56,7 @@ from .model import (
 )
 from .parse import check, load, loads
 from .parse._xacro import XacroResult, expand_xacro
+from .parse.fix import Repair, fix
 from .plot import PlotResult, plot
 from .resolve import PackageResolver, find_package
 from .view import Viewer, view
@@ -110,6 +111,7 @@ __all__ = [
     "PackageResolver",
     "PlotResult",
     "RawElement",
+    "Repair",
     "ResolveError",
     "Robot",
     "SafetyController",
@@ -132,6 +134,7 @@ __all__ = [
     "expand_xacro",
     "extract_dh",
     "find_package",
+    "fix",
     "load",
     "loads",
     "plot",

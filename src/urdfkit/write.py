@@ -13,9 +13,12 @@ import math
 import os
 import re
 from collections.abc import Iterable
+from typing import Literal
 
 from ._fileio import write_atomic
+from ._preserve import preserve
 from ._xmltext import check_xml_chars
+from .errors import BAD_ARGUMENT, BadArgumentError
 from .model import (
     Actuator,
     Attrib,
@@ -37,7 +40,7 @@ from .model import (
     Transmission,
     Visual,
 )
-from .model._services import provide
+from .model._services import provide, service
 from .model.geometry import SHAPES
 
 __all__ = ["dump", "dumps", "format_float"]
@@ -362,26 +365,56 @@ def _ordered(robot: Robot) -> list[tuple[str, object]]:
     return [(k, item) for k in "mljtx" for item in groups[k]]
 
 
-def dumps(robot: Robot, *, indent: str = "  ", xml_declaration: bool = True) -> str:
-    """The robot as URDF text.
+def _robot_head(robot: Robot) -> str:
+    """The ``<robot ...>`` start tag of the canonical style."""
+    ns = "".join(_attr("xmlns" if k is None else f"xmlns:{k}", v) for k, v in robot.namespaces)
+    version = _attr("version", robot.version) if robot.version is not None else ""
+    name = _attr("name", robot.name) if robot.name is not None else ""
+    return f"<robot{name}{version}{ns}{_extra(robot.extra_attrib)}>"
 
-    Args:
-        robot: The model to write.
-        indent: The indentation of one nesting level.
-        xml_declaration: Start with ``<?xml version="1.0" encoding="utf-8"?>``.
 
-    Raises:
-        BadArgumentError: ``xml-char``: a name or text holds a character XML 1.0 cannot
-            hold (a control character, U+FFFE, U+FFFF, a lone surrogate).
-    """
+def _canon(obj: object, kind: str, indent: str, robot: Robot) -> str:
+    """One top-level element (kind ``m``, ``l``, ``j``, ``t`` or ``x``) in the canonical
+    style, at depth 0: what the format-preserving writer merges into the file's text."""
+    w = _Writer(indent, {k: v for k, v in robot.namespaces if k is not None})
+    if kind == "m":
+        w.material(0, obj)  # type: ignore[arg-type]
+    elif kind == "l":
+        w.link(0, obj)  # type: ignore[arg-type]
+    elif kind == "j":
+        w.joint(0, obj)  # type: ignore[arg-type]
+    elif kind == "t":
+        w.transmission(0, obj)  # type: ignore[arg-type]
+    else:
+        w.raw(0, obj)  # type: ignore[arg-type]
+    return "\n".join(w.out)
+
+
+Style = Literal["preserve", "canonical"]
+_STYLES = ("preserve", "canonical")
+
+
+def _render(robot: Robot, style: Style = "preserve", indent: str = "  ",
+            xml_declaration: bool = True) -> tuple[str, str]:
+    """The text and the encoding its file should have."""
+    if style not in _STYLES:
+        raise BadArgumentError(f"style {style!r} is not a writer style (expected "
+                               "'preserve' or 'canonical')", code=BAD_ARGUMENT)
+    if style == "preserve" and robot._doc is not None:
+        kept = preserve(robot, _canon, _robot_head)
+        # What was merged is read back before it is trusted (the canonical text is the
+        # fallback), so an edit can never be written as something else.
+        if kept is not None and (not kept[2] or service("reads_back")(kept[0], robot)):
+            return kept[0], kept[1]
+    return _canonical(robot, indent, xml_declaration), "utf-8"
+
+
+def _canonical(robot: Robot, indent: str, xml_declaration: bool) -> str:
     root_ns = {k: v for k, v in robot.namespaces if k is not None}
     w = _Writer(indent, root_ns)
     if xml_declaration:
         w.out.append('<?xml version="1.0" encoding="utf-8"?>')
-    ns = "".join(_attr("xmlns" if k is None else f"xmlns:{k}", v) for k, v in robot.namespaces)
-    version = _attr("version", robot.version) if robot.version is not None else ""
-    name = _attr("name", robot.name) if robot.name is not None else ""
-    w.out.append(f"<robot{name}{version}{ns}{_extra(robot.extra_attrib)}>")
+    w.out.append(_robot_head(robot))
     for kind, item in _ordered(robot):
         if kind == "m":
             w.material(1, item)  # type: ignore[arg-type]
@@ -399,17 +432,48 @@ def dumps(robot: Robot, *, indent: str = "  ", xml_declaration: bool = True) -> 
     return text
 
 
+def dumps(robot: Robot, *, style: Style = "preserve", indent: str = "  ",
+          xml_declaration: bool = True) -> str:
+    """The robot as URDF text.
+
+    With ``style="preserve"`` (the default) a robot read from text is written over that
+    text: an unedited robot gives the file back exactly (declaration, comments, blank
+    lines, attribute order, quotes, number spelling, line ends), and after edits only
+    the edited elements change (see docs/writing.md).  A robot built in code, and
+    ``style="canonical"``, are written in the normalized style: ``indent`` per level,
+    links before joints, numbers as ``repr`` writes them.
+
+    Args:
+        robot: The model to write.
+        style: ``"preserve"`` or ``"canonical"``.
+        indent: The indentation of one nesting level (canonical style).
+        xml_declaration: Start with ``<?xml version="1.0" encoding="utf-8"?>``
+            (canonical style).
+
+    Raises:
+        BadArgumentError: ``xml-char``: a name or text holds a character XML 1.0 cannot
+            hold (a control character, U+FFFE, U+FFFF, a lone surrogate).
+    """
+    return _render(robot, style, indent, xml_declaration)[0]
+
+
 def dump(robot: Robot, path: str | os.PathLike[str], **kwargs: object) -> None:
-    """Write the robot as a UTF-8 URDF file at ``path`` (see [`dumps`][urdfkit.write.dumps]).
+    """Write the robot as a URDF file at ``path`` (see [`dumps`][urdfkit.write.dumps]): UTF-8,
+    or the encoding of the file a preserved robot was read from.
 
     The file is replaced atomically (a temporary file in the same folder, renamed over
     it), so a failure leaves what was there.
 
     Raises:
         BadArgumentError: ``xml-char``, a name or text XML cannot hold; nothing is written.
-        WriteError: ``write-failed`` (also an ``OSError``); the file is as it was.
+        WriteError: ``write-failed`` (also an ``OSError``), or ``unencodable``; the file
+            is as it was.
     """
-    write_atomic(path, dumps(robot, **kwargs))  # type: ignore[arg-type]
+    text, encoding = _render(robot, **kwargs)  # type: ignore[arg-type]
+    if encoding.replace("-", "").lower() == "utf8":
+        write_atomic(path, text)  # strict: a lone surrogate is refused, coded
+    else:  # a preserved Latin-1 or UTF-16 file: what it cannot hold as character references
+        write_atomic(path, text.encode(encoding, "xmlcharrefreplace"))
 
 
 # The Robot method of the same name calls this (urdfkit.model._services).

@@ -41,6 +41,8 @@ from ..errors import (
     URDFWarning,
 )
 from ..model import Robot
+from ..model._services import provide
+from ..model._source import SourceDoc
 from . import _xml
 from ._build import SUPPORTED_VERSIONS, _Parser
 from ._reader import _Fatal
@@ -133,9 +135,30 @@ def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None
     with _gc_paused():
         robot, more = parse_element(doc.root, source, doc)
     all_diags = diags + more
-    if robot is not None and diags:
-        _settle(robot, diagnostics=tuple(all_diags))
+    if robot is not None:
+        if diags:
+            _settle(robot, diagnostics=tuple(all_diags))
+        _keep_text(robot, data)
     return robot, all_diags
+
+
+def _reads_back(text: str, robot: Robot) -> bool:
+    """Whether ``text`` reads back as ``robot``: the format-preserving writer's check of
+    what it merged (it writes canonically otherwise)."""
+    again, _diags = _parse_bytes(_to_bytes(text), "<written>", max(_xml.MAX_BYTES,
+                                                                  4 * len(text)))
+    return again is not None and again == robot
+
+
+provide("reads_back", _reads_back)
+
+
+def _keep_text(robot: Robot, data: str | bytes) -> None:
+    """Keep the text a robot was read from, and its parsed top-level objects by identity,
+    for the format-preserving writer (a reference to text already in memory: no copy)."""
+    top = (robot.materials, robot.links, robot.joints, robot.transmissions, robot.extras,
+           robot.layout, robot.name, robot.version, robot.extra_attrib, robot.namespaces)
+    _settle(robot, _doc=SourceDoc(data, top))
 
 
 def loads(text: str | bytes, *, strict: bool = False, source: str = "<string>",
@@ -166,6 +189,8 @@ def loads(text: str | bytes, *, strict: bool = False, source: str = "<string>",
     robot, diags = _loads(text, source=source, max_bytes=max_bytes, xacro=xacro,
                           xacro_args=xacro_args, packages=packages,
                           xacro_timeout=xacro_timeout, xacro_memory=xacro_memory)
+    if robot is not None and not xacro and isinstance(text, str):
+        _keep_text(robot, text)  # the text as given (its declaration not rewritten)
     return _finish(robot, diags, strict)
 
 
