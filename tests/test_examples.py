@@ -32,7 +32,7 @@ EXPECTED: dict[str, list[str]] = {
     "test_my_robot.py": ["10 passed"],
     # hand-derived: the finger is 0.02 + 0.05 m out along tool0's z and 0.03 m along x; the
     # lumped centre of mass is (1.5 * 0.2 + 0.2 * 0.4) / 1.7 = 0.223529 m
-    "edit_robot.py": ['+    <limit lower="-3.0718" upper="0.1" effort="87" velocity="2.175"/>',
+    "edit_robot.py": ['+        <limit effort="87.0" lower="-3.0718" upper="0.1" velocity="2.175"/>',
                       "finger in tool0: [0.03, 0.0, 0.07]",
                       "poses kept to 1e-12 over 200 configurations: True",
                       "CAD export: 5 links -> 3: base, arm, tool_frame",

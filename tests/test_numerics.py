@@ -104,7 +104,8 @@ def test_negative_zero_mass_survives_the_round_trip(comment: str) -> None:
     robot = loads_quiet(_NEG_ZERO_MASS.format(c=comment))
     assert robot.links[0].inertial is not None
     assert math.copysign(1.0, robot.links[0].inertial.mass) == -1.0
-    text = urdfkit.dumps(robot)
+    assert '<mass value="-0.0"/>' in urdfkit.dumps(robot)  # the file's own spelling
+    text = urdfkit.dumps(robot, style="canonical")
     assert '<mass value="-0"/>' in text
     back = loads_quiet(text)
     assert back.links[0].inertial is not None

@@ -72,6 +72,8 @@ SAMPLES: dict[str, Any] = {
         lambda m: m.NotDHExpressible("axes skew", "q2", (D,), ("q1", "q2"), 1e-9, 1e-6,
                                      (1e-7, 2e-7), code="dh-ill-conditioned"),
     "urdfkit.errors.URDFWarning": lambda m: m.URDFWarning(D),
+    "urdfkit.errors.NotAnalytic": lambda m: m.NotAnalytic("the wrist axes do not meet"),
+    "urdfkit._preserve._Unreadable": lambda m: m._Unreadable("unexpected markup"),
     "urdfkit.errors.WriteError":
         lambda m: m.WriteError("disk full", code="write-failed", filename="/tmp/x.urdf"),
     "urdfkit.kinematics.configuration._Syntax":

@@ -370,15 +370,23 @@ def test_text_given_as_str_is_written_in_its_declared_encoding(tmp_path: Path) -
     assert _written_bytes(robot, tmp_path) == text.encode("latin-1")  # as the file says
 
 
-def test_what_does_not_read_back_is_written_canonically() -> None:
-    # NaN != NaN, so an edited robot holding a NaN never reads back equal: the writer
-    # does not trust its merge and falls back to the canonical style.
+def test_what_does_not_read_back_is_written_canonically(monkeypatch: pytest.MonkeyPatch
+                                                        ) -> None:
+    # The merged text is read back before it is trusted.  A robot holding a NaN reads
+    # back equal (model equality holds NaN equal to NaN), so its edit is merged; when the
+    # read-back check says no (forced here), the canonical text is written instead.
     text = ('<robot name="r">\n  <link name="a"/>\n  <link name="b"/>\n'
             '  <joint name="j" type="revolute"><parent link="a"/><child link="b"/>'
             '<limit lower="-1" upper="1" effort="nan" velocity="1"/></joint>\n</robot>\n')
     robot = loads_quiet(text)
     assert urdfkit.dumps(robot) == text  # unedited: the text itself
     edited = dataclasses.replace(robot, links=(*robot.links, Link(name="c")))
+    merged = urdfkit.dumps(edited)
+    assert _diff(text, merged) == ['+  <link name="c"/>\n']
+    assert loads_quiet(merged) == edited
+    from urdfkit.model import _services
+
+    monkeypatch.setitem(_services._SERVICES, "reads_back", lambda text, robot: False)
     out = urdfkit.dumps(edited)
     assert out == urdfkit.dumps(edited, style="canonical")
     assert out.startswith('<?xml version="1.0" encoding="utf-8"?>\n<robot name="r">\n  <link')

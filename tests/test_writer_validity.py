@@ -116,7 +116,11 @@ def test_dh2urdf_names_write_or_refuse(joint_names: list[str]) -> None:
     with xml-char when a name holds a character XML cannot hold."""
     rows = [{"joint": n, "type": "R", "theta": 0.0, "d": 0.1, "a": 0.2, "alpha": 0.0}
             for n in joint_names]
-    table = DHTable.from_json(json.dumps({"convention": "standard", "rows": rows}))
+    doc = json.dumps({"convention": "standard", "rows": rows})
+    # JSON joins a lone high and a lone low surrogate written in turn into one character
+    # (\ud800\udc00 is U+10000): the names are what the table's JSON reads back as.
+    joint_names = [r["joint"] for r in json.loads(doc)["rows"]]
+    table = DHTable.from_json(doc)
     robot = to_robot(table, "dh")
     writable = all(_xml_ok(ch) for n in joint_names for ch in n)
     try:

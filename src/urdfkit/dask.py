@@ -8,7 +8,8 @@ graph runs on the threaded scheduler or unchanged on a ``dask.distributed`` clus
 (``Client("tcp://scheduler:8786")``).  The robot travels to the workers as its URDF
 text (a few kilobytes), not as a compiled tree; each worker process parses it once.
 
-Needs the ``dask`` extra: ``pip install "urdfkit[dask]"``.
+Needs dask and distributed: ``pip install dask distributed`` (in a urdfkit source tree,
+``pip install -e '.[dask]'``).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import BAD_ARGUMENT, BAD_POSE, BadArgumentError, MissingExtraError
+from .errors import BAD_ARGUMENT, BAD_POSE, BadArgumentError, MissingExtraError, install_hint
 from .ik import ik as _ik
 from .kinematics import fk as _fk
 from .model import Robot
@@ -35,7 +36,7 @@ def _da() -> Any:
     try:
         import dask.array as da
     except ImportError:
-        raise MissingExtraError("urdfkit.dask needs dask: pip install \"urdfkit[dask]\"") from None
+        raise MissingExtraError(f"urdfkit.dask needs dask: {install_hint('dask')}") from None
     return da
 
 

@@ -617,6 +617,7 @@ EXTRA_PACKAGES: dict[str, str] = {
     "rtb": "roboticstoolbox-python",
     "mujoco": "mujoco",
     "view": "viser trimesh pycollada",
+    "dask": "dask distributed",
 }
 
 
