@@ -308,3 +308,14 @@ def test_plot_view_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> No
     assert main(["plot", str(EXAMPLES / "planar2.urdf"), "--view", "iso", "--elev", "3",
                  "-o", str(out)]) == 2
     assert "cannot go with it" in capsys.readouterr().err
+
+
+def test_template_names_get_no_suggestion() -> None:
+    # A name still holding xacro template text comes from an unexpanded file, not a typo:
+    # no "did you mean"; a real typo of the same name still gets one.
+    from urdfkit.errors import did_you_mean
+
+    known = ["wheel_left_joint", "wheel_right_joint"]
+    assert did_you_mean("wheel_{side}_joint", known) == ""
+    assert did_you_mean("${prefix}wheel_left_joint", known) == ""
+    assert "'wheel_left_joint'" in did_you_mean("wheel_lef_joint", known)

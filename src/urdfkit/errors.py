@@ -602,9 +602,15 @@ class MissingExtraError(URDFError, ImportError):
 def did_you_mean(name: str, known: Iterable[str]) -> str:
     """``"; did you mean 'a', 'b'?"`` for the up to three names of ``known`` closest to
     ``name`` (difflib's ratio, cutoff 0.6), or ``""``: the one suggestion helper that
-    lookups, diagnostics and the command line share."""
+    lookups, diagnostics and the command line share.
+
+    A name that still holds xacro template text (``wheel_{side}_joint``, ``${prefix}x``)
+    is a file that was not expanded, not a typo: it gets no suggestion (and costs no
+    search, which over a few hundred names takes milliseconds)."""
     import difflib
 
+    if "{" in name and "}" in name:
+        return ""
     close = difflib.get_close_matches(name, list(known), n=3)
     return f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
 
