@@ -59,7 +59,7 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
                     add("unknown-link", j.line, _path("joint", j.name, f"/{role}/@link"),
                         f"joint {j.name!r} names {role} link {target!r}, which this document "
                         "does not define (expected a <link> of that name; a fragment of a "
-                        f"larger robot?){did_you_mean(target, sorted(link_names))}")
+                        f"larger robot?){did_you_mean(target, link_names)}")
         if parent and parent == child:
             add("self-loop", j.line, _path("joint", j.name),
                 f"joint {j.name!r} connects link {parent!r} to itself (expected two "
@@ -130,7 +130,7 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
         elif m.joint not in joints_by_name:
             add("mimic-missing", m.line, where, f"joint {j.name!r} mimics {m.joint!r}, which this "
                 "document does not define (expected a joint of that name); it moves on its own"
-                + did_you_mean(m.joint, sorted(joints_by_name)))
+                + did_you_mean(m.joint, joints_by_name))
         elif joints_by_name[m.joint].type is JointType.FIXED:
             add("mimic-fixed", m.line, where, f"joint {j.name!r} mimics fixed joint "
                 f"{m.joint!r}, whose value is always 0 (expected a moving joint)")
@@ -179,7 +179,7 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
                 add("transmission-joint", tj.line, _path("transmission", t.name, "/joint"),
                     f"transmission {t.name!r} drives joint {tj.name!r}, which this document "
                     "does not define (expected a joint of that name)"
-                    + did_you_mean(tj.name, sorted(joints_by_name)))
+                    + did_you_mean(tj.name, joints_by_name))
     for extra in robot.extras:
         el = extra._el
         if (el.tag if el is not None else extra.tag) == "gazebo":
@@ -188,6 +188,6 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
                 add("gazebo-reference", extra.line,
                     f"/robot/gazebo[@reference={ref!r}]",
                     f"<gazebo reference={ref!r}> names neither a link nor a joint (expected "
-                    "the name of one)" + did_you_mean(ref, sorted(link_names | set(joints_by_name))))
+                    "the name of one)" + did_you_mean(ref, [*link_names, *joints_by_name]))
     out.sort(key=lambda d: d.code in CASCADE)  # stable: causes first, in document order
     return out
