@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import urdfkit
-from conftest import EXAMPLES
+from conftest import EXAMPLES, loads_quiet
 from urdfkit.cli import main
 from urdfkit.errors import BadArgumentError, UnknownNameError
 from urdfkit.kinematics.configuration import parse_configuration, parse_value, parse_values
@@ -217,3 +217,18 @@ def test_fk_end_pose_from_text(capsys: pytest.CaptureFixture[str]) -> None:
     q1, q12 = -PI / 4, PI / 4
     assert T[:2, 3] == pytest.approx([math.cos(q1) + math.cos(q12),
                                       math.sin(q1) + math.sin(q12)], abs=1e-12)
+
+
+def test_random_configuration_of_reversed_limits_names_the_joint() -> None:
+    # lower 1 > upper -1: no configuration is inside these limits, so sampling refuses,
+    # naming the joint (numpy's own error said only "high - low < 0").
+    from urdfkit.errors import BadArgumentError
+    from urdfkit.kinematics import random_configuration
+
+    text = ('<robot name="r"><link name="a"/><link name="b"/>'
+            '<joint name="elbow" type="revolute"><parent link="a"/><child link="b"/>'
+            '<axis xyz="0 0 1"/><limit lower="1" upper="-1" effort="1" velocity="1"/>'
+            '</joint></robot>')
+    robot = loads_quiet(text)
+    with pytest.raises(BadArgumentError, match="'elbow' has its lower limit above"):
+        random_configuration(robot, 3)

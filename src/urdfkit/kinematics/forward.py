@@ -197,6 +197,16 @@ def random_configuration(tree: TreeLike, n: int | tuple[int, ...] | None = None,
     g = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
     batch = () if n is None else (n,) if isinstance(n, int) else tuple(n)
     lo, hi = _sampling_bounds(t)
+    reversed_ = np.flatnonzero(lo > hi)
+    if reversed_.size:  # no configuration is inside such limits: say which joint, not numpy
+        names = [t.joint_names[j] for j in range(len(t.joint_names))
+                 if t.q_index[j] >= 0 and int(t.q_index[j]) <= reversed_[0]
+                 < int(t.q_index[j]) + joint_spec(t.joint_types[j]).nq]
+        raise BadArgumentError(
+            f"joint {names[0] if names else int(reversed_[0])!r} has its lower limit above "
+            f"its upper one ({lo[reversed_[0]]:g} > {hi[reversed_[0]]:g}), so no configuration "
+            "is inside its limits (expected lower <= upper; 'urdfkit fix' swaps them)",
+            code=BAD_ARGUMENT)
     q = g.uniform(lo, hi, size=batch + (t.dof,))
     for j, jt in enumerate(t.joint_types):
         spec = joint_spec(jt)
