@@ -15,7 +15,7 @@ import pinocchio as pin
 import pytest
 
 import urdfkit
-from _helpers import dh_reference, pin_chain_fk, rz, tx, tz
+from _helpers import dh_reference, pin_chain_fk, rz, serial_chains, tx, tz
 from conftest import EXAMPLES, distribution_files, erd_file, load_quiet, loads_quiet
 from urdfkit import JointType, NotDHExpressible
 from urdfkit.cli import main
@@ -31,30 +31,6 @@ def sample(table: DHTable, n: int, seed: int) -> np.ndarray:
     lo = np.array([r.qlim[0] if r.qlim else -math.pi for r in table.rows])
     hi = np.array([r.qlim[1] if r.qlim else math.pi for r in table.rows])
     out: np.ndarray = lo + (hi - lo) * rng.random((n, table.dof))
-    return out
-
-
-def serial_chains(robot: urdfkit.Robot) -> list[tuple[str, str]]:
-    """(base, tip) of every distinct serial chain of 1-DoF independent joints that ends
-    at a leaf: walk up from the leaf until the root or a planar/floating/mimic joint."""
-    parent = {j.child: j for j in sorted(robot.joints, key=lambda j: j.name)}
-    own = set(robot.joint_order)
-    seen: set[tuple[str, ...]] = set()
-    out = []
-    for leaf in robot.leaves:
-        cur, moving = leaf, []
-        while cur in parent:
-            j = parent[cur]
-            if j.type in (JointType.PLANAR, JointType.FLOATING) or (
-                    j.type is not JointType.FIXED and j.name not in own):
-                break
-            if j.type is not JointType.FIXED:
-                moving.append(j.name)
-            cur = j.parent
-        key = tuple(moving)
-        if key and key not in seen:
-            seen.add(key)
-            out.append((cur, leaf))
     return out
 
 
