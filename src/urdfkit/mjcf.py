@@ -46,7 +46,19 @@ from .errors import (
     URDFWarning,
     install_hint,
 )
-from .model import Box, Capsule, Cylinder, Joint, Link, Material, Mesh, Robot, Sphere
+from .model import (
+    Box,
+    Capsule,
+    Collision,
+    Cylinder,
+    Joint,
+    Link,
+    Material,
+    Mesh,
+    Robot,
+    Sphere,
+    Visual,
+)
 from .model.joint_types import JointKind, joint_spec
 
 __all__ = ["MjcfJoint", "MjcfResult", "VerifyReport", "convert", "qpos", "to_mjcf", "verify"]
@@ -810,13 +822,9 @@ def _write_geoms(ctx: _Ctx, meshes: _Meshes, body: etree._Element, link: Link,
     if which in ("all", "visual"):
         for k, v in enumerate(link.visuals):
             where = f"/robot/link[@name={link.name!r}]/visual[{k + 1}]"
-            attrs = _geom(ctx, meshes, v.geometry, where)
-            if attrs is None:
+            el = _write_geom(ctx, meshes, body, v, "visual", where)
+            if el is None:
                 continue
-            el = etree.SubElement(body, "geom", attrib={"class": "visual", **attrs})
-            if v.name:
-                el.set("name", ctx.names.take("geom", v.name))
-            _set_pose(el, v.origin.matrix(), f"{where}/origin")
             rgba = _rgba(ctx.robot, v.material)
             if rgba is not None:
                 el.set("rgba", _vec(rgba))
@@ -828,13 +836,21 @@ def _write_geoms(ctx: _Ctx, meshes: _Meshes, body: etree._Element, link: Link,
     if which in ("all", "collision"):
         for k, c in enumerate(link.collisions):
             where = f"/robot/link[@name={link.name!r}]/collision[{k + 1}]"
-            attrs = _geom(ctx, meshes, c.geometry, where)
-            if attrs is None:
-                continue
-            el = etree.SubElement(body, "geom", attrib={"class": "collision", **attrs})
-            if c.name:
-                el.set("name", ctx.names.take("geom", c.name))
-            _set_pose(el, c.origin.matrix(), f"{where}/origin")
+            _write_geom(ctx, meshes, body, c, "collision", where)
+
+
+def _write_geom(ctx: _Ctx, meshes: _Meshes, body: etree._Element, item: Visual | Collision,
+                cls: str, where: str) -> etree._Element | None:
+    """One visual or collision as a ``<geom>`` of class ``cls``, placed by its origin; None
+    when its geometry is left out (reported by `_geom`)."""
+    attrs = _geom(ctx, meshes, item.geometry, where)
+    if attrs is None:
+        return None
+    el = etree.SubElement(body, "geom", attrib={"class": cls, **attrs})
+    if item.name:
+        el.set("name", ctx.names.take("geom", item.name))
+    _set_pose(el, item.origin.matrix(), f"{where}/origin")
+    return el
 
 
 def _write_equalities(ctx: _Ctx, root: etree._Element, mapped: list[MjcfJoint]) -> None:
