@@ -35,7 +35,7 @@ import json
 import math
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, replace
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -70,9 +70,12 @@ from ..model import (
     Robot,
     Visual,
 )
-from ..model._services import provide
+from ..model._services import provide, service
 from . import _build as _b
 from . import _format as _f
+
+if TYPE_CHECKING:
+    from ..ik import AnalyticIK
 
 __all__ = ["MAX_ERROR", "MAX_SNAP", "DHRow", "DHTable", "NotDHExpressible", "extract_dh",
            "factor", "near_round", "to_robot"]
@@ -193,6 +196,9 @@ class DHTable:
     max_error_full: float = math.nan
     variables: tuple[str, ...] = ()
     constants: tuple[tuple[str, float, str], ...] = ()
+    # The robot extract_dh read the table from; not a constructor argument, so a table
+    # built by hand, read from JSON or made by dataclasses.replace has none.
+    _source: Robot | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.convention not in ("standard", "modified"):
@@ -266,6 +272,13 @@ class DHTable:
         return out
 
     @property
+    def source_robot(self) -> Robot | None:
+        """The robot the table was extracted from ([`extract_dh`][urdfkit.dh.extract_dh]);
+        None for a table built by hand, read from JSON, or changed with
+        ``dataclasses.replace``."""
+        return self._source
+
+    @property
     def types(self) -> tuple[JointKind, ...]:
         """``"R"`` or ``"P"`` per row."""
         return tuple(r.type for r in self.rows)
@@ -304,6 +317,28 @@ class DHTable:
         T = _b.dh_fk(self.params, self.types, self.convention, self.base, self.tool, flat)
         out: F64 = T.reshape(qa.shape[:-1] + (4, 4))
         return out
+
+    def ik(self, *, tol: float = 1e-9, limits: bool = True) -> AnalyticIK:
+        """The closed-form IK solver of this chain ([`AnalyticIK`][urdfkit.ik.AnalyticIK]).
+
+        For a table extracted from a robot (``source_robot`` set) it is the solver
+        [`urdfkit.ik.analytic`][urdfkit.ik.analytic] returns for the chain, every solution
+        checked by the FK of the URDF (a modified-convention table is extracted again in
+        the standard one).  For a table without a robot (built by hand, read from JSON,
+        edited) the check is the table's own FK (through the URDF chain
+        [`to_robot`][urdfkit.dh.to_robot] makes of it); the solver's ``checked_against``
+        says which.
+
+        Args:
+            tol: The FK check every solution passes (m and rad).
+            limits: Drop solutions outside the joint limits (the rows' ``qlim`` for a
+                table without a robot).
+
+        Raises:
+            NotAnalytic: The chain is not one of the closed-form families.
+        """
+        solver: AnalyticIK = service("dh_ik")(self, tol=tol, limits=limits)
+        return solver
 
     def link_transforms(self, q: ArrayLike) -> F64:
         """The row transforms A_i(q_i), ``(..., n, 4, 4)``."""
@@ -550,7 +585,8 @@ def extract_dh(robot: Robot, base: str | None = None, tip: str | None = None, *,
     out = _extract(robot, base, tip, convention, tol, snap, n_check, seed, mimic)
     if isinstance(out, DHTable):
         if snap is None:
-            return _with_round_note(robot, out, convention, tol, n_check, seed, mimic)
+            out = _with_round_note(robot, out, convention, tol, n_check, seed, mimic)
+        object.__setattr__(out, "_source", robot)
         return out
     raise _refusal(robot, out, convention, tol, n_check, seed, mimic)
 

@@ -14,44 +14,69 @@ says which one a chain belongs to:
   and the parallel axes (two roots), joint 6 from the direction of the parallel axes
   seen from the tool, and joints 2 to 4 a planar three-link problem (two elbows).
 
-Every solution is checked by forward kinematics of the URDF (not the table) and
-kept only when it matches the pose to ``tol`` (1e-9 by default, m and rad); joint
-values are moved by whole turns into the joint limits where that is possible and
-dropped where it is not.  Other geometries raise
+Every solution is checked by forward kinematics of the URDF chain (not the table)
+and kept only when it matches the pose to ``tol`` (1e-9 by default, m and rad);
+joint values are moved by whole turns into the joint limits where that is possible
+and dropped where it is not.  Other geometries raise
 [`NotAnalytic`][urdfkit.errors.NotAnalytic] with the reason.
+
+How it is fast.  The N poses and their 8 branches are solved at once, as arrays of
+shape (2, 2, 2, N): one axis per binary choice (joint 1's two roots, then the elbow
+and the wrist flip in the order the family meets them) and the poses last, so that a
+quantity that depends on the first choice only is computed on (2, 1, 1, N) and
+broadcast.  Angles are carried as cosines and sines (the roots of ``a cos + b sin =
+c`` and of an arccos give them algebraically) and turned into angles only for the
+joint values.  The check is a forward kinematics of the URDF chain specialised to it:
+with each revolute axis turned onto z by a constant rotation A (columns e1, e2, axis;
+Rot(axis, q) = A Rz(q) A^T), the pose of the tip in the base is
+
+    P_0 Rz(q_1) P_1 Rz(q_2) ... Rz(q_6) P_6
+
+where each constant P_k is the product of the tree's joint origins between two moving
+joints (fixed joints included) with those A's; entries within 1e-15 of 0 or +-1
+count as exact, as in the tree's FK engine (it moves a pose by about 1e-16 m).  Each
+factor Rz(q_k) P_k mixes two columns and applies a constant, on structure-of-arrays
+columns; cos and sin of the returned q_k (after the whole-turn shifts) come from
+tan(q_k / 2), which numpy evaluates several times faster than cos and sin.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..dh import DHTable
-from ..errors import BAD_POSE, NOT_ANALYTIC, BadArgumentError, NotAnalytic
-from ..kinematics import KinematicTree, fk_links, neutral
+from ..dh import DHTable, to_robot
+from ..errors import BAD_ARGUMENT, BAD_POSE, NOT_ANALYTIC, BadArgumentError, NotAnalytic, NotDHExpressible
+from ..kinematics import KinematicTree, neutral
+from ..kinematics.tree import plane_basis
 from ..model import Robot
+from ..model._services import provide
+from ..model.joint_types import JointKind, joint_spec
 
 __all__ = ["AnalyticIK", "analytic"]
 
 F64 = NDArray[np.float64]
+Bool = NDArray[np.bool_]
+Family = Literal["spherical-wrist", "three-parallel"]
 
 #: How close a DH parameter must be to the value a family needs (m or rad).
 _GEOM_TOL = 1e-7
+#: Slack on |cos| <= 1 before a root counts as missing.
+_ROOT_SLACK = 1e-12
+#: Two branches of a pose closer than this in every joint (rad) are one solution.
+_SAME = 1e-9
+#: Constant entries this close to 0 or +-1 are taken as exact in the FK check.
+_EXACT = 1e-15
 
-
-def _rz(t: F64) -> F64:
-    c, s = np.cos(t), np.sin(t)
-    out = np.zeros(t.shape + (4, 4))
-    out[..., 0, 0] = c
-    out[..., 0, 1] = -s
-    out[..., 1, 0] = s
-    out[..., 1, 1] = c
-    out[..., 2, 2] = out[..., 3, 3] = 1.0
-    return out
+_TWO_PI = 2.0 * math.pi
+# The sign of each binary choice, on its axis of the (2, 2, 2, N) branch arrays.
+_S1 = np.array([1.0, -1.0]).reshape(2, 1, 1, 1)
+_S2 = np.array([1.0, -1.0]).reshape(1, 2, 1, 1)
+_S3 = np.array([1.0, -1.0]).reshape(1, 1, 2, 1)
 
 
 def _link(d: float, a: float, alpha: float) -> F64:
@@ -70,19 +95,240 @@ def _inv(T: F64) -> F64:
     return out
 
 
-def _two_angles(a: F64, b: F64, c: F64) -> tuple[F64, F64, NDArray[np.bool_]]:
-    """Both roots phi of a cos(phi) + b sin(phi) = c, and whether they exist."""
-    r = np.hypot(a, b)
-    ratio = c / np.where(r > 0.0, r, 1.0)
-    ok = (r > 0.0) & (np.abs(ratio) <= 1.0 + 1e-12)
-    base = np.arctan2(b, a)
-    off = np.arccos(np.clip(ratio, -1.0, 1.0))
-    return base + off, base - off, ok
+def _cos_sin(x: F64) -> tuple[F64, F64]:
+    """cos x and sin x from t = tan(x / 2): (1 - t^2) / (1 + t^2) and 2 t / (1 + t^2)."""
+    t = np.tan(0.5 * x)
+    t2 = t * t
+    d = 1.0 / (1.0 + t2)
+    return (1.0 - t2) * d, (t + t) * d
+
+
+def _unit(x: F64, y: F64) -> tuple[F64, F64]:
+    """cos and sin of atan2(y, x) (1 and 0 for x = y = 0, as atan2 gives 0)."""
+    r = np.sqrt(x * x + y * y)
+    zero = r == 0.0
+    r = np.where(zero, 1.0, r)
+    return np.where(zero, 1.0, x / r), y / r
+
+
+def _two_angles(a: F64, b: F64, c: F64) -> tuple[F64, F64, F64, Bool]:
+    """Both roots phi of a cos(phi) + b sin(phi) = c on a first axis of two, with their
+    cosines and sines, and whether they exist: (phi, cos, sin, ok), (2, 1, 1, N)."""
+    r = np.sqrt(a * a + b * b)
+    pos = r > 0.0
+    r = np.where(pos, r, 1.0)
+    ratio = c / r
+    ok = pos & (np.abs(ratio) <= 1.0 + _ROOT_SLACK)
+    co = np.clip(ratio, -1.0, 1.0)
+    so = np.sqrt(1.0 - co * co)
+    cb, sb = a / r, b / r
+    phi = np.arctan2(b, a) + _S1 * np.arccos(co)
+    return phi, cb * co - _S1 * (sb * so), sb * co + _S1 * (cb * so), np.broadcast_to(ok, phi.shape)
+
+
+def _joint1(d: F64, sa: F64, ca: F64, p: list[F64], h: float
+            ) -> tuple[F64, F64, F64, Bool]:
+    """phi1 such that the component of p - o1 along axis 2 is h (two roots)."""
+    # sin(al1) (sin(phi) px - cos(phi) py) = h - cos(al1) (pz - d1)
+    return _two_angles(-sa[0] * p[1], sa[0] * p[0], h - ca[0] * (p[2] - d[0]))
+
+
+def _rot_t(c: F64, s: F64, v: list[Any]) -> list[Any]:
+    """Rz(phi)^T v for the cosine and sine of phi."""
+    return [c * v[0] + s * v[1], c * v[1] - s * v[0], v[2]]
+
+
+def _rigid(R: Any, t: Any, v: list[Any], point: bool) -> list[Any]:
+    """R v (+ t for a point); R and t entries are floats or arrays."""
+    out = [R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2] for i in range(3)]
+    return [out[i] + t[i] for i in range(3)] if point else out
+
+
+def _wrist(d: F64, a: F64, al: F64, T: F64) -> tuple[list[F64], Bool]:
+    """Spherical wrist: the DH angles (broadcastable to (2, 2, 2, N)) and which exist."""
+    sa, ca = np.sin(al), np.cos(al)
+    R = [[T[i, j] for j in range(3)] for i in range(3)]
+    p = [T[i, 3] for i in range(3)]
+    # The wrist centre: frame 6's origin moved back along the last row.
+    off = (a[5], d[5] * sa[5], d[5] * ca[5])
+    pw = [p[i] - (R[i][0] * off[0] + R[i][1] * off[1] + R[i][2] * off[2]) for i in range(3)]
+    h = d[1] + d[2] + ca[2] * d[3]
+    phi1, c1, s1, ok = _joint1(d, sa, ca, pw, h)
+    # The wrist centre in frame 1, then the planar two-link problem: links a2 and
+    # (a3, -sin(al3) d4).
+    dx, dy, dz = pw[0] - a[0] * c1, pw[1] - a[0] * s1, pw[2] - d[0]
+    px = c1 * dx + s1 * dy
+    py = ca[0] * (c1 * dy - s1 * dx) + sa[0] * dz
+    l3x, l3y = a[2], -sa[2] * d[3]
+    l3 = math.hypot(l3x, l3y)
+    beta = math.atan2(l3y, l3x)
+    denom = 2.0 * a[1] * l3
+    if denom == 0.0:
+        ok = np.zeros_like(ok)
+        denom = 1.0
+    cg = (px * px + py * py - (a[1] ** 2 + l3 ** 2)) / denom
+    ok = ok & (np.abs(cg) <= 1.0 + _ROOT_SLACK)
+    cg = np.clip(cg, -1.0, 1.0)
+    sg = _S2 * np.sqrt(1.0 - cg * cg)                         # (2, 2, 1, N)
+    gamma = _S2 * np.arccos(cg)
+    phi3 = gamma - beta
+    phi2 = np.arctan2(py, px) - np.arctan2(l3 * sg, a[1] + l3 * cg)
+    c2, s2 = _cos_sin(phi2)
+    c3, s3 = _cos_sin(phi3)
+    # R03^T B_j for the columns B_j of R06 Rx(al6)^T: M = R36 Rx(al6)^T.
+    B = [[R[i][0] for i in range(3)],
+         [ca[5] * R[i][1] - sa[5] * R[i][2] for i in range(3)],
+         [sa[5] * R[i][1] + ca[5] * R[i][2] for i in range(3)]]
+
+    def back(v: list[Any]) -> list[Any]:
+        for c, s, k in ((c1, s1, 0), (c2, s2, 1), (c3, s3, 2)):
+            v = _rot_t(c, s, v)
+            v = [v[0], ca[k] * v[1] + sa[k] * v[2], ca[k] * v[2] - sa[k] * v[1]]
+        return v
+
+    m = back(B[2])
+    m20, m21 = back(B[0])[2], back(B[1])[2]
+    # Both (phi4, phi5, phi6) with Rz(phi4) Rx(al4) Rz(phi5) Rx(al5) Rz(phi6) = M.
+    s4, c4, s5, c5 = sa[3], ca[3], sa[4], ca[4]
+    cf5 = (c4 * c5 - m[2]) / (s4 * s5)
+    ok = ok & (np.abs(cf5) <= 1.0 + _ROOT_SLACK)
+    cf5 = np.clip(cf5, -1.0, 1.0)
+    sf5 = _S3 * np.sqrt(1.0 - cf5 * cf5)                      # sin(phi5), (2, 2, 2, N)
+    phi5 = _S3 * np.arccos(cf5)
+    phi4 = np.arctan2(m[1], m[0]) - np.arctan2(-c4 * s5 * cf5 - s4 * c5, s5 * sf5)
+    phi6 = np.arctan2(c5 * s4 * cf5 + s5 * c4, s4 * sf5) - np.arctan2(m21, m20)
+    return [phi1, phi2, phi3, phi4, phi5, phi6], ok
+
+
+def _parallel(d: F64, a: F64, al: F64, T: F64) -> tuple[list[F64], Bool]:
+    """Three parallel axes: the DH angles (broadcastable to (2, 2, 2, N)) and which exist."""
+    sa, ca = np.sin(al), np.cos(al)
+    R = [[T[i, j] for j in range(3)] for i in range(3)]
+    p = [T[i, 3] for i in range(3)]
+    # Joint 5's origin: frame 6's origin moved back along the last row, Rx(al6)^T (a6, 0, d6).
+    off = (a[5], sa[5] * d[5], ca[5] * d[5])
+    p5 = [p[i] - (R[i][0] * off[0] + R[i][1] * off[1] + R[i][2] * off[2]) for i in range(3)]
+    h = d[1] + d[2] + d[3] + ca[3] * d[4]
+    phi1, c1, s1, ok = _joint1(d, sa, ca, p5, h)
+    z1 = [s1 * sa[0], -c1 * sa[0], ca[0]]                     # axis 2 in the base
+    z6 = [R[i][1] * sa[5] + R[i][2] * ca[5] for i in range(3)]  # axis 6 in the base
+    s4, c4, s5, c5 = sa[3], ca[3], sa[4], ca[4]
+    cf5 = (c4 * c5 - (z1[0] * z6[0] + z1[1] * z6[1] + z1[2] * z6[2])) / (s4 * s5)
+    ok = ok & (np.abs(cf5) <= 1.0 + _ROOT_SLACK)
+    cf5 = np.clip(cf5, -1.0, 1.0)
+    sf5 = _S2 * np.sqrt(1.0 - cf5 * cf5)                      # sin(phi5), (2, 2, 1, N)
+    phi5 = _S2 * np.arccos(cf5)
+    # y: axis 2 seen from frame 6 (before Rz(phi6)), Rx(al6) R6^T z1.
+    u = [R[0][k] * z1[0] + R[1][k] * z1[1] + R[2][k] * z1[2] for k in range(3)]
+    y0, y1 = u[0], ca[5] * u[1] - sa[5] * u[2]
+    # w = Rx(al5)^T Rz(phi5)^T Rx(al4)^T e_z
+    wx, wy = s4 * sf5, s4 * c5 * cf5 + c4 * s5
+    phi6 = np.where(np.abs(sf5) < 1e-12, 0.0, np.arctan2(wy, wx) - np.arctan2(y1, y0))
+    c6, s6 = _cos_sin(phi6)
+    # K = T01^-1 T06 T56^-1 T45^-1 L4^-1 = A2 A3 Rz(phi4) (planar): its first column
+    # and its origin, right to left.
+    L4, L5, L1 = (_inv(_link(d[k], a[k], al[k])) for k in (3, 4, 0))
+    G = np.einsum("ikn,kj->ijn", T[:3], _inv(_link(d[5], a[5], al[5])))  # T06 L6^-1
+    e: list[Any] = list(L4[:3, 0])
+    o: list[Any] = list(L4[:3, 3])
+    e, o = _rot_t(cf5, sf5, e), _rot_t(cf5, sf5, o)       # Rz(-phi5)
+    e, o = _rigid(L5[:3, :3], L5[:3, 3], e, False), _rigid(L5[:3, :3], L5[:3, 3], o, True)
+    e, o = _rot_t(c6, s6, e), _rot_t(c6, s6, o)           # Rz(-phi6)
+    e, o = _rigid(G, G[:, 3], e, False), _rigid(G, G[:, 3], o, True)
+    e, o = _rot_t(c1, s1, e), _rot_t(c1, s1, o)           # Rz(-phi1)
+    k00 = L1[0, 0] * e[0] + L1[0, 1] * e[1] + L1[0, 2] * e[2]
+    k10 = L1[1, 0] * e[0] + L1[1, 1] * e[1] + L1[1, 2] * e[2]
+    px = L1[0, 0] * o[0] + L1[0, 1] * o[1] + L1[0, 2] * o[2] + L1[0, 3]
+    py = L1[1, 0] * o[0] + L1[1, 1] * o[1] + L1[1, 2] * o[2] + L1[1, 3]
+    c3 = (px * px + py * py - (a[1] ** 2 + a[2] ** 2)) / (2.0 * a[1] * a[2])
+    ok = ok & (np.abs(c3) <= 1.0 + _ROOT_SLACK)
+    c3 = np.clip(c3, -1.0, 1.0)
+    phi3 = _S3 * np.arccos(c3)                                # (2, 2, 2, N)
+    s3 = _S3 * np.sqrt(1.0 - c3 * c3)
+    phi2 = np.arctan2(py, px) - np.arctan2(a[2] * s3, a[1] + a[2] * c3)
+    phi4 = np.arctan2(k10, k00) - phi2 - phi3
+    return [phi1, phi2, phi3, phi4, phi5, phi6], ok
+
+
+# -- the check: forward kinematics of the URDF chain ------------------------------------
+
+def _snap(x: F64) -> F64:
+    out: F64 = x.copy()
+    for v in (0.0, 1.0, -1.0):
+        out[np.abs(out - v) <= _EXACT] = v
+    return out
 
 
 @dataclass(frozen=True, slots=True, eq=False)
+class _Chain:
+    """The URDF chain from base to tip as P_0 Rz(q_1) P_1 ... Rz(q_6) P_6 (see the module
+    docstring): ``consts`` holds the seven (3, 4) constants."""
+
+    consts: tuple[F64, ...]
+    joints: tuple[str, ...]
+
+    @staticmethod
+    def of(tree: KinematicTree, base: str, tip: str) -> _Chain:
+        pre = np.eye(4)
+        consts: list[F64] = []
+        moving: list[str] = []
+        for name in tree.chain(base, tip):
+            j = tree.joint_index(name)
+            kind = joint_spec(tree.joint_types[j]).kind
+            pre = pre @ tree.X_PJ[j]
+            if kind is JointKind.FIXED:
+                continue
+            if kind is not JointKind.ROTATION or tree.q_index[j] < 0:
+                raise NotAnalytic(f"joint {name!r} of the chain is not an independent "
+                                  "revolute joint", code=NOT_ANALYTIC)
+            A = np.eye(4)
+            A[:3, :3] = plane_basis(tree.axis[j])
+            consts.append(pre @ A)
+            pre = A.T.copy()
+            moving.append(name)
+        consts.append(pre)
+        return _Chain(consts=tuple(_snap(P[:3]) for P in consts), joints=tuple(moving))
+
+    def error(self, q: list[F64], target: F64) -> F64:
+        """max |FK(q) - target| over the pose entries, for joint values q (arrays that
+        broadcast to one shape S) and target (3, 4, ...) broadcasting with S."""
+        cols: list[Any] = [self.consts[0][:, j] for j in range(4)]
+        lead = (1,) * max(x.ndim for x in q)
+        cols = [c.reshape((3,) + lead) for c in cols]
+        for qk, P in zip(q, self.consts[1:], strict=True):
+            c, s = _cos_sin(qk)
+            c, s = c[None], s[None]
+            m0, m1 = cols[0], cols[1]
+            X = (c * m0 + s * m1, c * m1 - s * m0, cols[2])       # columns of M Rz(q)
+            new: list[Any] = []
+            for j in range(4):
+                acc: Any = cols[3] if j == 3 else None
+                for i in range(3):
+                    coef = float(P[i, j])
+                    if coef == 0.0:
+                        continue
+                    if acc is None:
+                        acc = X[i] if coef == 1.0 else X[i] * coef
+                    elif coef == 1.0:
+                        acc = acc + X[i]
+                    elif coef == -1.0:
+                        acc = acc - X[i]
+                    else:
+                        acc = acc + X[i] * coef
+                new.append(acc if acc is not None else np.zeros_like(X[0]))
+            cols = new
+        err: F64 = np.abs(cols[0] - target[:, 0]).max(axis=0)
+        for j in (1, 2, 3):
+            np.maximum(err, np.abs(cols[j] - target[:, j]).max(axis=0), out=err)
+        return err
+
+
+# -- the solver ------------------------------------------------------------------------
+
+@dataclass(frozen=True, slots=True, eq=False)
 class AnalyticIK:
-    """A closed-form IK solver for one chain; build it with [`analytic`][urdfkit.ik.analytic].
+    """A closed-form IK solver for one chain; build it with [`analytic`][urdfkit.ik.analytic]
+    or [`DHTable.ik`][urdfkit.dh.DHTable.ik].
 
     Attributes:
         family: ``"spherical-wrist"`` or ``"three-parallel"``.
@@ -91,20 +337,31 @@ class AnalyticIK:
         base_link: The frame the poses are given in.
         tip_link: The link placed at the pose.
         tol: The FK check every returned solution passes: the largest entry of the
-            difference of the URDF's tip pose and the target (m, and unitless for the
+            difference of the chain's tip pose and the target (m, and unitless for the
             rotation entries, which bounds the rotation error in rad).
+        checked_against: ``"urdf"``: the check is the FK of the URDF chain the table
+            was extracted from; ``"table"``: the table has no robot behind it (built by
+            hand, read from JSON, or edited), and the check is the FK of the URDF
+            chain [`to_robot`][urdfkit.dh.to_robot] makes of it, which is the table's
+            own FK (then ``base_link`` and ``tip_link`` name that robot's links).
     """
 
-    family: Literal["spherical-wrist", "three-parallel"]
+    family: Family
     table: DHTable
     joints: tuple[str, ...]
     base_link: str
     tip_link: str
     tol: float
+    checked_against: Literal["urdf", "table"]
     _tree: KinematicTree
     _cols: NDArray[np.int64]
     _lo: F64
     _hi: F64
+    _chain: _Chain
+    _dh: tuple[F64, F64, F64]
+    _theta: F64
+    _base_inv: F64
+    _tool_inv: F64
 
     def solve(self, T: ArrayLike) -> F64:
         """Every solution for one pose (4, 4) of the tip in the base frame (metres):
@@ -117,39 +374,40 @@ class AnalyticIK:
         out: F64 = q[0][ok[0]]
         return out
 
-    def solve_batch(self, T: ArrayLike) -> tuple[F64, NDArray[np.bool_]]:
+    def solve_batch(self, T: ArrayLike) -> tuple[F64, Bool]:
         """All solutions for poses (N, 4, 4): ``q`` (N, 8, 6), NaN where a branch has
         no valid solution, and ``valid`` (N, 8)."""
         a = np.asarray(T, dtype=np.float64)
         if a.ndim != 3 or a.shape[1:] != (4, 4) or not np.all(np.isfinite(a)):
             raise BadArgumentError(f"solve_batch takes finite poses (N, 4, 4), got shape "
                                    f"{a.shape}", code=BAD_POSE)
-        tb = self.table
-        # The pose of the last DH frame in the first one's base.
-        T06 = _inv(np.asarray(tb.base))[None] @ a @ _inv(np.asarray(tb.tool))[None]
-        solver = _wrist if self.family == "spherical-wrist" else _parallel
-        q = solver(tb, T06)                                   # (N, 8, 6) joint values
-        q = q - np.array([r.theta for r in tb.rows])          # DH angle -> joint value
-        q, inside = self._into_limits(q)
-        valid = inside & np.all(np.isfinite(q), axis=-1)
-        # The check against the URDF, not the table.
         N = a.shape[0]
-        full = np.broadcast_to(neutral(self._tree), (N * 8, self._tree.dof)).copy()
-        flat = np.where(valid[..., None], q, 0.0).reshape(N * 8, 6)
-        full[:, self._cols] = flat
-        if self.base_link == self._tree.root:
-            X_BT = fk_links(self._tree, full, (self.tip_link,))[:, 0]
-        else:
-            X = fk_links(self._tree, full, (self.base_link, self.tip_link))
-            X_BT = _inv(X[:, 0]) @ X[:, 1]
-        # Every entry of the pose within tol: positions in m, rotation entries (a
-        # rotation error of angle e changes entries by at most e).
-        diff = np.abs(X_BT.reshape(N, 8, 4, 4) - a[:, None]).max(axis=(-2, -1))
-        good = diff <= self.tol
-        valid &= good
-        valid &= ~_duplicates(q, valid)
-        q = np.where(valid[..., None], q, np.nan)
-        return q, valid
+        shape = (2, 2, 2, N)
+        with np.errstate(all="ignore"):
+            # The pose of the last DH frame in the first one's base, as (4, 4, N) entries.
+            T06 = np.ascontiguousarray((self._base_inv @ a @ self._tool_inv).transpose(1, 2, 0))
+            solver = _wrist if self.family == "spherical-wrist" else _parallel
+            phi, ok = solver(*self._dh, T06)
+            q, valid = self._joint_values(phi, ok)
+            valid = np.broadcast_to(valid, shape)
+            # The check against the URDF chain, on the candidates only when few are left.
+            target = np.ascontiguousarray(a[:, :3, :].transpose(1, 2, 0))   # (3, 4, N)
+            if valid.mean() < 0.5:
+                idx = np.nonzero(valid)
+                err = self._chain.error([np.broadcast_to(v, shape)[idx] for v in q],
+                                        target[:, :, idx[3]])
+                good = np.zeros(shape, dtype=bool)
+                good[idx] = err <= self.tol
+            else:
+                err = self._chain.error(q, target.reshape(3, 4, 1, 1, 1, N))
+                good = valid & (err <= self.tol)
+        Q = np.empty((8, N, 6))
+        for k in range(6):
+            Q[:, :, k] = np.broadcast_to(q[k], shape).reshape(8, N)
+        v8 = good.reshape(8, N)
+        v8 = v8 & ~_duplicates(Q, v8)
+        out = np.where(v8[..., None], Q, np.nan).transpose(1, 0, 2)
+        return np.ascontiguousarray(out), np.ascontiguousarray(v8.T)
 
     def full(self, solutions: ArrayLike, q: ArrayLike | None = None) -> F64:
         """Solutions (..., 6) as whole-robot configurations (..., dof): the other
@@ -160,29 +418,45 @@ class AnalyticIK:
         out[..., self._cols] = s
         return out
 
-    def _into_limits(self, q: F64) -> tuple[F64, NDArray[np.bool_]]:
-        """Angles wrapped to [-pi, pi), then moved by whole turns into the limits."""
-        q = np.remainder(q + math.pi, 2.0 * math.pi) - math.pi
-        lo, hi = self._lo, self._hi
-        for k in (0.0, 2.0 * math.pi, -2.0 * math.pi):
-            shifted = q + k
-            fix = (q < lo) | (q > hi)
-            q = np.where(fix & (shifted >= lo) & (shifted <= hi), shifted, q)
-        inside = np.all((q >= lo) & (q <= hi), axis=-1)
-        return q, inside
+    def _joint_values(self, phi: list[F64], ok: Bool) -> tuple[list[F64], Bool]:
+        """DH angles to joint values, wrapped to [-pi, pi) and moved by a whole turn
+        into the limits where that is possible; and which are (still) valid."""
+        out = []
+        for k in range(6):
+            v = phi[k] - self._theta[k]
+            v = v - _TWO_PI * np.floor((v + math.pi) * (1.0 / _TWO_PI))
+            lo, hi = float(self._lo[k]), float(self._hi[k])
+            if math.isfinite(lo) or math.isfinite(hi):
+                v = np.where(v < lo, v + _TWO_PI, np.where(v > hi, v - _TWO_PI, v))
+                ok = ok & (v >= lo) & (v <= hi)
+            out.append(v)
+        return out, ok
 
 
-def _duplicates(q: F64, valid: NDArray[np.bool_]) -> NDArray[np.bool_]:
-    """Branches that repeat an earlier valid branch of the same pose (at singularities)."""
+#: Positive weights of the joints in a branch's signature (duplicates have the same one).
+_SIG = np.array([1.0, 0.7071, 0.5774, 0.4472, 0.3780, 0.3015])
+
+
+def _duplicates(Q: F64, valid: Bool) -> Bool:
+    """Branches (8, N) that repeat an earlier valid branch of the same pose to _SAME in
+    every joint (at singularities), for Q (8, N, 6): pairs whose weighted sums of joint
+    values differ by more than the weights' sum times _SAME cannot repeat each other,
+    and only the poses with a closer pair are compared joint by joint."""
+    sig = Q @ _SIG
+    later, earlier = np.triu_indices(8, 1)[::-1]
+    near = np.abs(sig[later] - sig[earlier]) <= _SIG.sum() * _SAME * (1 + 1e-6) + 1e-12
+    near &= valid[earlier]
     dup = np.zeros(valid.shape, dtype=bool)
-    for i in range(1, q.shape[1]):
-        for j in range(i):
-            same = valid[:, j] & (np.abs(q[:, i] - q[:, j]).max(axis=-1, initial=0.0) < 1e-9)
-            dup[:, i] |= same
+    poses = np.nonzero(near.any(axis=0))[0]
+    if len(poses):
+        sub, ok = Q[:, poses], valid[:, poses]
+        for i in range(1, 8):
+            for j in range(i):
+                dup[i, poses] |= ok[j] & (np.abs(sub[i] - sub[j]).max(axis=-1) < _SAME)
     return dup
 
 
-# -- the two families ------------------------------------------------------------------
+# -- building a solver -----------------------------------------------------------------
 
 def _params(tb: DHTable) -> tuple[F64, F64, F64]:
     d = np.array([r.d for r in tb.rows])
@@ -191,126 +465,11 @@ def _params(tb: DHTable) -> tuple[F64, F64, F64]:
     return d, a, al
 
 
-def _joint1(d: F64, al: F64, p: F64, h: float) -> tuple[F64, F64, NDArray[np.bool_]]:
-    """phi1 such that the component of p - o1 along axis 2 is h (two roots)."""
-    s1, c1 = math.sin(al[0]), math.cos(al[0])
-    # sin(al1) (sin(phi) px - cos(phi) py) = h - cos(al1) (pz - d1)
-    return _two_angles(-s1 * p[..., 1], s1 * p[..., 0], h - c1 * (p[..., 2] - d[0]))
-
-
-def _wrist(tb: DHTable, T06: F64) -> F64:
-    d, a, al = _params(tb)
-    N = T06.shape[0]
-    out = np.full((N, 8, 6), np.nan)
-    # The wrist centre: frame 6's origin moved back along the last row.
-    off = np.array([a[5], -math.sin(al[5]) * 0.0 + d[5] * math.sin(al[5]),
-                    d[5] * math.cos(al[5])])
-    pw = T06[:, :3, 3] - np.einsum("nij,j->ni", T06[:, :3, :3], off)
-    s3, c3 = math.sin(al[2]), math.cos(al[2])
-    h = d[1] + d[2] + c3 * d[3]
-    f1a, f1b, ok1 = _joint1(d, al, pw, h)
-    # The planar two-link problem in frame 1: links a2 and (a3, -sin(al3) d4).
-    l3x, l3y = a[2], -s3 * d[3]
-    l3 = math.hypot(l3x, l3y)
-    beta = math.atan2(l3y, l3x)
-    for i1, phi1 in enumerate((f1a, f1b)):
-        T01 = _rz(phi1) @ _link(d[0], a[0], al[0])
-        p1 = np.einsum("nij,nj->ni", np.swapaxes(T01[:, :3, :3], 1, 2), pw - T01[:, :3, 3])
-        px, py = p1[:, 0], p1[:, 1]
-        r2 = px * px + py * py
-        denom = 2.0 * a[1] * l3 if a[1] * l3 != 0.0 else np.nan
-        cg = (r2 - a[1] ** 2 - l3 ** 2) / denom
-        ok = ok1 & (np.abs(cg) <= 1.0 + 1e-12)
-        g = np.arccos(np.clip(cg, -1.0, 1.0))
-        for i3, gamma in enumerate((g, -g)):
-            phi3 = gamma - beta
-            phi2 = np.arctan2(py, px) - np.arctan2(l3 * np.sin(gamma), a[1] + l3 * np.cos(gamma))
-            T03 = T01 @ _rz(phi2) @ _link(d[1], a[1], al[1]) @ _rz(phi3) @ _link(d[2], a[2], al[2])
-            R36 = np.swapaxes(T03[:, :3, :3], 1, 2) @ T06[:, :3, :3]
-            w = _wrist_angles(R36, al[3], al[4], al[5])
-            for i5, (phi4, phi5, phi6, okw) in enumerate(w):
-                k = i1 * 4 + i3 * 2 + i5
-                good = ok & okw
-                vals = np.stack([phi1, phi2, phi3, phi4, phi5, phi6], axis=-1)
-                out[:, k] = np.where(good[:, None], vals, np.nan)
-    return out
-
-
-def _wrist_angles(R36: F64, al4: float, al5: float, al6: float
-                  ) -> list[tuple[F64, F64, F64, NDArray[np.bool_]]]:
-    """Both (phi4, phi5, phi6) with Rz(phi4) Rx(al4) Rz(phi5) Rx(al5) Rz(phi6) Rx(al6) = R36."""
-    s4, c4, s5, c5 = math.sin(al4), math.cos(al4), math.sin(al5), math.cos(al5)
-    M = R36 @ np.array([[1.0, 0.0, 0.0], [0.0, math.cos(al6), math.sin(al6)],
-                        [0.0, -math.sin(al6), math.cos(al6)]])  # R36 Rx(al6)^T
-    m = M[:, :, 2]
-    cf5 = (c4 * c5 - m[:, 2]) / (s4 * s5)
-    ok = np.abs(cf5) <= 1.0 + 1e-12
-    f5 = np.arccos(np.clip(cf5, -1.0, 1.0))
-    out = []
-    for phi5 in (f5, -f5):
-        vx = s5 * np.sin(phi5)
-        vy = -c4 * s5 * np.cos(phi5) - s4 * c5
-        phi4 = np.arctan2(m[:, 1], m[:, 0]) - np.arctan2(vy, vx)
-        ux = s4 * np.sin(phi5)
-        uy = c5 * s4 * np.cos(phi5) + s5 * c4
-        phi6 = np.arctan2(uy, ux) - np.arctan2(M[:, 2, 1], M[:, 2, 0])
-        out.append((phi4, phi5, phi6, ok))
-    return out
-
-
-def _parallel(tb: DHTable, T06: F64) -> F64:
-    d, a, al = _params(tb)
-    N = T06.shape[0]
-    out = np.full((N, 8, 6), np.nan)
-    s4, c4, s5, c5 = math.sin(al[3]), math.cos(al[3]), math.sin(al[4]), math.cos(al[4])
-    ca6, sa6 = math.cos(al[5]), math.sin(al[5])
-    Rx6t = np.array([[1.0, 0.0, 0.0], [0.0, ca6, sa6], [0.0, -sa6, ca6]])  # Rx(al6)^T
-    R6 = T06[:, :3, :3]
-    # Joint 5's origin: frame 6's origin moved back along the last row.
-    p5 = T06[:, :3, 3] - np.einsum("nij,j->ni", R6, Rx6t @ np.array([a[5], 0.0, d[5]]))
-    h = d[1] + d[2] + d[3] + c4 * d[4]
-    f1a, f1b, ok1 = _joint1(d, al, p5, h)
-    z5 = R6 @ (Rx6t @ np.array([0.0, 0.0, 1.0]))           # axis 6 in the base
-    for i1, phi1 in enumerate((f1a, f1b)):
-        T01 = _rz(phi1) @ _link(d[0], a[0], al[0])
-        z1 = T01[:, :3, 2]
-        cf5 = (c4 * c5 - np.einsum("ni,ni->n", z1, z5)) / (s4 * s5)
-        ok5 = ok1 & (np.abs(cf5) <= 1.0 + 1e-12)
-        g5 = np.arccos(np.clip(cf5, -1.0, 1.0))
-        # y: axis 2 seen from frame 6 (before Rz(phi6)), Rx(al6) R6^T z1.
-        y = np.einsum("ij,nkj,nk->ni", Rx6t.T, R6, z1)
-        for i5, phi5 in enumerate((g5, -g5)):
-            # w = Rx(al5)^T Rz(phi5)^T Rx(al4)^T e_z
-            wx = s4 * np.sin(phi5)
-            wy = s4 * c5 * np.cos(phi5) + c4 * s5
-            singular = np.abs(np.sin(phi5)) < 1e-12
-            phi6 = np.where(singular, 0.0, np.arctan2(wy, wx) - np.arctan2(y[:, 1], y[:, 0]))
-            T56 = _rz(phi6) @ _link(d[5], a[5], al[5])
-            T45 = _rz(phi5) @ _link(d[4], a[4], al[4])
-            T14 = _inv(T01) @ T06 @ _inv(T56) @ _inv(T45)
-            K = T14 @ _inv(_link(d[3], a[3], al[3]))
-            px, py = K[:, 0, 3], K[:, 1, 3]
-            denom = 2.0 * a[1] * a[2] if a[1] * a[2] != 0.0 else np.nan
-            c3 = (px * px + py * py - a[1] ** 2 - a[2] ** 2) / denom
-            ok = ok5 & (np.abs(c3) <= 1.0 + 1e-12)
-            g3 = np.arccos(np.clip(c3, -1.0, 1.0))
-            for i3, phi3 in enumerate((g3, -g3)):
-                phi2 = np.arctan2(py, px) - np.arctan2(a[2] * np.sin(phi3),
-                                                       a[1] + a[2] * np.cos(phi3))
-                phi4 = np.arctan2(K[:, 1, 0], K[:, 0, 0]) - phi2 - phi3
-                k = i1 * 4 + i5 * 2 + i3
-                vals = np.stack([phi1, phi2, phi3, phi4, phi5, phi6], axis=-1)
-                out[:, k] = np.where(ok[:, None], vals, np.nan)
-    return out
-
-
-# -- building a solver -----------------------------------------------------------------
-
 def _close(x: float, v: float) -> bool:
     return abs(x - v) <= _GEOM_TOL
 
 
-def _family(tb: DHTable) -> Literal["spherical-wrist", "three-parallel"]:
+def _family(tb: DHTable) -> Family:
     if len(tb.rows) != 6:
         raise NotAnalytic(f"the chain has {len(tb.rows)} joints; the closed forms are for "
                           "six", code=NOT_ANALYTIC)
@@ -319,6 +478,10 @@ def _family(tb: DHTable) -> Literal["spherical-wrist", "three-parallel"]:
                           "prismatic joint", code=NOT_ANALYTIC)
     if tb.coupled:
         raise NotAnalytic("the chain has mimic-coupled rows", code=NOT_ANALYTIC)
+    if tb.convention != "standard":
+        raise NotAnalytic("the closed forms read a standard-convention DH table; this one "
+                          "is modified (extract it with convention='standard')",
+                          code=NOT_ANALYTIC)
     d, a, al = _params(tb)
     wrapped = np.remainder(al + math.pi, 2 * math.pi) - math.pi
     sin_al = np.sin(al)
@@ -336,9 +499,32 @@ def _family(tb: DHTable) -> Literal["spherical-wrist", "three-parallel"]:
         f"{tb.to_ets()}", code=NOT_ANALYTIC)
 
 
+def _solver(table: DHTable, tree: KinematicTree, base: str, tip: str, tol: float,
+            limits: bool, against: Literal["urdf", "table"]) -> AnalyticIK:
+    if not (isinstance(tol, (int, float)) and 0.0 < tol < math.inf):
+        raise BadArgumentError(f"tol must be a positive number (m and rad), got {tol!r}",
+                               code=BAD_ARGUMENT)
+    fam = _family(table)
+    chain = _Chain.of(tree, base, tip)
+    if len(chain.joints) != 6:
+        raise NotAnalytic(f"the chain from {base!r} to {tip!r} has {len(chain.joints)} "
+                          "moving joints; the closed forms are for six", code=NOT_ANALYTIC)
+    cols = np.array([tree.joint_order.index(j) for j in chain.joints], dtype=np.int64)
+    lo = np.asarray(tree.lower)[cols] if limits else np.full(6, -np.inf)
+    hi = np.asarray(tree.upper)[cols] if limits else np.full(6, np.inf)
+    return AnalyticIK(family=fam, table=table, joints=tuple(table.joint_names),
+                      base_link=base, tip_link=tip, tol=float(tol), checked_against=against,
+                      _tree=tree, _cols=cols, _lo=lo, _hi=hi, _chain=chain, _dh=_params(table),
+                      _theta=np.array([r.theta for r in table.rows]),
+                      _base_inv=_inv(np.asarray(table.base)),
+                      _tool_inv=_inv(np.asarray(table.tool)))
+
+
 def analytic(robot: Robot, base: str | None = None, tip: str | None = None, *,
              tol: float = 1e-9, limits: bool = True) -> AnalyticIK:
     """The closed-form IK solver of the 6-R chain from ``base`` to ``tip``.
+
+    The same solver as ``robot.dh(base, tip).ik(tol=tol, limits=limits)``.
 
     Args:
         robot: The robot.
@@ -352,17 +538,27 @@ def analytic(robot: Robot, base: str | None = None, tip: str | None = None, *,
         NotAnalytic: The chain has no DH table, or it is not one of the two families
             (the message says which parameter is in the way).
     """
-    from ..errors import NotDHExpressible
-
     try:
         table = robot.dh(base, tip, convention="standard")
     except NotDHExpressible as err:
         raise NotAnalytic(f"no DH table: {err}", code=NOT_ANALYTIC) from None
-    fam = _family(table)
     t = robot.tree()
-    cols = np.array([t.joint_order.index(j) for j in table.joint_names], dtype=np.int64)
-    lo = np.asarray(t.lower)[cols] if limits else np.full(6, -np.inf)
-    hi = np.asarray(t.upper)[cols] if limits else np.full(6, np.inf)
-    return AnalyticIK(family=fam, table=table, joints=tuple(table.joint_names),
-                      base_link=table.base_link or t.root, tip_link=table.tip_link or tip or "",
-                      tol=tol, _tree=t, _cols=cols, _lo=lo, _hi=hi)
+    return _solver(table, t, table.base_link or t.root, table.tip_link or tip or "", tol,
+                   limits, "urdf")
+
+
+def _table_ik(table: DHTable, *, tol: float = 1e-9, limits: bool = True) -> AnalyticIK:
+    """``DHTable.ik``: the solver checked against the table's robot, or its own FK."""
+    robot = table.source_robot
+    if robot is not None and table.base_link and table.tip_link:
+        if table.convention != "standard":
+            return analytic(robot, table.base_link, table.tip_link, tol=tol, limits=limits)
+        return _solver(table, robot.tree(), table.base_link, table.tip_link, tol, limits,
+                       "urdf")
+    _family(table)
+    own = to_robot(table, visuals=False)
+    return _solver(table, own.tree(), "base_link", "tool_link", tol, limits, "table")
+
+
+# DHTable.ik calls this (urdfkit.model._services).
+provide("dh_ik", _table_ik)
