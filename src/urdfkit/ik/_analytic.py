@@ -71,6 +71,8 @@ _ROOT_SLACK = 1e-12
 _SAME = 1e-9
 #: Constant entries this close to 0 or +-1 are taken as exact in the FK check.
 _EXACT = 1e-15
+#: Poses solved together: their (2, 2, 2, n) working arrays stay in the cache.
+_CHUNK = 1024
 
 _TWO_PI = 2.0 * math.pi
 # The sign of each binary choice, on its axis of the (2, 2, 2, N) branch arrays.
@@ -126,34 +128,58 @@ def _two_angles(a: F64, b: F64, c: F64) -> tuple[F64, F64, F64, Bool]:
     return phi, cb * co - _S1 * (sb * so), sb * co + _S1 * (cb * so), np.broadcast_to(ok, phi.shape)
 
 
-def _joint1(d: F64, sa: F64, ca: F64, p: list[F64], h: float
-            ) -> tuple[F64, F64, F64, Bool]:
+@dataclass(frozen=True, slots=True, eq=False)
+class _Geom:
+    """The DH parameters of a family and the constants its closed form uses."""
+
+    d: F64
+    a: F64
+    sa: F64
+    ca: F64
+    off: F64
+    L1: F64
+    L6i: F64
+    C: tuple[F64, F64, F64]
+
+    @staticmethod
+    def of(d: F64, a: F64, al: F64) -> _Geom:
+        sa, ca = np.sin(al), np.cos(al)
+        # Frame 6's origin moved back along the last row: Rx(al6)^T (a6, 0, d6).
+        off = np.array([a[5], sa[5] * d[5], ca[5] * d[5]])
+        L1, L4, L5 = (_inv(_link(d[k], a[k], al[k])) for k in (0, 3, 4))
+        # Three parallel axes: L5^-1 Rz(-phi5) L4^-1 applied to e_x (a direction) and
+        # the origin (a point) is cos(phi5) C_c + sin(phi5) C_s + C_1, as (3, 2).
+        v = np.stack([L4[:3, 0], L4[:3, 3]], axis=1)
+        Cc = L5[:3, :3] @ v
+        Cs = L5[:3, :3] @ np.stack([v[1], -v[0], np.zeros(2)])
+        C1 = L5[:3, :3] @ np.stack([np.zeros(2), np.zeros(2), v[2]])
+        C1[:, 1] += L5[:3, 3]
+        return _Geom(d=d, a=a, sa=sa, ca=ca, off=off, L1=L1,
+                     L6i=_inv(_link(d[5], a[5], al[5])), C=(Cc, Cs, C1))
+
+
+def _joint1(g: _Geom, p: F64, h: float) -> tuple[F64, F64, F64, Bool]:
     """phi1 such that the component of p - o1 along axis 2 is h (two roots)."""
     # sin(al1) (sin(phi) px - cos(phi) py) = h - cos(al1) (pz - d1)
-    return _two_angles(-sa[0] * p[1], sa[0] * p[0], h - ca[0] * (p[2] - d[0]))
+    return _two_angles(-g.sa[0] * p[1], g.sa[0] * p[0], h - g.ca[0] * (p[2] - g.d[0]))
 
 
-def _rot_t(c: F64, s: F64, v: list[Any]) -> list[Any]:
-    """Rz(phi)^T v for the cosine and sine of phi."""
-    return [c * v[0] + s * v[1], c * v[1] - s * v[0], v[2]]
+def _rot_t(c: Any, s: Any, v: F64) -> F64:
+    """Rz(phi)^T v for the cosine and sine of phi, v (3, ...) its components."""
+    x, y = c * v[0] + s * v[1], c * v[1] - s * v[0]
+    out = np.empty((3,) + x.shape)
+    out[0], out[1], out[2] = x, y, v[2]
+    return out
 
 
-def _rigid(R: Any, t: Any, v: list[Any], point: bool) -> list[Any]:
-    """R v (+ t for a point); R and t entries are floats or arrays."""
-    out = [R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2] for i in range(3)]
-    return [out[i] + t[i] for i in range(3)] if point else out
-
-
-def _wrist(d: F64, a: F64, al: F64, T: F64) -> tuple[list[F64], Bool]:
-    """Spherical wrist: the DH angles (broadcastable to (2, 2, 2, N)) and which exist."""
-    sa, ca = np.sin(al), np.cos(al)
-    R = [[T[i, j] for j in range(3)] for i in range(3)]
-    p = [T[i, 3] for i in range(3)]
-    # The wrist centre: frame 6's origin moved back along the last row.
-    off = (a[5], d[5] * sa[5], d[5] * ca[5])
-    pw = [p[i] - (R[i][0] * off[0] + R[i][1] * off[1] + R[i][2] * off[2]) for i in range(3)]
+def _wrist(g: _Geom, T: F64) -> tuple[list[F64], Bool]:
+    """Spherical wrist: the DH angles (broadcastable to (2, 2, 2, N)) and which exist,
+    for T (4, 4, N) the entries of the poses of DH frame 6 in frame 0."""
+    d, a, sa, ca = g.d, g.a, g.sa, g.ca
+    R, p = T[:3, :3], T[:3, 3]
+    pw = p - np.tensordot(g.off, R, axes=(0, 1))          # the wrist centre, (3, N)
     h = d[1] + d[2] + ca[2] * d[3]
-    phi1, c1, s1, ok = _joint1(d, sa, ca, pw, h)
+    phi1, c1, s1, ok = _joint1(g, pw, h)
     # The wrist centre in frame 1, then the planar two-link problem: links a2 and
     # (a3, -sin(al3) d4).
     dx, dy, dz = pw[0] - a[0] * c1, pw[1] - a[0] * s1, pw[2] - d[0]
@@ -175,43 +201,40 @@ def _wrist(d: F64, a: F64, al: F64, T: F64) -> tuple[list[F64], Bool]:
     phi2 = np.arctan2(py, px) - np.arctan2(l3 * sg, a[1] + l3 * cg)
     c2, s2 = _cos_sin(phi2)
     c3, s3 = _cos_sin(phi3)
-    # R03^T B_j for the columns B_j of R06 Rx(al6)^T: M = R36 Rx(al6)^T.
-    B = [[R[i][0] for i in range(3)],
-         [ca[5] * R[i][1] - sa[5] * R[i][2] for i in range(3)],
-         [sa[5] * R[i][1] + ca[5] * R[i][2] for i in range(3)]]
-
-    def back(v: list[Any]) -> list[Any]:
-        for c, s, k in ((c1, s1, 0), (c2, s2, 1), (c3, s3, 2)):
-            v = _rot_t(c, s, v)
-            v = [v[0], ca[k] * v[1] + sa[k] * v[2], ca[k] * v[2] - sa[k] * v[1]]
-        return v
-
-    m = back(B[2])
-    m20, m21 = back(B[0])[2], back(B[1])[2]
+    # R03^T B for the columns B of R06 Rx(al6)^T (M = R36 Rx(al6)^T), as (3, 3, ...):
+    # components, then the columns.
+    B = np.empty((3, 3, 1, 1, 1, T.shape[-1]))
+    B[:, 0, 0, 0, 0] = R[:, 0]
+    B[:, 1, 0, 0, 0] = ca[5] * R[:, 1] - sa[5] * R[:, 2]
+    B[:, 2, 0, 0, 0] = sa[5] * R[:, 1] + ca[5] * R[:, 2]
+    v = B
+    for c, s, k in ((c1, s1, 0), (c2, s2, 1), (c3, s3, 2)):
+        v = _rot_t(c, s, v)
+        v[1], v[2] = ca[k] * v[1] + sa[k] * v[2], ca[k] * v[2] - sa[k] * v[1]
+    m0, m1, m2 = v[0, 2], v[1, 2], v[2, 2]
+    m20, m21 = v[2, 0], v[2, 1]
     # Both (phi4, phi5, phi6) with Rz(phi4) Rx(al4) Rz(phi5) Rx(al5) Rz(phi6) = M.
     s4, c4, s5, c5 = sa[3], ca[3], sa[4], ca[4]
-    cf5 = (c4 * c5 - m[2]) / (s4 * s5)
+    cf5 = (c4 * c5 - m2) / (s4 * s5)
     ok = ok & (np.abs(cf5) <= 1.0 + _ROOT_SLACK)
     cf5 = np.clip(cf5, -1.0, 1.0)
     sf5 = _S3 * np.sqrt(1.0 - cf5 * cf5)                      # sin(phi5), (2, 2, 2, N)
     phi5 = _S3 * np.arccos(cf5)
-    phi4 = np.arctan2(m[1], m[0]) - np.arctan2(-c4 * s5 * cf5 - s4 * c5, s5 * sf5)
+    phi4 = np.arctan2(m1, m0) - np.arctan2(-c4 * s5 * cf5 - s4 * c5, s5 * sf5)
     phi6 = np.arctan2(c5 * s4 * cf5 + s5 * c4, s4 * sf5) - np.arctan2(m21, m20)
     return [phi1, phi2, phi3, phi4, phi5, phi6], ok
 
 
-def _parallel(d: F64, a: F64, al: F64, T: F64) -> tuple[list[F64], Bool]:
-    """Three parallel axes: the DH angles (broadcastable to (2, 2, 2, N)) and which exist."""
-    sa, ca = np.sin(al), np.cos(al)
-    R = [[T[i, j] for j in range(3)] for i in range(3)]
-    p = [T[i, 3] for i in range(3)]
-    # Joint 5's origin: frame 6's origin moved back along the last row, Rx(al6)^T (a6, 0, d6).
-    off = (a[5], sa[5] * d[5], ca[5] * d[5])
-    p5 = [p[i] - (R[i][0] * off[0] + R[i][1] * off[1] + R[i][2] * off[2]) for i in range(3)]
+def _parallel(g: _Geom, T: F64) -> tuple[list[F64], Bool]:
+    """Three parallel axes: the DH angles (broadcastable to (2, 2, 2, N)) and which
+    exist, for T (4, 4, N) the entries of the poses of DH frame 6 in frame 0."""
+    d, a, sa, ca = g.d, g.a, g.sa, g.ca
+    R, p = T[:3, :3], T[:3, 3]
+    p5 = p - np.tensordot(g.off, R, axes=(0, 1))          # joint 5's origin, (3, N)
     h = d[1] + d[2] + d[3] + ca[3] * d[4]
-    phi1, c1, s1, ok = _joint1(d, sa, ca, p5, h)
+    phi1, c1, s1, ok = _joint1(g, p5, h)
     z1 = [s1 * sa[0], -c1 * sa[0], ca[0]]                     # axis 2 in the base
-    z6 = [R[i][1] * sa[5] + R[i][2] * ca[5] for i in range(3)]  # axis 6 in the base
+    z6 = R[:, 1] * sa[5] + R[:, 2] * ca[5]                    # axis 6 in the base
     s4, c4, s5, c5 = sa[3], ca[3], sa[4], ca[4]
     cf5 = (c4 * c5 - (z1[0] * z6[0] + z1[1] * z6[1] + z1[2] * z6[2])) / (s4 * s5)
     ok = ok & (np.abs(cf5) <= 1.0 + _ROOT_SLACK)
@@ -219,27 +242,27 @@ def _parallel(d: F64, a: F64, al: F64, T: F64) -> tuple[list[F64], Bool]:
     sf5 = _S2 * np.sqrt(1.0 - cf5 * cf5)                      # sin(phi5), (2, 2, 1, N)
     phi5 = _S2 * np.arccos(cf5)
     # y: axis 2 seen from frame 6 (before Rz(phi6)), Rx(al6) R6^T z1.
-    u = [R[0][k] * z1[0] + R[1][k] * z1[1] + R[2][k] * z1[2] for k in range(3)]
+    u = [R[0, k] * z1[0] + R[1, k] * z1[1] + R[2, k] * z1[2] for k in range(3)]
     y0, y1 = u[0], ca[5] * u[1] - sa[5] * u[2]
     # w = Rx(al5)^T Rz(phi5)^T Rx(al4)^T e_z
     wx, wy = s4 * sf5, s4 * c5 * cf5 + c4 * s5
     phi6 = np.where(np.abs(sf5) < 1e-12, 0.0, np.arctan2(wy, wx) - np.arctan2(y1, y0))
     c6, s6 = _cos_sin(phi6)
     # K = T01^-1 T06 T56^-1 T45^-1 L4^-1 = A2 A3 Rz(phi4) (planar): its first column
-    # and its origin, right to left.
-    L4, L5, L1 = (_inv(_link(d[k], a[k], al[k])) for k in (3, 4, 0))
-    G = np.einsum("ikn,kj->ijn", T[:3], _inv(_link(d[5], a[5], al[5])))  # T06 L6^-1
-    e: list[Any] = list(L4[:3, 0])
-    o: list[Any] = list(L4[:3, 3])
-    e, o = _rot_t(cf5, sf5, e), _rot_t(cf5, sf5, o)       # Rz(-phi5)
-    e, o = _rigid(L5[:3, :3], L5[:3, 3], e, False), _rigid(L5[:3, :3], L5[:3, 3], o, True)
-    e, o = _rot_t(c6, s6, e), _rot_t(c6, s6, o)           # Rz(-phi6)
-    e, o = _rigid(G, G[:, 3], e, False), _rigid(G, G[:, 3], o, True)
-    e, o = _rot_t(c1, s1, e), _rot_t(c1, s1, o)           # Rz(-phi1)
-    k00 = L1[0, 0] * e[0] + L1[0, 1] * e[1] + L1[0, 2] * e[2]
-    k10 = L1[1, 0] * e[0] + L1[1, 1] * e[1] + L1[1, 2] * e[2]
-    px = L1[0, 0] * o[0] + L1[0, 1] * o[1] + L1[0, 2] * o[2] + L1[0, 3]
-    py = L1[1, 0] * o[0] + L1[1, 1] * o[1] + L1[1, 2] * o[2] + L1[1, 3]
+    # and its origin (3, 2, ...), right to left, T56^-1 = L6^-1 Rz(-phi6).
+    Cc, Cs, C1 = (x.reshape(3, 2, 1, 1, 1, 1) for x in g.C)
+    V = Cc * cf5 + Cs * sf5 + C1                               # L5^-1 Rz(-phi5) L4^-1
+    V = _rot_t(c6, s6, V)                                      # Rz(-phi6)
+    G = np.einsum("ikn,kj->ijn", T[:3], g.L6i)                # T06 L6^-1, (3, 4, N)
+    Gk = G.reshape(3, 4, 1, 1, 1, 1, -1)
+    W = Gk[:, 0] * V[0] + Gk[:, 1] * V[1] + Gk[:, 2] * V[2]
+    W[:, 1] += Gk[:, 3, 0]
+    W = _rot_t(c1, s1, W)                                      # Rz(-phi1)
+    L1 = g.L1
+    K0 = L1[0, 0] * W[0] + L1[0, 1] * W[1] + L1[0, 2] * W[2]
+    K1 = L1[1, 0] * W[0] + L1[1, 1] * W[1] + L1[1, 2] * W[2]
+    k00, k10 = K0[0], K1[0]
+    px, py = K0[1] + L1[0, 3], K1[1] + L1[1, 3]
     c3 = (px * px + py * py - (a[1] ** 2 + a[2] ** 2)) / (2.0 * a[1] * a[2])
     ok = ok & (np.abs(c3) <= 1.0 + _ROOT_SLACK)
     c3 = np.clip(c3, -1.0, 1.0)
@@ -262,7 +285,7 @@ def _snap(x: F64) -> F64:
 @dataclass(frozen=True, slots=True, eq=False)
 class _Chain:
     """The URDF chain from base to tip as P_0 Rz(q_1) P_1 ... Rz(q_6) P_6 (see the module
-    docstring): ``consts`` holds the seven (3, 4) constants."""
+    docstring): ``consts`` holds the seven constants' first three rows (3, 4)."""
 
     consts: tuple[F64, ...]
     joints: tuple[str, ...]
@@ -291,35 +314,25 @@ class _Chain:
 
     def error(self, q: list[F64], target: F64) -> F64:
         """max |FK(q) - target| over the pose entries, for joint values q (arrays that
-        broadcast to one shape S) and target (3, 4, ...) broadcasting with S."""
-        cols: list[Any] = [self.consts[0][:, j] for j in range(4)]
-        lead = (1,) * max(x.ndim for x in q)
-        cols = [c.reshape((3,) + lead) for c in cols]
+        broadcast to one shape S) and target (4, 3, ...), its columns, broadcasting with S.
+
+        The pose is held as its four columns (4, 3, S); Rz(q) mixes the first two, and
+        each constant is one (4, 3) by (3, 3 S) product."""
+        S = np.broadcast_shapes(*(x.shape for x in q))
+        M = self.consts[0].T.reshape((4, 3) + (1,) * len(S))
         for qk, P in zip(q, self.consts[1:], strict=True):
             c, s = _cos_sin(qk)
-            c, s = c[None], s[None]
-            m0, m1 = cols[0], cols[1]
-            X = (c * m0 + s * m1, c * m1 - s * m0, cols[2])       # columns of M Rz(q)
-            new: list[Any] = []
-            for j in range(4):
-                acc: Any = cols[3] if j == 3 else None
-                for i in range(3):
-                    coef = float(P[i, j])
-                    if coef == 0.0:
-                        continue
-                    if acc is None:
-                        acc = X[i] if coef == 1.0 else X[i] * coef
-                    elif coef == 1.0:
-                        acc = acc + X[i]
-                    elif coef == -1.0:
-                        acc = acc - X[i]
-                    else:
-                        acc = acc + X[i] * coef
-                new.append(acc if acc is not None else np.zeros_like(X[0]))
-            cols = new
-        err: F64 = np.abs(cols[0] - target[:, 0]).max(axis=0)
-        for j in (1, 2, 3):
-            np.maximum(err, np.abs(cols[j] - target[:, j]).max(axis=0), out=err)
+            shape = np.broadcast_shapes(c.shape, M.shape[2:])
+            Y = np.empty((3, 3) + shape)                           # columns of M Rz(q)
+            np.multiply(c, M[0], out=Y[0])
+            Y[0] += s * M[1]
+            np.multiply(c, M[1], out=Y[1])
+            Y[1] -= s * M[0]
+            Y[2] = M[2]
+            new = (P.T @ Y.reshape(3, -1)).reshape((4, 3) + shape)  # (M Rz(q)) P
+            new[3] += M[3]
+            M = new
+        err: F64 = np.abs(M - target).max(axis=(0, 1))
         return err
 
 
@@ -358,7 +371,7 @@ class AnalyticIK:
     _lo: F64
     _hi: F64
     _chain: _Chain
-    _dh: tuple[F64, F64, F64]
+    _geom: _Geom
     _theta: F64
     _base_inv: F64
     _tool_inv: F64
@@ -382,16 +395,25 @@ class AnalyticIK:
             raise BadArgumentError(f"solve_batch takes finite poses (N, 4, 4), got shape "
                                    f"{a.shape}", code=BAD_POSE)
         N = a.shape[0]
-        shape = (2, 2, 2, N)
+        q = np.full((N, 8, 6), np.nan)
+        valid = np.zeros((N, 8), dtype=bool)
+        # In chunks, so that the (2, 2, 2, n) working arrays stay in the cache.
+        for i in range(0, N, _CHUNK):
+            self._solve_chunk(a[i:i + _CHUNK], q[i:i + _CHUNK], valid[i:i + _CHUNK])
+        return q, valid
+
+    def _solve_chunk(self, a: F64, q_out: F64, v_out: Bool) -> None:
+        n = a.shape[0]
+        shape = (2, 2, 2, n)
         with np.errstate(all="ignore"):
-            # The pose of the last DH frame in the first one's base, as (4, 4, N) entries.
+            # The pose of the last DH frame in the first one's base, as (4, 4, n) entries.
             T06 = np.ascontiguousarray((self._base_inv @ a @ self._tool_inv).transpose(1, 2, 0))
             solver = _wrist if self.family == "spherical-wrist" else _parallel
-            phi, ok = solver(*self._dh, T06)
+            phi, ok = solver(self._geom, T06)
             q, valid = self._joint_values(phi, ok)
             valid = np.broadcast_to(valid, shape)
             # The check against the URDF chain, on the candidates only when few are left.
-            target = np.ascontiguousarray(a[:, :3, :].transpose(1, 2, 0))   # (3, 4, N)
+            target = np.ascontiguousarray(a[:, :3, :].transpose(2, 1, 0))   # (4, 3, n)
             if valid.mean() < 0.5:
                 idx = np.nonzero(valid)
                 err = self._chain.error([np.broadcast_to(v, shape)[idx] for v in q],
@@ -399,15 +421,17 @@ class AnalyticIK:
                 good = np.zeros(shape, dtype=bool)
                 good[idx] = err <= self.tol
             else:
-                err = self._chain.error(q, target.reshape(3, 4, 1, 1, 1, N))
+                err = self._chain.error(q, target.reshape(4, 3, 1, 1, 1, n))
                 good = valid & (err <= self.tol)
-        Q = np.empty((8, N, 6))
+        Q = np.empty((6,) + shape)
         for k in range(6):
-            Q[:, :, k] = np.broadcast_to(q[k], shape).reshape(8, N)
-        v8 = good.reshape(8, N)
-        v8 = v8 & ~_duplicates(Q, v8)
-        out = np.where(v8[..., None], Q, np.nan).transpose(1, 0, 2)
-        return np.ascontiguousarray(out), np.ascontiguousarray(v8.T)
+            Q[k] = q[k]
+        Q8 = Q.reshape(6, 8, n)
+        v8 = good.reshape(8, n)
+        v8 = v8 & ~_duplicates(Q8, v8)
+        v_out[:] = v8.T
+        q_out[:] = Q8.transpose(2, 1, 0)
+        np.copyto(q_out, np.nan, where=~v_out[..., None])
 
     def full(self, solutions: ArrayLike, q: ArrayLike | None = None) -> F64:
         """Solutions (..., 6) as whole-robot configurations (..., dof): the other
@@ -438,21 +462,21 @@ _SIG = np.array([1.0, 0.7071, 0.5774, 0.4472, 0.3780, 0.3015])
 
 
 def _duplicates(Q: F64, valid: Bool) -> Bool:
-    """Branches (8, N) that repeat an earlier valid branch of the same pose to _SAME in
-    every joint (at singularities), for Q (8, N, 6): pairs whose weighted sums of joint
-    values differ by more than the weights' sum times _SAME cannot repeat each other,
-    and only the poses with a closer pair are compared joint by joint."""
-    sig = Q @ _SIG
+    """Branches (8, n) that repeat an earlier valid branch of the same pose to _SAME in
+    every joint (at singularities), for joint values Q (6, 8, n): pairs whose weighted
+    sums of joint values differ by more than the weights' sum times _SAME cannot repeat
+    each other, and only the poses with a closer pair are compared joint by joint."""
+    sig = np.tensordot(_SIG, Q, axes=1)                                    # (8, n)
     later, earlier = np.triu_indices(8, 1)[::-1]
     near = np.abs(sig[later] - sig[earlier]) <= _SIG.sum() * _SAME * (1 + 1e-6) + 1e-12
     near &= valid[earlier]
     dup = np.zeros(valid.shape, dtype=bool)
     poses = np.nonzero(near.any(axis=0))[0]
     if len(poses):
-        sub, ok = Q[:, poses], valid[:, poses]
+        sub, ok = Q[:, :, poses], valid[:, poses]
         for i in range(1, 8):
             for j in range(i):
-                dup[i, poses] |= ok[j] & (np.abs(sub[i] - sub[j]).max(axis=-1) < _SAME)
+                dup[i, poses] |= ok[j] & (np.abs(sub[:, i] - sub[:, j]).max(axis=0) < _SAME)
     return dup
 
 
@@ -514,7 +538,8 @@ def _solver(table: DHTable, tree: KinematicTree, base: str, tip: str, tol: float
     hi = np.asarray(tree.upper)[cols] if limits else np.full(6, np.inf)
     return AnalyticIK(family=fam, table=table, joints=tuple(table.joint_names),
                       base_link=base, tip_link=tip, tol=float(tol), checked_against=against,
-                      _tree=tree, _cols=cols, _lo=lo, _hi=hi, _chain=chain, _dh=_params(table),
+                      _tree=tree, _cols=cols, _lo=lo, _hi=hi, _chain=chain,
+                      _geom=_Geom.of(*_params(table)),
                       _theta=np.array([r.theta for r in table.rows]),
                       _base_inv=_inv(np.asarray(table.base)),
                       _tool_inv=_inv(np.asarray(table.tool)))
