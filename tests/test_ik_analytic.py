@@ -8,6 +8,7 @@ from many random seeds (a second, independent method).
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -121,3 +122,156 @@ def test_cli_all_solutions_prints_every_verified_solution(
                  "--rpy=0,0,0", "--all-solutions"])
     err = capsys.readouterr().err
     assert code == 1 and "[not-analytic]" in err and "Traceback" not in err
+
+
+# -- DHTable.ik() -------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", list(ARMS))
+def test_table_ik_is_the_solver_analytic_returns(name: str) -> None:
+    path, tip, family, _ = ARMS[name]
+    robot = load_quiet(path)
+    table = robot.dh(None, tip)
+    assert table.source_robot is robot
+    solver = table.ik(limits=False)
+    ref = analytic(robot, None, tip, limits=False)
+    assert solver.checked_against == "urdf" and solver.family == family
+    assert (solver.base_link, solver.tip_link, solver.joints) == \
+        (ref.base_link, ref.tip_link, ref.joints)
+    q = random_configuration(robot, 200, rng=7)
+    T = robot.fk(q, ref.tip_link, base=ref.base_link)
+    Q, valid = solver.solve_batch(T)
+    Qr, valid_r = ref.solve_batch(T)
+    assert np.array_equal(valid, valid_r) and valid.any(axis=1).all()
+    np.testing.assert_array_equal(Q[valid], Qr[valid_r])
+    # Verified by pinocchio's FK of the URDF.
+    X = pin_chain_fk(pin.buildModelFromUrdf(str(path)), ref.base_link, ref.tip_link,
+                     ref.joints, Q[valid])
+    assert np.abs(X - np.repeat(T, valid.sum(axis=1), axis=0)).max() <= 1e-9
+
+
+HALF_PI = np.pi / 2
+# Published standard DH tables (d, a, alpha per joint, theta offsets 0): the Puma 560
+# (Corke, Robotics Toolbox `mdl_puma560`) and the UR5 (Universal Robots' DH page).
+PUBLISHED = {
+    "puma560": ("spherical-wrist",
+                [(0.0, 0.0, HALF_PI), (0.0, 0.4318, 0.0), (0.15005, 0.0203, -HALF_PI),
+                 (0.4318, 0.0, HALF_PI), (0.0, 0.0, -HALF_PI), (0.0, 0.0, 0.0)]),
+    "ur5": ("three-parallel",
+            [(0.089159, 0.0, HALF_PI), (0.0, -0.425, 0.0), (0.0, -0.39225, 0.0),
+             (0.10915, 0.0, HALF_PI), (0.09465, 0.0, -HALF_PI), (0.0823, 0.0, 0.0)]),
+}
+
+
+@pytest.mark.parametrize("name", list(PUBLISHED))
+def test_a_table_without_a_robot_is_checked_by_its_own_fk(name: str) -> None:
+    from urdfkit.dh import DHRow, DHTable
+
+    family, params = PUBLISHED[name]
+    table = DHTable(tuple(DHRow(f"j{i}", "R", 0.0, d, a, al)
+                          for i, (d, a, al) in enumerate(params, 1)))
+    assert table.source_robot is None
+    solver = table.ik()
+    assert solver.family == family and solver.checked_against == "table"
+    assert solver.joints == ("j1", "j2", "j3", "j4", "j5", "j6")
+    rng = np.random.default_rng(11)
+    q = rng.uniform(-np.pi, np.pi, (300, 6))
+    T = table.fk(q)
+    Q, valid = solver.solve_batch(T)
+    # Each solution reproduces the pose by the table's FK (A_1 ... A_6 composed by the
+    # table, not the solver's chain), and the configuration the pose came from is found.
+    assert valid.any(axis=1).all()
+    X = table.fk(Q[valid])
+    assert np.abs(X - np.repeat(T, valid.sum(axis=1), axis=0)).max() <= 1e-9
+    diff = np.abs(_wrapped(Q - q[:, None])).max(axis=-1)
+    assert np.mean(np.nanmin(diff, axis=1) < 1e-6) >= 0.99
+    # A JSON round trip or an edit loses the robot too: the same check, the same answer.
+    robot_table = load_quiet(ARMS[name][0]).dh(None, ARMS[name][1])
+    again = DHTable.from_json(robot_table.to_json()).ik(limits=False)
+    assert again.checked_against == "table"
+    assert dataclasses.replace(robot_table, notes=()).source_robot is None
+
+
+def test_modified_tables_and_other_chains() -> None:
+    robot = load_quiet(PUMA)
+    modified = robot.dh(convention="modified")
+    solver = modified.ik()                     # extracted again, standard, from the robot
+    assert solver.table.convention == "standard" and solver.checked_against == "urdf"
+    from urdfkit.dh import DHTable
+
+    with pytest.raises(NotAnalytic, match="standard-convention") as info:
+        DHTable.from_dict(modified.to_dict()).ik()
+    assert info.value.code == "not-analytic"
+    panda = load_quiet(erd_file("panda.urdf"))
+    with pytest.raises(NotAnalytic, match="7 joints"):
+        panda.dh(None, "panda_link8").ik()
+
+
+def test_the_check_rejects_what_it_cannot_confirm() -> None:
+    # A tolerance below rounding: the closed form still finds the branches, and the
+    # URDF check (errors ~1e-16 m) refuses every one of them instead of passing them on.
+    robot = load_quiet(erd_file("ur5_robot.urdf"))
+    q = random_configuration(robot, 50, rng=12)
+    T = robot.fk(q, "tool0")
+    assert not analytic(robot, None, "tool0", tol=1e-300).solve_batch(T)[1].any()
+    # A table edited away from the URDF it came from: its own FK is the check, and the
+    # solutions it returns are not solutions of the URDF.
+    table = robot.dh(None, "tool0")
+    rows = list(table.rows)
+    rows[1] = dataclasses.replace(rows[1], a=rows[1].a + 1e-3)
+    edited = dataclasses.replace(table, rows=tuple(rows))
+    solver = edited.ik(limits=False)
+    Q, valid = solver.solve_batch(T)
+    assert solver.checked_against == "table" and valid.any()
+    assert np.abs(edited.fk(Q[valid]) - np.repeat(T, valid.sum(1), axis=0)).max() <= 1e-9
+    X = robot.fk(analytic(robot, None, "tool0").full(Q[valid]), "tool0")
+    assert np.abs(X - np.repeat(T, valid.sum(1), axis=0)).max() > 1e-4
+
+
+# -- seeding the numeric solver ------------------------------------------------------------
+
+@pytest.mark.parametrize("name", list(ARMS))
+def test_analytic_start_solves_where_a_bad_start_fails(name: str) -> None:
+    path, tip, _, _ = ARMS[name]
+    robot = load_quiet(path)
+    solver = analytic(robot, None, tip)
+    q = random_configuration(robot, 200, rng=13)
+    T = robot.fk(q, solver.tip_link)
+    # A deliberately bad start: every joint at its lower limit, no restarts, few steps.
+    bad = np.broadcast_to(robot.tree().lower, q.shape).copy()
+    plain = robot.ik(T, solver.tip_link, q0=bad, restarts=0, max_iter=8, analytic=False)
+    seeded = robot.ik(T, solver.tip_link, q0=bad, restarts=0, max_iter=8, analytic=True)
+    assert (~plain.success).sum() >= 20, plain.success.mean()
+    assert seeded.success.all()
+    # The start was the verified closed-form solution nearest q0, kept as it is.
+    Q, valid = solver.solve_batch(T)
+    d = np.where(valid, np.square(Q - bad[:, None, solver._cols]).sum(axis=-1), np.inf)
+    nearest = Q[np.arange(len(q)), d.argmin(axis=1)]
+    assert np.abs(seeded.q[:, solver._cols] - nearest).max() <= 1e-9
+    # Checked by pinocchio's FK of the URDF.
+    X = pin_chain_fk(pin.buildModelFromUrdf(str(path)), solver.base_link, solver.tip_link,
+                     solver.joints, seeded.q[:, solver._cols])
+    assert np.abs(X - T).max() <= 1e-9
+
+
+def test_analytic_start_is_automatic_without_q0_and_optional() -> None:
+    robot = load_quiet(erd_file("ur5_robot.urdf"))
+    T = robot.fk(random_configuration(robot, 100, rng=14), "tool0")
+    auto = robot.ik(T, "tool0", restarts=0)
+    off = robot.ik(T, "tool0", restarts=0, analytic=False)
+    assert auto.success.all() and np.all(auto.iterations == 1)
+    assert np.mean(off.iterations) > 2
+    # A q0 of one's own is used as given unless analytic=True.
+    q0 = random_configuration(robot, 100, rng=15)
+    given = robot.ik(T, "tool0", q0=q0, restarts=0, max_iter=1)
+    assert not given.success.all()
+    # Chains without a closed form: nothing changes by default; True is an error.
+    panda = load_quiet(erd_file("panda.urdf"))
+    Tp = panda.fk(random_configuration(panda, 5, rng=16), "panda_link8")
+    assert panda.ik(Tp, "panda_link8", seed=0).success.all()
+    with pytest.raises(NotAnalytic, match="7 joints"):
+        panda.ik(Tp, "panda_link8", analytic=True)
+    from urdfkit.errors import BadArgumentError
+
+    with pytest.raises(BadArgumentError, match="analytic=True needs") as info:
+        robot.ik(T[:, :3, 3], "tool0", mode="position", analytic=True)
+    assert info.value.code == "bad-argument"

@@ -50,7 +50,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..dh import DHTable, to_robot
-from ..errors import BAD_ARGUMENT, BAD_POSE, NOT_ANALYTIC, BadArgumentError, NotAnalytic, NotDHExpressible
+from ..errors import (
+    BAD_ARGUMENT,
+    BAD_POSE,
+    NOT_ANALYTIC,
+    BadArgumentError,
+    NotAnalytic,
+    NotDHExpressible,
+    URDFError,
+)
 from ..kinematics import KinematicTree, neutral
 from ..kinematics.tree import plane_basis
 from ..model import Robot
@@ -583,6 +591,38 @@ def _table_ik(table: DHTable, *, tol: float = 1e-9, limits: bool = True) -> Anal
     _family(table)
     own = to_robot(table, visuals=False)
     return _solver(table, own.tree(), "base_link", "tool_link", tol, limits, "table")
+
+
+def nearest_start(tree: KinematicTree, link: str, base: str | None, T: F64, Q0: F64, *,
+                  required: bool) -> F64:
+    """Starting configurations for the numeric solver: ``Q0`` (N, dof) with the joints of
+    the chain from ``base`` to ``link`` set, for each target pose ``T`` (N, 4, 4) that
+    has one, to its analytic solution nearest ``Q0`` (in limits, FK-verified).
+
+    The solver is built once per tree and chain.  When the chain has no closed form,
+    ``required`` raises [`NotAnalytic`][urdfkit.errors.NotAnalytic]; otherwise ``Q0`` is
+    returned as it is.
+    """
+    key = ("analytic-ik", base, link)
+    got: AnalyticIK | URDFError | None = tree._cache.get(key)
+    if got is None:
+        try:
+            got = analytic(tree.robot, base, link)
+        except URDFError as err:
+            got = err
+        tree._cache[key] = got
+    if isinstance(got, URDFError):
+        if required:
+            raise NotAnalytic(f"no closed form for the chain to {link!r}: {got}",
+                              code=NOT_ANALYTIC) from None
+        return Q0
+    Q, valid = got.solve_batch(T)
+    d = np.where(valid, np.square(Q - Q0[:, None, got._cols]).sum(axis=-1), np.inf)
+    best = np.argmin(d, axis=1)
+    has = valid.any(axis=1)
+    out = Q0.copy()
+    out[np.ix_(has, got._cols)] = Q[has, best[has]]
+    return out
 
 
 # DHTable.ik calls this (urdfkit.model._services).

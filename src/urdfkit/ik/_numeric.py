@@ -44,6 +44,7 @@ from ..kinematics.forward import TreeLike
 from ..model import Robot
 from ..model._services import provide
 from ..model.joint_types import JointKind, joint_spec
+from ._analytic import nearest_start
 
 __all__ = ["IKResult", "ik", "rotation_error", "rotation_log"]
 
@@ -618,7 +619,7 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
        tol_pos: float = 1e-6, tol_rot: float = 1e-6, max_iter: int = 30,
        restarts: int = 50, seed: int | np.random.Generator | None = None,
        base: str | None = None, free: Sequence[str] | str | None = None,
-       locked: Sequence[str] | str | None = None) -> IKResult:
+       locked: Sequence[str] | str | None = None, analytic: bool | None = None) -> IKResult:
     """Solve inverse kinematics for one target or a batch of targets.
 
     Args:
@@ -644,6 +645,11 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
             that move a tip relative to the base are solved.
         free: Floating joints to solve too (by default a floating base is held at q0).
         locked: Joints to hold at their q0 values.
+        analytic: Start from the closed-form solution ([`analytic`][urdfkit.ik.analytic])
+            nearest q0 where the chain has one: True requires it (NotAnalytic if the
+            chain has no closed form), False never uses it, None (default) uses it
+            when q0 is None, for one pose target with nothing locked or free.  A
+            target with no analytic solution in the limits starts from q0.
 
     Returns:
         An [`IKResult`][urdfkit.ik.IKResult]: scalars for one target, arrays with the
@@ -723,6 +729,13 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
         except ValueError:
             raise BadArgumentError(f"q0 has shape {start.shape}, which does not fit the "
                                    f"targets' batch shape {batch}", code=BAD_ARGUMENT) from None
+    if analytic or (analytic is None and q0 is None):
+        if len(poses) != 1 or not pose or free_j or key[4]:
+            if analytic:
+                raise BadArgumentError("analytic=True needs one pose target (mode='pose') "
+                                       "and no locked or free joints", code=BAD_ARGUMENT)
+        else:
+            Q0 = nearest_start(t, next(iter(poses)), base, T[:, 0], Q0, required=bool(analytic))
     if len(setup.lin_q):
         Q0[:, setup.lin_q] = np.clip(Q0[:, setup.lin_q], setup.lo, setup.hi)
     if len(setup.wrap_q):

@@ -274,14 +274,15 @@ class Robot(_Derived):
            tol_rot: float = 1e-6, max_iter: int = 30, restarts: int = 50,
            seed: int | np.random.Generator | None = None, base: str | None = None,
            free: Sequence[str] | str | None = None,
-           locked: Sequence[str] | str | None = None) -> IKResult:
+           locked: Sequence[str] | str | None = None,
+           analytic: bool | None = None) -> IKResult:
         """Inverse kinematics for one target (4, 4) or a batch (..., 4, 4) (metres); see
         [`urdfkit.ik.ik`][urdfkit.ik.ik]."""
         result: IKResult = service("ik")(self.tree(), target, link, targets=targets, q0=q0,
                                          mode=mode, weights=weights, tol_pos=tol_pos,
                                          tol_rot=tol_rot, max_iter=max_iter,
                                          restarts=restarts, seed=seed, base=base,
-                                         free=free, locked=locked)
+                                         free=free, locked=locked, analytic=analytic)
         return result
 
     def dh(self, base: str | None = None, tip: str | None = None, *,
