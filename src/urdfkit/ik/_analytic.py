@@ -620,7 +620,7 @@ def nearest_start(tree: KinematicTree, link: str, base: str | None, T: F64, Q0: 
     d = np.where(valid, np.square(Q - Q0[:, None, got._cols]).sum(axis=-1), np.inf)
     best = np.argmin(d, axis=1)
     has = valid.any(axis=1)
-    out = Q0.copy()
+    out: F64 = Q0.copy()
     out[np.ix_(has, got._cols)] = Q[has, best[has]]
     return out
 
