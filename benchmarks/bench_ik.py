@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import signal
 import sys
 import time
@@ -318,18 +319,27 @@ def bench_analytic(n: int) -> list[list[str]]:
         solver = analytic(robot, None, tip, limits=False)
         q = random_configuration(robot, n, rng=0)
         T = robot.fk(q, solver.tip_link, base=solver.base_link)
-        t0, c0 = time.perf_counter(), time.process_time()
-        Q, valid = solver.solve_batch(T)
-        dt, cpu = time.perf_counter() - t0, time.process_time() - c0
+        # The best of three runs of one batched call on all n poses.
+        dt = cpu = math.inf
+        for _ in range(3):
+            t0, c0 = time.perf_counter(), time.process_time()
+            Q, valid = solver.solve_batch(T)
+            dt = min(dt, time.perf_counter() - t0)
+            cpu = min(cpu, time.process_time() - c0)
         d = np.abs((Q - q[:, None, solver._cols] + math.pi) % (2 * math.pi) - math.pi)
         own = np.nanmin(d.max(axis=-1), axis=1) < 1e-6
-        # A pose is solved when it has a solution verified by the URDF's FK (to 1e-9);
+        # Every returned solution again through urdfkit's general FK of the URDF (not
+        # the solver's own check): the largest entry of the pose difference.
+        X = robot.fk(solver.full(Q[valid]), solver.tip_link, base=solver.base_link)
+        err = float(np.abs(X - np.repeat(T, valid.sum(axis=1), axis=0)).max())
+        # A pose is solved when it has a solution that the URDF's FK verifies (to 1e-9);
         # "own q" says how often the configuration it came from is among them (near a
         # singularity another configuration can reach the pose as well).
         rows.append([key, "urdfkit analytic", str(n), f"{100 * valid.any(axis=1).mean():.2f} %",
                      f"{valid.sum() / n:.2f} sol/pose, 8: {np.mean(valid.sum(1) == 8):.0%}",
-                     f"own q: {own.mean():.1%}", c.fmt_rate(n / dt), c.fmt_ms(dt / n),
-                     c.fmt_ms(cpu / n)])
+                     f"max FK err {err:.1g}, own q: {own.mean():.1%}",
+                     f"{c.fmt_rate(n / dt)} poses ({c.fmt_rate(n / cpu)} cpu)",
+                     c.fmt_ms(dt / n), c.fmt_ms(cpu / n)])
     return rows
 
 
@@ -340,6 +350,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("-n", type=int, default=None, help="targets for the batched tools")
     ap.add_argument("--n-slow", type=int, default=None, help="targets for the slow tools")
     ap.add_argument("--budget", type=float, default=None, help="seconds per tool and robot")
+    ap.add_argument("--analytic-only", action="store_true", help="only the analytic rows")
     args = ap.parse_args(argv)
     n = args.n or (100 if args.quick else 10_000)
     n_slow = args.n_slow or (5 if args.quick else 100)
@@ -347,11 +358,13 @@ def main(argv: list[str] | None = None) -> int:
     print(f"\nsuccess: FK of the returned q within {TOL:g} m and {TOL:g} rad of the target, "
           "every joint inside its limits\n")
     rows: list[list[str]] = []
-    for key in args.robot or list(ROBOTS):
+    for key in [] if args.analytic_only else args.robot or list(ROBOTS):
         rows += bench_robot(key, n, n_slow, args.budget or (60.0 if args.quick else 600.0))
-    rows += bench_analytic(100 if args.quick else 1000)
+    rows += bench_analytic(1000 if args.quick else 10_000)
     print(c.table(["robot", "tool", "n", "success", "median pos err (m)",
                    "median rot err (rad)", "solves/s", "ms/solve", "cpu ms/solve"], rows))
+    if hasattr(os, "getloadavg"):
+        print(f"\nload average at the end: {os.getloadavg()[0]:.2f} (1 min)")
     c.exit_now(0)
     return 0
 
