@@ -290,6 +290,17 @@ def _snap(x: F64) -> F64:
     return out
 
 
+def _signed_permutation(R: F64) -> tuple[tuple[int, ...], tuple[float, ...]] | None:
+    """(k_j, R[k_j, j]) for each column j when R only permutes and negates axes."""
+    rows: list[int] = []
+    for j in range(3):
+        nz = np.flatnonzero(R[:, j])
+        if len(nz) != 1 or abs(R[nz[0], j]) != 1.0:
+            return None
+        rows.append(int(nz[0]))
+    return tuple(rows), tuple(float(R[k, j]) for j, k in enumerate(rows))
+
+
 @dataclass(frozen=True, slots=True, eq=False)
 class _Chain:
     """The URDF chain from base to tip as P_0 Rz(q_1) P_1 ... Rz(q_6) P_6 (see the module
@@ -297,6 +308,7 @@ class _Chain:
 
     consts: tuple[F64, ...]
     joints: tuple[str, ...]
+    perms: tuple[tuple[tuple[int, ...], tuple[float, ...]] | None, ...]
 
     @staticmethod
     def of(tree: KinematicTree, base: str, tip: str) -> _Chain:
@@ -318,30 +330,67 @@ class _Chain:
             pre = A.T.copy()
             moving.append(name)
         consts.append(pre)
-        return _Chain(consts=tuple(_snap(P[:3]) for P in consts), joints=tuple(moving))
+        snapped = tuple(_snap(P[:3]) for P in consts)
+        return _Chain(consts=snapped, joints=tuple(moving),
+                      perms=tuple(_signed_permutation(P[:, :3]) for P in snapped[1:]))
 
     def error(self, q: list[F64], target: F64) -> F64:
         """max |FK(q) - target| over the pose entries, for joint values q (arrays that
         broadcast to one shape S) and target (4, 3, ...), its columns, broadcasting with S.
 
-        The pose is held as its four columns (4, 3, S); Rz(q) mixes the first two, and
-        each constant is one (4, 3) by (3, 3 S) product."""
+        The pose is held as its four columns, each (3, ...) with a sign (the column is
+        sign * array, so that negating one costs nothing).  Rz(q) mixes the first two;
+        a constant whose rotation only permutes and negates axes (rpy multiples of
+        pi/2, common) permutes the columns and adds its translation, any other is one
+        (4, 3) by (3, 3 S) product."""
         S = np.broadcast_shapes(*(x.shape for x in q))
-        M = self.consts[0].T.reshape((4, 3) + (1,) * len(S))
-        for qk, P in zip(q, self.consts[1:], strict=True):
+        lead = (1,) * len(S)
+        P0 = self.consts[0]
+        cols: list[Any] = [P0[:, j].reshape((3,) + lead) for j in range(4)]
+        sign = [1.0, 1.0, 1.0, 1.0]
+        for qk, P, perm in zip(q, self.consts[1:], self.perms, strict=True):
             c, s = _cos_sin(qk)
-            shape = np.broadcast_shapes(c.shape, M.shape[2:])
-            Y = np.empty((3, 3) + shape)                           # columns of M Rz(q)
-            np.multiply(c, M[0], out=Y[0])
-            Y[0] += s * M[1]
-            np.multiply(c, M[1], out=Y[1])
-            Y[1] -= s * M[0]
-            Y[2] = M[2]
-            new = (P.T @ Y.reshape(3, -1)).reshape((4, 3) + shape)  # (M Rz(q)) P
-            new[3] += M[3]
-            M = new
-        err: F64 = np.abs(M - target).max(axis=(0, 1))
-        return err
+            a0, a1, flip = cols[0], cols[1], sign[0] * sign[1]
+            ys = [sign[0], sign[1], sign[2]]
+            if perm is not None:
+                # The columns of M Rz(q): (c m0 + s m1, c m1 - s m0, m2), signs kept
+                # apart; column j of (M Rz(q)) P is P[k, j] times column k of it.
+                y = [c * a0 + s * a1 if flip > 0 else c * a0 - s * a1,
+                     c * a1 - s * a0 if flip > 0 else c * a1 + s * a0, cols[2]]
+                new: list[Any] = [y[k] for k in perm[0]]
+                nsign = [ys[k] * f for k, f in zip(perm[0], perm[1], strict=True)]
+                acc: Any = cols[3] if sign[3] > 0 else -cols[3]
+                for k in range(3):
+                    if P[k, 3] != 0.0:
+                        acc = acc + y[k] * (ys[k] * float(P[k, 3]))
+                cols, sign = [*new, acc], [*nsign, 1.0]
+            else:
+                shape = np.broadcast_shapes(c.shape, a0.shape[1:], a1.shape[1:],
+                                            cols[2].shape[1:])
+                Y = np.empty((3, 3) + shape)
+                np.multiply(c, a0, out=Y[0])
+                np.multiply(c, a1, out=Y[1])
+                if flip > 0:
+                    Y[0] += s * a1
+                    Y[1] -= s * a0
+                else:
+                    Y[0] -= s * a1
+                    Y[1] += s * a0
+                Y[2] = cols[2]
+                Ps = P * np.array(ys)[:, None]                     # the signs folded in
+                out = (Ps.T @ Y.reshape(3, -1)).reshape((4, 3) + shape)
+                out[3] += sign[3] * cols[3]
+                cols, sign = list(out), [1.0, 1.0, 1.0, 1.0]
+        def dist(j: int) -> F64:
+            d = cols[j] - target[j] if sign[j] > 0 else cols[j] + target[j]
+            out: F64 = np.abs(d).max(axis=0)
+            return out
+
+        err = dist(0)
+        for j in (1, 2, 3):
+            err = np.maximum(err, dist(j))
+        out_err: F64 = np.broadcast_to(err, S)
+        return out_err
 
 
 # -- the solver ------------------------------------------------------------------------
