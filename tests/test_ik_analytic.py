@@ -159,6 +159,14 @@ PUBLISHED = {
     "ur5": ("three-parallel",
             [(0.089159, 0.0, HALF_PI), (0.0, -0.425, 0.0), (0.0, -0.39225, 0.0),
              (0.10915, 0.0, HALF_PI), (0.09465, 0.0, -HALF_PI), (0.0823, 0.0, 0.0)]),
+    # The same arms with a parallel axis pointing the other way (alpha = pi turns it),
+    # and offsets along the parallel axes: the closed forms must follow the sense.
+    "puma560-flipped": ("spherical-wrist",
+                        [(0.0, 0.0, HALF_PI), (0.05, 0.4318, np.pi), (0.15005, 0.0203, -HALF_PI),
+                         (0.4318, 0.0, HALF_PI), (0.0, 0.0, -HALF_PI), (0.0, 0.0, 0.0)]),
+    "ur5-flipped": ("three-parallel",
+                    [(0.089159, 0.0, HALF_PI), (0.05, -0.425, 0.0), (-0.03, -0.39225, np.pi),
+                     (0.10915, 0.0, HALF_PI), (0.09465, 0.0, -HALF_PI), (0.0823, 0.0, 0.0)]),
 }
 
 
@@ -184,6 +192,8 @@ def test_a_table_without_a_robot_is_checked_by_its_own_fk(name: str) -> None:
     assert np.abs(X - np.repeat(T, valid.sum(axis=1), axis=0)).max() <= 1e-9
     diff = np.abs(_wrapped(Q - q[:, None])).max(axis=-1)
     assert np.mean(np.nanmin(diff, axis=1) < 1e-6) >= 0.99
+    if name not in ARMS:
+        return
     # A JSON round trip or an edit loses the robot too: the same check, the same answer.
     robot_table = load_quiet(ARMS[name][0]).dh(None, ARMS[name][1])
     again = DHTable.from_json(robot_table.to_json()).ik(limits=False)
@@ -275,3 +285,49 @@ def test_analytic_start_is_automatic_without_q0_and_optional() -> None:
     with pytest.raises(BadArgumentError, match="analytic=True needs") as info:
         robot.ik(T[:, :3, 3], "tool0", mode="position", analytic=True)
     assert info.value.code == "bad-argument"
+
+
+def _joint(name: str, kind: str, parent: str, child: str, xyz: str, rpy: str = "0 0 0",
+           axis: str = "") -> str:
+    extra = (f'<axis xyz="{axis}"/><limit lower="-6.2832" upper="6.2832" effort="1" '
+             'velocity="1"/>') if kind == "revolute" else ""
+    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child '
+            f'link="{child}"/><origin xyz="{xyz}" rpy="{rpy}"/>{extra}</joint>')
+
+
+# A UR5-like arm whose chain is awkward for a specialised FK: the base link is not the
+# root, a fixed joint with a turn about the parallel axes sits between two moving joints,
+# the elbow axis is negated, and the tool has a generic rotation (dense constants next
+# to axis permutations).
+AWKWARD = "<robot name='awkward'>" + "".join(
+    f'<link name="{n}"/>' for n in ("world", "base", "l1", "l2", "l2b", "l3", "l4", "l5",
+                                     "l6", "tool")) + "".join([
+    _joint("mount", "fixed", "world", "base", "0.1 0.2 0.3", "0.1 0.2 0.3"),
+    _joint("pan", "revolute", "base", "l1", "0 0 0.089159", axis="0 0 1"),
+    _joint("lift", "revolute", "l1", "l2", "0 0.13585 0", "0 1.5707963267948966 0", "0 1 0"),
+    _joint("bend", "fixed", "l2", "l2b", "0.01 0 0.02", "0 0.3 0"),
+    _joint("elbow", "revolute", "l2b", "l3", "0 -0.1197 0.425", axis="0 -1 0"),
+    _joint("w1", "revolute", "l3", "l4", "0 0 0.39225", "0 1.5707963267948966 0", "0 1 0"),
+    _joint("w2", "revolute", "l4", "l5", "0 0.093 0", axis="0 0 1"),
+    _joint("w3", "revolute", "l5", "l6", "0 0 0.09465", axis="0 1 0"),
+    _joint("flange", "fixed", "l6", "tool", "0.01 0.0823 0.02", "0.3 -0.2 1.0"),
+]) + "</robot>"
+
+
+def test_the_check_is_the_fk_of_an_awkward_urdf_chain(tmp_path: Path) -> None:
+    from conftest import loads_quiet
+
+    robot = loads_quiet(AWKWARD)
+    solver = analytic(robot, "base", "tool", limits=False)
+    assert solver.family == "three-parallel"
+    assert solver.joints == ("pan", "lift", "elbow", "w1", "w2", "w3")
+    q = random_configuration(robot, 400, rng=17)
+    T = robot.fk(q, "tool", base="base")
+    Q, valid = solver.solve_batch(T)
+    diff = np.abs(_wrapped(Q - q[:, None, solver._cols])).max(axis=-1)
+    assert np.mean(np.nanmin(diff, axis=1) < 1e-6) >= 0.995
+    path = tmp_path / "awkward.urdf"
+    path.write_text(AWKWARD, encoding="utf-8")
+    X = pin_chain_fk(pin.buildModelFromUrdf(str(path)), "base", "tool", solver.joints,
+                     Q[valid])
+    assert np.abs(X - np.repeat(T, valid.sum(axis=1), axis=0)).max() <= 1e-9

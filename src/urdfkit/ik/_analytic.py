@@ -4,12 +4,12 @@ Two families of 6-R arms have closed forms, and the DH table (standard conventio
 says which one a chain belongs to:
 
 * **spherical wrist** (Pieper; Puma, KUKA KR, ABB IRB, Staubli): joints 2 and 3
-  parallel (alpha_2 = 0), the last three axes meeting in one point (a_4 = a_5 = d_5 = 0).
+  parallel (alpha_2 = 0 or pi), the last three axes meeting in one point (a_4 = a_5 = d_5 = 0).
   The wrist centre fixes joint 1 (two roots: the component of the wrist centre along
   axis 2 is a constant), joints 2 and 3 are a planar two-link problem (two elbows),
   and the wrist is a Z-X-Z-like decomposition (two flips): up to 8 solutions.
 * **three parallel axes** (the UR family): joints 2, 3 and 4 parallel
-  (alpha_2 = alpha_3 = 0, a_4 = a_5 = 0): joint 1 from the component of joint 5's
+  (alpha_2, alpha_3 = 0 or pi, a_4 = a_5 = 0): joint 1 from the component of joint 5's
   origin along the parallel axes (two roots), joint 5 from the angle between axis 6
   and the parallel axes (two roots), joint 6 from the direction of the parallel axes
   seen from the tool, and joints 2 to 4 a planar three-link problem (two elbows).
@@ -148,6 +148,9 @@ class _Geom:
     L1: F64
     L6i: F64
     C: tuple[F64, F64, F64]
+    #: cos(alpha_2), cos(alpha_3) rounded to +-1: a parallel axis may point either way.
+    e2: float
+    e3: float
 
     @staticmethod
     def of(d: F64, a: F64, al: F64) -> _Geom:
@@ -163,7 +166,8 @@ class _Geom:
         C1 = L5[:3, :3] @ np.stack([np.zeros(2), np.zeros(2), v[2]])
         C1[:, 1] += L5[:3, 3]
         return _Geom(d=d, a=a, sa=sa, ca=ca, off=off, L1=L1,
-                     L6i=_inv(_link(d[5], a[5], al[5])), C=(Cc, Cs, C1))
+                     L6i=_inv(_link(d[5], a[5], al[5])), C=(Cc, Cs, C1),
+                     e2=1.0 if ca[1] > 0 else -1.0, e3=1.0 if ca[2] > 0 else -1.0)
 
 
 def _joint1(g: _Geom, p: F64, h: float) -> tuple[F64, F64, F64, Bool]:
@@ -186,14 +190,16 @@ def _wrist(g: _Geom, T: F64) -> tuple[list[F64], Bool]:
     d, a, sa, ca = g.d, g.a, g.sa, g.ca
     R, p = T[:3, :3], T[:3, 3]
     pw = p - np.tensordot(g.off, R, axes=(0, 1))          # the wrist centre, (3, N)
-    h = d[1] + d[2] + ca[2] * d[3]
+    # With alpha_2 = pi axis 3 points against axis 2: Rx(pi) Rz(phi) = Rz(-phi) Rx(pi).
+    e2 = g.e2
+    h = d[1] + e2 * (d[2] + ca[2] * d[3])
     phi1, c1, s1, ok = _joint1(g, pw, h)
     # The wrist centre in frame 1, then the planar two-link problem: links a2 and
     # (a3, -sin(al3) d4).
     dx, dy, dz = pw[0] - a[0] * c1, pw[1] - a[0] * s1, pw[2] - d[0]
     px = c1 * dx + s1 * dy
     py = ca[0] * (c1 * dy - s1 * dx) + sa[0] * dz
-    l3x, l3y = a[2], -sa[2] * d[3]
+    l3x, l3y = a[2], -e2 * sa[2] * d[3]
     l3 = math.hypot(l3x, l3y)
     beta = math.atan2(l3y, l3x)
     denom = 2.0 * a[1] * l3
@@ -205,7 +211,7 @@ def _wrist(g: _Geom, T: F64) -> tuple[list[F64], Bool]:
     cg = np.clip(cg, -1.0, 1.0)
     sg = _S2 * np.sqrt(1.0 - cg * cg)                         # (2, 2, 1, N)
     gamma = _S2 * np.arccos(cg)
-    phi3 = gamma - beta
+    phi3 = e2 * (gamma - beta)
     phi2 = np.arctan2(py, px) - np.arctan2(l3 * sg, a[1] + l3 * cg)
     c2, s2 = _cos_sin(phi2)
     c3, s3 = _cos_sin(phi3)
@@ -239,9 +245,12 @@ def _parallel(g: _Geom, T: F64) -> tuple[list[F64], Bool]:
     d, a, sa, ca = g.d, g.a, g.sa, g.ca
     R, p = T[:3, :3], T[:3, 3]
     p5 = p - np.tensordot(g.off, R, axes=(0, 1))          # joint 5's origin, (3, N)
-    h = d[1] + d[2] + d[3] + ca[3] * d[4]
+    # With alpha_2 or alpha_3 = pi the parallel axes alternate in sense:
+    # Rx(pi) Rz(phi) = Rz(-phi) Rx(pi); e23 is the sense of axis 4 against axis 2.
+    e2, e23 = g.e2, g.e2 * g.e3
+    h = d[1] + e2 * d[2] + e23 * (d[3] + ca[3] * d[4])
     phi1, c1, s1, ok = _joint1(g, p5, h)
-    z1 = [s1 * sa[0], -c1 * sa[0], ca[0]]                     # axis 2 in the base
+    z1 = [e23 * s1 * sa[0], -e23 * c1 * sa[0], e23 * ca[0]]   # axis 4 in the base
     z6 = R[:, 1] * sa[5] + R[:, 2] * ca[5]                    # axis 6 in the base
     s4, c4, s5, c5 = sa[3], ca[3], sa[4], ca[4]
     cf5 = (c4 * c5 - (z1[0] * z6[0] + z1[1] * z6[1] + z1[2] * z6[2])) / (s4 * s5)
@@ -249,7 +258,7 @@ def _parallel(g: _Geom, T: F64) -> tuple[list[F64], Bool]:
     cf5 = np.clip(cf5, -1.0, 1.0)
     sf5 = _S2 * np.sqrt(1.0 - cf5 * cf5)                      # sin(phi5), (2, 2, 1, N)
     phi5 = _S2 * np.arccos(cf5)
-    # y: axis 2 seen from frame 6 (before Rz(phi6)), Rx(al6) R6^T z1.
+    # y: axis 4 seen from frame 6 (before Rz(phi6)), Rx(al6) R6^T z1.
     u = [R[0, k] * z1[0] + R[1, k] * z1[1] + R[2, k] * z1[2] for k in range(3)]
     y0, y1 = u[0], ca[5] * u[1] - sa[5] * u[2]
     # w = Rx(al5)^T Rz(phi5)^T Rx(al4)^T e_z
@@ -274,10 +283,12 @@ def _parallel(g: _Geom, T: F64) -> tuple[list[F64], Bool]:
     c3 = (px * px + py * py - (a[1] ** 2 + a[2] ** 2)) / (2.0 * a[1] * a[2])
     ok = ok & (np.abs(c3) <= 1.0 + _ROOT_SLACK)
     c3 = np.clip(c3, -1.0, 1.0)
-    phi3 = _S3 * np.arccos(c3)                                # (2, 2, 2, N)
+    # The planar three-link problem in the angles phi2, e2 phi3, e23 phi4.
+    psi3 = _S3 * np.arccos(c3)                                # (2, 2, 2, N)
     s3 = _S3 * np.sqrt(1.0 - c3 * c3)
     phi2 = np.arctan2(py, px) - np.arctan2(a[2] * s3, a[1] + a[2] * c3)
-    phi4 = np.arctan2(k10, k00) - phi2 - phi3
+    phi3 = e2 * psi3
+    phi4 = e23 * (np.arctan2(k10, k00) - phi2 - psi3)
     return [phi1, phi2, phi3, phi4, phi5, phi6], ok
 
 
