@@ -586,8 +586,8 @@ def _family(tb: DHTable) -> Family:
             abs(sin_al[4]) > 1e-6 and a[1] != 0.0:
         return "spherical-wrist"
     raise NotAnalytic(
-        "the chain is neither a spherical-wrist arm (alpha_2 = 0, a_4 = a_5 = d_5 = 0) nor a "
-        "three-parallel-axes arm (alpha_2 = alpha_3 = 0, a_4 = a_5 = 0); its DH table is "
+        "the chain is neither a spherical-wrist arm (alpha_2 = 0 or pi, a_4 = a_5 = d_5 = 0) nor "
+        "a three-parallel-axes arm (alpha_2, alpha_3 = 0 or pi, a_4 = a_5 = 0); its DH table is "
         f"{tb.to_ets()}", code=NOT_ANALYTIC)
 
 
