@@ -331,3 +331,39 @@ def test_the_check_is_the_fk_of_an_awkward_urdf_chain(tmp_path: Path) -> None:
     X = pin_chain_fk(pin.buildModelFromUrdf(str(path)), "base", "tool", solver.joints,
                      Q[valid])
     assert np.abs(X - np.repeat(T, valid.sum(axis=1), axis=0)).max() <= 1e-9
+
+
+@pytest.mark.parametrize("name", list(ARMS))
+def test_singular_poses_return_verified_distinct_solutions(name: str) -> None:
+    # Wrist joint 5 at zero: the wrist flips meet and joints 4 and 6 share one turn.
+    # What comes back is verified and no solution twice; a pose whose branches all
+    # miss the 1e-9 check (rounding at the singularity) returns none, never a wrong one.
+    path, tip, _, _ = ARMS[name]
+    robot = load_quiet(path)
+    solver = analytic(robot, None, tip, limits=False)
+    q = random_configuration(robot, 20, rng=18)
+    q[:, solver._cols[4]] = 0.0
+    T = robot.fk(q, solver.tip_link)
+    Q, valid = solver.solve_batch(T)
+    assert valid.any(axis=1).mean() >= 0.9
+    for sols in (Q[i][valid[i]] for i in range(len(q)) if valid[i].sum() > 1):
+        gaps = np.abs(sols[:, None] - sols[None]).max(axis=-1) + np.eye(len(sols))
+        assert gaps.min() >= 1e-9
+    X = robot.fk(solver.full(Q[valid]), solver.tip_link)
+    assert np.abs(X - np.repeat(T, valid.sum(axis=1), axis=0)).max() <= 1e-9
+
+
+def test_duplicate_branches_are_dropped_once() -> None:
+    from urdfkit.ik._analytic import _duplicates
+
+    rng = np.random.default_rng(19)
+    Q = rng.uniform(-3, 3, (6, 8, 3))
+    valid = np.ones((8, 3), dtype=bool)
+    Q[:, 3, 0] = Q[:, 1, 0] + 5e-10          # pose 0: branch 3 repeats branch 1
+    Q[:, 5, 1] = Q[:, 2, 1]                  # pose 1: branch 5 repeats branch 2 ...
+    valid[2, 1] = False                      # ... which is not a solution: 5 stays
+    Q[:, 7, 2] = Q[:, 0, 2] + 2e-9           # pose 2: 2e-9 apart, two solutions
+    Q[:, 6, 2] = Q[:, 4, 2]                  # and an exact repeat
+    expected = np.zeros((8, 3), dtype=bool)
+    expected[3, 0] = expected[6, 2] = True
+    np.testing.assert_array_equal(_duplicates(Q, valid), expected)

@@ -113,14 +113,6 @@ def _cos_sin(x: F64) -> tuple[F64, F64]:
     return (1.0 - t2) * d, (t + t) * d
 
 
-def _unit(x: F64, y: F64) -> tuple[F64, F64]:
-    """cos and sin of atan2(y, x) (1 and 0 for x = y = 0, as atan2 gives 0)."""
-    r = np.sqrt(x * x + y * y)
-    zero = r == 0.0
-    r = np.where(zero, 1.0, r)
-    return np.where(zero, 1.0, x / r), y / r
-
-
 def _two_angles(a: F64, b: F64, c: F64) -> tuple[F64, F64, F64, Bool]:
     """Both roots phi of a cos(phi) + b sin(phi) = c on a first axis of two, with their
     cosines and sines, and whether they exist: (phi, cos, sin, ok), (2, 1, 1, N)."""
@@ -392,6 +384,7 @@ class _Chain:
                 out = (Ps.T @ Y.reshape(3, -1)).reshape((4, 3) + shape)
                 out[3] += sign[3] * cols[3]
                 cols, sign = list(out), [1.0, 1.0, 1.0, 1.0]
+
         def dist(j: int) -> F64:
             d = cols[j] - target[j] if sign[j] > 0 else cols[j] + target[j]
             out: F64 = np.abs(d).max(axis=0)
