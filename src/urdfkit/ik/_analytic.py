@@ -181,7 +181,7 @@ def _wrist(g: _Geom, T: F64) -> tuple[list[F64], Bool]:
     for T (4, 4, N) the entries of the poses of DH frame 6 in frame 0."""
     d, a, sa, ca = g.d, g.a, g.sa, g.ca
     R, p = T[:3, :3], T[:3, 3]
-    pw = p - np.tensordot(g.off, R, axes=(0, 1))          # the wrist centre, (3, N)
+    pw = p - (R[:, 0] * g.off[0] + R[:, 1] * g.off[1] + R[:, 2] * g.off[2])  # wrist centre
     # With alpha_2 = pi axis 3 points against axis 2: Rx(pi) Rz(phi) = Rz(-phi) Rx(pi).
     e2 = g.e2
     h = d[1] + e2 * (d[2] + ca[2] * d[3])
@@ -236,7 +236,7 @@ def _parallel(g: _Geom, T: F64) -> tuple[list[F64], Bool]:
     exist, for T (4, 4, N) the entries of the poses of DH frame 6 in frame 0."""
     d, a, sa, ca = g.d, g.a, g.sa, g.ca
     R, p = T[:3, :3], T[:3, 3]
-    p5 = p - np.tensordot(g.off, R, axes=(0, 1))          # joint 5's origin, (3, N)
+    p5 = p - (R[:, 0] * g.off[0] + R[:, 1] * g.off[1] + R[:, 2] * g.off[2])  # joint 5
     # With alpha_2 or alpha_3 = pi the parallel axes alternate in sense:
     # Rx(pi) Rz(phi) = Rz(-phi) Rx(pi); e23 is the sense of axis 4 against axis 2.
     e2, e23 = g.e2, g.e2 * g.e3
@@ -527,7 +527,9 @@ def _duplicates(Q: F64, valid: Bool) -> Bool:
     every joint (at singularities), for joint values Q (6, 8, n): pairs whose weighted
     sums of joint values differ by more than the weights' sum times _SAME cannot repeat
     each other, and only the poses with a closer pair are compared joint by joint."""
-    sig = np.tensordot(_SIG, Q, axes=1)                                    # (8, n)
+    sig = Q[0] * _SIG[0]                                                   # (8, n)
+    for k in range(1, 6):
+        sig = sig + Q[k] * _SIG[k]
     later, earlier = np.triu_indices(8, 1)[::-1]
     near = np.abs(sig[later] - sig[earlier]) <= _SIG.sum() * _SAME * (1 + 1e-6) + 1e-12
     near &= valid[earlier]
