@@ -324,8 +324,10 @@ class DHTable:
         For a table extracted from a robot (``source_robot`` set) it is the solver
         [`urdfkit.ik.analytic`][urdfkit.ik.analytic] returns for the chain, every solution
         checked by the FK of the URDF (a modified-convention table is extracted again in
-        the standard one).  For a table without a robot (built by hand, read from JSON,
-        edited) the check is the table's own FK (through the URDF chain
+        the standard one; a table extracted with ``snap`` solves the snapped geometry
+        and keeps only what the unsnapped URDF confirms).  For a table without a robot
+        (built by hand, read from JSON, edited) the check is the table's own FK (through
+        the URDF chain
         [`to_robot`][urdfkit.dh.to_robot] makes of it); the solver's ``checked_against``
         says which.
 
