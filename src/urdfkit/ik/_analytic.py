@@ -337,64 +337,54 @@ class _Chain:
         return _Chain(consts=snapped, joints=tuple(moving),
                       perms=tuple(_signed_permutation(P[:, :3]) for P in snapped[1:]))
 
-    def error(self, q: list[F64], target: F64) -> F64:
+    def error(self, q: list[F64], target: F64, ws: dict[Any, F64] | None = None) -> F64:
         """max |FK(q) - target| over the pose entries, for joint values q (arrays that
         broadcast to one shape S) and target (4, 3, ...), its columns, broadcasting with S.
 
-        The pose is held as its four columns, each (3, ...) with a sign (the column is
-        sign * array, so that negating one costs nothing).  Rz(q) mixes the first two;
-        a constant whose rotation only permutes and negates axes (rpy multiples of
-        pi/2, common) permutes the columns and adds its translation, any other is one
-        (4, 3) by (3, 3 S) product."""
+        The pose is held as its four columns (4, 3, S).  Rz(q) mixes the first two; a
+        constant whose rotation only permutes and negates axes (rpy multiples of pi/2,
+        common) moves columns and adds its translation, any other is one (4, 3) by
+        (3, 3 S) product.  Every step writes into buffers of ``ws`` (kept by the caller
+        across chunks of one call): fresh large arrays cost page faults."""
         S = np.broadcast_shapes(*(x.shape for x in q))
-        lead = (1,) * len(S)
-        P0 = self.consts[0]
-        cols: list[Any] = [P0[:, j].reshape((3,) + lead) for j in range(4)]
-        sign = [1.0, 1.0, 1.0, 1.0]
+        ws = {} if ws is None else ws
+        key = ("fk", S)
+        if key not in ws:
+            ws[key] = np.empty((3, 4, 3) + S)
+            ws[key + ("tmp",)] = np.empty((3,) + S)
+        buf, tmp = ws[key], ws[key + ("tmp",)]
+        M, N, Y = buf[0], buf[1], buf[2][:3]
+        np.copyto(M, self.consts[0].T.reshape((4, 3) + (1,) * len(S)))
         for qk, P, perm in zip(q, self.consts[1:], self.perms, strict=True):
             c, s = _cos_sin(qk)
-            a0, a1, flip = cols[0], cols[1], sign[0] * sign[1]
-            ys = [sign[0], sign[1], sign[2]]
+            # The columns of M Rz(q): (c m0 + s m1, c m1 - s m0, m2).
+            np.multiply(c, M[0], out=Y[0])
+            np.multiply(s, M[1], out=tmp)
+            Y[0] += tmp
+            np.multiply(c, M[1], out=Y[1])
+            np.multiply(s, M[0], out=tmp)
+            Y[1] -= tmp
+            Y[2] = M[2]
+            # (M Rz(q)) P into N.
             if perm is not None:
-                # The columns of M Rz(q): (c m0 + s m1, c m1 - s m0, m2), signs kept
-                # apart; column j of (M Rz(q)) P is P[k, j] times column k of it.
-                y = [c * a0 + s * a1 if flip > 0 else c * a0 - s * a1,
-                     c * a1 - s * a0 if flip > 0 else c * a1 + s * a0, cols[2]]
-                new: list[Any] = [y[k] for k in perm[0]]
-                nsign = [ys[k] * f for k, f in zip(perm[0], perm[1], strict=True)]
-                acc: Any = cols[3] if sign[3] > 0 else -cols[3]
+                for j, (k, f) in enumerate(zip(perm[0], perm[1], strict=True)):
+                    if f > 0:
+                        N[j] = Y[k]
+                    else:
+                        np.negative(Y[k], out=N[j])
+                N[3] = M[3]
                 for k in range(3):
                     if P[k, 3] != 0.0:
-                        acc = acc + y[k] * (ys[k] * float(P[k, 3]))
-                cols, sign = [*new, acc], [*nsign, 1.0]
+                        np.multiply(Y[k], float(P[k, 3]), out=tmp)
+                        N[3] += tmp
             else:
-                shape = np.broadcast_shapes(c.shape, a0.shape[1:], a1.shape[1:],
-                                            cols[2].shape[1:])
-                Y = np.empty((3, 3) + shape)
-                np.multiply(c, a0, out=Y[0])
-                np.multiply(c, a1, out=Y[1])
-                if flip > 0:
-                    Y[0] += s * a1
-                    Y[1] -= s * a0
-                else:
-                    Y[0] -= s * a1
-                    Y[1] += s * a0
-                Y[2] = cols[2]
-                Ps = P * np.array(ys)[:, None]                     # the signs folded in
-                out = (Ps.T @ Y.reshape(3, -1)).reshape((4, 3) + shape)
-                out[3] += sign[3] * cols[3]
-                cols, sign = list(out), [1.0, 1.0, 1.0, 1.0]
-
-        def dist(j: int) -> F64:
-            d = cols[j] - target[j] if sign[j] > 0 else cols[j] + target[j]
-            out: F64 = np.abs(d).max(axis=0)
-            return out
-
-        err = dist(0)
-        for j in (1, 2, 3):
-            err = np.maximum(err, dist(j))
-        out_err: F64 = np.broadcast_to(err, S)
-        return out_err
+                np.matmul(P.T, Y.reshape(3, -1), out=N.reshape(4, -1))
+                N[3] += M[3]
+            M, N = N, M
+        np.subtract(M, target, out=N)
+        np.abs(N, out=N)
+        err: F64 = N.max(axis=(0, 1))
+        return err
 
 
 # -- the solver ------------------------------------------------------------------------
@@ -458,12 +448,14 @@ class AnalyticIK:
         N = a.shape[0]
         q = np.full((N, 8, 6), np.nan)
         valid = np.zeros((N, 8), dtype=bool)
-        # In chunks, so that the (2, 2, 2, n) working arrays stay in the cache.
+        # In chunks, so that the (2, 2, 2, n) working arrays stay in the cache, and with
+        # the largest of them kept from one chunk to the next.
+        ws: dict[Any, F64] = {}
         for i in range(0, N, _CHUNK):
-            self._solve_chunk(a[i:i + _CHUNK], q[i:i + _CHUNK], valid[i:i + _CHUNK])
+            self._solve_chunk(a[i:i + _CHUNK], q[i:i + _CHUNK], valid[i:i + _CHUNK], ws)
         return q, valid
 
-    def _solve_chunk(self, a: F64, q_out: F64, v_out: Bool) -> None:
+    def _solve_chunk(self, a: F64, q_out: F64, v_out: Bool, ws: dict[Any, F64]) -> None:
         n = a.shape[0]
         shape = (2, 2, 2, n)
         with np.errstate(all="ignore"):
@@ -478,13 +470,15 @@ class AnalyticIK:
             if valid.mean() < 0.5:
                 idx = np.nonzero(valid)
                 err = self._chain.error([np.broadcast_to(v, shape)[idx] for v in q],
-                                        target[:, :, idx[3]])
+                                        target[:, :, idx[3]], ws)
                 good = np.zeros(shape, dtype=bool)
                 good[idx] = err <= self.tol
             else:
-                err = self._chain.error(q, target.reshape(4, 3, 1, 1, 1, n))
+                err = self._chain.error(q, target.reshape(4, 3, 1, 1, 1, n), ws)
                 good = valid & (err <= self.tol)
-        Q = np.empty((6,) + shape)
+        if ("Q", n) not in ws:
+            ws["Q", n] = np.empty((6,) + shape)
+        Q = ws["Q", n]
         for k in range(6):
             Q[k] = q[k]
         Q8 = Q.reshape(6, 8, n)
