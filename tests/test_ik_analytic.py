@@ -367,3 +367,16 @@ def test_duplicate_branches_are_dropped_once() -> None:
     expected = np.zeros((8, 3), dtype=bool)
     expected[3, 0] = expected[6, 2] = True
     np.testing.assert_array_equal(_duplicates(Q, valid), expected)
+
+
+def test_a_batch_gives_what_each_pose_alone_gives_across_chunks() -> None:
+    # 1,030 poses run as chunks of 1,024 and 6; each pose solved alone must agree.
+    robot = load_quiet(erd_file("ur5_robot.urdf"))
+    solver = analytic(robot, None, "tool0")
+    q = random_configuration(robot, 1030, rng=20)
+    T = robot.fk(q, "tool0")
+    Q, valid = solver.solve_batch(T)
+    for i in (0, 1023, 1024, 1029):
+        np.testing.assert_array_equal(solver.solve(T[i]), Q[i][valid[i]])
+    empty_q, empty_valid = solver.solve_batch(np.zeros((0, 4, 4)))
+    assert empty_q.shape == (0, 8, 6) and empty_valid.shape == (0, 8)
