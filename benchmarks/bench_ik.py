@@ -319,9 +319,9 @@ def bench_analytic(n: int) -> list[list[str]]:
         solver = analytic(robot, None, tip, limits=False)
         q = random_configuration(robot, n, rng=0)
         T = robot.fk(q, solver.tip_link, base=solver.base_link)
-        # The best of three runs of one batched call on all n poses.
+        # The best of five runs of one batched call on all n poses.
         dt = cpu = math.inf
-        for _ in range(3):
+        for _ in range(5):
             t0, c0 = time.perf_counter(), time.process_time()
             Q, valid = solver.solve_batch(T)
             dt = min(dt, time.perf_counter() - t0)
