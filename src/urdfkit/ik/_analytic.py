@@ -37,7 +37,9 @@ joints (fixed joints included) with those A's; entries within 1e-15 of 0 or +-1
 count as exact, as in the tree's FK engine (it moves a pose by about 1e-16 m).  Each
 factor Rz(q_k) P_k mixes two columns and applies a constant, on structure-of-arrays
 columns; cos and sin of the returned q_k (after the whole-turn shifts) come from
-tan(q_k / 2), which numpy evaluates several times faster than cos and sin.
+tan(q_k / 2), which numpy evaluates several times faster than cos and sin.  Poses go
+in chunks of 1,024 so that the working arrays stay in the cache, and the check writes
+into buffers kept from one chunk to the next (fresh large arrays cost page faults).
 """
 
 from __future__ import annotations
