@@ -380,3 +380,20 @@ def test_a_batch_gives_what_each_pose_alone_gives_across_chunks() -> None:
         np.testing.assert_array_equal(solver.solve(T[i]), Q[i][valid[i]])
     empty_q, empty_valid = solver.solve_batch(np.zeros((0, 4, 4)))
     assert empty_q.shape == (0, 8, 6) and empty_valid.shape == (0, 8)
+
+
+def test_near_singular_branches_are_polished_onto_the_pose() -> None:
+    # Joint 5 within 1e-9..1e-5 rad of the wrist singularity: the arccos that gives it
+    # loses half the digits, and most branches miss 1e-9 by a little.  Gauss-Newton
+    # steps on the URDF chain bring them back; pinocchio confirms every one.
+    robot = load_quiet(PUMA)
+    solver = analytic(robot, limits=False)
+    rng = np.random.default_rng(21)
+    q = random_configuration(robot, 300, rng=22)
+    q[:, solver._cols[4]] = rng.choice([-1.0, 1.0], 300) * 10 ** rng.uniform(-9, -5, 300)
+    T = robot.fk(q, solver.tip_link)
+    Q, valid = solver.solve_batch(T)
+    assert valid.all(axis=1).mean() >= 0.9, valid.sum(axis=1).mean()   # 8 branches each
+    X = pin_chain_fk(pin.buildModelFromUrdf(str(PUMA)), solver.base_link, solver.tip_link,
+                     solver.joints, Q[valid])
+    assert np.abs(X - np.repeat(T, valid.sum(axis=1), axis=0)).max() <= 1e-9

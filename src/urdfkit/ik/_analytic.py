@@ -83,6 +83,11 @@ _SAME = 1e-9
 _EXACT = 1e-15
 #: Poses solved together: their (2, 2, 2, n) working arrays stay in the cache.
 _CHUNK = 1024
+#: A branch this close to the pose (max entry, m and rad) but not within tol is polished.
+_POLISH_FROM = 1e-6
+#: Three parallel axes: below this |sin(phi5)| axes 4 and 6 count as aligned and
+#: joint 6 is set to 0.
+_WRIST_FLAT = 1e-12
 
 _TWO_PI = 2.0 * math.pi
 # The sign of each binary choice, on its axis of the (2, 2, 2, N) branch arrays.
@@ -257,7 +262,7 @@ def _parallel(g: _Geom, T: F64) -> tuple[list[F64], Bool]:
     y0, y1 = u[0], ca[5] * u[1] - sa[5] * u[2]
     # w = Rx(al5)^T Rz(phi5)^T Rx(al4)^T e_z
     wx, wy = s4 * sf5, s4 * c5 * cf5 + c4 * s5
-    phi6 = np.where(np.abs(sf5) < 1e-12, 0.0, np.arctan2(wy, wx) - np.arctan2(y1, y0))
+    phi6 = np.where(np.abs(sf5) < _WRIST_FLAT, 0.0, np.arctan2(wy, wx) - np.arctan2(y1, y0))
     c6, s6 = _cos_sin(phi6)
     # K = T01^-1 T06 T56^-1 T45^-1 L4^-1 = A2 A3 Rz(phi4) (planar): its first column
     # and its origin (3, 2, ...), right to left, T56^-1 = L6^-1 Rz(-phi6).
@@ -341,7 +346,20 @@ class _Chain:
 
     def error(self, q: list[F64], target: F64, ws: dict[Any, F64] | None = None) -> F64:
         """max |FK(q) - target| over the pose entries, for joint values q (arrays that
-        broadcast to one shape S) and target (4, 3, ...), its columns, broadcasting with S.
+        broadcast to one shape S) and target (4, 3, ...), its columns, broadcasting with S."""
+        M, N = self._pose(q, ws)
+        np.subtract(M, target, out=N)
+        np.abs(N, out=N)
+        err: F64 = N.max(axis=(0, 1))
+        return err
+
+    def pose(self, q: list[F64]) -> F64:
+        """FK(q) as its four columns (4, 3, S), a new array."""
+        out: F64 = self._pose(q, None)[0].copy()
+        return out
+
+    def _pose(self, q: list[F64], ws: dict[Any, F64] | None) -> tuple[F64, F64]:
+        """FK(q) as (4, 3, S) columns in a buffer of ``ws``, and a second buffer.
 
         The pose is held as its four columns (4, 3, S).  Rz(q) mixes the first two; a
         constant whose rotation only permutes and negates axes (rpy multiples of pi/2,
@@ -383,10 +401,7 @@ class _Chain:
                 np.matmul(P.T, Y.reshape(3, -1), out=N.reshape(4, -1))
                 N[3] += M[3]
             M, N = N, M
-        np.subtract(M, target, out=N)
-        np.abs(N, out=N)
-        err: F64 = N.max(axis=(0, 1))
-        return err
+        return M, N
 
 
 # -- the solver ------------------------------------------------------------------------
@@ -471,13 +486,24 @@ class AnalyticIK:
             target = np.ascontiguousarray(a[:, :3, :].transpose(2, 1, 0))   # (4, 3, n)
             if valid.mean() < 0.5:
                 idx = np.nonzero(valid)
-                err = self._chain.error([np.broadcast_to(v, shape)[idx] for v in q],
-                                        target[:, :, idx[3]], ws)
-                good = np.zeros(shape, dtype=bool)
-                good[idx] = err <= self.tol
+                err = np.full(shape, np.inf)
+                err[idx] = self._chain.error([np.broadcast_to(v, shape)[idx] for v in q],
+                                             target[:, :, idx[3]], ws)
             else:
-                err = self._chain.error(q, target.reshape(4, 3, 1, 1, 1, n), ws)
-                good = valid & (err <= self.tol)
+                err = np.where(valid, self._chain.error(q, target.reshape(4, 3, 1, 1, 1, n),
+                                                        ws), np.inf)
+            good = err <= self.tol
+            # Near a singularity an arccos loses digits: a branch that misses the check by
+            # a little gets Gauss-Newton steps on the URDF chain, then the check again.
+            near = (err > self.tol) & (err < _POLISH_FROM)
+            if near.any():
+                q = [np.array(np.broadcast_to(v, shape)) for v in q]
+                idx = np.nonzero(near)
+                qs, ok_p = self._polish(np.stack([v[idx] for v in q], axis=-1),
+                                        target[:, :, idx[3]])
+                for k in range(6):
+                    q[k][idx] = qs[:, k]
+                good[idx] = ok_p
         if ("Q", n) not in ws:
             ws["Q", n] = np.empty((6,) + shape)
         Q = ws["Q", n]
@@ -498,6 +524,27 @@ class AnalyticIK:
         out: F64 = np.broadcast_to(base, s.shape[:-1] + (self._tree.dof,)).copy()
         out[..., self._cols] = s
         return out
+
+    def _polish(self, qs: F64, target: F64) -> tuple[F64, Bool]:
+        """Three Gauss-Newton steps on the chain's FK (central differences) for joint
+        values qs (K, 6) and targets (4, 3, K); the new values and which pass the check
+        inside the limits."""
+        h = 1e-6
+        for _ in range(3):
+            r = (self._chain.pose(list(qs.T)) - target).reshape(12, -1).T       # (K, 12)
+            J = np.empty(r.shape + (6,))
+            for k in range(6):
+                dq = np.zeros(6)
+                dq[k] = h
+                plus = self._chain.pose(list((qs + dq).T))
+                minus = self._chain.pose(list((qs - dq).T))
+                J[:, :, k] = ((plus - minus) / (2.0 * h)).reshape(12, -1).T
+            qs = qs - (np.linalg.pinv(J, rcond=1e-10) @ r[..., None])[..., 0]
+        free = ~(np.isfinite(self._lo) | np.isfinite(self._hi))   # kept in [-pi, pi)
+        qs[:, free] -= _TWO_PI * np.floor((qs[:, free] + math.pi) * (1.0 / _TWO_PI))
+        err = self._chain.error(list(qs.T), target)
+        inside = np.all((qs >= self._lo) & (qs <= self._hi), axis=-1)
+        return qs, (err <= self.tol) & inside
 
     def _joint_values(self, phi: list[F64], ok: Bool) -> tuple[list[F64], Bool]:
         """DH angles to joint values, wrapped to [-pi, pi) and moved by a whole turn
