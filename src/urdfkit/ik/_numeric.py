@@ -40,10 +40,20 @@ from ..errors import (
 )
 from ..kinematics import KinematicTree, as_configuration, fk_links, random_configuration
 from ..kinematics._plan import Plan, get_plan, run_single
+from ..kinematics.forward import _sampling_bounds
+from ..kinematics.tree import _limits
 from ..kinematics.forward import TreeLike
 from ..model import Robot
 from ..model._services import provide
 from ..model.joint_types import JointKind, joint_spec
+from ._chain import (
+    Chain,
+    compile_chain,
+    damped_step,
+    pose_jacobian,
+    pose_jacobian_one,
+    rotation_residual,
+)
 
 __all__ = ["IKResult", "ik", "rotation_error", "rotation_log"]
 
@@ -231,6 +241,12 @@ class _Setup:
     hi: F64
     active_q: NDArray[np.bool_]   # (dof,) entries the solver may change
     plan: Plan                    # the FK program of ``links``
+    slo: F64                      # (len(lin_q),) where restarts are drawn (finite)
+    shi: F64
+    mimic_chk: tuple[tuple[int, float, float, float, float], ...]
+    # ^ (q index of the source, multiplier, offset, lower, upper) per limited mimic joint
+    wrap_c: NDArray[np.int64]     # positions in lin_q of the wrap_q entries
+    chain: Chain | None           # the compiled serial chain, when the problem is one
 
 
 def _ancestors_joints(t: KinematicTree, link: int) -> list[int]:
@@ -349,11 +365,101 @@ def _compile(t: KinematicTree, tips: tuple[int, ...], base: int,
         base_slot = -1
     links = tuple(t.link_names[k] for k, _ in sorted(slots.items(), key=lambda kv: kv[1]))
     lq = np.array(lin_q, dtype=np.int64)
+    lo, hi, slo, shi, wrap, chk = _bounds(t, lq, set(wrap_q))
+    chain = None
+    if len(tips) == 1 and base_frame is None and not quats:
+        chain = _chain_of(t, tips[0], base, col0, credited, nc)
     return _Setup(tree=t, links=links, frames=frames, base=base_frame, base_slot=base_slot,
                   nc=nc, lin_cols=np.array(lin_cols, dtype=np.int64), lin_q=lq,
-                  quats=tuple(quats), wrap_q=np.array(wrap_q, dtype=np.int64),
-                  lo=np.asarray(t.lower)[lq], hi=np.asarray(t.upper)[lq], active_q=active_q,
-                  plan=get_plan(t, tuple(t.link_index(n) for n in links)))
+                  quats=tuple(quats), wrap_q=np.array(wrap, dtype=np.int64),
+                  lo=lo, hi=hi, active_q=active_q,
+                  plan=get_plan(t, tuple(t.link_index(n) for n in links)),
+                  slo=slo, shi=shi, mimic_chk=chk,
+                  wrap_c=np.array([lin_q.index(qi) for qi in wrap], dtype=np.int64),
+                  chain=chain)
+
+
+def _chain_of(t: KinematicTree, tip: int, base: int,
+              col0: dict[int, int], credited: Any, nc: int) -> Chain | None:
+    """The problem as a serial chain (`urdfkit.ik._chain`), when the base is the root or
+    an ancestor of the tip and only revolute and prismatic joints move the tip."""
+    tip_path = t.joint_path(tip)
+    base_path = t.joint_path(base) if base >= 0 else []
+    if tip_path[:len(base_path)] != base_path:
+        return None
+    drive: dict[int, tuple[int, float, float]] = {}
+    for j in tip_path[len(base_path):]:
+        got = credited(j)
+        if got is None:
+            continue
+        src, mult = got
+        if src not in col0 or joint_spec(t.joint_types[src]).nv != 1:
+            return None
+        off = float(t.mimic_off[j]) if t.q_index[j] < 0 else 0.0
+        drive[j] = (col0[src], mult, off)
+    return compile_chain(t, tip_path[len(base_path):], np.eye(4), drive, nc)
+
+
+def _bounds(t: KinematicTree, lq: NDArray[np.int64], wrap: set[int]
+            ) -> tuple[F64, F64, F64, F64, list[int], tuple[tuple[int, float, float, float,
+                                                                    float], ...]]:
+    """Limits of the solved entries ``lq`` with the mimic joints' own limits mapped back
+    onto their sources, where restarts are drawn, the entries still wrapped, and the
+    mimic limits to check at the end.
+
+    A mimic joint's value is m = mult * x + off, so lo_m <= m <= hi_m bounds x by
+    (lo_m - off) / mult and (hi_m - off) / mult, swapped when mult < 0 (nothing when
+    mult == 0).  A continuous source that gets a finite range this way is no longer
+    wrapped; it keeps [-pi, pi] within that range when they overlap."""
+    lo = np.asarray(t.lower, dtype=np.float64)[lq].copy()
+    hi = np.asarray(t.upper, dtype=np.float64)[lq].copy()
+    slo, shi = (b[lq].copy() for b in _sampling_bounds(t))
+    where = {int(qi): k for k, qi in enumerate(lq)}
+    chk: list[tuple[int, float, float, float, float]] = []
+    narrowed: set[int] = set()
+    for j in range(len(t.joint_names)):
+        src = int(t.mimic_src[j])
+        if t.q_index[j] >= 0 or src < 0 or joint_spec(t.joint_types[j]).nv != 1:
+            continue
+        mlo, mhi = (v[0] for v in _limits(t.robot.joint(t.joint_names[j])))
+        if not (math.isfinite(mlo) or math.isfinite(mhi)):
+            continue
+        mult, off, qi = float(t.mimic_mult[j]), float(t.mimic_off[j]), int(t.q_index[src])
+        chk.append((qi, mult, off, mlo, mhi))
+        k = where.get(qi)
+        if k is None or mult == 0.0:
+            continue
+        a = _inward((mlo - off) / mult, mult, off, mlo, mhi)
+        b = _inward((mhi - off) / mult, mult, off, mlo, mhi)
+        a, b = (a, b) if mult > 0.0 else (b, a)
+        lo[k] = max(lo[k], a)
+        hi[k] = min(hi[k], b)
+        narrowed.add(k)
+    keep_wrap = []
+    for qi in sorted(wrap):
+        k = where[qi]
+        if k not in narrowed:
+            keep_wrap.append(qi)
+        elif max(lo[k], -math.pi) <= min(hi[k], math.pi):
+            lo[k], hi[k] = max(lo[k], -math.pi), min(hi[k], math.pi)
+    slo = np.clip(slo, lo, hi)
+    shi = np.clip(shi, lo, hi)
+    return lo, hi, slo, shi, keep_wrap, tuple(chk)
+
+
+def _inward(x: float, mult: float, off: float, mlo: float, mhi: float) -> float:
+    """``x`` moved by ulps, if rounding put ``mult * x + off`` just outside [mlo, mhi]."""
+    if not math.isfinite(x):
+        return x
+    for _ in range(8):
+        m = mult * x + off
+        if m < mlo:
+            x = math.nextafter(x, math.inf if mult > 0.0 else -math.inf)
+        elif m > mhi:
+            x = math.nextafter(x, -math.inf if mult > 0.0 else math.inf)
+        else:
+            break
+    return x
 
 
 def _frame_jacobian(f: _Frame, X: F64) -> F64:
@@ -728,7 +834,7 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
     if len(setup.wrap_q):
         Q0[:, setup.wrap_q] = _wrap(Q0[:, setup.wrap_q])
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
-    one = _solve_one if N == 1 and setup.base is None and not setup.quats else _solve
+    one = _pick(setup, N)
     q, ok, perr, rerr, nit, nrs = one(setup, T, Q0, w, pose, tol_p, tol_r, iters,
                                       n_restarts, rng)
     if not batch:
@@ -738,6 +844,13 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
     return IKResult(q=q.reshape(batch + (t.dof,)), success=ok.reshape(batch),
                     pos_error=perr.reshape(batch), rot_error=rerr.reshape(batch),
                     iterations=nit.reshape(batch), restarts=nrs.reshape(batch))
+
+
+def _pick(s: _Setup, N: int) -> Any:
+    """The solver for N problems of setup ``s``."""
+    if s.chain is not None:
+        return _solve_chain
+    return _solve_one if N == 1 and s.base is None and not s.quats else _solve
 
 
 def _as_tree(obj: Any) -> KinematicTree:
@@ -781,9 +894,8 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
     nit = np.zeros(N, dtype=np.int64)
     nrs = np.zeros(N, dtype=np.int64)
     if s.nc == 0:  # nothing can move: evaluate q0 once
-        ev0 = _evaluate(s, Q0, T, pose, want_j=False)
-        ok = (ev0.pos <= tol_p) & ((ev0.rot <= tol_r) if pose else True)
-        return Q0, ok, ev0.pos, ev0.rot, np.ones(N, dtype=np.int64), nrs
+        ok, perr, rerr = _finish(s, T, Q0, pose, tol_p, tol_r)
+        return Q0, ok, perr, rerr, np.ones(N, dtype=np.int64), nrs
 
     # The working set: one entry per attempt in progress.  An entry belongs to a
     # problem (``own``); a problem's first attempt starts from q0 and, when it gets
@@ -889,11 +1001,175 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
         ev = _Eval(e=ev.e[sel_all], J=ev.J[sel_all], pos=ev.pos[sel_all],
                    rot=ev.rot[sel_all])
 
-    # The honest check: errors of the returned configurations, by FK.
-    final = _evaluate(s, best_q, T, pose, want_j=False)
-    inside = np.all((best_q >= t.lower) & (best_q <= t.upper), axis=-1)
-    ok = (final.pos <= tol_p) & ((final.rot <= tol_r) if pose else True) & inside
-    return best_q, ok, final.pos, final.rot, nit, nrs
+    ok, perr, rerr = _finish(s, T, best_q, pose, tol_p, tol_r)
+    return best_q, ok, perr, rerr, nit, nrs
+
+
+# -- serial chains: the same algorithm on the compiled chain ------------------------------
+
+def _eval_chain(ch: Chain, x: F64, TR: F64, Tp: F64, pose: bool
+                ) -> tuple[F64, F64, F64, F64]:
+    """Residual (m, n), Jacobian (m, nc, n), position and rotation errors (n,) at solved
+    coordinates x (nc, n), targets TR (3, 3, n), Tp (3, n); batch axis last."""
+    Rc, p, J = pose_jacobian(ch, x, pose)
+    ep = Tp - p
+    pos = np.sqrt(np.einsum("in,in->n", ep, ep))
+    if not pose:
+        return ep, J, pos, np.zeros(x.shape[1])
+    rv, ang, M = rotation_residual(TR, Rc)
+    far = np.nonzero(ang > 3.0)[0]
+    if len(far):
+        rv[:, far] = rotation_log(np.moveaxis(M[:, :, far], -1, 0)).T
+        ang[far] = np.sqrt(np.einsum("in,in->n", rv[:, far], rv[:, far]))
+    return np.concatenate([ep, rv]), J, pos, ang
+
+
+def _step_chain(s: _Setup, x: F64, e: F64, J: F64, w: F64 | None, lam: F64) -> F64:
+    """`_step` on the compiled chain, batch axis last: x (nc, n) -> the trial (nc, n)."""
+    if w is not None:
+        J = J * w[:, None, None]
+        e = e * w[:, None]
+    dv = damped_step(J, e, lam)
+    lo, hi = s.lo[:, None], s.hi[:, None]
+    tol = 1e-12
+    blocked = ((x <= lo + tol) & (dv < 0.0)) | ((x >= hi - tol) & (dv > 0.0))
+    rows = np.nonzero(blocked.any(axis=0))[0]
+    if len(rows):
+        # Joints on a limit that the step pushes further out are held for this step.
+        Jb = J[:, :, rows] * ~blocked[None, :, rows]
+        dv[:, rows] = damped_step(Jb, e[:, rows], lam[rows])
+    out: F64 = np.clip(x + dv, lo, hi)
+    if len(s.wrap_q):
+        wc = s.wrap_c
+        out[wc] = _wrap(out[wc])
+    return out
+
+
+def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: float,
+                 max_iter: int, restarts: int, rng: np.random.Generator
+                 ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64],
+                            NDArray[np.int64]]:
+    """`_solve` on a compiled serial chain: the same attempts, damping, stall test, fans
+    and restarts, with every array laid out batch axis last."""
+    ch = s.chain
+    assert ch is not None
+    N = Q0.shape[0]
+    lq = s.lin_q
+    nc = len(lq)
+    TR_all = np.ascontiguousarray(T[:, 0, :3, :3].transpose(1, 2, 0))
+    Tp_all = np.ascontiguousarray(T[:, 0, :3, 3].T)
+    ww = None if np.all(w == 1.0) else w
+    X0 = np.ascontiguousarray(Q0[:, lq].T)            # (nc, N)
+    best_x = X0.copy()
+    best_cost = np.full(N, np.inf)
+    ok = np.zeros(N, dtype=bool)
+    nit = np.zeros(N, dtype=np.int64)
+    nrs = np.zeros(N, dtype=np.int64)
+
+    def fresh(k: int) -> F64:
+        out: F64 = rng.uniform(s.slo[:, None], s.shi[:, None], size=(nc, k))
+        return out
+
+    own = np.arange(N)
+    first = np.ones(N, dtype=bool)
+    x = X0.copy()
+    cost = np.full(N, np.inf)
+    lam = np.full(N, _LAMBDA0)
+    att = np.zeros(N, dtype=np.int64)
+    ref = np.full(N, np.inf)
+    e = J = pos = rot = None
+    trial = X0
+    TR, Tp = TR_all, Tp_all
+    while len(own):
+        e_t, J_t, pos_t, rot_t = _eval_chain(ch, trial, TR, Tp, pose)
+        ew = e_t if ww is None else e_t * ww[:, None]
+        c_t = np.einsum("in,in->n", ew, ew)
+        nit += np.bincount(own, minlength=N)
+        att += 1
+        keep = c_t < cost
+        if e is None or J is None or pos is None or rot is None or keep.all():
+            x, e, J, pos, rot, cost = trial, e_t, J_t, pos_t, rot_t, c_t
+        else:
+            x = np.where(keep, trial, x)
+            e = np.where(keep, e_t, e)
+            J = np.where(keep, J_t, J)
+            pos = np.where(keep, pos_t, pos)
+            rot = np.where(keep, rot_t, rot)
+            cost = np.where(keep, c_t, cost)
+        lam = np.where(keep, np.maximum(lam * _SHRINK, _LAMBDA_MIN), lam * _GROW)
+        better = np.nonzero(cost < best_cost[own])[0]
+        if len(better):
+            sel = better[_first_per_owner(own[better], cost[better])]
+            best_x[:, own[sel]] = x[:, sel]
+            best_cost[own[sel]] = cost[sel]
+        conv = (pos <= tol_p) & ((rot <= tol_r) if pose else True)
+        if conv.any():
+            ci = np.nonzero(conv)[0]
+            sel = ci[_first_per_owner(own[ci], cost[ci])]
+            best_x[:, own[sel]] = x[:, sel]
+            best_cost[own[sel]] = -1.0
+            ok[own[sel]] = True
+        done = ok[own]
+        check = att % _STALL_EVERY == 0
+        slow = check & (cost > _STALL_RATIO * ref)
+        ref = np.where(check, cost, ref)
+        stuck = ~done & ((lam > _LAMBDA_MAX) | (att >= max_iter) | slow)
+        nxt = _step_chain(s, x, e, J, ww, lam)
+        if not (done.any() or stuck.any()):
+            trial = nxt
+            continue
+        budget = restarts - nrs[own]
+        cand = stuck & (budget > 0)
+        fan = cand & (first | (len(own) <= _FEW))
+        if fan.any():
+            fi = np.nonzero(fan)[0]
+            fan[fi[_rank_in_owner(own[fi]) > 0]] = False
+        fanned = np.zeros(N, dtype=bool)
+        fanned[own[fan]] = True
+        again = cand & ~fan & ~fanned[own]
+        if again.any():
+            ai = np.nonzero(again)[0]
+            again[ai[_rank_in_owner(own[ai]) >= budget[ai]]] = False
+        stay = ~done & ~(stuck & ~fan & ~again)
+        if again.any():
+            ri = np.nonzero(again)[0]
+            nxt[:, ri] = fresh(len(ri))
+            cost[ri] = np.inf
+            ref[ri] = np.inf
+            lam[ri] = _LAMBDA0
+            att[ri] = 0
+            np.add.at(nrs, own[ri], 1)
+        keep_idx = np.nonzero(stay)[0]
+        parts = [keep_idx]
+        n_extra = 0
+        if fan.any():
+            fi = np.nonzero(fan)[0]
+            fan_width = _FAN if len(own) > _FEW else _FAN_FEW
+            width = np.minimum(fan_width, budget[fi])
+            rep = np.repeat(fi, width - 1)
+            n_extra = len(rep)
+            nxt[:, fi] = fresh(len(fi))
+            cost[fi] = np.inf
+            ref[fi] = np.inf
+            lam[fi] = _LAMBDA0
+            att[fi] = 0
+            first[fi] = False
+            np.add.at(nrs, own[fi], width)
+            parts.append(rep)
+        sel_all = np.concatenate(parts)
+        own, cost, lam, att, first, ref = (own[sel_all], cost[sel_all], lam[sel_all],
+                                           att[sel_all], first[sel_all], ref[sel_all])
+        x, e, J, pos, rot = (x[:, sel_all], e[:, sel_all], J[:, :, sel_all], pos[sel_all],
+                             rot[sel_all])
+        trial = nxt[:, sel_all]
+        if n_extra:
+            trial[:, len(keep_idx):] = fresh(n_extra)
+        TR, Tp = TR_all[:, :, own], Tp_all[:, own]
+
+    best_q = Q0.copy()
+    best_q[:, lq] = best_x.T
+    ok, perr, rerr = _finish(s, T, best_q, pose, tol_p, tol_r)
+    return best_q, ok, perr, rerr, nit, nrs
 
 
 # -- one problem: the same algorithm without the batch bookkeeping ----------------------
@@ -1047,11 +1323,8 @@ def _solve_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol
             break
         nrs += 1
         start = _random_starts(s, q0[None], rng)[0]
-    final = _evaluate(s, best_q[None], T, pose, want_j=False)
-    inside = bool(np.all((best_q >= t.lower) & (best_q <= t.upper)))
-    ok = (final.pos <= tol_p) & ((final.rot <= tol_r) if pose else True) & inside
-    return (best_q[None], np.asarray(ok, dtype=bool).reshape(1), final.pos, final.rot,
-            np.array([nit]), np.array([nrs]))
+    ok, perr, rerr = _finish(s, T, best_q[None], pose, tol_p, tol_r)
+    return best_q[None], ok, perr, rerr, np.array([nit]), np.array([nrs])
 
 
 def _inv_one(X: F64) -> F64:
@@ -1062,11 +1335,35 @@ def _inv_one(X: F64) -> F64:
 
 
 def _random_starts(s: _Setup, base: F64, rng: np.random.Generator) -> F64:
-    """``base`` (n, dof) with the solved entries drawn uniformly inside the limits."""
-    fresh = random_configuration(s.tree, len(base), rng)
+    """``base`` (n, dof) with the solved entries drawn uniformly inside the limits
+    (mimic joints' limits included)."""
     out: F64 = base.copy()
-    out[:, s.active_q] = fresh[:, s.active_q]
+    if s.quats:
+        fresh = random_configuration(s.tree, len(base), rng)
+        out[:, s.active_q] = fresh[:, s.active_q]
+    if len(s.lin_q):
+        out[:, s.lin_q] = rng.uniform(s.slo, s.shi, size=(len(base), len(s.lin_q)))
     return out
+
+
+def _inside(s: _Setup, q: F64) -> NDArray[np.bool_]:
+    """Whether configurations q (n, dof) respect every limit, the mimic joints' own
+    limits (as FK expands them) included."""
+    t = s.tree
+    ok: NDArray[np.bool_] = np.all((q >= t.lower) & (q <= t.upper), axis=-1)
+    for qi, mult, off, mlo, mhi in s.mimic_chk:
+        m = mult * q[:, qi] + off
+        ok &= (m >= mlo) & (m <= mhi)
+    return ok
+
+
+def _finish(s: _Setup, T: F64, best_q: F64, pose: bool, tol_p: float, tol_r: float
+            ) -> tuple[NDArray[np.bool_], F64, F64]:
+    """The honest check: success and errors of the returned configurations, by the
+    tree's FK (not the solver's own model of the chain)."""
+    final = _evaluate(s, best_q, T, pose, want_j=False)
+    ok = (final.pos <= tol_p) & ((final.rot <= tol_r) if pose else True) & _inside(s, best_q)
+    return np.asarray(ok, dtype=bool), final.pos, final.rot
 
 
 # The Robot method of the same name calls this (urdfkit.model._services).

@@ -1,0 +1,311 @@
+"""A serial chain compiled for the numeric IK inner loop: pose and Jacobian in one pass.
+
+The generic solver path runs the tree's FK engine and assembles the Jacobian from the
+link poses it returns.  For the common problem (one tip, a base that is the root or an
+ancestor of the tip, only revolute and prismatic joints on the path, mimic joints
+allowed) this module does both at once, with everything the loop needs precomputed:
+
+    X_BT = F_0 Rz(th_0) F_1 Rz(th_1) ... F_{k-1} Rz(th_{k-1}) F_k
+
+Each joint's axis a is turned onto z by a constant rotation A (columns e1, e2, a), so
+Rot(a, th) = A Rz(th) A^T and Trans(a, d) = A Tz(d) A^T; the constants F_i absorb the
+joint origins, the runs of fixed joints between moving ones, and the A, A^T pairs.  A
+joint's world axis is then the third column of the pose right after F_i, its origin
+that pose's translation, which is all the geometric Jacobian needs.
+
+Batched layout: a pose is kept as H (4, 3, n), the three columns of R and then p, each
+over the n problems (batch axis last, every entry a contiguous vector), so that the
+constant factor is one GEMM, H <- G_i @ H (G_i = [[R_F^T, 0], [p_F^T, 1]] applied to
+the (4, 3n) view), and Rz(th) mixes rows 0 and 1.  The single-problem form does the
+same on Python floats, with the entries of F_i that are 0 (within 1e-15, like the FK
+engine's permutation test) dropped from the products.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..kinematics import KinematicTree, plane_basis
+from ..model.joint_types import JointKind, joint_spec
+
+F64 = NDArray[np.float64]
+
+#: Entries of a constant factor this close to 0 are dropped in the scalar products
+#: (a pose moves by about 1e-16, far below any IK tolerance; success is decided by the
+#: tree's own FK anyway).
+_ZERO = 1e-15
+
+
+@dataclass(frozen=True, slots=True)
+class Chain:
+    """The compiled chain from the base to one tip (see the module docstring).
+
+    Joint i's value is ``mult[i] * x[col[i]] + off[i]`` where x (nc,) holds the solved
+    coordinates (the solver's columns).
+    """
+
+    G: F64                       # (k + 1, 4, 4) constant factors in the transposed form
+    prismatic: tuple[bool, ...]  # (k,) slides instead of turns
+    col: NDArray[np.int64]       # (k,) solved coordinate each joint follows
+    mult: F64                    # (k,) multiplier (1 unless a mimic joint)
+    off: F64                     # (k,) offset, rad or m (0 unless a mimic joint)
+    plain: bool                  # col == 0..k-1, mult == 1, off == 0 (no mimic)
+    nc: int
+    terms: tuple[tuple[tuple[tuple[int, float], ...], ...], ...]  # scalar form of G
+
+    @property
+    def n_joints(self) -> int:
+        return len(self.prismatic)
+
+
+def compile_chain(t: KinematicTree, path: list[int], tip_pose: F64,
+                  drive: dict[int, tuple[int, float, float]], nc: int) -> Chain | None:
+    """The chain over the joints ``path`` (base to tip order), or None when a joint on it
+    is neither fixed (or not moving) nor a revolute/prismatic joint in ``drive``
+    (joint index -> (column, multiplier, offset)).  ``tip_pose`` is the constant pose of
+    the tip in the last joint's child frame (the identity for a link)."""
+    F = np.eye(4)      # the constant accumulated since the last moving joint
+    Gs: list[F64] = []
+    prism: list[bool] = []
+    cols: list[int] = []
+    mults: list[float] = []
+    offs: list[float] = []
+    for j in path:
+        spec = joint_spec(t.joint_types[j])
+        if spec.kind is JointKind.FIXED or not spec.moves(t.axis[j]):
+            F = F @ t.X_PJ[j]
+            continue
+        if spec.kind not in (JointKind.ROTATION, JointKind.TRANSLATION) or j not in drive:
+            return None
+        A = np.eye(4)
+        A[:3, :3] = plane_basis(t.axis[j])
+        F = F @ t.X_PJ[j] @ A
+        Gs.append(_transposed(F))
+        c, m, o = drive[j]
+        prism.append(spec.kind is JointKind.TRANSLATION)
+        cols.append(c)
+        mults.append(m)
+        offs.append(o)
+        F = np.eye(4)
+        F[:3, :3] = A[:3, :3].T
+    F = F @ tip_pose
+    Gs.append(_transposed(F))
+    k = len(prism)
+    col = np.array(cols, dtype=np.int64)
+    mult = np.array(mults)
+    off = np.array(offs)
+    plain = (k == nc and bool(np.all(col == np.arange(k))) and bool(np.all(mult == 1.0))
+             and bool(np.all(off == 0.0)))
+    G = np.array(Gs)
+    terms = tuple(tuple(tuple((m, float(g[r, m])) for m in range(4)
+                              if abs(g[r, m]) > _ZERO) for r in range(4)) for g in G)
+    return Chain(G=G, prismatic=tuple(prism), col=col, mult=mult, off=off, plain=plain,
+                 nc=nc, terms=terms)
+
+
+def _transposed(F: F64) -> F64:
+    """G with H' = G @ H for H = (columns of R, p) stacked as rows: H' = pose @ F."""
+    G = np.zeros((4, 4))
+    G[:3, :3] = F[:3, :3].T
+    G[3, :3] = F[:3, 3]
+    G[3, 3] = 1.0
+    return G
+
+
+# -- batched: structure of arrays, batch axis last -----------------------------------
+
+def pose_jacobian(ch: Chain, x: F64, pose: bool) -> tuple[F64, F64, F64]:
+    """Tip rotation columns (3, 3, n) (``R[:, j]`` is ``out[j]``), tip position (3, n)
+    and the Jacobian (6 or 3, nc, n) (rows: linear, then angular velocity, base frame)
+    for solved coordinates x (nc, n)."""
+    n = x.shape[1]
+    k = ch.n_joints
+    th = x if ch.plain else ch.mult[:, None] * x[ch.col] + ch.off[:, None]
+    c = np.cos(th)
+    s = np.sin(th)
+    Z = np.empty((k, 3, n))
+    O = np.empty((k, 3, n))
+    H = np.empty((4, 3, n))
+    H[...] = ch.G[0][:, :3, None]
+    for i in range(k):
+        if i:
+            H = (ch.G[i] @ H.reshape(4, 3 * n)).reshape(4, 3, n)
+        Z[i] = H[2]
+        O[i] = H[3]
+        if ch.prismatic[i]:
+            H[3] += th[i] * H[2]
+        else:
+            h0 = H[0] * c[i]
+            h0 += H[1] * s[i]
+            h1 = H[1] * c[i]
+            h1 -= H[0] * s[i]
+            H[0] = h0
+            H[1] = h1
+    H = (ch.G[k] @ H.reshape(4, 3 * n)).reshape(4, 3, n)
+    p = H[3]
+    r = p[None] - O                                      # (k, 3, n)
+    rows = 6 if pose else 3
+    J = np.empty((rows, k, n))
+    J[0] = Z[:, 1] * r[:, 2] - Z[:, 2] * r[:, 1]
+    J[1] = Z[:, 2] * r[:, 0] - Z[:, 0] * r[:, 2]
+    J[2] = Z[:, 0] * r[:, 1] - Z[:, 1] * r[:, 0]
+    if pose:
+        J[3:] = Z.transpose(1, 0, 2)
+    for i in range(k):
+        if ch.prismatic[i]:
+            J[:3, i] = Z[i]
+            if pose:
+                J[3:, i] = 0.0
+    if not ch.plain:
+        Jc = np.zeros((rows, ch.nc, n))
+        for i in range(k):
+            Jc[:, ch.col[i]] += ch.mult[i] * J[:, i]
+        J = Jc
+    return H[:3], p, J
+
+
+def rotation_residual(TR: F64, Rc: F64) -> tuple[F64, F64, F64]:
+    """Rotation vectors (3, n) and angles (n,) of M = TR R^T, and M (3, 3, n), for
+    target rotations TR (3, 3, n) and rotations given by their columns Rc (3, 3, n)
+    (``R[:, j] = Rc[j]``).
+
+    From the trace and the skew part of M (M[a, b] = sum_j TR[a, j] R[b, j]), accurate
+    except near pi, where the skew part vanishes: the caller redoes angles > 3 from
+    the full matrix."""
+    M = np.einsum("ajn,jbn->abn", TR, Rc)
+    vx = 0.5 * (M[2, 1] - M[1, 2])
+    vy = 0.5 * (M[0, 2] - M[2, 0])
+    vz = 0.5 * (M[1, 0] - M[0, 1])
+    sv = np.sqrt(vx * vx + vy * vy + vz * vz)
+    cth = 0.5 * (M[0, 0] + M[1, 1] + M[2, 2] - 1.0)
+    ang = np.arctan2(sv, cth)
+    kk = np.where(sv > 1e-300, ang / np.where(sv > 1e-300, sv, 1.0), 1.0)
+    rv = np.stack([vx * kk, vy * kk, vz * kk])
+    return rv, ang, M
+
+
+def spd_solve(A: F64, b: F64) -> F64:
+    """x (m, n) with A x = b for symmetric positive definite A (m, m, n), b (m, n):
+    a Cholesky factorization written over the batch vectors (only A's lower triangle
+    is read)."""
+    m = A.shape[0]
+    L: list[list[F64]] = [[] for _ in range(m)]
+    inv_d: list[F64] = []
+    for i in range(m):
+        for j in range(i + 1):
+            acc = A[i, j].copy()
+            for q in range(j):
+                acc -= L[i][q] * L[j][q]
+            if i == j:
+                d = 1.0 / np.sqrt(np.maximum(acc, 1e-300))
+                L[i].append(acc)      # unused diagonal slot
+                inv_d.append(d)
+            else:
+                acc *= inv_d[j]
+                L[i].append(acc)
+    y: list[F64] = []
+    for i in range(m):
+        acc = b[i].copy()
+        for q in range(i):
+            acc -= L[i][q] * y[q]
+        acc *= inv_d[i]
+        y.append(acc)
+    x: list[F64] = [y[0]] * m
+    for i in reversed(range(m)):
+        acc = y[i].copy()
+        for q in range(i + 1, m):
+            acc -= L[q][i] * x[q]
+        acc *= inv_d[i]
+        x[i] = acc
+    return np.stack(x)
+
+
+def damped_step(J: F64, e: F64, lam: F64) -> F64:
+    """dx (nc, n) minimizing |J dx - e|^2 + lam |dx|^2 for J (m, nc, n), e (m, n),
+    lam (n,): in the m x m form J^T (J J^T + lam I)^-1 e when m <= nc, else
+    (J^T J + lam I)^-1 J^T e."""
+    m, nc, _n = J.shape
+    if m <= nc:
+        A = np.einsum("ikn,jkn->ijn", J, J)
+        for i in range(m):
+            A[i, i] += lam
+        y = spd_solve(A, e)
+        out: F64 = np.einsum("ikn,in->kn", J, y)
+        return out
+    A = np.einsum("ikn,iln->kln", J, J)
+    for i in range(nc):
+        A[i, i] += lam
+    return spd_solve(A, np.einsum("ikn,in->kn", J, e))
+
+
+# -- one problem: Python floats ---------------------------------------------------------
+
+def pose_jacobian_one(ch: Chain, x: list[float]
+                      ) -> tuple[list[float], list[float], list[list[float]]]:
+    """For one problem: the tip rotation R (9 floats, row-major), position (3 floats)
+    and the Jacobian's columns (nc lists of 6 floats: linear, angular)."""
+    k = ch.n_joints
+    if ch.plain:
+        th = x
+    else:
+        th = [ch.mult[i] * x[ch.col[i]] + ch.off[i] for i in range(k)]
+    terms = ch.terms
+    # H: three columns of R and p, each three floats (identity at the base).
+    H = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]]
+    zs: list[list[float]] = []
+    os_: list[list[float]] = []
+    for i in range(k + 1):
+        new: list[list[float]] = []
+        for r in terms[i]:
+            if len(r) == 1:
+                m, g = r[0]
+                h = H[m]
+                new.append([g * h[0], g * h[1], g * h[2]] if g != 1.0 else h)
+            else:
+                a0 = a1 = a2 = 0.0
+                for m, g in r:
+                    h = H[m]
+                    a0 += g * h[0]
+                    a1 += g * h[1]
+                    a2 += g * h[2]
+                new.append([a0, a1, a2])
+        H = new
+        if i == k:
+            break
+        zs.append(H[2])
+        os_.append(H[3])
+        t = th[i]
+        if ch.prismatic[i]:
+            z, p = H[2], H[3]
+            H[3] = [p[0] + t * z[0], p[1] + t * z[1], p[2] + t * z[2]]
+        else:
+            cc, ss = math.cos(t), math.sin(t)
+            u, v = H[0], H[1]
+            H[0] = [cc * u[0] + ss * v[0], cc * u[1] + ss * v[1], cc * u[2] + ss * v[2]]
+            H[1] = [cc * v[0] - ss * u[0], cc * v[1] - ss * u[1], cc * v[2] - ss * u[2]]
+    c0, c1, c2, p = H
+    R = [c0[0], c1[0], c2[0], c0[1], c1[1], c2[1], c0[2], c1[2], c2[2]]
+    px, py, pz = p
+    cols: list[list[float]] = []
+    for i in range(k):
+        z = zs[i]
+        if ch.prismatic[i]:
+            cols.append([z[0], z[1], z[2], 0.0, 0.0, 0.0])
+            continue
+        o = os_[i]
+        rx, ry, rz = px - o[0], py - o[1], pz - o[2]
+        cols.append([z[1] * rz - z[2] * ry, z[2] * rx - z[0] * rz, z[0] * ry - z[1] * rx,
+                     z[0], z[1], z[2]])
+    if not ch.plain:
+        acc = [[0.0] * 6 for _ in range(ch.nc)]
+        for i in range(k):
+            mm = float(ch.mult[i])
+            dst = acc[int(ch.col[i])]
+            for r6 in range(6):
+                dst[r6] += mm * cols[i][r6]
+        cols = acc
+    return R, [px, py, pz], cols
