@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -55,6 +56,7 @@ class Chain:
     off: F64                     # (k,) offset, rad or m (0 unless a mimic joint)
     plain: bool                  # col == 0..k-1, mult == 1, off == 0 (no mimic)
     nc: int
+    cache: dict[Any, Any]        # the compiled single-problem kernels
     terms: tuple[tuple[tuple[tuple[int, float], ...], ...], ...]  # scalar form of G
 
     @property
@@ -104,7 +106,7 @@ def compile_chain(t: KinematicTree, path: list[int], tip_pose: F64,
     terms = tuple(tuple(tuple((m, float(g[r, m])) for m in range(4)
                               if abs(g[r, m]) > _ZERO) for r in range(4)) for g in G)
     return Chain(G=G, prismatic=tuple(prism), col=col, mult=mult, off=off, plain=plain,
-                 nc=nc, terms=terms)
+                 nc=nc, terms=terms, cache={})
 
 
 def _transposed(F: F64) -> F64:
@@ -309,3 +311,171 @@ def pose_jacobian_one(ch: Chain, x: list[float]
                 dst[r6] += mm * cols[i][r6]
         cols = acc
     return R, [px, py, pz], cols
+
+
+# -- one problem: straight-line code for this chain ------------------------------------
+#
+# At one problem per call numpy's per-call overhead dominates, and even a loop over the
+# chain's factors in Python costs more than the arithmetic.  So the pose, Jacobian and
+# residual of this chain, and the damped solve of its size, are written out as Python
+# source once per chain (floats by repr, which round-trips exactly; entries of the
+# constants within 1e-15 of 0 dropped), compiled, and cached on the chain.  The same
+# technique as `dataclasses` uses for ``__init__``; the source holds numbers only.
+
+def _lin(terms: list[tuple[float, str]]) -> str:
+    """Source of sum(coefficient * variable), 0.0 when empty."""
+    out: list[str] = []
+    for g, v in terms:
+        if g == 1.0:
+            s = v
+        elif g == -1.0:
+            s = f"-{v}"
+        else:
+            s = f"{g!r}*{v}"
+        out.append(s if not out or s.startswith("-") else "+" + s)
+    return "".join(out).replace("+-", "-") if out else "0.0"
+
+
+def _fk_source(ch: Chain, pose: bool) -> str:
+    """Source of ``evaluate(x, T)``: x the solved coordinates (a sequence of nc
+    floats), T the target as 12 floats (rotation rows, then position) -> (residual,
+    Jacobian columns flat (nc * m, column after column), position error (m), rotation
+    angle (rad), whether the angle is near pi (then redo the rotation part))."""
+    k = ch.n_joints
+    L = ["def evaluate(x, T, cos=cos, sin=sin, sqrt=sqrt, atan2=atan2):"]
+    L.append("    " + ", ".join(f"x{i}" for i in range(ch.nc)) + ", = x")
+    for i in range(k):
+        src = f"x{int(ch.col[i])}"
+        m, o = float(ch.mult[i]), float(ch.off[i])
+        th = src if (m == 1.0 and o == 0.0) else f"({m!r}*{src}+{o!r})"
+        if ch.prismatic[i]:
+            L.append(f"    t{i} = {th}")
+        else:
+            L.append(f"    C{i} = cos({th}); S{i} = sin({th})")
+    cols = ("a", "b", "c")
+    L.append("    a0, a1, a2, b0, b1, b2, c0, c1, c2, p0, p1, p2 = "
+             "1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0")
+    for f in range(k + 1):
+        G = ch.G[f]
+        lhs: list[str] = []
+        rhs: list[str] = []
+        for r in range(4):
+            for comp in range(3):
+                terms = [(float(G[r, m]), f"{cols[m]}{comp}") for m in range(3)
+                         if abs(G[r, m]) > _ZERO]
+                if r == 3:
+                    terms.append((1.0, f"p{comp}"))
+                    var = f"p{comp}"
+                else:
+                    var = f"{cols[r]}{comp}"
+                expr = _lin(terms)
+                if expr != var:
+                    lhs.append(var)
+                    rhs.append(expr)
+        if lhs:
+            L.append(f"    {', '.join(lhs)} = {', '.join(rhs)}")
+        if f == k:
+            break
+        L.append(f"    z{f}_0, z{f}_1, z{f}_2, o{f}_0, o{f}_1, o{f}_2 = c0, c1, c2, p0, p1, p2")
+        if ch.prismatic[f]:
+            L.append(f"    p0, p1, p2 = p0+t{f}*c0, p1+t{f}*c1, p2+t{f}*c2")
+        else:
+            C, S = f"C{f}", f"S{f}"
+            L.append(f"    a0, a1, a2, b0, b1, b2 = {C}*a0+{S}*b0, {C}*a1+{S}*b1, {C}*a2+{S}*b2, "
+                     f"{C}*b0-{S}*a0, {C}*b1-{S}*a1, {C}*b2-{S}*a2")
+    # Joint columns (linear, angular), then the solver's columns.
+    m = 6 if pose else 3
+    jc: list[list[str]] = []
+    for i in range(k):
+        z = [f"z{i}_{d}" for d in range(3)]
+        if ch.prismatic[i]:
+            jc.append(z + ["0.0"] * 3)
+            continue
+        L.append(f"    r0, r1, r2 = p0-o{i}_0, p1-o{i}_1, p2-o{i}_2")
+        L.append(f"    v{i}_0, v{i}_1, v{i}_2 = {z[1]}*r2-{z[2]}*r1, {z[2]}*r0-{z[0]}*r2, "
+                 f"{z[0]}*r1-{z[1]}*r0")
+        jc.append([f"v{i}_{d}" for d in range(3)] + z)
+    flat: list[str] = []
+    for cidx in range(ch.nc):
+        members = [i for i in range(k) if int(ch.col[i]) == cidx]
+        for row in range(m):
+            terms = [(float(ch.mult[i]), jc[i][row]) for i in members if jc[i][row] != "0.0"]
+            flat.append(_lin(terms))
+    L.append("    e0, e1, e2 = T[9]-p0, T[10]-p1, T[11]-p2")
+    L.append("    pos = sqrt(e0*e0+e1*e1+e2*e2)")
+    L.append("    J = (" + ", ".join(flat) + ",)")
+    if not pose:
+        L.append("    return (e0, e1, e2), J, pos, 0.0, False")
+    else:
+        # M = T_R R^T: M[a][b] = row a of T_R . row b of R; R's row i is (a_i, b_i, c_i).
+        L.append("    m01 = T[0]*a1+T[1]*b1+T[2]*c1; m10 = T[3]*a0+T[4]*b0+T[5]*c0")
+        L.append("    m02 = T[0]*a2+T[1]*b2+T[2]*c2; m20 = T[6]*a0+T[7]*b0+T[8]*c0")
+        L.append("    m12 = T[3]*a2+T[4]*b2+T[5]*c2; m21 = T[6]*a1+T[7]*b1+T[8]*c1")
+        L.append("    tr = T[0]*a0+T[1]*b0+T[2]*c0+T[3]*a1+T[4]*b1+T[5]*c1+T[6]*a2+T[7]*b2"
+                 "+T[8]*c2")
+        L.append("    vx = 0.5*(m21-m12); vy = 0.5*(m02-m20); vz = 0.5*(m10-m01)")
+        L.append("    sv = sqrt(vx*vx+vy*vy+vz*vz)")
+        L.append("    ang = atan2(sv, 0.5*(tr-1.0))")
+        L.append("    kk = ang/sv if sv > 1e-300 else 1.0")
+        L.append("    if ang > 3.0:")
+        L.append("        return ((e0, e1, e2, (a0, b0, c0, a1, b1, c1, a2, b2, c2)), J, pos, ang,"
+                 " True)")
+        L.append("    return (e0, e1, e2, vx*kk, vy*kk, vz*kk), J, pos, ang, False")
+    return "\n".join(L) + "\n"
+
+
+def _solve_source(m: int, nc: int) -> str:
+    """Source of ``step(J, e, lam)``: the damped least-squares step (nc floats) for a
+    Jacobian given column after column (nc * m floats) and a residual (m floats)."""
+    L = ["def step(J, e, lam, sqrt=sqrt):"]
+    L.append("    " + ", ".join(f"j{c}_{i}" for c in range(nc) for i in range(m)) + ", = J")
+    L.append("    " + ", ".join(f"e{i}" for i in range(m)) + ", = e")
+    small = m <= nc
+    n = m if small else nc
+    for i in range(n):
+        for j in range(i + 1):
+            if small:   # A = J J^T
+                terms = "+".join(f"j{c}_{i}*j{c}_{j}" for c in range(nc))
+            else:       # A = J^T J
+                terms = "+".join(f"j{i}_{r}*j{j}_{r}" for r in range(m))
+            L.append(f"    A{i}_{j} = {terms}" + ("+lam" if i == j else ""))
+    if small:
+        L.append("    " + ", ".join(f"b{i}" for i in range(n)) + ", = e")
+    else:
+        for c in range(nc):
+            L.append(f"    b{c} = " + "+".join(f"j{c}_{r}*e{r}" for r in range(m)))
+    # Cholesky A = L L^T (L over the A names), then L y = b, L^T z = y.
+    for i in range(n):
+        for j in range(i + 1):
+            acc = f"A{i}_{j}" + "".join(f"-L{i}_{q}*L{j}_{q}" for q in range(j))
+            if i == j:
+                L.append(f"    d{i} = 1.0/sqrt(max({acc}, 1e-300))")
+            else:
+                L.append(f"    L{i}_{j} = ({acc})*d{j}")
+    for i in range(n):
+        acc = f"b{i}" + "".join(f"-L{i}_{q}*y{q}" for q in range(i))
+        L.append(f"    y{i} = ({acc})*d{i}")
+    for i in reversed(range(n)):
+        acc = f"y{i}" + "".join(f"-L{q}_{i}*z{q}" for q in range(i + 1, n))
+        L.append(f"    z{i} = ({acc})*d{i}")
+    if small:
+        outs = ["+".join(f"j{c}_{i}*z{i}" for i in range(m)) for c in range(nc)]
+    else:
+        outs = [f"z{c}" for c in range(nc)]
+    L.append("    return [" + ", ".join(outs) + "]")
+    return "\n".join(L) + "\n"
+
+
+def scalar_kernels(ch: Chain, pose: bool) -> tuple[Any, Any]:
+    """``(evaluate, step)`` for one problem on this chain (see `_fk_source` and
+    `_solve_source`), compiled once and cached on the chain."""
+    key = ("scalar", pose)
+    got = ch.cache.get(key)
+    if got is None:
+        env: dict[str, Any] = {"cos": math.cos, "sin": math.sin, "sqrt": math.sqrt,
+                               "atan2": math.atan2}
+        exec(compile(_fk_source(ch, pose), "<urdfkit.ik chain>", "exec"), env)  # noqa: S102
+        exec(compile(_solve_source(6 if pose else 3, ch.nc), "<urdfkit.ik step>", "exec"),
+             env)  # noqa: S102
+        got = ch.cache[key] = (env["evaluate"], env["step"])
+    return got

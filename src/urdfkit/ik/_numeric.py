@@ -51,8 +51,8 @@ from ._chain import (
     compile_chain,
     damped_step,
     pose_jacobian,
-    pose_jacobian_one,
     rotation_residual,
+    scalar_kernels,
 )
 
 __all__ = ["IKResult", "ik", "rotation_error", "rotation_log"]
@@ -69,13 +69,20 @@ _LAMBDA_MAX = 1e6
 _SHRINK = 0.5
 _GROW = 4.0
 #: How many attempts from random configurations replace a stuck first attempt.
-_FAN = 2
+_FAN = 1
 #: ... and how many when at most `_FEW` attempts are in progress.
 _FAN_FEW = 8
 _FEW = 64
+#: Restarts are drawn in a box around the middle of the joint ranges: from there far
+#: more attempts converge than from anywhere in the ranges (on panda about 70 % instead
+#: of 43 %; fewer get caught on a limit).  Its half-width is this fraction of the half
+#: range at the first restart and grows by the next per restart, up to the full range.
+_SPREAD0 = 0.25
+_SPREAD_STEP = 0.05
 #: An attempt counts as stuck when its cost has not halved in this many evaluations.
 _STALL_EVERY = 4
 _STALL_RATIO = 0.5
+_STALL_FIRST = False
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -849,7 +856,7 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
 def _pick(s: _Setup, N: int) -> Any:
     """The solver for N problems of setup ``s``."""
     if s.chain is not None:
-        return _solve_chain
+        return _solve_chain_one if N == 1 else _solve_chain
     return _solve_one if N == 1 and s.base is None and not s.quats else _solve
 
 
@@ -964,7 +971,7 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
         # Restarts: replace a stuck attempt by one from a random configuration ...
         if again.any():
             ri = np.nonzero(again)[0]
-            nxt[ri] = _random_starts(s, Q0[own[ri]], rng)
+            nxt[ri] = _random_starts(s, Q0[own[ri]], rng, nrs[own[ri]])
             cost[ri] = np.inf
             ref[ri] = np.inf
             lam[ri] = _LAMBDA0
@@ -982,7 +989,7 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
             width = np.minimum(fan_width, budget[fi])
             rep = np.repeat(fi, width - 1)
             extra = rep
-            nxt[fi] = _random_starts(s, Q0[own[fi]], rng)
+            nxt[fi] = _random_starts(s, Q0[own[fi]], rng, nrs[own[fi]])
             cost[fi] = np.inf
             ref[fi] = np.inf
             lam[fi] = _LAMBDA0
@@ -997,7 +1004,8 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
         trial = nxt[sel_all]
         if len(extra):
             # The copies need their own random starts.
-            trial[len(keep_idx):] = _random_starts(s, Q0[own[len(keep_idx):]], rng)
+            trial[len(keep_idx):] = _random_starts(s, Q0[own[len(keep_idx):]], rng,
+                                                   nrs[own[len(keep_idx):]])
         ev = _Eval(e=ev.e[sel_all], J=ev.J[sel_all], pos=ev.pos[sel_all],
                    rot=ev.rot[sel_all])
 
@@ -1029,14 +1037,29 @@ def _step_chain(s: _Setup, x: F64, e: F64, J: F64, w: F64 | None, lam: F64) -> F
     if w is not None:
         J = J * w[:, None, None]
         e = e * w[:, None]
-    dv = damped_step(J, e, lam)
     lo, hi = s.lo[:, None], s.hi[:, None]
     tol = 1e-12
-    blocked = ((x <= lo + tol) & (dv < 0.0)) | ((x >= hi - tol) & (dv > 0.0))
-    rows = np.nonzero(blocked.any(axis=0))[0]
+    at_lo = x <= lo + tol
+    at_hi = x >= hi - tol
+    # Joints on a limit that the step pushes further out are held for this step.  Which
+    # ones is first guessed from the gradient J^T e (the step's direction for large
+    # damping), so that usually one solve suffices; a joint the solved step still
+    # pushes out is added and that problem solved again.
+    held = np.zeros(x.shape, dtype=bool)
+    cand = np.nonzero((at_lo | at_hi).any(axis=0))[0]
+    if len(cand):
+        g = np.einsum("ikn,in->kn", J[:, :, cand], e[:, cand])
+        held[:, cand] = (at_lo[:, cand] & (g < 0.0)) | (at_hi[:, cand] & (g > 0.0))
+    hr = np.nonzero(held.any(axis=0))[0]
+    Js = J
+    if len(hr):
+        Js = J.copy()
+        Js[:, :, hr] *= ~held[None, :, hr]
+    dv = damped_step(Js, e, lam)
+    more = ((at_lo & (dv < 0.0)) | (at_hi & (dv > 0.0))) & ~held
+    rows = np.nonzero(more.any(axis=0))[0]
     if len(rows):
-        # Joints on a limit that the step pushes further out are held for this step.
-        Jb = J[:, :, rows] * ~blocked[None, :, rows]
+        Jb = J[:, :, rows] * ~(held[None, :, rows] | more[None, :, rows])
         dv[:, rows] = damped_step(Jb, e[:, rows], lam[rows])
     out: F64 = np.clip(x + dv, lo, hi)
     if len(s.wrap_q):
@@ -1066,8 +1089,8 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
     nit = np.zeros(N, dtype=np.int64)
     nrs = np.zeros(N, dtype=np.int64)
 
-    def fresh(k: int) -> F64:
-        out: F64 = rng.uniform(s.slo[:, None], s.shi[:, None], size=(nc, k))
+    def fresh(owners: NDArray[np.int64]) -> F64:
+        out: F64 = _fresh(s, nrs[owners], rng).T
         return out
 
     own = np.arange(N)
@@ -1110,6 +1133,8 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
             best_cost[own[sel]] = -1.0
             ok[own[sel]] = True
         done = ok[own]
+        if _STALL_FIRST:
+            ref = np.where(att == 1, cost, ref)
         check = att % _STALL_EVERY == 0
         slow = check & (cost > _STALL_RATIO * ref)
         ref = np.where(check, cost, ref)
@@ -1133,7 +1158,7 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
         stay = ~done & ~(stuck & ~fan & ~again)
         if again.any():
             ri = np.nonzero(again)[0]
-            nxt[:, ri] = fresh(len(ri))
+            nxt[:, ri] = fresh(own[ri])
             cost[ri] = np.inf
             ref[ri] = np.inf
             lam[ri] = _LAMBDA0
@@ -1148,7 +1173,7 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
             width = np.minimum(fan_width, budget[fi])
             rep = np.repeat(fi, width - 1)
             n_extra = len(rep)
-            nxt[:, fi] = fresh(len(fi))
+            nxt[:, fi] = fresh(own[fi])
             cost[fi] = np.inf
             ref[fi] = np.inf
             lam[fi] = _LAMBDA0
@@ -1163,13 +1188,132 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
                              rot[sel_all])
         trial = nxt[:, sel_all]
         if n_extra:
-            trial[:, len(keep_idx):] = fresh(n_extra)
+            trial[:, len(keep_idx):] = fresh(own[len(keep_idx):])
         TR, Tp = TR_all[:, :, own], Tp_all[:, own]
 
     best_q = Q0.copy()
     best_q[:, lq] = best_x.T
     ok, perr, rerr = _finish(s, T, best_q, pose, tol_p, tol_r)
     return best_q, ok, perr, rerr, nit, nrs
+
+
+def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float,
+                     tol_r: float, max_iter: int, restarts: int, rng: np.random.Generator
+                     ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64],
+                                NDArray[np.int64]]:
+    """`_solve_chain` for one problem, on Python floats with the chain's generated
+    kernels (`urdfkit.ik._chain.scalar_kernels`): the same steps, the same damping,
+    stall test and limits; restarts one after another."""
+    ch = s.chain
+    assert ch is not None
+    evaluate, step = scalar_kernels(ch, pose)
+    Tk = T[0, 0]
+    Tl = Tk[:3, :3].ravel().tolist() + Tk[:3, 3].tolist()
+    TR = Tk[:3, :3]
+    lo, hi = s.lo.tolist(), s.hi.tolist()
+    wrap = s.wrap_c.tolist()
+    wl = None if np.all(w == 1.0) else w.tolist()
+    nc = ch.nc
+    m = len(w)
+    two_pi, pi = 2.0 * math.pi, math.pi
+
+    def ev(x: list[float]) -> tuple[Any, Any, float, float, float]:
+        e, J, pos, rot, far = evaluate(x, Tl)
+        if far:
+            Rr = np.array(e[3]).reshape(3, 3)
+            rv, rot = _log3(TR @ Rr.T)
+            e = (e[0], e[1], e[2], rv[0], rv[1], rv[2])
+        if wl is not None:
+            e = [a * b for a, b in zip(e, wl, strict=True)]
+            J = [J[i] * wl[i % m] for i in range(len(J))]
+        cost = 0.0
+        for a in e:
+            cost += a * a
+        return e, J, pos, rot, cost
+
+    def advance(x: list[float], e: Any, J: Any, lam: float) -> list[float]:
+        # As in `_step_chain`: held joints guessed from the gradient, then checked.
+        at = [k for k in range(nc) if x[k] <= lo[k] + 1e-12 or x[k] >= hi[k] - 1e-12]
+        held: list[int] = []
+        for k in at:
+            g = 0.0
+            for i in range(m):
+                g += J[k * m + i] * e[i]
+            if (g < 0.0) == (x[k] <= lo[k] + 1e-12):
+                held.append(k)
+        Jb = J
+        if held:
+            Jb = list(J)
+            for k in held:
+                Jb[k * m:(k + 1) * m] = [0.0] * m
+        dv = step(Jb, e, lam)
+        more = [k for k in at if k not in held
+                and (dv[k] < 0.0 if x[k] <= lo[k] + 1e-12 else dv[k] > 0.0)]
+        if more:
+            Jb = list(Jb)
+            for k in more:
+                Jb[k * m:(k + 1) * m] = [0.0] * m
+            dv = step(Jb, e, lam)
+        out = [min(max(x[k] + dv[k], lo[k]), hi[k]) for k in range(nc)]
+        for k in wrap:
+            out[k] = (out[k] + pi) % two_pi - pi
+        return out
+
+    q0 = Q0[0]
+    x0 = q0[s.lin_q].tolist()
+    best_x, best_cost = x0, math.inf
+    done = False
+    nit = nrs = 0
+    start = x0
+    while True:
+        x = start
+        e, J, pos, rot, cost = ev(x)
+        nit += 1
+        lam, ref = _LAMBDA0, math.inf
+        att = 1
+        while True:
+            if cost < best_cost:
+                best_x, best_cost = x, cost
+            if pos <= tol_p and (rot <= tol_r or not pose):
+                best_x, done = x, True
+                break
+            if att % _STALL_EVERY == 0:
+                if cost > _STALL_RATIO * ref:
+                    break
+                ref = cost
+            if lam > _LAMBDA_MAX or att >= max_iter:
+                break
+            trial = advance(x, e, J, lam)
+            e_t, J_t, pos_t, rot_t, c_t = ev(trial)
+            nit += 1
+            att += 1
+            if c_t < cost:
+                x, e, J, pos, rot, cost = trial, e_t, J_t, pos_t, rot_t, c_t
+                lam = max(lam * _SHRINK, _LAMBDA_MIN)
+            else:
+                lam *= _GROW
+        if done or nrs >= restarts:
+            break
+        start = _fresh(s, np.array([nrs]), rng)[0].tolist()
+        nrs += 1
+    best_q = q0.copy()
+    best_q[s.lin_q] = best_x
+    ok, perr, rerr = _finish_one(s, T, best_q, pose, tol_p, tol_r)
+    return best_q[None], ok, perr, rerr, np.array([nit]), np.array([nrs])
+
+
+def _finish_one(s: _Setup, T: F64, q: F64, pose: bool, tol_p: float, tol_r: float
+                ) -> tuple[NDArray[np.bool_], F64, F64]:
+    """`_finish` for one configuration: the tree's single-configuration FK engine."""
+    X = run_single(s.tree, s.plan, q)
+    pos = rot = 0.0
+    for k, f in enumerate(s.frames):
+        Xt = X[f.tip_slot] if s.base_slot < 0 else _inv_one(X[s.base_slot]) @ X[f.tip_slot]
+        ep = T[0, k, :3, 3] - Xt[:3, 3]
+        pos = max(pos, math.sqrt(float(ep @ ep)))
+        rot = max(rot, _log3(T[0, k, :3, :3] @ Xt[:3, :3].T)[1])
+    ok = pos <= tol_p and (rot <= tol_r or not pose) and bool(_inside(s, q[None])[0])
+    return np.array([ok]), np.array([pos]), np.array([rot])
 
 
 # -- one problem: the same algorithm without the batch bookkeeping ----------------------
@@ -1321,8 +1465,8 @@ def _solve_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol
                 lam *= _GROW
         if done or nrs >= restarts:
             break
+        start = _random_starts(s, q0[None], rng, nrs)[0]
         nrs += 1
-        start = _random_starts(s, q0[None], rng)[0]
     ok, perr, rerr = _finish(s, T, best_q[None], pose, tol_p, tol_r)
     return best_q[None], ok, perr, rerr, np.array([nit]), np.array([nrs])
 
@@ -1334,15 +1478,32 @@ def _inv_one(X: F64) -> F64:
     return out
 
 
-def _random_starts(s: _Setup, base: F64, rng: np.random.Generator) -> F64:
-    """``base`` (n, dof) with the solved entries drawn uniformly inside the limits
-    (mimic joints' limits included)."""
+def _spread(done: Any) -> Any:
+    """Half-width (a fraction of the half range) of the box restart number ``done + 1``
+    is drawn from (see `_SPREAD0`)."""
+    return np.minimum(1.0, _SPREAD0 + _SPREAD_STEP * np.asarray(done, dtype=np.float64))
+
+
+def _fresh(s: _Setup, done: Any, rng: np.random.Generator) -> F64:
+    """Random solved entries (k, len(lin_q)) for restarts after ``done`` (k,) earlier
+    ones: uniform in a box around the middle of the ranges (mimic limits included)."""
+    f = _spread(done)[:, None]
+    mid = 0.5 * (s.slo + s.shi)
+    half = 0.5 * (s.shi - s.slo)
+    out: F64 = mid + half * f * rng.uniform(-1.0, 1.0, size=(len(f), len(s.lin_q)))
+    return np.clip(out, s.lo, s.hi)
+
+
+def _random_starts(s: _Setup, base: F64, rng: np.random.Generator,
+                   done: Any = 0) -> F64:
+    """``base`` (n, dof) with the solved entries drawn for a restart (`_fresh`); free
+    floating joints get uniform random orientations."""
     out: F64 = base.copy()
     if s.quats:
         fresh = random_configuration(s.tree, len(base), rng)
         out[:, s.active_q] = fresh[:, s.active_q]
     if len(s.lin_q):
-        out[:, s.lin_q] = rng.uniform(s.slo, s.shi, size=(len(base), len(s.lin_q)))
+        out[:, s.lin_q] = _fresh(s, np.broadcast_to(done, (len(base),)), rng)
     return out
 
 
