@@ -253,6 +253,8 @@ class _Setup:
     mimic_chk: tuple[tuple[int, float, float, float, float], ...]
     # ^ (q index of the source, multiplier, offset, lower, upper) per limited mimic joint
     wrap_c: NDArray[np.int64]     # positions in lin_q of the wrap_q entries
+    turn_c: NDArray[np.int64]     # positions in lin_q of angles with a range >= 2 pi
+    turn_m: NDArray[np.bool_]     # (len(lin_q),) the same as a mask
     chain: Chain | None           # the compiled serial chain, when the problem is one
 
 
@@ -373,6 +375,7 @@ def _compile(t: KinematicTree, tips: tuple[int, ...], base: int,
     links = tuple(t.link_names[k] for k, _ in sorted(slots.items(), key=lambda kv: kv[1]))
     lq = np.array(lin_q, dtype=np.int64)
     lo, hi, slo, shi, wrap, chk = _bounds(t, lq, set(wrap_q))
+    turn = _full_turns(t, lq, lo, hi, set(wrap))
     chain = None
     if len(tips) == 1 and base_frame is None and not quats:
         chain = _chain_of(t, tips[0], base, col0, credited, nc)
@@ -383,6 +386,7 @@ def _compile(t: KinematicTree, tips: tuple[int, ...], base: int,
                   plan=get_plan(t, tuple(t.link_index(n) for n in links)),
                   slo=slo, shi=shi, mimic_chk=chk,
                   wrap_c=np.array([lin_q.index(qi) for qi in wrap], dtype=np.int64),
+                  turn_c=turn, turn_m=np.isin(np.arange(len(lin_q)), turn),
                   chain=chain)
 
 
@@ -452,6 +456,35 @@ def _bounds(t: KinematicTree, lq: NDArray[np.int64], wrap: set[int]
     slo = np.clip(slo, lo, hi)
     shi = np.clip(shi, lo, hi)
     return lo, hi, slo, shi, keep_wrap, tuple(chk)
+
+
+def _full_turns(t: KinematicTree, lq: NDArray[np.int64], lo: F64, hi: F64,
+                wrap: set[int]) -> NDArray[np.int64]:
+    """Positions in ``lq`` of the limited angles whose range spans a full turn or more
+    and that no mimic joint follows: any value of such a joint has an equivalent
+    (the same pose) inside its limits, so a step past a limit is moved by whole turns
+    instead of being clipped (UR arms: +-2 pi)."""
+    followed = {int(t.q_index[int(t.mimic_src[j])]) for j in range(len(t.joint_names))
+                if t.q_index[j] < 0 and t.mimic_src[j] >= 0}
+    out: list[int] = []
+    for k, qi in enumerate(lq.tolist()):
+        j = next(j for j in range(len(t.joint_names))
+                 if t.q_index[j] >= 0 and int(t.q_index[j]) <= qi
+                 < int(t.q_index[j]) + joint_spec(t.joint_types[j]).nq)
+        spec = joint_spec(t.joint_types[j])
+        if (spec.kind is JointKind.ROTATION and qi not in wrap and qi not in followed
+                and hi[k] - lo[k] >= 2.0 * math.pi):
+            out.append(k)
+    return np.array(out, dtype=np.int64)
+
+
+def _into_range(v: F64, lo: F64, hi: F64) -> F64:
+    """Angles ``v`` moved by whole turns into [lo, hi] (a range of a full turn or more)
+    when they are outside it."""
+    two_pi = 2.0 * math.pi
+    v = np.where(v > hi, v - two_pi * np.ceil((v - hi) / two_pi), v)
+    out: F64 = np.where(v < lo, v + two_pi * np.ceil((lo - v) / two_pi), v)
+    return out
 
 
 def _inward(x: float, mult: float, off: float, mlo: float, mhi: float) -> float:
@@ -563,6 +596,7 @@ def _step(s: _Setup, q: F64, ev: _Eval, w: F64, lam: F64) -> F64:
         d = dv[:, s.lin_cols]
         tol = 1e-12
         blocked = (((qv <= s.lo + tol) & (d < 0.0)) | ((qv >= s.hi - tol) & (d > 0.0)))
+        blocked &= ~s.turn_m
         rows = np.nonzero(blocked.any(axis=1))[0]
         if len(rows):
             Jb = Jw[rows].copy()
@@ -573,7 +607,11 @@ def _step(s: _Setup, q: F64, ev: _Eval, w: F64, lam: F64) -> F64:
             dv[rows] = sub.solve(small)
     out: F64 = q.copy()
     if len(s.lin_q):
-        out[:, s.lin_q] = np.clip(q[:, s.lin_q] + dv[:, s.lin_cols], s.lo, s.hi)
+        v = q[:, s.lin_q] + dv[:, s.lin_cols]
+        if len(s.turn_c):
+            tc = s.turn_c
+            v[:, tc] = _into_range(v[:, tc], s.lo[tc], s.hi[tc])
+        out[:, s.lin_q] = np.clip(v, s.lo, s.hi)
     for c, qi in s.quats:
         out[:, qi:qi + 4] = _quat_exp_mul(dv[:, c:c + 3], q[:, qi:qi + 4])
     if len(s.wrap_q):
@@ -1041,6 +1079,10 @@ def _step_chain(s: _Setup, x: F64, e: F64, J: F64, w: F64 | None, lam: F64) -> F
     tol = 1e-12
     at_lo = x <= lo + tol
     at_hi = x >= hi - tol
+    if len(s.turn_c):
+        # A full turn's range is never a wall: those joints are not held.
+        at_lo[s.turn_c] = False
+        at_hi[s.turn_c] = False
     # Joints on a limit that the step pushes further out are held for this step.  Which
     # ones is first guessed from the gradient J^T e (the step's direction for large
     # damping), so that usually one solve suffices; a joint the solved step still
@@ -1061,7 +1103,11 @@ def _step_chain(s: _Setup, x: F64, e: F64, J: F64, w: F64 | None, lam: F64) -> F
     if len(rows):
         Jb = J[:, :, rows] * ~(held[None, :, rows] | more[None, :, rows])
         dv[:, rows] = damped_step(Jb, e[:, rows], lam[rows])
-    out: F64 = np.clip(x + dv, lo, hi)
+    out: F64 = x + dv
+    if len(s.turn_c):
+        tc = s.turn_c
+        out[tc] = _into_range(out[tc], lo[tc], hi[tc])
+    np.clip(out, lo, hi, out=out)
     if len(s.wrap_q):
         wc = s.wrap_c
         out[wc] = _wrap(out[wc])
@@ -1212,6 +1258,7 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
     TR = Tk[:3, :3]
     lo, hi = s.lo.tolist(), s.hi.tolist()
     wrap = s.wrap_c.tolist()
+    turns = set(s.turn_c.tolist())
     wl = None if np.all(w == 1.0) else w.tolist()
     nc = ch.nc
     m = len(w)
@@ -1233,7 +1280,8 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
 
     def advance(x: list[float], e: Any, J: Any, lam: float) -> list[float]:
         # As in `_step_chain`: held joints guessed from the gradient, then checked.
-        at = [k for k in range(nc) if x[k] <= lo[k] + 1e-12 or x[k] >= hi[k] - 1e-12]
+        at = [k for k in range(nc) if (x[k] <= lo[k] + 1e-12 or x[k] >= hi[k] - 1e-12)
+              and k not in turns]
         held: list[int] = []
         for k in at:
             g = 0.0
@@ -1254,7 +1302,15 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
             for k in more:
                 Jb[k * m:(k + 1) * m] = [0.0] * m
             dv = step(Jb, e, lam)
-        out = [min(max(x[k] + dv[k], lo[k]), hi[k]) for k in range(nc)]
+        out = [x[k] + dv[k] for k in range(nc)]
+        for k in turns:
+            v = out[k]
+            if v > hi[k]:
+                v -= two_pi * math.ceil((v - hi[k]) / two_pi)
+            elif v < lo[k]:
+                v += two_pi * math.ceil((lo[k] - v) / two_pi)
+            out[k] = v
+        out = [min(max(out[k], lo[k]), hi[k]) for k in range(nc)]
         for k in wrap:
             out[k] = (out[k] + pi) % two_pi - pi
         return out
@@ -1409,11 +1465,16 @@ def _step_one(s: _Setup, q: F64, e: F64, J: F64, w: F64, lam: float) -> F64:
         qv = q[s.lin_q]
         d = dv[s.lin_cols]
         blocked = ((qv <= s.lo + 1e-12) & (d < 0.0)) | ((qv >= s.hi - 1e-12) & (d > 0.0))
+        blocked &= ~s.turn_m
         if blocked.any():
             Jb = Jw.copy()
             Jb[:, s.lin_cols[blocked]] = 0.0
             dv = solve(Jb)
-        out[s.lin_q] = np.clip(qv + dv[s.lin_cols], s.lo, s.hi)
+        v = qv + dv[s.lin_cols]
+        if len(s.turn_c):
+            tc = s.turn_c
+            v[tc] = _into_range(v[tc], s.lo[tc], s.hi[tc])
+        out[s.lin_q] = np.clip(v, s.lo, s.hi)
     if len(s.wrap_q):
         out[s.wrap_q] = _wrap(out[s.wrap_q])
     return out
