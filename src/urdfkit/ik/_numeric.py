@@ -1136,45 +1136,55 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
     nrs = np.zeros(N, dtype=np.int64)
 
     def fresh(owners: NDArray[np.int64]) -> F64:
-        out: F64 = _fresh(s, nrs[owners], rng).T
+        # nrs already counts the restart being drawn.
+        out: F64 = _fresh(s, np.maximum(nrs[owners] - 1, 0), rng).T
         return out
 
+    def first_each(idx: NDArray[np.int64], key: F64) -> NDArray[np.int64]:
+        """Of entries ``idx``, the one with the smallest key per problem."""
+        if unique:
+            return idx
+        return idx[_first_per_owner(own[idx], key[idx])]
+
     own = np.arange(N)
+    unique = True                      # one attempt per problem in the working set
     first = np.ones(N, dtype=bool)
-    x = X0.copy()
     cost = np.full(N, np.inf)
     lam = np.full(N, _LAMBDA0)
     att = np.zeros(N, dtype=np.int64)
     ref = np.full(N, np.inf)
-    e = J = pos = rot = None
-    trial = X0
+    x = trial = X0.copy()
     TR, Tp = TR_all, Tp_all
-    while len(own):
+    m = 6 if pose else 3
+    e, J, pos, rot = np.zeros((m, N)), np.zeros((m, nc, N)), np.zeros(N), np.zeros(N)
+    while True:
         e_t, J_t, pos_t, rot_t = _eval_chain(ch, trial, TR, Tp, pose)
         ew = e_t if ww is None else e_t * ww[:, None]
         c_t = np.einsum("in,in->n", ew, ew)
         nit += np.bincount(own, minlength=N)
         att += 1
-        keep = c_t < cost
-        if e is None or J is None or pos is None or rot is None or keep.all():
-            x, e, J, pos, rot, cost = trial, e_t, J_t, pos_t, rot_t, c_t
-        else:
-            x = np.where(keep, trial, x)
-            e = np.where(keep, e_t, e)
-            J = np.where(keep, J_t, J)
-            pos = np.where(keep, pos_t, pos)
-            rot = np.where(keep, rot_t, rot)
-            cost = np.where(keep, c_t, cost)
-        lam = np.where(keep, np.maximum(lam * _SHRINK, _LAMBDA_MIN), lam * _GROW)
+        # Keep the trial where it lowers the cost; elsewhere restore the accepted state
+        # (usually the smaller part).
+        rej = np.nonzero(~(c_t < cost))[0]
+        grown = lam[rej] * _GROW
+        lam = np.maximum(lam * _SHRINK, _LAMBDA_MIN)
+        if len(rej):
+            trial[:, rej] = x[:, rej]
+            e_t[:, rej] = e[:, rej]
+            J_t[:, :, rej] = J[:, :, rej]
+            pos_t[rej] = pos[rej]
+            rot_t[rej] = rot[rej]
+            c_t[rej] = cost[rej]
+            lam[rej] = grown
+        x, e, J, pos, rot, cost = trial, e_t, J_t, pos_t, rot_t, c_t
         better = np.nonzero(cost < best_cost[own])[0]
         if len(better):
-            sel = better[_first_per_owner(own[better], cost[better])]
+            sel = first_each(better, cost)
             best_x[:, own[sel]] = x[:, sel]
             best_cost[own[sel]] = cost[sel]
         conv = (pos <= tol_p) & ((rot <= tol_r) if pose else True)
         if conv.any():
-            ci = np.nonzero(conv)[0]
-            sel = ci[_first_per_owner(own[ci], cost[ci])]
+            sel = first_each(np.nonzero(conv)[0], cost)
             best_x[:, own[sel]] = x[:, sel]
             best_cost[own[sel]] = -1.0
             ok[own[sel]] = True
@@ -1185,56 +1195,64 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
         slow = check & (cost > _STALL_RATIO * ref)
         ref = np.where(check, cost, ref)
         stuck = ~done & ((lam > _LAMBDA_MAX) | (att >= max_iter) | slow)
-        nxt = _step_chain(s, x, e, J, ww, lam)
         if not (done.any() or stuck.any()):
-            trial = nxt
+            trial = _step_chain(s, x, e, J, ww, lam)
             continue
         budget = restarts - nrs[own]
         cand = stuck & (budget > 0)
+        # A stuck first attempt restarts (fans out into `_FAN` attempts); so does any
+        # stuck attempt once few are left, `_FAN_FEW` wide (then the loop's cost is its
+        # fixed overhead).  One fan per problem at a time; the problem's other stuck
+        # attempts stop.
         fan = cand & (first | (len(own) <= _FEW))
-        if fan.any():
+        if fan.any() and not unique:
             fi = np.nonzero(fan)[0]
             fan[fi[_rank_in_owner(own[fi]) > 0]] = False
         fanned = np.zeros(N, dtype=bool)
         fanned[own[fan]] = True
         again = cand & ~fan & ~fanned[own]
-        if again.any():
+        if again.any() and not unique:
             ai = np.nonzero(again)[0]
             again[ai[_rank_in_owner(own[ai]) >= budget[ai]]] = False
         stay = ~done & ~(stuck & ~fan & ~again)
+        fresh_m = again | fan           # entries that start again from a random point
         if again.any():
             ri = np.nonzero(again)[0]
-            nxt[:, ri] = fresh(own[ri])
-            cost[ri] = np.inf
-            ref[ri] = np.inf
-            lam[ri] = _LAMBDA0
-            att[ri] = 0
             np.add.at(nrs, own[ri], 1)
         keep_idx = np.nonzero(stay)[0]
         parts = [keep_idx]
-        n_extra = 0
         if fan.any():
             fi = np.nonzero(fan)[0]
             fan_width = _FAN if len(own) > _FEW else _FAN_FEW
             width = np.minimum(fan_width, budget[fi])
-            rep = np.repeat(fi, width - 1)
-            n_extra = len(rep)
-            nxt[:, fi] = fresh(own[fi])
-            cost[fi] = np.inf
-            ref[fi] = np.inf
-            lam[fi] = _LAMBDA0
-            att[fi] = 0
             first[fi] = False
             np.add.at(nrs, own[fi], width)
-            parts.append(rep)
+            if np.any(width > 1):
+                parts.append(np.repeat(fi, width - 1))
+                unique = False
         sel_all = np.concatenate(parts)
-        own, cost, lam, att, first, ref = (own[sel_all], cost[sel_all], lam[sel_all],
-                                           att[sel_all], first[sel_all], ref[sel_all])
+        if not len(sel_all):
+            break
+        n_keep = len(keep_idx)
+        restart = fresh_m[sel_all]
+        restart[n_keep:] = True
+        own, lam, att, first, ref, cost = (own[sel_all], lam[sel_all], att[sel_all],
+                                           first[sel_all], ref[sel_all], cost[sel_all])
         x, e, J, pos, rot = (x[:, sel_all], e[:, sel_all], J[:, :, sel_all], pos[sel_all],
                              rot[sel_all])
-        trial = nxt[:, sel_all]
-        if n_extra:
-            trial[:, len(keep_idx):] = fresh(own[len(keep_idx):])
+        ri = np.nonzero(restart)[0]
+        ci = np.nonzero(~restart)[0]
+        trial = np.empty_like(x)
+        if len(ci) == len(own):
+            trial = _step_chain(s, x, e, J, ww, lam)
+        elif len(ci):
+            trial[:, ci] = _step_chain(s, x[:, ci], e[:, ci], J[:, :, ci], ww, lam[ci])
+        if len(ri):
+            trial[:, ri] = fresh(own[ri])
+            cost[ri] = np.inf
+            ref[ri] = np.inf
+            lam[ri] = _LAMBDA0
+            att[ri] = 0
         TR, Tp = TR_all[:, :, own], Tp_all[:, own]
 
     best_q = Q0.copy()
