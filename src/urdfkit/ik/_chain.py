@@ -191,39 +191,53 @@ def rotation_residual(TR: F64, Rc: F64) -> tuple[F64, F64, F64]:
 
 
 def spd_solve(A: F64, b: F64) -> F64:
-    """x (m, n) with A x = b for symmetric positive definite A (m, m, n), b (m, n):
-    a Cholesky factorization written over the batch vectors (only A's lower triangle
-    is read)."""
-    m = A.shape[0]
+    """x (m, n) with A x = b for symmetric positive definite A (m, m, n), b (m, n).
+
+    A Cholesky factorization written over the batch vectors (only A's lower triangle
+    is read): numpy's batched solve pays a per-matrix overhead that dominates 6 x 6
+    systems.  Few systems go to LAPACK, where this code's fixed cost dominates."""
+    m, _, n = A.shape
+    if n < _FEW_SYSTEMS:
+        At = np.ascontiguousarray(A.transpose(2, 0, 1))
+        res: F64 = np.linalg.solve(At, b.T[:, :, None])[:, :, 0].T
+        return res
     L: list[list[F64]] = [[] for _ in range(m)]
     inv_d: list[F64] = []
     for i in range(m):
+        Li = L[i]
         for j in range(i + 1):
-            acc = A[i, j].copy()
-            for q in range(j):
-                acc -= L[i][q] * L[j][q]
-            if i == j:
-                d = 1.0 / np.sqrt(np.maximum(acc, 1e-300))
-                L[i].append(acc)      # unused diagonal slot
-                inv_d.append(d)
+            Lj = L[j]
+            if j:
+                acc = A[i, j] - Li[0] * Lj[0]
+                for q in range(1, j):
+                    acc -= Li[q] * Lj[q]
             else:
-                acc *= inv_d[j]
-                L[i].append(acc)
+                acc = A[i, j]
+            if i == j:
+                inv_d.append(1.0 / np.sqrt(np.maximum(acc, 1e-300)))
+            else:
+                Li.append(acc * inv_d[j])
     y: list[F64] = []
     for i in range(m):
-        acc = b[i].copy()
-        for q in range(i):
-            acc -= L[i][q] * y[q]
-        acc *= inv_d[i]
-        y.append(acc)
+        acc = b[i]
+        if i:
+            acc = acc - L[i][0] * y[0]
+            for q in range(1, i):
+                acc -= L[i][q] * y[q]
+        y.append(acc * inv_d[i])
     x: list[F64] = [y[0]] * m
     for i in reversed(range(m)):
-        acc = y[i].copy()
-        for q in range(i + 1, m):
-            acc -= L[q][i] * x[q]
-        acc *= inv_d[i]
-        x[i] = acc
+        acc = y[i]
+        if i + 1 < m:
+            acc = acc - L[i + 1][i] * x[i + 1]
+            for q in range(i + 2, m):
+                acc -= L[q][i] * x[q]
+        x[i] = acc * inv_d[i]
     return np.stack(x)
+
+
+#: Below this many systems `spd_solve` calls LAPACK.
+_FEW_SYSTEMS = 32
 
 
 def damped_step(J: F64, e: F64, lam: F64) -> F64:
