@@ -62,7 +62,7 @@ Target = Union[ArrayLike, Mapping[str, ArrayLike]]
 
 #: Damping at the start of each attempt, its floor and the value past which an attempt
 #: counts as stuck (a local minimum, or limits it cannot leave).
-_LAMBDA0 = 1e-1
+_LAMBDA0 = 5e-2
 _LAMBDA_MIN = 1e-12
 _LAMBDA_MAX = 1e6
 #: How lambda changes after a kept and after a refused step.
@@ -1167,7 +1167,8 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
         # (usually the smaller part).
         rej = np.nonzero(~(c_t < cost))[0]
         grown = lam[rej] * _GROW
-        lam = np.maximum(lam * _SHRINK, _LAMBDA_MIN)
+        # An attempt's first evaluation is no step: its damping stays.
+        lam = np.where(att == 1, lam, np.maximum(lam * _SHRINK, _LAMBDA_MIN))
         if len(rej):
             trial[:, rej] = x[:, rej]
             e_t[:, rej] = e[:, rej]
@@ -1305,7 +1306,7 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
             g = 0.0
             for i in range(m):
                 g += J[k * m + i] * e[i]
-            if (g < 0.0) == (x[k] <= lo[k] + 1e-12):
+            if (g < 0.0) if x[k] <= lo[k] + 1e-12 else (g > 0.0):
                 held.append(k)
         Jb = J
         if held:

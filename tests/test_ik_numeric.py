@@ -1,0 +1,269 @@
+"""Numeric IK internals that the speed work changed: the compiled serial chain, mimic
+joints' own limits, whole-turn joints, restarts, and single vs batched solves.
+
+Expected values come from elsewhere than the solver: the chain's poses from urdfkit's
+tree FK and pinocchio, its Jacobian from finite differences of FK, limits and the
+reachable ranges computed by hand in the comments.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from _helpers import pin_chain_fk
+from conftest import erd_file, load_quiet, loads_quiet
+from urdfkit.ik import _chain
+from urdfkit.ik import _numeric as num
+from urdfkit.kinematics import random_configuration
+
+# A chain with every case the compiler folds: fixed joints between moving ones, a
+# non-coordinate axis, a negative axis, a prismatic joint, a mimic joint (of j1,
+# multiplier -0.5, offset 0.2) and a tool frame after the last joint.
+ODD = """<robot name="odd">
+  <link name="base"/><link name="a"/><link name="b"/><link name="c"/><link name="d"/>
+  <link name="e"/><link name="f"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>
+    <origin xyz="0.1 0 0.3" rpy="0.2 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="mount" type="fixed"><parent link="a"/><child link="b"/>
+    <origin xyz="0 0.2 0.1" rpy="0 1.5707963267948966 0"/></joint>
+  <joint name="j2" type="revolute"><parent link="b"/><child link="c"/>
+    <origin xyz="0.3 0 0" rpy="0.1 0.2 0.3"/><axis xyz="0.6 0 0.8"/>
+    <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="slide" type="prismatic"><parent link="c"/><child link="d"/>
+    <origin xyz="0 0 0.2"/><axis xyz="0 -1 0"/>
+    <limit lower="-0.3" upper="0.3" effort="1" velocity="1"/></joint>
+  <joint name="follow" type="revolute"><parent link="d"/><child link="e"/>
+    <origin xyz="0.2 0.1 0" rpy="-1.5707963267948966 0 0"/><axis xyz="1 0 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/>
+    <mimic joint="j1" multiplier="-0.5" offset="0.2"/></joint>
+  <joint name="j3" type="continuous"><parent link="e"/><child link="f"/>
+    <origin xyz="0 0 0.15"/><axis xyz="0 0 -1"/></joint>
+  <joint name="tool" type="fixed"><parent link="f"/><child link="tip"/>
+    <origin xyz="0.05 0 0.1" rpy="0 0 0.4"/></joint>
+</robot>"""
+
+
+def _setup(robot, tip: str, base: str | None = None) -> num._Setup:
+    """The solver's compiled problem (what ``ik`` builds and caches)."""
+    t = robot.tree()
+    base_i = -1 if base is None else t.link_index(base)
+    return num._compile(t, (t.link_index(tip),), base_i, frozenset(), frozenset())
+
+
+def test_chain_pose_and_jacobian_match_fk_and_finite_differences() -> None:
+    robot = loads_quiet(ODD)
+    t = robot.tree()
+    s = _setup(robot, "tip")
+    assert s.chain is not None and not s.chain.plain   # the mimic joint maps columns
+    q = random_configuration(robot, 5, rng=3)
+    x = q[:, s.lin_q].T
+    Rc, p, J = _chain.pose_jacobian(s.chain, x, True)
+    X = robot.fk(q, "tip")
+    np.testing.assert_allclose(p.T, X[:, :3, 3], atol=1e-12)
+    np.testing.assert_allclose(np.moveaxis(Rc, -1, 0).transpose(0, 2, 1), X[:, :3, :3],
+                               atol=1e-12)
+    # Jacobian columns by central differences of FK: linear velocity of the tip origin
+    # and angular velocity from the rotation's change (vee of dR R^T).
+    h = 1e-6
+    for c in range(s.nc):
+        dq = np.zeros(t.dof)
+        dq[s.lin_q[c]] = h
+        Xp, Xm = robot.fk(q + dq, "tip"), robot.fk(q - dq, "tip")
+        v = (Xp[:, :3, 3] - Xm[:, :3, 3]) / (2 * h)
+        W = (Xp[:, :3, :3] - Xm[:, :3, :3]) / (2 * h) @ np.swapaxes(X[:, :3, :3], -1, -2)
+        w = np.stack([W[:, 2, 1], W[:, 0, 2], W[:, 1, 0]], axis=-1)
+        np.testing.assert_allclose(J[:3, c].T, v, atol=1e-7)
+        np.testing.assert_allclose(J[3:, c].T, w, atol=1e-7)
+    # The single-problem kernel: the same numbers, in its own layout.
+    evaluate, _step = _chain.scalar_kernels(s.chain, True)
+    T = np.eye(4)
+    Tl = T[:3, :3].ravel().tolist() + T[:3, 3].tolist()
+    for k in range(5):
+        e, Jf, pos, _rot, _far = evaluate(x[:, k].tolist(), Tl)
+        np.testing.assert_allclose(np.array(Jf).reshape(s.nc, 6).T, J[:, :, k], atol=1e-12)
+        assert pos == pytest.approx(np.linalg.norm(X[k, :3, 3]), abs=1e-12)
+
+
+def test_scalar_step_solves_the_damped_normal_equations() -> None:
+    # (J J^T + lam I) y = e, dx = J^T y, checked against numpy's solve; and the
+    # (J^T J + lam I) form when there are more rows than columns.
+    rng = np.random.default_rng(0)
+    for m, nc in ((6, 7), (6, 6), (3, 7), (6, 4)):
+        src = _chain._solve_source(m, nc)
+        env: dict = {"sqrt": math.sqrt}
+        exec(compile(src, "<test>", "exec"), env)  # noqa: S102
+        J = rng.normal(size=(m, nc))
+        e = rng.normal(size=m)
+        lam = 0.3
+        want = np.linalg.solve(J.T @ J + lam * np.eye(nc), J.T @ e)
+        got = env["step"](J.T.ravel().tolist(), e.tolist(), lam)
+        np.testing.assert_allclose(got, want, atol=1e-12)
+        # The batched solver agrees.
+        Jb = np.repeat(J[:, :, None], 40, axis=2)
+        eb = np.repeat(e[:, None], 40, axis=1)
+        np.testing.assert_allclose(_chain.damped_step(Jb, eb, np.full(40, lam))[:, 0], want,
+                                   atol=1e-12)
+
+
+# j1 turns about z; the tip sits on a slide along the turned x axis that mimics j1:
+# slide = -2 j1 + 0.5, so the tip is at (1 + slide) (cos j1, sin j1) =
+# (1.5 - 2 j1) (cos j1, sin j1).  The slide's own limits [-1, 1.5] bound j1 by hand:
+# -1 <= -2 j1 + 0.5 <= 1.5  <=>  -1.5 <= -2 j1 <= 1  <=>  -0.5 <= j1 <= 0.75
+# (the bounds swap because the multiplier is negative), inside j1's own [-2, 2].
+MIMIC_LIMITS = """<robot name="m">
+  <link name="base"/><link name="l1"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="slide" type="prismatic"><parent link="l1"/><child link="tip"/>
+    <origin xyz="1 0 0"/><axis xyz="1 0 0"/>
+    <limit lower="-1" upper="1.5" effort="1" velocity="1"/>
+    <mimic joint="j1" multiplier="-2" offset="0.5"/></joint>
+</robot>"""
+
+
+def _slide_tip(j1: np.ndarray) -> np.ndarray:
+    r = 1.5 - 2.0 * j1
+    return np.stack([r * np.cos(j1), r * np.sin(j1), 0.0 * j1], axis=-1)
+
+
+def test_a_mimic_joints_own_limits_bound_its_source() -> None:
+    robot = loads_quiet(MIMIC_LIMITS)
+    s = _setup(robot, "tip")
+    np.testing.assert_allclose([s.lo[0], s.hi[0]], [-0.5, 0.75], atol=1e-15)
+    # Inside the mapped range every target is reached, from starts all over j1's range.
+    j_in = np.linspace(-0.45, 0.7, 12)
+    starts = np.linspace(-2.0, 2.0, 12)[:, None]
+    res = robot.ik(_slide_tip(j_in), "tip", q0=starts, mode="position", seed=0)
+    assert res.success.all()
+    np.testing.assert_allclose(_slide_tip(res.q[:, 0]), _slide_tip(j_in), atol=1e-6)
+    # Outside it (0.75 < j1 <= 2) the tip is (1.5 - 2 j1) (cos j1, sin j1) with a
+    # negative radius; the same point with j1' in [-0.5, 0.75] (radius >= 0) needs
+    # j1' = j1 - pi (mod 2 pi), which is below -0.5: unreachable within the limits.
+    j_out = np.linspace(0.9, 1.9, 8)
+    res = robot.ik(_slide_tip(j_out), "tip", q0=np.zeros((8, 1)), mode="position", seed=0)
+    assert not res.success.any()
+    # Every returned q is within the limits, the mimic's (as FK expands it) included.
+    for r in (robot.ik(_slide_tip(j_in), "tip", q0=starts, mode="position", seed=1), res):
+        q = r.q[:, 0]
+        assert np.all((q >= -2.0) & (q <= 2.0))
+        slide = -2.0 * q + 0.5
+        assert np.all((slide >= -1.0) & (slide <= 1.5))
+
+
+def test_mimic_limits_with_a_continuous_source_and_a_positive_multiplier() -> None:
+    # q2 = 0.5 q1 + 0.1 with its own limits [-0.4, 0.6]: by hand q1 in [-1, 1];
+    # q1 is continuous, so it is no longer wrapped but held to that range.
+    xml = """<robot name="c">
+      <link name="base"/><link name="l1"/><link name="l2"/><link name="tip"/>
+      <joint name="q1" type="continuous"><parent link="base"/><child link="l1"/>
+        <axis xyz="0 0 1"/></joint>
+      <joint name="q2" type="revolute"><parent link="l1"/><child link="l2"/>
+        <origin xyz="1 0 0"/><axis xyz="0 0 1"/>
+        <limit lower="-0.4" upper="0.6" effort="1" velocity="1"/>
+        <mimic joint="q1" multiplier="0.5" offset="0.1"/></joint>
+      <joint name="tool" type="fixed"><parent link="l2"/><child link="tip"/>
+        <origin xyz="1 0 0"/></joint>
+    </robot>"""
+    robot = loads_quiet(xml)
+    s = _setup(robot, "tip")
+    np.testing.assert_allclose([s.lo[0], s.hi[0]], [-1.0, 1.0], atol=1e-15)
+    assert len(s.wrap_q) == 0
+    q_goal = np.linspace(-0.95, 0.95, 9)[:, None]
+    T = robot.fk(q_goal, "tip")
+    res = robot.ik(T, "tip", q0=np.full((9, 1), 3.0), seed=0)
+    assert res.success.all()
+    q = res.q[:, 0]
+    assert np.all((q >= -1.0) & (q <= 1.0))
+    q2 = 0.5 * q + 0.1
+    assert np.all((q2 >= -0.4) & (q2 <= 0.6))
+
+
+def test_a_joint_with_a_full_turn_of_range_passes_its_limit_by_a_turn() -> None:
+    # One joint with limits [-2 pi, 2 pi] and an arm of 1 m: the target at angle 0.5
+    # from a start at 2 pi - 0.05 lies "beyond" the upper limit (0.5 + 2 pi), so a
+    # clipped step would stop at the limit; the same pose at 0.5 is inside.
+    xml = """<robot name="u">
+      <link name="base"/><link name="l1"/><link name="tip"/>
+      <joint name="q1" type="revolute"><parent link="base"/><child link="l1"/>
+        <axis xyz="0 0 1"/>
+        <limit lower="-6.283185307179586" upper="6.283185307179586" effort="1"
+               velocity="1"/></joint>
+      <joint name="tool" type="fixed"><parent link="l1"/><child link="tip"/>
+        <origin xyz="1 0 0"/></joint>
+    </robot>"""
+    robot = loads_quiet(xml)
+    T = robot.fk([0.5], "tip")
+    for N in (None, 3):
+        q0 = [2 * math.pi - 0.05] if N is None else np.full((N, 1), 2 * math.pi - 0.05)
+        target = T if N is None else np.repeat(T[None], N, axis=0)
+        res = robot.ik(target, "tip", q0=q0, restarts=0)
+        assert np.all(res.success)
+        q = np.atleast_1d(res.q[..., 0])
+        assert np.all(np.abs(q) <= 2 * math.pi)
+        # The angle is 0.5 up to whole turns.
+        np.testing.assert_allclose(np.cos(q - 0.5), 1.0, atol=1e-12)
+
+
+PANDA = erd_file("panda.urdf")
+
+
+def test_single_and_batched_agree_without_restarts() -> None:
+    robot = load_quiet(PANDA)
+    n = 40
+    T = robot.fk(random_configuration(robot, n, rng=11), "panda_hand_tcp")
+    q0 = random_configuration(robot, n, rng=12)
+    batch = robot.ik(T, "panda_hand_tcp", q0=q0, restarts=0)
+    single = [robot.ik(T[i], "panda_hand_tcp", q0=q0[i], restarts=0) for i in range(n)]
+    ok1 = np.array([r.success for r in single])
+    # From random starts without restarts some attempts converge and some do not.
+    assert 0 < ok1.sum() < n
+    np.testing.assert_array_equal(batch.success, ok1)
+    np.testing.assert_array_equal(batch.iterations, [r.iterations for r in single])
+    q1 = np.array([r.q for r in single])
+    np.testing.assert_allclose(batch.q[ok1], q1[ok1], atol=1e-7)
+
+
+def test_restarts_of_stalled_attempts_still_find_solutions() -> None:
+    robot = load_quiet(PANDA)
+    n = 40
+    q_goal = random_configuration(robot, n, rng=21)
+    T = robot.fk(q_goal, "panda_hand_tcp")
+    q0 = random_configuration(robot, n, rng=22)
+    alone = robot.ik(T, "panda_hand_tcp", q0=q0, restarts=0)
+    stuck = ~alone.success
+    assert stuck.sum() >= 5   # these first attempts stall (mostly on a joint limit)
+    again = robot.ik(T[stuck], "panda_hand_tcp", q0=q0[stuck], seed=0)
+    assert again.success.all()
+    assert np.all(again.restarts >= 1)
+    for i in np.nonzero(stuck)[0][:3]:
+        one = robot.ik(T[i], "panda_hand_tcp", q0=q0[i], seed=int(i))
+        assert one.success and one.restarts >= 1
+    # Verified independently: pinocchio's FK of the returned joint values.
+    model = pin.buildModelFromUrdf(str(PANDA))
+    t = robot.tree()
+    joints = tuple(j for j in t.chain(t.root, "panda_hand_tcp") if j in t.joint_order)
+    cols = [t.joint_order.index(j) for j in joints]
+    X = pin_chain_fk(model, t.root, "panda_hand_tcp", joints, again.q[:, cols])
+    assert np.linalg.norm(X[:, :3, 3] - T[stuck][:, :3, 3], axis=-1).max() <= 1.1e-6
+    lo, hi = t.lower[cols], t.upper[cols]
+    assert np.all((again.q[:, cols] >= lo) & (again.q[:, cols] <= hi))
+
+
+def test_restart_starts_lie_inside_the_limits_around_the_middle() -> None:
+    robot = load_quiet(PANDA)
+    s = _setup(robot, "panda_hand_tcp")
+    rng = np.random.default_rng(0)
+    mid, half = 0.5 * (s.slo + s.shi), 0.5 * (s.shi - s.slo)
+    first = num._fresh(s, np.zeros(2000), rng)
+    later = num._fresh(s, np.full(2000, 100), rng)
+    for x in (first, later):
+        assert np.all((x >= s.lo) & (x <= s.hi))
+    # The first restart's box is a quarter of each half range; after many restarts the
+    # whole range is sampled.
+    assert np.all(np.abs(first - mid) <= 0.25 * half + 1e-12)
+    assert np.all(np.abs(later - mid).max(axis=0) > 0.9 * half)
