@@ -84,7 +84,7 @@ def test_chain_pose_and_jacobian_match_fk_and_finite_differences() -> None:
     T = np.eye(4)
     Tl = T[:3, :3].ravel().tolist() + T[:3, 3].tolist()
     for k in range(5):
-        e, Jf, pos, _rot, _far = evaluate(x[:, k].tolist(), Tl)
+        _e, Jf, pos, _rot, _far = evaluate(x[:, k].tolist(), Tl)
         np.testing.assert_allclose(np.array(Jf).reshape(s.nc, 6).T, J[:, :, k], atol=1e-12)
         assert pos == pytest.approx(np.linalg.norm(X[k, :3, 3]), abs=1e-12)
 
@@ -96,7 +96,7 @@ def test_scalar_step_solves_the_damped_normal_equations() -> None:
     for m, nc in ((6, 7), (6, 6), (3, 7), (6, 4)):
         src = _chain._solve_source(m, nc)
         env: dict = {"sqrt": math.sqrt}
-        exec(compile(src, "<test>", "exec"), env)  # noqa: S102
+        exec(compile(src, "<test>", "exec"), env)
         J = rng.normal(size=(m, nc))
         e = rng.normal(size=m)
         lam = 0.3

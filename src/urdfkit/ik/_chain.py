@@ -16,9 +16,8 @@ that pose's translation, which is all the geometric Jacobian needs.
 Batched layout: a pose is kept as H (4, 3, n), the three columns of R and then p, each
 over the n problems (batch axis last, every entry a contiguous vector), so that the
 constant factor is one GEMM, H <- G_i @ H (G_i = [[R_F^T, 0], [p_F^T, 1]] applied to
-the (4, 3n) view), and Rz(th) mixes rows 0 and 1.  The single-problem form does the
-same on Python floats, with the entries of F_i that are 0 (within 1e-15, like the FK
-engine's permutation test) dropped from the products.
+the (4, 3n) view), and Rz(th) mixes rows 0 and 1.  For one problem the same
+products are generated as straight-line Python code on floats (`scalar_kernels`).
 """
 
 from __future__ import annotations
@@ -57,7 +56,6 @@ class Chain:
     plain: bool                  # col == 0..k-1, mult == 1, off == 0 (no mimic)
     nc: int
     cache: dict[Any, Any]        # the compiled single-problem kernels
-    terms: tuple[tuple[tuple[tuple[int, float], ...], ...], ...]  # scalar form of G
 
     @property
     def n_joints(self) -> int:
@@ -102,11 +100,8 @@ def compile_chain(t: KinematicTree, path: list[int], tip_pose: F64,
     off = np.array(offs)
     plain = (k == nc and bool(np.all(col == np.arange(k))) and bool(np.all(mult == 1.0))
              and bool(np.all(off == 0.0)))
-    G = np.array(Gs)
-    terms = tuple(tuple(tuple((m, float(g[r, m])) for m in range(4)
-                              if abs(g[r, m]) > _ZERO) for r in range(4)) for g in G)
-    return Chain(G=G, prismatic=tuple(prism), col=col, mult=mult, off=off, plain=plain,
-                 nc=nc, terms=terms, cache={})
+    return Chain(G=np.array(Gs), prismatic=tuple(prism), col=col, mult=mult, off=off,
+                 plain=plain, nc=nc, cache={})
 
 
 def _transposed(F: F64) -> F64:
@@ -130,14 +125,14 @@ def pose_jacobian(ch: Chain, x: F64, pose: bool) -> tuple[F64, F64, F64]:
     c = np.cos(th)
     s = np.sin(th)
     Z = np.empty((k, 3, n))
-    O = np.empty((k, 3, n))
+    Og = np.empty((k, 3, n))
     H = np.empty((4, 3, n))
     H[...] = ch.G[0][:, :3, None]
     for i in range(k):
         if i:
             H = (ch.G[i] @ H.reshape(4, 3 * n)).reshape(4, 3, n)
         Z[i] = H[2]
-        O[i] = H[3]
+        Og[i] = H[3]
         if ch.prismatic[i]:
             H[3] += th[i] * H[2]
         else:
@@ -149,7 +144,7 @@ def pose_jacobian(ch: Chain, x: F64, pose: bool) -> tuple[F64, F64, F64]:
             H[1] = h1
     H = (ch.G[k] @ H.reshape(4, 3 * n)).reshape(4, 3, n)
     p = H[3]
-    r = p[None] - O                                      # (k, 3, n)
+    r = p[None] - Og                                     # (k, 3, n)
     rows = 6 if pose else 3
     J = np.empty((rows, k, n))
     J[0] = Z[:, 1] * r[:, 2] - Z[:, 2] * r[:, 1]
@@ -256,75 +251,6 @@ def damped_step(J: F64, e: F64, lam: F64) -> F64:
     for i in range(nc):
         A[i, i] += lam
     return spd_solve(A, np.einsum("ikn,in->kn", J, e))
-
-
-# -- one problem: Python floats ---------------------------------------------------------
-
-def pose_jacobian_one(ch: Chain, x: list[float]
-                      ) -> tuple[list[float], list[float], list[list[float]]]:
-    """For one problem: the tip rotation R (9 floats, row-major), position (3 floats)
-    and the Jacobian's columns (nc lists of 6 floats: linear, angular)."""
-    k = ch.n_joints
-    if ch.plain:
-        th = x
-    else:
-        th = [ch.mult[i] * x[ch.col[i]] + ch.off[i] for i in range(k)]
-    terms = ch.terms
-    # H: three columns of R and p, each three floats (identity at the base).
-    H = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]]
-    zs: list[list[float]] = []
-    os_: list[list[float]] = []
-    for i in range(k + 1):
-        new: list[list[float]] = []
-        for r in terms[i]:
-            if len(r) == 1:
-                m, g = r[0]
-                h = H[m]
-                new.append([g * h[0], g * h[1], g * h[2]] if g != 1.0 else h)
-            else:
-                a0 = a1 = a2 = 0.0
-                for m, g in r:
-                    h = H[m]
-                    a0 += g * h[0]
-                    a1 += g * h[1]
-                    a2 += g * h[2]
-                new.append([a0, a1, a2])
-        H = new
-        if i == k:
-            break
-        zs.append(H[2])
-        os_.append(H[3])
-        t = th[i]
-        if ch.prismatic[i]:
-            z, p = H[2], H[3]
-            H[3] = [p[0] + t * z[0], p[1] + t * z[1], p[2] + t * z[2]]
-        else:
-            cc, ss = math.cos(t), math.sin(t)
-            u, v = H[0], H[1]
-            H[0] = [cc * u[0] + ss * v[0], cc * u[1] + ss * v[1], cc * u[2] + ss * v[2]]
-            H[1] = [cc * v[0] - ss * u[0], cc * v[1] - ss * u[1], cc * v[2] - ss * u[2]]
-    c0, c1, c2, p = H
-    R = [c0[0], c1[0], c2[0], c0[1], c1[1], c2[1], c0[2], c1[2], c2[2]]
-    px, py, pz = p
-    cols: list[list[float]] = []
-    for i in range(k):
-        z = zs[i]
-        if ch.prismatic[i]:
-            cols.append([z[0], z[1], z[2], 0.0, 0.0, 0.0])
-            continue
-        o = os_[i]
-        rx, ry, rz = px - o[0], py - o[1], pz - o[2]
-        cols.append([z[1] * rz - z[2] * ry, z[2] * rx - z[0] * rz, z[0] * ry - z[1] * rx,
-                     z[0], z[1], z[2]])
-    if not ch.plain:
-        acc = [[0.0] * 6 for _ in range(ch.nc)]
-        for i in range(k):
-            mm = float(ch.mult[i])
-            dst = acc[int(ch.col[i])]
-            for r6 in range(6):
-                dst[r6] += mm * cols[i][r6]
-        cols = acc
-    return R, [px, py, pz], cols
 
 
 # -- one problem: straight-line code for this chain ------------------------------------
@@ -488,8 +414,8 @@ def scalar_kernels(ch: Chain, pose: bool) -> tuple[Any, Any]:
     if got is None:
         env: dict[str, Any] = {"cos": math.cos, "sin": math.sin, "sqrt": math.sqrt,
                                "atan2": math.atan2}
-        exec(compile(_fk_source(ch, pose), "<urdfkit.ik chain>", "exec"), env)  # noqa: S102
+        exec(compile(_fk_source(ch, pose), "<urdfkit.ik chain>", "exec"), env)
         exec(compile(_solve_source(6 if pose else 3, ch.nc), "<urdfkit.ik step>", "exec"),
-             env)  # noqa: S102
+             env)
         got = ch.cache[key] = (env["evaluate"], env["step"])
     return got

@@ -40,9 +40,8 @@ from ..errors import (
 )
 from ..kinematics import KinematicTree, as_configuration, fk_links, random_configuration
 from ..kinematics._plan import Plan, get_plan, run_single
-from ..kinematics.forward import _sampling_bounds
+from ..kinematics.forward import TreeLike, _sampling_bounds
 from ..kinematics.tree import _limits
-from ..kinematics.forward import TreeLike
 from ..model import Robot
 from ..model._services import provide
 from ..model.joint_types import JointKind, joint_spec
@@ -932,7 +931,6 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
            max_iter: int, restarts: int, rng: np.random.Generator
            ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64], NDArray[np.int64]]:
     N = Q0.shape[0]
-    t = s.tree
     best_q = Q0.copy()
     best_cost = np.full(N, np.inf)
     ok = np.zeros(N, dtype=bool)
