@@ -705,8 +705,17 @@ def _as_poses(name: str, value: ArrayLike, pose: bool) -> F64:
             raise BadArgumentError(f"target for {name!r} holds NaN or infinite values",
                                    code=BAD_POSE)
         R = a[..., :3, :3]
-        dev = np.abs(R @ np.swapaxes(R, -1, -2) - np.eye(3)).max(initial=0.0)
-        det = np.linalg.det(R) if R.size else np.ones(())
+        if a.ndim == 2:
+            # One pose: the same checks on floats (numpy's per-call cost dominates).
+            (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
+            rows = ((r00, r01, r02), (r10, r11, r12), (r20, r21, r22))
+            dev = max(abs(sum(u * v for u, v in zip(ri, rj, strict=True)) - (i == j))
+                      for i, ri in enumerate(rows) for j, rj in enumerate(rows))
+            det = (r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20)
+                   + r02 * (r10 * r21 - r11 * r20))
+        else:
+            dev = np.abs(R @ np.swapaxes(R, -1, -2) - np.eye(3)).max(initial=0.0)
+            det = np.linalg.det(R) if R.size else np.ones(())
         if pose and (dev > 1e-6 or np.any(det < 0.0)):
             raise BadArgumentError(f"target for {name!r} is not a rigid transform: its "
                                    f"rotation part is off orthonormal by {dev:.2g} "
@@ -863,7 +872,8 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
         setup = t._cache[key] = _compile(t, tips, base_i, free_j, key[4])
 
     N = int(np.prod(batch)) if batch else 1
-    T = np.stack([poses[name].reshape(N, 4, 4) for name in poses], axis=1)  # (N, k, 4, 4)
+    T = (next(iter(poses.values())).reshape(N, 1, 4, 4) if len(poses) == 1 else
+         np.stack([poses[name].reshape(N, 4, 4) for name in poses], axis=1))  # (N, k, 4, 4)
     start = as_configuration(t, q0)
     if start.ndim == 1:
         Q0 = np.broadcast_to(start, (N, t.dof)).copy()
@@ -877,7 +887,7 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
         Q0[:, setup.lin_q] = np.clip(Q0[:, setup.lin_q], setup.lo, setup.hi)
     if len(setup.wrap_q):
         Q0[:, setup.wrap_q] = _wrap(Q0[:, setup.wrap_q])
-    rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+    rng = seed if isinstance(seed, np.random.Generator) else _LazyRng(seed)
     one = _pick(setup, N)
     q, ok, perr, rerr, nit, nrs = one(setup, T, Q0, w, pose, tol_p, tol_r, iters,
                                       n_restarts, rng)
@@ -888,6 +898,30 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
     return IKResult(q=q.reshape(batch + (t.dof,)), success=ok.reshape(batch),
                     pos_error=perr.reshape(batch), rot_error=rerr.reshape(batch),
                     iterations=nit.reshape(batch), restarts=nrs.reshape(batch))
+
+
+class _LazyRng:
+    """A seed that becomes a numpy Generator when a restart first needs one (making a
+    Generator costs more than a whole easy single solve)."""
+
+    __slots__ = ("_gen", "_seed")
+
+    def __init__(self, seed: int | None) -> None:
+        self._seed = seed
+        self._gen: np.random.Generator | None = None
+
+    def get(self) -> np.random.Generator:
+        if self._gen is None:
+            self._gen = np.random.default_rng(self._seed)
+        return self._gen
+
+    def uniform(self, *args: Any, **kwargs: Any) -> Any:
+        return self.get().uniform(*args, **kwargs)
+
+
+def _gen(rng: Any) -> np.random.Generator:
+    g: np.random.Generator = rng.get() if isinstance(rng, _LazyRng) else rng
+    return g
 
 
 def _pick(s: _Setup, N: int) -> Any:
@@ -1273,10 +1307,10 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
     Tk = T[0, 0]
     Tl = Tk[:3, :3].ravel().tolist() + Tk[:3, 3].tolist()
     TR = Tk[:3, :3]
-    lo, hi = s.lo.tolist(), s.hi.tolist()
-    wrap = s.wrap_c.tolist()
-    turns = set(s.turn_c.tolist())
-    wl = None if np.all(w == 1.0) else w.tolist()
+    lo, hi, wrap, turns, lin_q = _scalar_consts(s)
+    wl: list[float] | None = w.tolist()
+    if all(v == 1.0 for v in wl):
+        wl = None
     nc = ch.nc
     m = len(w)
     two_pi, pi = 2.0 * math.pi, math.pi
@@ -1333,7 +1367,8 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
         return out
 
     q0 = Q0[0]
-    x0 = q0[s.lin_q].tolist()
+    q0l = q0.tolist()
+    x0 = [q0l[i] for i in lin_q]
     best_x, best_cost = x0, math.inf
     done = False
     nit = nrs = 0
@@ -1375,17 +1410,34 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
     return best_q[None], ok, perr, rerr, np.array([nit]), np.array([nrs])
 
 
+def _scalar_consts(s: _Setup) -> tuple[list[float], list[float], list[int], set[int],
+                                        list[int]]:
+    """The setup's limits and index lists as Python objects (cached on the chain)."""
+    assert s.chain is not None
+    got: Any = s.chain.cache.get("consts")
+    if got is None:
+        got = s.chain.cache["consts"] = (s.lo.tolist(), s.hi.tolist(), s.wrap_c.tolist(),
+                                         set(s.turn_c.tolist()), s.lin_q.tolist())
+    return got  # type: ignore[no-any-return]
+
+
 def _finish_one(s: _Setup, T: F64, q: F64, pose: bool, tol_p: float, tol_r: float
                 ) -> tuple[NDArray[np.bool_], F64, F64]:
     """`_finish` for one configuration: the tree's single-configuration FK engine."""
-    X = run_single(s.tree, s.plan, q)
+    t = s.tree
+    X = run_single(t, s.plan, q)
     pos = rot = 0.0
     for k, f in enumerate(s.frames):
         Xt = X[f.tip_slot] if s.base_slot < 0 else _inv_one(X[s.base_slot]) @ X[f.tip_slot]
-        ep = T[0, k, :3, 3] - Xt[:3, 3]
-        pos = max(pos, math.sqrt(float(ep @ ep)))
+        ep = (T[0, k, :3, 3] - Xt[:3, 3]).tolist()
+        pos = max(pos, math.sqrt(ep[0] * ep[0] + ep[1] * ep[1] + ep[2] * ep[2]))
         rot = max(rot, _log3(T[0, k, :3, :3] @ Xt[:3, :3].T)[1])
-    ok = pos <= tol_p and (rot <= tol_r or not pose) and bool(_inside(s, q[None])[0])
+    ql = q.tolist()
+    inside = all(a <= v <= b for a, v, b in zip(t.lower.tolist(), ql, t.upper.tolist(),
+                                                strict=True))
+    for qi, mult, off, mlo, mhi in s.mimic_chk:
+        inside = inside and mlo <= mult * ql[qi] + off <= mhi
+    ok = pos <= tol_p and (rot <= tol_r or not pose) and inside
     return np.array([ok]), np.array([pos]), np.array([rot])
 
 
@@ -1578,7 +1630,7 @@ def _random_starts(s: _Setup, base: F64, rng: np.random.Generator,
     floating joints get uniform random orientations."""
     out: F64 = base.copy()
     if s.quats:
-        fresh = random_configuration(s.tree, len(base), rng)
+        fresh = random_configuration(s.tree, len(base), _gen(rng))
         out[:, s.active_q] = fresh[:, s.active_q]
     if len(s.lin_q):
         out[:, s.lin_q] = _fresh(s, np.broadcast_to(done, (len(base),)), rng)
