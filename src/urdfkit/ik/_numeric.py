@@ -1308,9 +1308,8 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
     Tl = Tk[:3, :3].ravel().tolist() + Tk[:3, 3].tolist()
     TR = Tk[:3, :3]
     lo, hi, wrap, turns, lin_q = _scalar_consts(s)
-    wl: list[float] | None = w.tolist()
-    if all(v == 1.0 for v in wl):
-        wl = None
+    w_list: list[float] = w.tolist()
+    wl = None if all(v == 1.0 for v in w_list) else w_list
     nc = ch.nc
     m = len(w)
     two_pi, pi = 2.0 * math.pi, math.pi
