@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import signal
 import sys
 import time
@@ -66,6 +67,7 @@ class Case:
     """A robot, its chain, N targets and N starting configurations."""
 
     def __init__(self, key: str, n: int) -> None:
+        self.key = key
         find, self.tip, self.base = ROBOTS[key]
         path = find()
         if path is None:
@@ -108,11 +110,21 @@ def urdfkit_batched(case: Case, k: int) -> NDArray:
     return out
 
 
+#: robot -> (median wall ms, median CPU ms) of one urdfkit single solve, load average
+SINGLE: dict[str, tuple[float, float, float]] = {}
+
+
 def urdfkit_single(case: Case, k: int) -> NDArray:
     out = np.empty((k, len(case.cols)))
+    wall = np.empty(k)
+    cpu = np.empty(k)
     for i in range(k):
+        t0, c0 = time.perf_counter(), time.process_time()
         res = case.robot.ik(case.T[i], case.tip, q0=case.q_start[i], base=case.base, seed=i)
+        wall[i], cpu[i] = time.perf_counter() - t0, time.process_time() - c0
         out[i] = res.q[case.cols]
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else math.nan
+    SINGLE[case.key] = (1e3 * float(np.median(wall)), 1e3 * float(np.median(cpu)), load)
     return out
 
 
@@ -282,7 +294,7 @@ def bench_robot(key: str, n: int, n_slow: int, budget: float) -> list[list[str]]
     try:
         case = Case(key, n)
     except FileNotFoundError:
-        return [[key, name, "-", c.NOT_INSTALLED, "", "", "", "", ""] for name in TOOLS]
+        return [[key, name, "-", c.NOT_INSTALLED, "", "", "", "", "", ""] for name in TOOLS]
     rows = []
     for name, (fn, slow) in TOOLS.items():
         k = n_slow if slow else n
@@ -294,12 +306,13 @@ def bench_robot(key: str, n: int, n_slow: int, budget: float) -> list[list[str]]
             dt, cpu = time.perf_counter() - t0, time.process_time() - c0
         except Exception as err:  # a peer that is missing or fails
             rows.append([key, name, str(k), c.short_error(err) if not isinstance(err, ImportError)
-                         else str(err), "", "", "", "", ""])
+                         else str(err), "", "", "", "", "", ""])
             continue
         ok, pos, rot = case.judge(q, k)
+        load = f"{os.getloadavg()[0]:.2f}" if hasattr(os, "getloadavg") else ""
         rows.append([key, name, str(k), f"{100 * ok.mean():.2f} %", f"{np.median(pos):.2g}",
                      f"{np.median(rot):.2g}", c.fmt_rate(k / dt),
-                     c.fmt_ms(dt / k), c.fmt_ms(cpu / k)])
+                     c.fmt_ms(dt / k), c.fmt_ms(cpu / k), load])
     return rows
 
 
@@ -310,7 +323,8 @@ def bench_analytic(n: int) -> list[list[str]]:
             ("puma560", puma, None)]
     for key, path, tip in arms:
         if path is None:
-            rows.append([key, "urdfkit analytic", "-", c.NOT_INSTALLED, "", "", "", "", ""])
+            rows.append([key, "urdfkit analytic", "-", c.NOT_INSTALLED, "", "", "", "", "",
+                         ""])
             continue
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -329,7 +343,8 @@ def bench_analytic(n: int) -> list[list[str]]:
         rows.append([key, "urdfkit analytic", str(n), f"{100 * valid.any(axis=1).mean():.2f} %",
                      f"{valid.sum() / n:.2f} sol/pose, 8: {np.mean(valid.sum(1) == 8):.0%}",
                      f"own q: {own.mean():.1%}", c.fmt_rate(n / dt), c.fmt_ms(dt / n),
-                     c.fmt_ms(cpu / n)])
+                     c.fmt_ms(cpu / n),
+                     f"{os.getloadavg()[0]:.2f}" if hasattr(os, "getloadavg") else ""])
     return rows
 
 
@@ -351,7 +366,11 @@ def main(argv: list[str] | None = None) -> int:
         rows += bench_robot(key, n, n_slow, args.budget or (60.0 if args.quick else 600.0))
     rows += bench_analytic(100 if args.quick else 1000)
     print(c.table(["robot", "tool", "n", "success", "median pos err (m)",
-                   "median rot err (rad)", "solves/s", "ms/solve", "cpu ms/solve"], rows))
+                   "median rot err (rad)", "solves/s", "ms/solve", "cpu ms/solve", "load"],
+                  rows))
+    for key, (wall, cpu, load) in SINGLE.items():
+        print(f"urdfkit single on {key}: median {wall:.3g} ms/solve (CPU {cpu:.3g} ms), "
+              f"load average {load:.2f}")
     c.exit_now(0)
     return 0
 
