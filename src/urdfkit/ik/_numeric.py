@@ -1323,36 +1323,44 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
         if wl is not None:
             e = [a * b for a, b in zip(e, wl, strict=True)]
             J = [J[i] * wl[i % m] for i in range(len(J))]
-        cost = 0.0
-        for a in e:
-            cost += a * a
+        if len(e) == 6:
+            e0, e1, e2, e3, e4, e5 = e
+            cost = e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3 + e4 * e4 + e5 * e5
+        else:
+            cost = sum(a * a for a in e)
         return e, J, pos, rot, cost
+
+    lo_in = [v + 1e-12 for v in lo]    # at or below: on the lower limit
+    hi_in = [v - 1e-12 for v in hi]
+    walls = [k for k in range(nc) if k not in turns]
+    bounds = list(zip(lo, hi, strict=True))
 
     def advance(x: list[float], e: Any, J: Any, lam: float) -> list[float]:
         # As in `_step_chain`: held joints guessed from the gradient, then checked.
-        at = [k for k in range(nc) if (x[k] <= lo[k] + 1e-12 or x[k] >= hi[k] - 1e-12)
-              and k not in turns]
-        held: list[int] = []
-        for k in at:
-            g = 0.0
-            for i in range(m):
-                g += J[k * m + i] * e[i]
-            if (g < 0.0) if x[k] <= lo[k] + 1e-12 else (g > 0.0):
-                held.append(k)
+        at = [k for k in walls if x[k] <= lo_in[k] or x[k] >= hi_in[k]]
         Jb = J
-        if held:
-            Jb = list(J)
-            for k in held:
-                Jb[k * m:(k + 1) * m] = [0.0] * m
+        held: list[int] = []
+        if at:
+            for k in at:
+                g = 0.0
+                for i in range(m):
+                    g += J[k * m + i] * e[i]
+                if (g < 0.0) if x[k] <= lo_in[k] else (g > 0.0):
+                    held.append(k)
+            if held:
+                Jb = list(J)
+                for k in held:
+                    Jb[k * m:(k + 1) * m] = [0.0] * m
         dv = step(Jb, e, lam)
-        more = [k for k in at if k not in held
-                and (dv[k] < 0.0 if x[k] <= lo[k] + 1e-12 else dv[k] > 0.0)]
-        if more:
-            Jb = list(Jb)
-            for k in more:
-                Jb[k * m:(k + 1) * m] = [0.0] * m
-            dv = step(Jb, e, lam)
-        out = [x[k] + dv[k] for k in range(nc)]
+        if at:
+            more = [k for k in at if k not in held
+                    and (dv[k] < 0.0 if x[k] <= lo_in[k] else dv[k] > 0.0)]
+            if more:
+                Jb = list(Jb)
+                for k in more:
+                    Jb[k * m:(k + 1) * m] = [0.0] * m
+                dv = step(Jb, e, lam)
+        out = [a + b for a, b in zip(x, dv, strict=True)]
         for k in turns:
             v = out[k]
             if v > hi[k]:
@@ -1360,7 +1368,8 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
             elif v < lo[k]:
                 v += two_pi * math.ceil((lo[k] - v) / two_pi)
             out[k] = v
-        out = [min(max(out[k], lo[k]), hi[k]) for k in range(nc)]
+        out = [lo_k if v < lo_k else hi_k if v > hi_k else v
+               for v, (lo_k, hi_k) in zip(out, bounds, strict=True)]
         for k in wrap:
             out[k] = (out[k] + pi) % two_pi - pi
         return out
