@@ -1121,7 +1121,10 @@ def _step_chain(s: _Setup, x: F64, e: F64, J: F64, w: F64 | None, lam: F64) -> F
     # pushes out is added and that problem solved again.
     held = np.zeros(x.shape, dtype=bool)
     cand = np.nonzero((at_lo | at_hi).any(axis=0))[0]
-    if len(cand):
+    if 4 * len(cand) > x.shape[1]:
+        g = np.einsum("ikn,in->kn", J, e)
+        held = (at_lo & (g < 0.0)) | (at_hi & (g > 0.0))
+    elif len(cand):
         g = np.einsum("ikn,in->kn", J[:, :, cand], e[:, cand])
         held[:, cand] = (at_lo[:, cand] & (g < 0.0)) | (at_hi[:, cand] & (g > 0.0))
     hr = np.nonzero(held.any(axis=0))[0]
