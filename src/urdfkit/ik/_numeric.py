@@ -701,16 +701,21 @@ def _as_poses(name: str, value: ArrayLike, pose: bool) -> F64:
             want = "(..., 4, 4) poses" if pose else "(..., 3) positions or (..., 4, 4) poses"
             raise BadArgumentError(f"target for {name!r} has shape {a.shape}, expected "
                                    f"{want} (metres)", code=BAD_POSE)
-        if not np.all(np.isfinite(a)):
+        finite = (all(map(math.isfinite, a.ravel().tolist())) if a.ndim == 2
+                  else np.all(np.isfinite(a)))
+        if not finite:
             raise BadArgumentError(f"target for {name!r} holds NaN or infinite values",
                                    code=BAD_POSE)
         R = a[..., :3, :3]
         if a.ndim == 2:
             # One pose: the same checks on floats (numpy's per-call cost dominates).
             (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
-            rows = ((r00, r01, r02), (r10, r11, r12), (r20, r21, r22))
-            dev = max(abs(sum(u * v for u, v in zip(ri, rj, strict=True)) - (i == j))
-                      for i, ri in enumerate(rows) for j, rj in enumerate(rows))
+            dev = max(abs(r00 * r00 + r01 * r01 + r02 * r02 - 1.0),
+                      abs(r10 * r10 + r11 * r11 + r12 * r12 - 1.0),
+                      abs(r20 * r20 + r21 * r21 + r22 * r22 - 1.0),
+                      abs(r00 * r10 + r01 * r11 + r02 * r12),
+                      abs(r00 * r20 + r01 * r21 + r02 * r22),
+                      abs(r10 * r20 + r11 * r21 + r12 * r22))
             det = (r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20)
                    + r02 * (r10 * r21 - r11 * r20))
         else:
@@ -876,7 +881,7 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
          np.stack([poses[name].reshape(N, 4, 4) for name in poses], axis=1))  # (N, k, 4, 4)
     start = as_configuration(t, q0)
     if start.ndim == 1:
-        Q0 = np.broadcast_to(start, (N, t.dof)).copy()
+        Q0 = np.repeat(start[None], N, axis=0)
     else:
         try:
             Q0 = np.broadcast_to(start, batch + (t.dof,)).reshape(N, t.dof).copy()
@@ -884,7 +889,7 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
             raise BadArgumentError(f"q0 has shape {start.shape}, which does not fit the "
                                    f"targets' batch shape {batch}", code=BAD_ARGUMENT) from None
     if len(setup.lin_q):
-        Q0[:, setup.lin_q] = np.clip(Q0[:, setup.lin_q], setup.lo, setup.hi)
+        Q0[:, setup.lin_q] = np.minimum(np.maximum(Q0[:, setup.lin_q], setup.lo), setup.hi)
     if len(setup.wrap_q):
         Q0[:, setup.wrap_q] = _wrap(Q0[:, setup.wrap_q])
     rng = seed if isinstance(seed, np.random.Generator) else _LazyRng(seed)
