@@ -267,3 +267,23 @@ def test_restart_starts_lie_inside_the_limits_around_the_middle() -> None:
     # whole range is sampled.
     assert np.all(np.abs(first - mid) <= 0.25 * half + 1e-12)
     assert np.all(np.abs(later - mid).max(axis=0) > 0.9 * half)
+
+
+def test_a_tip_that_no_joint_moves_is_evaluated_once() -> None:
+    # b hangs on a fixed joint 1 m along x; the only joint moves another branch.
+    robot = loads_quiet("""<robot name="f">
+      <link name="a"/><link name="b"/><link name="c"/>
+      <joint name="j" type="fixed"><parent link="a"/><child link="b"/>
+        <origin xyz="1 0 0"/></joint>
+      <joint name="k" type="revolute"><parent link="a"/><child link="c"/>
+        <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+    </robot>""")
+    T = np.eye(4)
+    T[0, 3] = 1.0
+    far = T.copy()
+    far[0, 3] = 2.0
+    for target, want in ((T, True), (far, False)):
+        one = robot.ik(target, "b")
+        many = robot.ik(np.stack([target, target]), "b")
+        assert one.success is want and one.iterations == 1
+        assert list(many.success) == [want, want]
