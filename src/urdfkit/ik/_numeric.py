@@ -931,7 +931,9 @@ def _gen(rng: Any) -> np.random.Generator:
 
 def _pick(s: _Setup, N: int) -> Any:
     """The solver for N problems of setup ``s``."""
-    if s.chain is not None and s.nc:
+    if not s.nc:
+        return _solve   # nothing can move: q0 is evaluated once
+    if s.chain is not None:
         return _solve_chain_one if N == 1 else _solve_chain
     return _solve_one if N == 1 and s.base is None and not s.quats else _solve
 
