@@ -5,6 +5,12 @@ axis, and each problem has its own damping, its own convergence test and its own
 restart count.  Problems leave the working set as soon as they converge (or run out of
 restarts), so the vectorized loop only ever touches the unsolved ones.
 
+Two engines run the same algorithm.  A single serial chain (one tip, a base that is
+the root or an ancestor of the tip, revolute and prismatic joints, mimic joints
+allowed) is compiled by `urdfkit.ik._chain`: pose and Jacobian in one pass, batches with
+the batch axis last, one target on generated straight-line code (`_solve_chain`,
+`_solve_chain_one`).  Anything else takes the general engine (`_solve`, `_solve_one`):
+
 Per iteration, for each unsolved problem: the poses of the links the tasks depend on
 come from one batched FK call on the compiled tree; the residual is the position error
 (m) and the rotation error log(R_target R^T) (rad), both in the base frame; the
@@ -14,8 +20,10 @@ sit on a limit and are pushed past it are taken out of that step; the result is 
 to the limits, continuous angles are wrapped to [-pi, pi), floating-base quaternions are
 integrated on the sphere.  A step that lowers the cost is kept and lambda shrinks; one
 that does not is refused and lambda grows.  When lambda explodes (a local minimum, or a
-limit the solver cannot leave) or ``max_iter`` evaluations pass, the problem restarts
-from a uniformly random configuration inside the limits.  ``success`` is only ever
+limit the solver cannot leave), its cost stalls, or ``max_iter`` evaluations pass, the
+problem restarts from a random configuration in a box around the middle of the joint
+ranges that widens with each restart (`_SPREAD0`).  A mimic joint's own limits narrow
+its source's range (`_bounds`).  ``success`` is only ever
 True when every task's position error is <= ``tol_pos`` and (in pose mode) its rotation
 error <= ``tol_rot`` at the returned ``q``, checked by forward kinematics.
 """
@@ -67,7 +75,9 @@ _LAMBDA_MAX = 1e6
 #: How lambda changes after a kept and after a refused step.
 _SHRINK = 0.5
 _GROW = 4.0
-#: How many attempts from random configurations replace a stuck first attempt.
+#: How many attempts from random configurations replace a stuck first attempt (one:
+#: restarts converge often enough that running two side by side costs more than the
+#: extra passes of the loop).
 _FAN = 1
 #: ... and how many when at most `_FEW` attempts are in progress.
 _FAN_FEW = 8
@@ -81,7 +91,6 @@ _SPREAD_STEP = 0.05
 #: An attempt counts as stuck when its cost has not halved in this many evaluations.
 _STALL_EVERY = 4
 _STALL_RATIO = 0.5
-_STALL_FIRST = False
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -1232,8 +1241,6 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
             best_cost[own[sel]] = -1.0
             ok[own[sel]] = True
         done = ok[own]
-        if _STALL_FIRST:
-            ref = np.where(att == 1, cost, ref)
         check = att % _STALL_EVERY == 0
         slow = check & (cost > _STALL_RATIO * ref)
         ref = np.where(check, cost, ref)
