@@ -1017,7 +1017,9 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
         else:
             for name in ("e", "J", "pos", "rot"):
                 getattr(ev, name)[keep] = getattr(ev_t, name)[keep]
-        lam = np.where(keep, np.maximum(lam * _SHRINK, _LAMBDA_MIN), lam * _GROW)
+        # An attempt's first evaluation is no step: its damping stays.
+        lam = np.where(att == 1, lam,
+                       np.where(keep, np.maximum(lam * _SHRINK, _LAMBDA_MIN), lam * _GROW))
         better = np.nonzero(cost < best_cost[own])[0]
         if len(better):
             sel = better[_first_per_owner(own[better], cost[better])]
