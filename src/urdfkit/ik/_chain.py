@@ -124,15 +124,18 @@ def pose_jacobian(ch: Chain, x: F64, pose: bool) -> tuple[F64, F64, F64]:
     th = x if ch.plain else ch.mult[:, None] * x[ch.col] + ch.off[:, None]
     c = np.cos(th)
     s = np.sin(th)
-    Z = np.empty((k, 3, n))
-    Og = np.empty((k, 3, n))
+    rows = 6 if pose else 3
+    J = np.empty((rows, k, n))
+    # The joint axes go straight into the angular rows (component, joint, problem).
+    Z = J[3:] if pose else np.empty((3, k, n))
+    Og = np.empty((3, k, n))
     H = np.empty((4, 3, n))
     H[...] = ch.G[0][:, :3, None]
     for i in range(k):
         if i:
             H = (ch.G[i] @ H.reshape(4, 3 * n)).reshape(4, 3, n)
-        Z[i] = H[2]
-        Og[i] = H[3]
+        Z[:, i] = H[2]
+        Og[:, i] = H[3]
         if ch.prismatic[i]:
             H[3] += th[i] * H[2]
         else:
@@ -144,17 +147,16 @@ def pose_jacobian(ch: Chain, x: F64, pose: bool) -> tuple[F64, F64, F64]:
             H[1] = h1
     H = (ch.G[k] @ H.reshape(4, 3 * n)).reshape(4, 3, n)
     p = H[3]
-    r = p[None] - Og                                     # (k, 3, n)
-    rows = 6 if pose else 3
-    J = np.empty((rows, k, n))
-    J[0] = Z[:, 1] * r[:, 2] - Z[:, 2] * r[:, 1]
-    J[1] = Z[:, 2] * r[:, 0] - Z[:, 0] * r[:, 2]
-    J[2] = Z[:, 0] * r[:, 1] - Z[:, 1] * r[:, 0]
-    if pose:
-        J[3:] = Z.transpose(1, 0, 2)
+    r = p[:, None] - Og                                  # (3, k, n)
+    np.multiply(Z[1], r[2], out=J[0])
+    J[0] -= Z[2] * r[1]
+    np.multiply(Z[2], r[0], out=J[1])
+    J[1] -= Z[0] * r[2]
+    np.multiply(Z[0], r[1], out=J[2])
+    J[2] -= Z[1] * r[0]
     for i in range(k):
         if ch.prismatic[i]:
-            J[:3, i] = Z[i]
+            J[:3, i] = Z[:, i]
             if pose:
                 J[3:, i] = 0.0
     if not ch.plain:
