@@ -1147,7 +1147,9 @@ def _step_chain(s: _Setup, x: F64, e: F64, J: F64, w: F64 | None, lam: F64) -> F
         held[:, cand] = (at_lo[:, cand] & (g < 0.0)) | (at_hi[:, cand] & (g > 0.0))
     hr = np.nonzero(held.any(axis=0))[0]
     Js = J
-    if len(hr):
+    if 2 * len(hr) > x.shape[1]:
+        Js = J * ~held[None]
+    elif len(hr):
         Js = J.copy()
         Js[:, :, hr] *= ~held[None, :, hr]
     dv = damped_step(Js, e, lam)
