@@ -16,7 +16,7 @@ import pytest
 
 from _helpers import pin_chain_fk
 from conftest import erd_file, load_quiet, loads_quiet
-from urdfkit.ik import _chain
+from urdfkit.ik import _chain, rotation_log
 from urdfkit.ik import _numeric as num
 from urdfkit.kinematics import random_configuration
 
@@ -84,9 +84,14 @@ def test_chain_pose_and_jacobian_match_fk_and_finite_differences() -> None:
     T = np.eye(4)
     Tl = T[:3, :3].ravel().tolist() + T[:3, 3].tolist()
     for k in range(5):
-        _e, Jf, pos, _rot, _far = evaluate(x[:, k].tolist(), Tl)
+        e, Jf, pos, _rot, cost, _far = evaluate(x[:, k].tolist(), Tl)
         np.testing.assert_allclose(np.array(Jf).reshape(s.nc, 6).T, J[:, :, k], atol=1e-12)
         assert pos == pytest.approx(np.linalg.norm(X[k, :3, 3]), abs=1e-12)
+        if not _far:
+            # The residual against the identity: -p and log(R^T) = -log(R).
+            np.testing.assert_allclose(e[:3], -X[k, :3, 3], atol=1e-12)
+            np.testing.assert_allclose(e[3:], -rotation_log(X[k, :3, :3]), atol=1e-9)
+            assert cost == pytest.approx(float(np.dot(e, e)), rel=1e-12)
 
 
 def test_scalar_step_solves_the_damped_normal_equations() -> None:

@@ -282,7 +282,8 @@ def _fk_source(ch: Chain, pose: bool) -> str:
     """Source of ``evaluate(x, T)``: x the solved coordinates (a sequence of nc
     floats), T the target as 12 floats (rotation rows, then position) -> (residual,
     Jacobian columns flat (nc * m, column after column), position error (m), rotation
-    angle (rad), whether the angle is near pi (then redo the rotation part))."""
+    angle (rad), unweighted cost |e|^2, whether the angle is near pi (then the residual
+    holds the tip rotation instead, and the rotation part and cost are to be redone))."""
     k = ch.n_joints
     L = ["def evaluate(x, T, cos=cos, sin=sin, sqrt=sqrt, atan2=atan2):"]
     L.append("    " + ", ".join(f"x{i}" for i in range(ch.nc)) + ", = x")
@@ -347,7 +348,7 @@ def _fk_source(ch: Chain, pose: bool) -> str:
     L.append("    pos = sqrt(e0*e0+e1*e1+e2*e2)")
     L.append("    J = (" + ", ".join(flat) + ",)")
     if not pose:
-        L.append("    return (e0, e1, e2), J, pos, 0.0, False")
+        L.append("    return (e0, e1, e2), J, pos, 0.0, pos*pos, False")
     else:
         # M = T_R R^T: M[a][b] = row a of T_R . row b of R; R's row i is (a_i, b_i, c_i).
         L.append("    m01 = T[0]*a1+T[1]*b1+T[2]*c1; m10 = T[3]*a0+T[4]*b0+T[5]*c0")
@@ -361,8 +362,10 @@ def _fk_source(ch: Chain, pose: bool) -> str:
         L.append("    kk = ang/sv if sv > 1e-300 else 1.0")
         L.append("    if ang > 3.0:")
         L.append("        return ((e0, e1, e2, (a0, b0, c0, a1, b1, c1, a2, b2, c2)), J, pos, ang,"
-                 " True)")
-        L.append("    return (e0, e1, e2, vx*kk, vy*kk, vz*kk), J, pos, ang, False")
+                 " 0.0, True)")
+        L.append("    r0, r1, r2 = vx*kk, vy*kk, vz*kk")
+        L.append("    return (e0, e1, e2, r0, r1, r2), J, pos, ang, "
+                 "pos*pos+r0*r0+r1*r1+r2*r2, False")
     return "\n".join(L) + "\n"
 
 

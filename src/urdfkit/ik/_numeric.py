@@ -1336,7 +1336,9 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
     two_pi, pi = 2.0 * math.pi, math.pi
 
     def ev(x: list[float]) -> tuple[Any, Any, float, float, float]:
-        e, J, pos, rot, far = evaluate(x, Tl)
+        e, J, pos, rot, cost, far = evaluate(x, Tl)
+        if not far and wl is None:
+            return e, J, pos, rot, cost
         if far:
             Rr = np.array(e[3]).reshape(3, 3)
             rv, rot = _log3(TR @ Rr.T)
@@ -1344,11 +1346,9 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
         if wl is not None:
             e = [a * b for a, b in zip(e, wl, strict=True)]
             J = [J[i] * wl[i % m] for i in range(len(J))]
-        if len(e) == 6:
-            e0, e1, e2, e3, e4, e5 = e
-            cost = e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3 + e4 * e4 + e5 * e5
-        else:
-            cost = sum(a * a for a in e)
+        cost = 0.0
+        for a in e:
+            cost += a * a
         return e, J, pos, rot, cost
 
     lo_in = [v + 1e-12 for v in lo]    # at or below: on the lower limit
