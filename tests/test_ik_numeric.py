@@ -141,8 +141,9 @@ def test_a_mimic_joints_own_limits_bound_its_source() -> None:
     s = _setup(robot, "tip")
     np.testing.assert_allclose([s.lo[0], s.hi[0]], [-0.5, 0.75], atol=1e-15)
     # Inside the mapped range every target is reached, from starts all over j1's range.
-    j_in = np.linspace(-0.45, 0.7, 12)
-    starts = np.linspace(-2.0, 2.0, 12)[:, None]
+    # (16 problems run the vectorized loop; up to 12 are solved one by one.)
+    j_in = np.linspace(-0.45, 0.7, 16)
+    starts = np.linspace(-2.0, 2.0, 16)[:, None]
     res = robot.ik(_slide_tip(j_in), "tip", q0=starts, mode="position", seed=0)
     assert res.success.all()
     np.testing.assert_allclose(_slide_tip(res.q[:, 0]), _slide_tip(j_in), atol=1e-6)
@@ -152,8 +153,12 @@ def test_a_mimic_joints_own_limits_bound_its_source() -> None:
     j_out = np.linspace(0.9, 1.9, 8)
     res = robot.ik(_slide_tip(j_out), "tip", q0=np.zeros((8, 1)), mode="position", seed=0)
     assert not res.success.any()
+    res16 = robot.ik(_slide_tip(np.r_[j_out, j_out]), "tip", q0=np.zeros((16, 1)),
+                     mode="position", seed=0)
+    assert not res16.success.any()
     # Every returned q is within the limits, the mimic's (as FK expands it) included.
-    for r in (robot.ik(_slide_tip(j_in), "tip", q0=starts, mode="position", seed=1), res):
+    for r in (robot.ik(_slide_tip(j_in), "tip", q0=starts, mode="position", seed=1), res,
+              res16):
         q = r.q[:, 0]
         assert np.all((q >= -2.0) & (q <= 2.0))
         slide = -2.0 * q + 0.5
@@ -178,9 +183,9 @@ def test_mimic_limits_with_a_continuous_source_and_a_positive_multiplier() -> No
     s = _setup(robot, "tip")
     np.testing.assert_allclose([s.lo[0], s.hi[0]], [-1.0, 1.0], atol=1e-15)
     assert len(s.wrap_q) == 0
-    q_goal = np.linspace(-0.95, 0.95, 9)[:, None]
+    q_goal = np.linspace(-0.95, 0.95, 19)[:, None]
     T = robot.fk(q_goal, "tip")
-    res = robot.ik(T, "tip", q0=np.full((9, 1), 3.0), seed=0)
+    res = robot.ik(T, "tip", q0=np.full((19, 1), 3.0), seed=0)
     assert res.success.all()
     q = res.q[:, 0]
     assert np.all((q >= -1.0) & (q <= 1.0))
@@ -203,7 +208,7 @@ def test_a_joint_with_a_full_turn_of_range_passes_its_limit_by_a_turn() -> None:
     </robot>"""
     robot = loads_quiet(xml)
     T = robot.fk([0.5], "tip")
-    for N in (None, 3):
+    for N in (None, 3, 20):
         q0 = [2 * math.pi - 0.05] if N is None else np.full((N, 1), 2 * math.pi - 0.05)
         target = T if N is None else np.repeat(T[None], N, axis=0)
         res = robot.ik(target, "tip", q0=q0, restarts=0)
@@ -231,6 +236,18 @@ def test_single_and_batched_agree_without_restarts() -> None:
     np.testing.assert_array_equal(batch.iterations, [r.iterations for r in single])
     q1 = np.array([r.q for r in single])
     np.testing.assert_allclose(batch.q[ok1], q1[ok1], atol=1e-7)
+
+
+def test_a_few_problems_solved_one_by_one_match_the_vectorized_loop() -> None:
+    robot = load_quiet(PANDA)
+    T = robot.fk(random_configuration(robot, 10, rng=31), "panda_hand_tcp")
+    q0 = random_configuration(robot, 10, rng=32)
+    few = robot.ik(T, "panda_hand_tcp", q0=q0, restarts=0)          # one by one
+    # The same ten among thirty run the vectorized loop.
+    pad = robot.ik(np.concatenate([T, T, T]), "panda_hand_tcp",
+                   q0=np.concatenate([q0, q0, q0]), restarts=0)
+    np.testing.assert_array_equal(few.success, pad.success[:10])
+    np.testing.assert_array_equal(few.iterations, pad.iterations[:10])
 
 
 def test_restarts_of_stalled_attempts_still_find_solutions() -> None:

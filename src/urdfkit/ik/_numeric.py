@@ -914,6 +914,22 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
                     iterations=nit.reshape(batch), restarts=nrs.reshape(batch))
 
 
+#: Up to this many problems on a chain are solved one after another: the vectorized
+#: loop's fixed cost per pass is more than a few single solves.
+_FEW_ALONE = 12
+
+
+def _solve_chain_few(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float,
+                     tol_r: float, max_iter: int, restarts: int, rng: Any
+                     ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64],
+                                NDArray[np.int64]]:
+    """A few chain problems, each by `_solve_chain_one` (the same steps as the batch)."""
+    out = [_solve_chain_one(s, T[i:i + 1], Q0[i:i + 1], w, pose, tol_p, tol_r, max_iter,
+                            restarts, rng) for i in range(Q0.shape[0])]
+    q, ok, perr, rerr, nit, nrs = (np.concatenate(parts) for parts in zip(*out, strict=True))
+    return q, ok, perr, rerr, nit, nrs
+
+
 class _LazyRng:
     """A seed that becomes a numpy Generator when a restart first needs one (making a
     Generator costs more than a whole easy single solve)."""
@@ -943,7 +959,8 @@ def _pick(s: _Setup, N: int) -> Any:
     if not s.nc:
         return _solve   # nothing can move: q0 is evaluated once
     if s.chain is not None:
-        return _solve_chain_one if N == 1 else _solve_chain
+        return _solve_chain_one if N == 1 else _solve_chain_few if N <= _FEW_ALONE \
+            else _solve_chain
     return _solve_one if N == 1 and s.base is None and not s.quats else _solve
 
 
