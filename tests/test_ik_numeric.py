@@ -108,11 +108,12 @@ def test_scalar_step_solves_the_damped_normal_equations() -> None:
         want = np.linalg.solve(J.T @ J + lam * np.eye(nc), J.T @ e)
         got = env["step"](J.T.ravel().tolist(), e.tolist(), lam)
         np.testing.assert_allclose(got, want, atol=1e-12)
-        # The batched solver agrees.
-        Jb = np.repeat(J[:, :, None], 40, axis=2)
-        eb = np.repeat(e[:, None], 40, axis=1)
-        np.testing.assert_allclose(_chain.damped_step(Jb, eb, np.full(40, lam))[:, 0], want,
-                                   atol=1e-12)
+        # The batched solver agrees (few problems: LAPACK; many: the column-wise code).
+        for n in (40, 200):
+            Jb = np.repeat(J[:, :, None], n, axis=2)
+            eb = np.repeat(e[:, None], n, axis=1)
+            got_b = _chain.damped_step(Jb, eb, np.full(n, lam))
+            np.testing.assert_allclose(got_b, np.repeat(want[:, None], n, axis=1), atol=1e-12)
 
 
 # j1 turns about z; the tip sits on a slide along the turned x axis that mimics j1:

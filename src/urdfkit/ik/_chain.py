@@ -235,13 +235,29 @@ def spd_solve(A: F64, b: F64) -> F64:
 
 #: Below this many systems `spd_solve` calls LAPACK.
 _FEW_SYSTEMS = 32
+#: Below this many problems `damped_step` uses batched matrix products and LAPACK.
+_FEW_PROBLEMS = 128
 
 
 def damped_step(J: F64, e: F64, lam: F64) -> F64:
     """dx (nc, n) minimizing |J dx - e|^2 + lam |dx|^2 for J (m, nc, n), e (m, n),
     lam (n,): in the m x m form J^T (J J^T + lam I)^-1 e when m <= nc, else
     (J^T J + lam I)^-1 J^T e."""
-    m, nc, _n = J.shape
+    m, nc, n = J.shape
+    if n < _FEW_PROBLEMS:
+        # Few problems: numpy's batched matrix products and LAPACK, three calls in all
+        # (the column-wise code below costs a fixed ~200 numpy calls).
+        Jt = np.ascontiguousarray(np.moveaxis(J, 2, 0))          # (n, m, nc)
+        JtT = Jt.transpose(0, 2, 1)
+        if m <= nc:
+            A = Jt @ JtT
+            A += lam[:, None, None] * np.eye(m)
+            small: F64 = (JtT @ np.linalg.solve(A, e.T[:, :, None]))[:, :, 0].T
+            return small
+        A = JtT @ Jt
+        A += lam[:, None, None] * np.eye(nc)
+        res: F64 = np.linalg.solve(A, JtT @ e.T[:, :, None])[:, :, 0].T
+        return res
     if m <= nc:
         A = np.einsum("ikn,jkn->ijn", J, J)
         for i in range(m):
