@@ -1179,7 +1179,8 @@ def _step_chain(s: _Setup, x: F64, e: F64, J: F64, w: F64 | None, lam: F64) -> F
     if len(s.turn_c):
         tc = s.turn_c
         out[tc] = _into_range(out[tc], lo[tc], hi[tc])
-    np.clip(out, lo, hi, out=out)
+    np.maximum(out, lo, out=out)
+    np.minimum(out, hi, out=out)
     if len(s.wrap_q):
         wc = s.wrap_c
         out[wc] = _wrap(out[wc])
