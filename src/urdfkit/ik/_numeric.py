@@ -5,6 +5,12 @@ axis, and each problem has its own damping, its own convergence test and its own
 restart count.  Problems leave the working set as soon as they converge (or run out of
 restarts), so the vectorized loop only ever touches the unsolved ones.
 
+Two engines run the same algorithm.  A single serial chain (one tip, a base that is
+the root or an ancestor of the tip, revolute and prismatic joints, mimic joints
+allowed) is compiled by `urdfkit.ik._chain`: pose and Jacobian in one pass, batches with
+the batch axis last, one target on generated straight-line code (`_solve_chain`,
+`_solve_chain_one`).  Anything else takes the general engine (`_solve`, `_solve_one`):
+
 Per iteration, for each unsolved problem: the poses of the links the tasks depend on
 come from one batched FK call on the compiled tree; the residual is the position error
 (m) and the rotation error log(R_target R^T) (rad), both in the base frame; the
@@ -14,8 +20,10 @@ sit on a limit and are pushed past it are taken out of that step; the result is 
 to the limits, continuous angles are wrapped to [-pi, pi), floating-base quaternions are
 integrated on the sphere.  A step that lowers the cost is kept and lambda shrinks; one
 that does not is refused and lambda grows.  When lambda explodes (a local minimum, or a
-limit the solver cannot leave) or ``max_iter`` evaluations pass, the problem restarts
-from a uniformly random configuration inside the limits.  ``success`` is only ever
+limit the solver cannot leave), its cost stalls, or ``max_iter`` evaluations pass, the
+problem restarts from a random configuration in a box around the middle of the joint
+ranges that widens with each restart (`_SPREAD0`).  A mimic joint's own limits narrow
+its source's range (`_bounds`).  ``success`` is only ever
 True when every task's position error is <= ``tol_pos`` and (in pose mode) its rotation
 error <= ``tol_rot`` at the returned ``q``, checked by forward kinematics.
 """
@@ -40,11 +48,20 @@ from ..errors import (
 )
 from ..kinematics import KinematicTree, as_configuration, fk_links, random_configuration
 from ..kinematics._plan import Plan, get_plan, run_single
-from ..kinematics.forward import TreeLike
+from ..kinematics.forward import TreeLike, _sampling_bounds
+from ..kinematics.tree import _limits
 from ..model import Robot
 from ..model._services import provide
 from ..model.joint_types import JointKind, joint_spec
 from ._analytic import nearest_start
+from ._chain import (
+    Chain,
+    compile_chain,
+    damped_step,
+    pose_jacobian,
+    rotation_residual,
+    scalar_kernels,
+)
 
 __all__ = ["IKResult", "ik", "rotation_error", "rotation_log"]
 
@@ -53,17 +70,25 @@ Target = Union[ArrayLike, Mapping[str, ArrayLike]]
 
 #: Damping at the start of each attempt, its floor and the value past which an attempt
 #: counts as stuck (a local minimum, or limits it cannot leave).
-_LAMBDA0 = 1e-1
+_LAMBDA0 = 5e-2
 _LAMBDA_MIN = 1e-12
 _LAMBDA_MAX = 1e6
 #: How lambda changes after a kept and after a refused step.
 _SHRINK = 0.5
 _GROW = 4.0
-#: How many attempts from random configurations replace a stuck first attempt.
-_FAN = 2
+#: How many attempts from random configurations replace a stuck first attempt (one:
+#: restarts converge often enough that running two side by side costs more than the
+#: extra passes of the loop).
+_FAN = 1
 #: ... and how many when at most `_FEW` attempts are in progress.
 _FAN_FEW = 8
 _FEW = 64
+#: Restarts are drawn in a box around the middle of the joint ranges: from there far
+#: more attempts converge than from anywhere in the ranges (on panda about 70 % instead
+#: of 43 %; fewer get caught on a limit).  Its half-width is this fraction of the half
+#: range at the first restart and grows by the next per restart, up to the full range.
+_SPREAD0 = 0.25
+_SPREAD_STEP = 0.05
 #: An attempt counts as stuck when its cost has not halved in this many evaluations.
 _STALL_EVERY = 4
 _STALL_RATIO = 0.5
@@ -232,6 +257,14 @@ class _Setup:
     hi: F64
     active_q: NDArray[np.bool_]   # (dof,) entries the solver may change
     plan: Plan                    # the FK program of ``links``
+    slo: F64                      # (len(lin_q),) where restarts are drawn (finite)
+    shi: F64
+    mimic_chk: tuple[tuple[int, float, float, float, float], ...]
+    # ^ (q index of the source, multiplier, offset, lower, upper) per limited mimic joint
+    wrap_c: NDArray[np.int64]     # positions in lin_q of the wrap_q entries
+    turn_c: NDArray[np.int64]     # positions in lin_q of angles with a range >= 2 pi
+    turn_m: NDArray[np.bool_]     # (len(lin_q),) the same as a mask
+    chain: Chain | None           # the compiled serial chain, when the problem is one
 
 
 def _ancestors_joints(t: KinematicTree, link: int) -> list[int]:
@@ -350,11 +383,132 @@ def _compile(t: KinematicTree, tips: tuple[int, ...], base: int,
         base_slot = -1
     links = tuple(t.link_names[k] for k, _ in sorted(slots.items(), key=lambda kv: kv[1]))
     lq = np.array(lin_q, dtype=np.int64)
+    lo, hi, slo, shi, wrap, chk = _bounds(t, lq, set(wrap_q))
+    turn = _full_turns(t, lq, lo, hi, set(wrap))
+    chain = None
+    if len(tips) == 1 and base_frame is None and not quats:
+        chain = _chain_of(t, tips[0], base, col0, credited, nc)
     return _Setup(tree=t, links=links, frames=frames, base=base_frame, base_slot=base_slot,
                   nc=nc, lin_cols=np.array(lin_cols, dtype=np.int64), lin_q=lq,
-                  quats=tuple(quats), wrap_q=np.array(wrap_q, dtype=np.int64),
-                  lo=np.asarray(t.lower)[lq], hi=np.asarray(t.upper)[lq], active_q=active_q,
-                  plan=get_plan(t, tuple(t.link_index(n) for n in links)))
+                  quats=tuple(quats), wrap_q=np.array(wrap, dtype=np.int64),
+                  lo=lo, hi=hi, active_q=active_q,
+                  plan=get_plan(t, tuple(t.link_index(n) for n in links)),
+                  slo=slo, shi=shi, mimic_chk=chk,
+                  wrap_c=np.array([lin_q.index(qi) for qi in wrap], dtype=np.int64),
+                  turn_c=turn, turn_m=np.isin(np.arange(len(lin_q)), turn),
+                  chain=chain)
+
+
+def _chain_of(t: KinematicTree, tip: int, base: int,
+              col0: dict[int, int], credited: Any, nc: int) -> Chain | None:
+    """The problem as a serial chain (`urdfkit.ik._chain`), when the base is the root or
+    an ancestor of the tip and only revolute and prismatic joints move the tip."""
+    tip_path = t.joint_path(tip)
+    base_path = t.joint_path(base) if base >= 0 else []
+    if tip_path[:len(base_path)] != base_path:
+        return None
+    drive: dict[int, tuple[int, float, float]] = {}
+    for j in tip_path[len(base_path):]:
+        got = credited(j)
+        if got is None:
+            continue
+        src, mult = got
+        if src not in col0 or joint_spec(t.joint_types[src]).nv != 1:
+            return None
+        off = float(t.mimic_off[j]) if t.q_index[j] < 0 else 0.0
+        drive[j] = (col0[src], mult, off)
+    return compile_chain(t, tip_path[len(base_path):], np.eye(4), drive, nc)
+
+
+def _bounds(t: KinematicTree, lq: NDArray[np.int64], wrap: set[int]
+            ) -> tuple[F64, F64, F64, F64, list[int], tuple[tuple[int, float, float, float,
+                                                                    float], ...]]:
+    """Limits of the solved entries ``lq`` with the mimic joints' own limits mapped back
+    onto their sources, where restarts are drawn, the entries still wrapped, and the
+    mimic limits to check at the end.
+
+    A mimic joint's value is m = mult * x + off, so lo_m <= m <= hi_m bounds x by
+    (lo_m - off) / mult and (hi_m - off) / mult, swapped when mult < 0 (nothing when
+    mult == 0).  A continuous source that gets a finite range this way is no longer
+    wrapped; it keeps [-pi, pi] within that range when they overlap."""
+    lo = np.asarray(t.lower, dtype=np.float64)[lq].copy()
+    hi = np.asarray(t.upper, dtype=np.float64)[lq].copy()
+    slo, shi = (b[lq].copy() for b in _sampling_bounds(t))
+    where = {int(qi): k for k, qi in enumerate(lq)}
+    chk: list[tuple[int, float, float, float, float]] = []
+    narrowed: set[int] = set()
+    for j in range(len(t.joint_names)):
+        src = int(t.mimic_src[j])
+        if t.q_index[j] >= 0 or src < 0 or joint_spec(t.joint_types[j]).nv != 1:
+            continue
+        mlo, mhi = (v[0] for v in _limits(t.robot.joint(t.joint_names[j])))
+        if not (math.isfinite(mlo) or math.isfinite(mhi)):
+            continue
+        mult, off, qi = float(t.mimic_mult[j]), float(t.mimic_off[j]), int(t.q_index[src])
+        chk.append((qi, mult, off, mlo, mhi))
+        k = where.get(qi)
+        if k is None or mult == 0.0:
+            continue
+        a = _inward((mlo - off) / mult, mult, off, mlo, mhi)
+        b = _inward((mhi - off) / mult, mult, off, mlo, mhi)
+        a, b = (a, b) if mult > 0.0 else (b, a)
+        lo[k] = max(lo[k], a)
+        hi[k] = min(hi[k], b)
+        narrowed.add(k)
+    keep_wrap = []
+    for qi in sorted(wrap):
+        k = where[qi]
+        if k not in narrowed:
+            keep_wrap.append(qi)
+        elif max(lo[k], -math.pi) <= min(hi[k], math.pi):
+            lo[k], hi[k] = max(lo[k], -math.pi), min(hi[k], math.pi)
+    slo = np.clip(slo, lo, hi)
+    shi = np.clip(shi, lo, hi)
+    return lo, hi, slo, shi, keep_wrap, tuple(chk)
+
+
+def _full_turns(t: KinematicTree, lq: NDArray[np.int64], lo: F64, hi: F64,
+                wrap: set[int]) -> NDArray[np.int64]:
+    """Positions in ``lq`` of the limited angles whose range spans a full turn or more
+    and that no mimic joint follows: any value of such a joint has an equivalent
+    (the same pose) inside its limits, so a step past a limit is moved by whole turns
+    instead of being clipped (UR arms: +-2 pi)."""
+    followed = {int(t.q_index[int(t.mimic_src[j])]) for j in range(len(t.joint_names))
+                if t.q_index[j] < 0 and t.mimic_src[j] >= 0}
+    out: list[int] = []
+    for k, qi in enumerate(lq.tolist()):
+        j = next(j for j in range(len(t.joint_names))
+                 if t.q_index[j] >= 0 and int(t.q_index[j]) <= qi
+                 < int(t.q_index[j]) + joint_spec(t.joint_types[j]).nq)
+        spec = joint_spec(t.joint_types[j])
+        if (spec.kind is JointKind.ROTATION and qi not in wrap and qi not in followed
+                and hi[k] - lo[k] >= 2.0 * math.pi):
+            out.append(k)
+    return np.array(out, dtype=np.int64)
+
+
+def _into_range(v: F64, lo: F64, hi: F64) -> F64:
+    """Angles ``v`` moved by whole turns into [lo, hi] (a range of a full turn or more)
+    when they are outside it."""
+    two_pi = 2.0 * math.pi
+    v = np.where(v > hi, v - two_pi * np.ceil((v - hi) / two_pi), v)
+    out: F64 = np.where(v < lo, v + two_pi * np.ceil((lo - v) / two_pi), v)
+    return out
+
+
+def _inward(x: float, mult: float, off: float, mlo: float, mhi: float) -> float:
+    """``x`` moved by ulps, if rounding put ``mult * x + off`` just outside [mlo, mhi]."""
+    if not math.isfinite(x):
+        return x
+    for _ in range(8):
+        m = mult * x + off
+        if m < mlo:
+            x = math.nextafter(x, math.inf if mult > 0.0 else -math.inf)
+        elif m > mhi:
+            x = math.nextafter(x, -math.inf if mult > 0.0 else math.inf)
+        else:
+            break
+    return x
 
 
 def _frame_jacobian(f: _Frame, X: F64) -> F64:
@@ -451,6 +605,7 @@ def _step(s: _Setup, q: F64, ev: _Eval, w: F64, lam: F64) -> F64:
         d = dv[:, s.lin_cols]
         tol = 1e-12
         blocked = (((qv <= s.lo + tol) & (d < 0.0)) | ((qv >= s.hi - tol) & (d > 0.0)))
+        blocked &= ~s.turn_m
         rows = np.nonzero(blocked.any(axis=1))[0]
         if len(rows):
             Jb = Jw[rows].copy()
@@ -461,7 +616,11 @@ def _step(s: _Setup, q: F64, ev: _Eval, w: F64, lam: F64) -> F64:
             dv[rows] = sub.solve(small)
     out: F64 = q.copy()
     if len(s.lin_q):
-        out[:, s.lin_q] = np.clip(q[:, s.lin_q] + dv[:, s.lin_cols], s.lo, s.hi)
+        v = q[:, s.lin_q] + dv[:, s.lin_cols]
+        if len(s.turn_c):
+            tc = s.turn_c
+            v[:, tc] = _into_range(v[:, tc], s.lo[tc], s.hi[tc])
+        out[:, s.lin_q] = np.clip(v, s.lo, s.hi)
     for c, qi in s.quats:
         out[:, qi:qi + 4] = _quat_exp_mul(dv[:, c:c + 3], q[:, qi:qi + 4])
     if len(s.wrap_q):
@@ -552,12 +711,26 @@ def _as_poses(name: str, value: ArrayLike, pose: bool) -> F64:
             want = "(..., 4, 4) poses" if pose else "(..., 3) positions or (..., 4, 4) poses"
             raise BadArgumentError(f"target for {name!r} has shape {a.shape}, expected "
                                    f"{want} (metres)", code=BAD_POSE)
-        if not np.all(np.isfinite(a)):
+        finite = (all(map(math.isfinite, a.ravel().tolist())) if a.ndim == 2
+                  else np.all(np.isfinite(a)))
+        if not finite:
             raise BadArgumentError(f"target for {name!r} holds NaN or infinite values",
                                    code=BAD_POSE)
         R = a[..., :3, :3]
-        dev = np.abs(R @ np.swapaxes(R, -1, -2) - np.eye(3)).max(initial=0.0)
-        det = np.linalg.det(R) if R.size else np.ones(())
+        if a.ndim == 2:
+            # One pose: the same checks on floats (numpy's per-call cost dominates).
+            (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
+            dev = max(abs(r00 * r00 + r01 * r01 + r02 * r02 - 1.0),
+                      abs(r10 * r10 + r11 * r11 + r12 * r12 - 1.0),
+                      abs(r20 * r20 + r21 * r21 + r22 * r22 - 1.0),
+                      abs(r00 * r10 + r01 * r11 + r02 * r12),
+                      abs(r00 * r20 + r01 * r21 + r02 * r22),
+                      abs(r10 * r20 + r11 * r21 + r12 * r22))
+            det = (r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20)
+                   + r02 * (r10 * r21 - r11 * r20))
+        else:
+            dev = np.abs(R @ np.swapaxes(R, -1, -2) - np.eye(3)).max(initial=0.0)
+            det = np.linalg.det(R) if R.size else np.ones(())
         if pose and (dev > 1e-6 or np.any(det < 0.0)):
             raise BadArgumentError(f"target for {name!r} is not a rigid transform: its "
                                    f"rotation part is off orthonormal by {dev:.2g} "
@@ -719,10 +892,11 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
         setup = t._cache[key] = _compile(t, tips, base_i, free_j, key[4])
 
     N = int(np.prod(batch)) if batch else 1
-    T = np.stack([poses[name].reshape(N, 4, 4) for name in poses], axis=1)  # (N, k, 4, 4)
+    T = (next(iter(poses.values())).reshape(N, 1, 4, 4) if len(poses) == 1 else
+         np.stack([poses[name].reshape(N, 4, 4) for name in poses], axis=1))  # (N, k, 4, 4)
     start = as_configuration(t, q0)
     if start.ndim == 1:
-        Q0 = np.broadcast_to(start, (N, t.dof)).copy()
+        Q0 = np.repeat(start[None], N, axis=0)
     else:
         try:
             Q0 = np.broadcast_to(start, batch + (t.dof,)).reshape(N, t.dof).copy()
@@ -737,11 +911,11 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
         else:
             Q0 = nearest_start(t, next(iter(poses)), base, T[:, 0], Q0, required=bool(analytic))
     if len(setup.lin_q):
-        Q0[:, setup.lin_q] = np.clip(Q0[:, setup.lin_q], setup.lo, setup.hi)
+        Q0[:, setup.lin_q] = np.minimum(np.maximum(Q0[:, setup.lin_q], setup.lo), setup.hi)
     if len(setup.wrap_q):
         Q0[:, setup.wrap_q] = _wrap(Q0[:, setup.wrap_q])
-    rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
-    one = _solve_one if N == 1 and setup.base is None and not setup.quats else _solve
+    rng = seed if isinstance(seed, np.random.Generator) else _LazyRng(seed)
+    one = _pick(setup, N)
     q, ok, perr, rerr, nit, nrs = one(setup, T, Q0, w, pose, tol_p, tol_r, iters,
                                       n_restarts, rng)
     if not batch:
@@ -751,6 +925,56 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
     return IKResult(q=q.reshape(batch + (t.dof,)), success=ok.reshape(batch),
                     pos_error=perr.reshape(batch), rot_error=rerr.reshape(batch),
                     iterations=nit.reshape(batch), restarts=nrs.reshape(batch))
+
+
+#: Up to this many problems on a chain are solved one after another: the vectorized
+#: loop's fixed cost per pass is more than a few single solves.
+_FEW_ALONE = 12
+
+
+def _solve_chain_few(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float,
+                     tol_r: float, max_iter: int, restarts: int, rng: Any
+                     ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64],
+                                NDArray[np.int64]]:
+    """A few chain problems, each by `_solve_chain_one` (the same steps as the batch)."""
+    out = [_solve_chain_one(s, T[i:i + 1], Q0[i:i + 1], w, pose, tol_p, tol_r, max_iter,
+                            restarts, rng) for i in range(Q0.shape[0])]
+    q, ok, perr, rerr, nit, nrs = (np.concatenate(parts) for parts in zip(*out, strict=True))
+    return q, ok, perr, rerr, nit, nrs
+
+
+class _LazyRng:
+    """A seed that becomes a numpy Generator when a restart first needs one (making a
+    Generator costs more than a whole easy single solve)."""
+
+    __slots__ = ("_gen", "_seed")
+
+    def __init__(self, seed: int | None) -> None:
+        self._seed = seed
+        self._gen: np.random.Generator | None = None
+
+    def get(self) -> np.random.Generator:
+        if self._gen is None:
+            self._gen = np.random.default_rng(self._seed)
+        return self._gen
+
+    def uniform(self, *args: Any, **kwargs: Any) -> Any:
+        return self.get().uniform(*args, **kwargs)
+
+
+def _gen(rng: Any) -> np.random.Generator:
+    g: np.random.Generator = rng.get() if isinstance(rng, _LazyRng) else rng
+    return g
+
+
+def _pick(s: _Setup, N: int) -> Any:
+    """The solver for N problems of setup ``s``."""
+    if not s.nc:
+        return _solve   # nothing can move: q0 is evaluated once
+    if s.chain is not None:
+        return _solve_chain_one if N == 1 else _solve_chain_few if N <= _FEW_ALONE \
+            else _solve_chain
+    return _solve_one if N == 1 and s.base is None and not s.quats else _solve
 
 
 def _as_tree(obj: Any) -> KinematicTree:
@@ -787,16 +1011,14 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
            max_iter: int, restarts: int, rng: np.random.Generator
            ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64], NDArray[np.int64]]:
     N = Q0.shape[0]
-    t = s.tree
     best_q = Q0.copy()
     best_cost = np.full(N, np.inf)
     ok = np.zeros(N, dtype=bool)
     nit = np.zeros(N, dtype=np.int64)
     nrs = np.zeros(N, dtype=np.int64)
     if s.nc == 0:  # nothing can move: evaluate q0 once
-        ev0 = _evaluate(s, Q0, T, pose, want_j=False)
-        ok = (ev0.pos <= tol_p) & ((ev0.rot <= tol_r) if pose else True)
-        return Q0, ok, ev0.pos, ev0.rot, np.ones(N, dtype=np.int64), nrs
+        ok, perr, rerr = _finish(s, T, Q0, pose, tol_p, tol_r)
+        return Q0, ok, perr, rerr, np.ones(N, dtype=np.int64), nrs
 
     # The working set: one entry per attempt in progress.  An entry belongs to a
     # problem (``own``); a problem's first attempt starts from q0 and, when it gets
@@ -825,7 +1047,9 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
         else:
             for name in ("e", "J", "pos", "rot"):
                 getattr(ev, name)[keep] = getattr(ev_t, name)[keep]
-        lam = np.where(keep, np.maximum(lam * _SHRINK, _LAMBDA_MIN), lam * _GROW)
+        # An attempt's first evaluation is no step: its damping stays.
+        lam = np.where(att == 1, lam,
+                       np.where(keep, np.maximum(lam * _SHRINK, _LAMBDA_MIN), lam * _GROW))
         better = np.nonzero(cost < best_cost[own])[0]
         if len(better):
             sel = better[_first_per_owner(own[better], cost[better])]
@@ -865,7 +1089,7 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
         # Restarts: replace a stuck attempt by one from a random configuration ...
         if again.any():
             ri = np.nonzero(again)[0]
-            nxt[ri] = _random_starts(s, Q0[own[ri]], rng)
+            nxt[ri] = _random_starts(s, Q0[own[ri]], rng, nrs[own[ri]])
             cost[ri] = np.inf
             ref[ri] = np.inf
             lam[ri] = _LAMBDA0
@@ -883,7 +1107,7 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
             width = np.minimum(fan_width, budget[fi])
             rep = np.repeat(fi, width - 1)
             extra = rep
-            nxt[fi] = _random_starts(s, Q0[own[fi]], rng)
+            nxt[fi] = _random_starts(s, Q0[own[fi]], rng, nrs[own[fi]])
             cost[fi] = np.inf
             ref[fi] = np.inf
             lam[fi] = _LAMBDA0
@@ -898,15 +1122,383 @@ def _solve(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: 
         trial = nxt[sel_all]
         if len(extra):
             # The copies need their own random starts.
-            trial[len(keep_idx):] = _random_starts(s, Q0[own[len(keep_idx):]], rng)
+            trial[len(keep_idx):] = _random_starts(s, Q0[own[len(keep_idx):]], rng,
+                                                   nrs[own[len(keep_idx):]])
         ev = _Eval(e=ev.e[sel_all], J=ev.J[sel_all], pos=ev.pos[sel_all],
                    rot=ev.rot[sel_all])
 
-    # The honest check: errors of the returned configurations, by FK.
-    final = _evaluate(s, best_q, T, pose, want_j=False)
-    inside = np.all((best_q >= t.lower) & (best_q <= t.upper), axis=-1)
-    ok = (final.pos <= tol_p) & ((final.rot <= tol_r) if pose else True) & inside
-    return best_q, ok, final.pos, final.rot, nit, nrs
+    ok, perr, rerr = _finish(s, T, best_q, pose, tol_p, tol_r)
+    return best_q, ok, perr, rerr, nit, nrs
+
+
+# -- serial chains: the same algorithm on the compiled chain ------------------------------
+
+def _eval_chain(ch: Chain, x: F64, TR: F64, Tp: F64, pose: bool
+                ) -> tuple[F64, F64, F64, F64]:
+    """Residual (m, n), Jacobian (m, nc, n), position and rotation errors (n,) at solved
+    coordinates x (nc, n), targets TR (3, 3, n), Tp (3, n); batch axis last."""
+    Rc, p, J = pose_jacobian(ch, x, pose)
+    ep = Tp - p
+    pos = np.sqrt(np.einsum("in,in->n", ep, ep))
+    if not pose:
+        return ep, J, pos, np.zeros(x.shape[1])
+    rv, ang, M = rotation_residual(TR, Rc)
+    far = np.nonzero(ang > 3.0)[0]
+    if len(far):
+        rv[:, far] = rotation_log(np.moveaxis(M[:, :, far], -1, 0)).T
+        ang[far] = np.sqrt(np.einsum("in,in->n", rv[:, far], rv[:, far]))
+    return np.concatenate([ep, rv]), J, pos, ang
+
+
+def _step_chain(s: _Setup, x: F64, e: F64, J: F64, w: F64 | None, lam: F64) -> F64:
+    """`_step` on the compiled chain, batch axis last: x (nc, n) -> the trial (nc, n)."""
+    if w is not None:
+        J = J * w[:, None, None]
+        e = e * w[:, None]
+    lo, hi = s.lo[:, None], s.hi[:, None]
+    tol = 1e-12
+    at_lo = x <= lo + tol
+    at_hi = x >= hi - tol
+    if len(s.turn_c):
+        # A full turn's range is never a wall: those joints are not held.
+        at_lo[s.turn_c] = False
+        at_hi[s.turn_c] = False
+    # Joints on a limit that the step pushes further out are held for this step.  Which
+    # ones is first guessed from the gradient J^T e (the step's direction for large
+    # damping), so that usually one solve suffices; a joint the solved step still
+    # pushes out is added and that problem solved again.
+    held = np.zeros(x.shape, dtype=bool)
+    cand = np.nonzero((at_lo | at_hi).any(axis=0))[0]
+    if 4 * len(cand) > x.shape[1]:
+        g = np.einsum("ikn,in->kn", J, e)
+        held = (at_lo & (g < 0.0)) | (at_hi & (g > 0.0))
+    elif len(cand):
+        g = np.einsum("ikn,in->kn", J[:, :, cand], e[:, cand])
+        held[:, cand] = (at_lo[:, cand] & (g < 0.0)) | (at_hi[:, cand] & (g > 0.0))
+    hr = np.nonzero(held.any(axis=0))[0]
+    Js = J
+    if 2 * len(hr) > x.shape[1]:
+        Js = J * ~held[None]
+    elif len(hr):
+        Js = J.copy()
+        Js[:, :, hr] *= ~held[None, :, hr]
+    dv = damped_step(Js, e, lam)
+    more = ((at_lo & (dv < 0.0)) | (at_hi & (dv > 0.0))) & ~held
+    rows = np.nonzero(more.any(axis=0))[0]
+    if len(rows):
+        Jb = J[:, :, rows] * ~(held[None, :, rows] | more[None, :, rows])
+        dv[:, rows] = damped_step(Jb, e[:, rows], lam[rows])
+    out: F64 = x + dv
+    if len(s.turn_c):
+        tc = s.turn_c
+        out[tc] = _into_range(out[tc], lo[tc], hi[tc])
+    np.maximum(out, lo, out=out)
+    np.minimum(out, hi, out=out)
+    if len(s.wrap_q):
+        wc = s.wrap_c
+        out[wc] = _wrap(out[wc])
+    return out
+
+
+def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol_r: float,
+                 max_iter: int, restarts: int, rng: np.random.Generator
+                 ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64],
+                            NDArray[np.int64]]:
+    """`_solve` on a compiled serial chain: the same attempts, damping, stall test, fans
+    and restarts, with every array laid out batch axis last."""
+    ch = s.chain
+    assert ch is not None
+    N = Q0.shape[0]
+    lq = s.lin_q
+    nc = len(lq)
+    TR_all = np.ascontiguousarray(T[:, 0, :3, :3].transpose(1, 2, 0))
+    Tp_all = np.ascontiguousarray(T[:, 0, :3, 3].T)
+    ww = None if np.all(w == 1.0) else w
+    X0 = np.ascontiguousarray(Q0[:, lq].T)            # (nc, N)
+    best_x = X0.copy()
+    best_cost = np.full(N, np.inf)
+    ok = np.zeros(N, dtype=bool)
+    nit = np.zeros(N, dtype=np.int64)
+    nrs = np.zeros(N, dtype=np.int64)
+
+    def fresh(owners: NDArray[np.int64]) -> F64:
+        # nrs already counts the restart being drawn.
+        out: F64 = _fresh(s, np.maximum(nrs[owners] - 1, 0), rng).T
+        return out
+
+    def first_each(idx: NDArray[np.int64], key: F64) -> NDArray[np.int64]:
+        """Of entries ``idx``, the one with the smallest key per problem."""
+        if unique:
+            return idx
+        return idx[_first_per_owner(own[idx], key[idx])]
+
+    own = np.arange(N)
+    unique = True                      # one attempt per problem in the working set
+    first = np.ones(N, dtype=bool)
+    cost = np.full(N, np.inf)
+    lam = np.full(N, _LAMBDA0)
+    att = np.zeros(N, dtype=np.int64)
+    ref = np.full(N, np.inf)
+    x = trial = X0.copy()
+    TR, Tp = TR_all, Tp_all
+    m = 6 if pose else 3
+    e, J, pos, rot = np.zeros((m, N)), np.zeros((m, nc, N)), np.zeros(N), np.zeros(N)
+    while True:
+        e_t, J_t, pos_t, rot_t = _eval_chain(ch, trial, TR, Tp, pose)
+        ew = e_t if ww is None else e_t * ww[:, None]
+        c_t = np.einsum("in,in->n", ew, ew)
+        nit += np.bincount(own, minlength=N)
+        att += 1
+        # Keep the trial where it lowers the cost; elsewhere restore the accepted state
+        # (usually the smaller part).
+        rej = np.nonzero(~(c_t < cost))[0]
+        grown = lam[rej] * _GROW
+        # An attempt's first evaluation is no step: its damping stays.
+        lam = np.where(att == 1, lam, np.maximum(lam * _SHRINK, _LAMBDA_MIN))
+        if len(rej):
+            trial[:, rej] = x[:, rej]
+            e_t[:, rej] = e[:, rej]
+            J_t[:, :, rej] = J[:, :, rej]
+            pos_t[rej] = pos[rej]
+            rot_t[rej] = rot[rej]
+            c_t[rej] = cost[rej]
+            lam[rej] = grown
+        x, e, J, pos, rot, cost = trial, e_t, J_t, pos_t, rot_t, c_t
+        better = np.nonzero(cost < best_cost[own])[0]
+        if len(better):
+            sel = first_each(better, cost)
+            best_x[:, own[sel]] = x[:, sel]
+            best_cost[own[sel]] = cost[sel]
+        conv = (pos <= tol_p) & ((rot <= tol_r) if pose else True)
+        if conv.any():
+            sel = first_each(np.nonzero(conv)[0], cost)
+            best_x[:, own[sel]] = x[:, sel]
+            best_cost[own[sel]] = -1.0
+            ok[own[sel]] = True
+        done = ok[own]
+        check = att % _STALL_EVERY == 0
+        slow = check & (cost > _STALL_RATIO * ref)
+        ref = np.where(check, cost, ref)
+        stuck = ~done & ((lam > _LAMBDA_MAX) | (att >= max_iter) | slow)
+        if not (done.any() or stuck.any()):
+            trial = _step_chain(s, x, e, J, ww, lam)
+            continue
+        budget = restarts - nrs[own]
+        cand = stuck & (budget > 0)
+        # A stuck first attempt restarts (fans out into `_FAN` attempts); so does any
+        # stuck attempt once few are left, `_FAN_FEW` wide (then the loop's cost is its
+        # fixed overhead).  One fan per problem at a time; the problem's other stuck
+        # attempts stop.
+        fan = cand & (first | (len(own) <= _FEW))
+        if fan.any() and not unique:
+            fi = np.nonzero(fan)[0]
+            fan[fi[_rank_in_owner(own[fi]) > 0]] = False
+        fanned = np.zeros(N, dtype=bool)
+        fanned[own[fan]] = True
+        again = cand & ~fan & ~fanned[own]
+        if again.any() and not unique:
+            ai = np.nonzero(again)[0]
+            again[ai[_rank_in_owner(own[ai]) >= budget[ai]]] = False
+        stay = ~done & ~(stuck & ~fan & ~again)
+        fresh_m = again | fan           # entries that start again from a random point
+        if again.any():
+            ri = np.nonzero(again)[0]
+            np.add.at(nrs, own[ri], 1)
+        keep_idx = np.nonzero(stay)[0]
+        parts = [keep_idx]
+        if fan.any():
+            fi = np.nonzero(fan)[0]
+            fan_width = _FAN if len(own) > _FEW else _FAN_FEW
+            width = np.minimum(fan_width, budget[fi])
+            first[fi] = False
+            np.add.at(nrs, own[fi], width)
+            if np.any(width > 1):
+                parts.append(np.repeat(fi, width - 1))
+                unique = False
+        sel_all = np.concatenate(parts)
+        if not len(sel_all):
+            break
+        n_keep = len(keep_idx)
+        restart = fresh_m[sel_all]
+        restart[n_keep:] = True
+        own, lam, att, first, ref, cost = (own[sel_all], lam[sel_all], att[sel_all],
+                                           first[sel_all], ref[sel_all], cost[sel_all])
+        x, e, J, pos, rot = (x[:, sel_all], e[:, sel_all], J[:, :, sel_all], pos[sel_all],
+                             rot[sel_all])
+        ri = np.nonzero(restart)[0]
+        ci = np.nonzero(~restart)[0]
+        trial = np.empty_like(x)
+        if len(ci) == len(own):
+            trial = _step_chain(s, x, e, J, ww, lam)
+        elif len(ci):
+            trial[:, ci] = _step_chain(s, x[:, ci], e[:, ci], J[:, :, ci], ww, lam[ci])
+        if len(ri):
+            trial[:, ri] = fresh(own[ri])
+            cost[ri] = np.inf
+            ref[ri] = np.inf
+            lam[ri] = _LAMBDA0
+            att[ri] = 0
+        TR, Tp = TR_all[:, :, own], Tp_all[:, own]
+
+    best_q = Q0.copy()
+    best_q[:, lq] = best_x.T
+    ok, perr, rerr = _finish(s, T, best_q, pose, tol_p, tol_r)
+    return best_q, ok, perr, rerr, nit, nrs
+
+
+def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float,
+                     tol_r: float, max_iter: int, restarts: int, rng: np.random.Generator
+                     ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64],
+                                NDArray[np.int64]]:
+    """`_solve_chain` for one problem, on Python floats with the chain's generated
+    kernels (`urdfkit.ik._chain.scalar_kernels`): the same steps, the same damping,
+    stall test and limits; restarts one after another."""
+    ch = s.chain
+    assert ch is not None
+    evaluate, step = scalar_kernels(ch, pose)
+    Tk = T[0, 0]
+    Tl = Tk[:3, :3].ravel().tolist() + Tk[:3, 3].tolist()
+    TR = Tk[:3, :3]
+    lo, hi, wrap, turns, lin_q = _scalar_consts(s)
+    w_list: list[float] = w.tolist()
+    wl = None if all(v == 1.0 for v in w_list) else w_list
+    nc = ch.nc
+    m = len(w)
+    two_pi, pi = 2.0 * math.pi, math.pi
+
+    def ev(x: list[float]) -> tuple[Any, Any, float, float, float]:
+        e, J, pos, rot, cost, far = evaluate(x, Tl)
+        if not far and wl is None:
+            return e, J, pos, rot, cost
+        if far:
+            Rr = np.array(e[3]).reshape(3, 3)
+            rv, rot = _log3(TR @ Rr.T)
+            e = (e[0], e[1], e[2], rv[0], rv[1], rv[2])
+        if wl is not None:
+            e = [a * b for a, b in zip(e, wl, strict=True)]
+            J = [J[i] * wl[i % m] for i in range(len(J))]
+        cost = 0.0
+        for a in e:
+            cost += a * a
+        return e, J, pos, rot, cost
+
+    lo_in = [v + 1e-12 for v in lo]    # at or below: on the lower limit
+    hi_in = [v - 1e-12 for v in hi]
+    walls = [k for k in range(nc) if k not in turns]
+    bounds = list(zip(lo, hi, strict=True))
+
+    def advance(x: list[float], e: Any, J: Any, lam: float) -> list[float]:
+        # As in `_step_chain`: held joints guessed from the gradient, then checked.
+        at = [k for k in walls if x[k] <= lo_in[k] or x[k] >= hi_in[k]]
+        Jb = J
+        held: list[int] = []
+        if at:
+            for k in at:
+                g = 0.0
+                for i in range(m):
+                    g += J[k * m + i] * e[i]
+                if (g < 0.0) if x[k] <= lo_in[k] else (g > 0.0):
+                    held.append(k)
+            if held:
+                Jb = list(J)
+                for k in held:
+                    Jb[k * m:(k + 1) * m] = [0.0] * m
+        dv = step(Jb, e, lam)
+        if at:
+            more = [k for k in at if k not in held
+                    and (dv[k] < 0.0 if x[k] <= lo_in[k] else dv[k] > 0.0)]
+            if more:
+                Jb = list(Jb)
+                for k in more:
+                    Jb[k * m:(k + 1) * m] = [0.0] * m
+                dv = step(Jb, e, lam)
+        out = [a + b for a, b in zip(x, dv, strict=True)]
+        for k in turns:
+            v = out[k]
+            if v > hi[k]:
+                v -= two_pi * math.ceil((v - hi[k]) / two_pi)
+            elif v < lo[k]:
+                v += two_pi * math.ceil((lo[k] - v) / two_pi)
+            out[k] = v
+        out = [lo_k if v < lo_k else hi_k if v > hi_k else v
+               for v, (lo_k, hi_k) in zip(out, bounds, strict=True)]
+        for k in wrap:
+            out[k] = (out[k] + pi) % two_pi - pi
+        return out
+
+    q0 = Q0[0]
+    q0l = q0.tolist()
+    x0 = [q0l[i] for i in lin_q]
+    best_x, best_cost = x0, math.inf
+    done = False
+    nit = nrs = 0
+    start = x0
+    while True:
+        x = start
+        e, J, pos, rot, cost = ev(x)
+        nit += 1
+        lam, ref = _LAMBDA0, math.inf
+        att = 1
+        while True:
+            if cost < best_cost:
+                best_x, best_cost = x, cost
+            if pos <= tol_p and (rot <= tol_r or not pose):
+                best_x, done = x, True
+                break
+            if att % _STALL_EVERY == 0:
+                if cost > _STALL_RATIO * ref:
+                    break
+                ref = cost
+            if lam > _LAMBDA_MAX or att >= max_iter:
+                break
+            trial = advance(x, e, J, lam)
+            e_t, J_t, pos_t, rot_t, c_t = ev(trial)
+            nit += 1
+            att += 1
+            if c_t < cost:
+                x, e, J, pos, rot, cost = trial, e_t, J_t, pos_t, rot_t, c_t
+                lam = max(lam * _SHRINK, _LAMBDA_MIN)
+            else:
+                lam *= _GROW
+        if done or nrs >= restarts:
+            break
+        start = _fresh(s, np.array([nrs]), rng)[0].tolist()
+        nrs += 1
+    best_q = q0.copy()
+    best_q[s.lin_q] = best_x
+    ok, perr, rerr = _finish_one(s, T, best_q, pose, tol_p, tol_r)
+    return best_q[None], ok, perr, rerr, np.array([nit]), np.array([nrs])
+
+
+def _scalar_consts(s: _Setup) -> tuple[list[float], list[float], list[int], set[int],
+                                        list[int]]:
+    """The setup's limits and index lists as Python objects (cached on the chain)."""
+    assert s.chain is not None
+    got: Any = s.chain.cache.get("consts")
+    if got is None:
+        got = s.chain.cache["consts"] = (s.lo.tolist(), s.hi.tolist(), s.wrap_c.tolist(),
+                                         set(s.turn_c.tolist()), s.lin_q.tolist())
+    return got  # type: ignore[no-any-return]
+
+
+def _finish_one(s: _Setup, T: F64, q: F64, pose: bool, tol_p: float, tol_r: float
+                ) -> tuple[NDArray[np.bool_], F64, F64]:
+    """`_finish` for one configuration: the tree's single-configuration FK engine."""
+    t = s.tree
+    X = run_single(t, s.plan, q)
+    pos = rot = 0.0
+    for k, f in enumerate(s.frames):
+        Xt = X[f.tip_slot] if s.base_slot < 0 else _inv_one(X[s.base_slot]) @ X[f.tip_slot]
+        ep = (T[0, k, :3, 3] - Xt[:3, 3]).tolist()
+        pos = max(pos, math.sqrt(ep[0] * ep[0] + ep[1] * ep[1] + ep[2] * ep[2]))
+        rot = max(rot, _log3(T[0, k, :3, :3] @ Xt[:3, :3].T)[1])
+    ql = q.tolist()
+    inside = all(a <= v <= b for a, v, b in zip(t.lower.tolist(), ql, t.upper.tolist(),
+                                                strict=True))
+    for qi, mult, off, mlo, mhi in s.mimic_chk:
+        inside = inside and mlo <= mult * ql[qi] + off <= mhi
+    ok = pos <= tol_p and (rot <= tol_r or not pose) and inside
+    return np.array([ok]), np.array([pos]), np.array([rot])
 
 
 # -- one problem: the same algorithm without the batch bookkeeping ----------------------
@@ -1002,11 +1594,16 @@ def _step_one(s: _Setup, q: F64, e: F64, J: F64, w: F64, lam: float) -> F64:
         qv = q[s.lin_q]
         d = dv[s.lin_cols]
         blocked = ((qv <= s.lo + 1e-12) & (d < 0.0)) | ((qv >= s.hi - 1e-12) & (d > 0.0))
+        blocked &= ~s.turn_m
         if blocked.any():
             Jb = Jw.copy()
             Jb[:, s.lin_cols[blocked]] = 0.0
             dv = solve(Jb)
-        out[s.lin_q] = np.clip(qv + dv[s.lin_cols], s.lo, s.hi)
+        v = qv + dv[s.lin_cols]
+        if len(s.turn_c):
+            tc = s.turn_c
+            v[tc] = _into_range(v[tc], s.lo[tc], s.hi[tc])
+        out[s.lin_q] = np.clip(v, s.lo, s.hi)
     if len(s.wrap_q):
         out[s.wrap_q] = _wrap(out[s.wrap_q])
     return out
@@ -1058,13 +1655,10 @@ def _solve_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol
                 lam *= _GROW
         if done or nrs >= restarts:
             break
+        start = _random_starts(s, q0[None], rng, nrs)[0]
         nrs += 1
-        start = _random_starts(s, q0[None], rng)[0]
-    final = _evaluate(s, best_q[None], T, pose, want_j=False)
-    inside = bool(np.all((best_q >= t.lower) & (best_q <= t.upper)))
-    ok = (final.pos <= tol_p) & ((final.rot <= tol_r) if pose else True) & inside
-    return (best_q[None], np.asarray(ok, dtype=bool).reshape(1), final.pos, final.rot,
-            np.array([nit]), np.array([nrs]))
+    ok, perr, rerr = _finish(s, T, best_q[None], pose, tol_p, tol_r)
+    return best_q[None], ok, perr, rerr, np.array([nit]), np.array([nrs])
 
 
 def _inv_one(X: F64) -> F64:
@@ -1074,12 +1668,53 @@ def _inv_one(X: F64) -> F64:
     return out
 
 
-def _random_starts(s: _Setup, base: F64, rng: np.random.Generator) -> F64:
-    """``base`` (n, dof) with the solved entries drawn uniformly inside the limits."""
-    fresh = random_configuration(s.tree, len(base), rng)
+def _spread(done: Any) -> Any:
+    """Half-width (a fraction of the half range) of the box restart number ``done + 1``
+    is drawn from (see `_SPREAD0`)."""
+    return np.minimum(1.0, _SPREAD0 + _SPREAD_STEP * np.asarray(done, dtype=np.float64))
+
+
+def _fresh(s: _Setup, done: Any, rng: np.random.Generator) -> F64:
+    """Random solved entries (k, len(lin_q)) for restarts after ``done`` (k,) earlier
+    ones: uniform in a box around the middle of the ranges (mimic limits included)."""
+    f = _spread(done)[:, None]
+    mid = 0.5 * (s.slo + s.shi)
+    half = 0.5 * (s.shi - s.slo)
+    out: F64 = mid + half * f * rng.uniform(-1.0, 1.0, size=(len(f), len(s.lin_q)))
+    return np.clip(out, s.lo, s.hi)
+
+
+def _random_starts(s: _Setup, base: F64, rng: np.random.Generator,
+                   done: Any = 0) -> F64:
+    """``base`` (n, dof) with the solved entries drawn for a restart (`_fresh`); free
+    floating joints get uniform random orientations."""
     out: F64 = base.copy()
-    out[:, s.active_q] = fresh[:, s.active_q]
+    if s.quats:
+        fresh = random_configuration(s.tree, len(base), _gen(rng))
+        out[:, s.active_q] = fresh[:, s.active_q]
+    if len(s.lin_q):
+        out[:, s.lin_q] = _fresh(s, np.broadcast_to(done, (len(base),)), rng)
     return out
+
+
+def _inside(s: _Setup, q: F64) -> NDArray[np.bool_]:
+    """Whether configurations q (n, dof) respect every limit, the mimic joints' own
+    limits (as FK expands them) included."""
+    t = s.tree
+    ok: NDArray[np.bool_] = np.all((q >= t.lower) & (q <= t.upper), axis=-1)
+    for qi, mult, off, mlo, mhi in s.mimic_chk:
+        m = mult * q[:, qi] + off
+        ok &= (m >= mlo) & (m <= mhi)
+    return ok
+
+
+def _finish(s: _Setup, T: F64, best_q: F64, pose: bool, tol_p: float, tol_r: float
+            ) -> tuple[NDArray[np.bool_], F64, F64]:
+    """The honest check: success and errors of the returned configurations, by the
+    tree's FK (not the solver's own model of the chain)."""
+    final = _evaluate(s, best_q, T, pose, want_j=False)
+    ok = (final.pos <= tol_p) & ((final.rot <= tol_r) if pose else True) & _inside(s, best_q)
+    return np.asarray(ok, dtype=bool), final.pos, final.rot
 
 
 # The Robot method of the same name calls this (urdfkit.model._services).
