@@ -89,6 +89,13 @@ _FEW = 64
 #: range at the first restart and grows by the next per restart, up to the full range.
 _SPREAD0 = 0.25
 _SPREAD_STEP = 0.05
+#: The compiled chain's loop (`_solve_chain`) costs about 2 ms per pass plus a few
+#: microseconds per attempt: once at most `_CHAIN_FEW` attempts are in progress, a
+#: stuck attempt fans out so that about `_CHAIN_FILL` attempts run side by side (at
+#: least two, within the problem's restart budget).  The last problems, which need
+#: many restarts, then take far fewer passes (on panda about half as many).
+_CHAIN_FEW = 512
+_CHAIN_FILL = 1024
 #: An attempt counts as stuck when its cost has not halved in this many evaluations.
 _STALL_EVERY = 4
 _STALL_RATIO = 0.5
@@ -1286,10 +1293,10 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
         budget = restarts - nrs[own]
         cand = stuck & (budget > 0)
         # A stuck first attempt restarts (fans out into `_FAN` attempts); so does any
-        # stuck attempt once few are left, `_FAN_FEW` wide (then the loop's cost is its
-        # fixed overhead).  One fan per problem at a time; the problem's other stuck
-        # attempts stop.
-        fan = cand & (first | (len(own) <= _FEW))
+        # stuck attempt once at most `_CHAIN_FEW` are left, wide enough to fill about
+        # `_CHAIN_FILL` entries (then the loop's cost is its fixed overhead).  One fan
+        # per problem at a time; the problem's other stuck attempts stop.
+        fan = cand & (first | (len(own) <= _CHAIN_FEW))
         if fan.any() and not unique:
             fi = np.nonzero(fan)[0]
             fan[fi[_rank_in_owner(own[fi]) > 0]] = False
@@ -1308,7 +1315,8 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
         parts = [keep_idx]
         if fan.any():
             fi = np.nonzero(fan)[0]
-            fan_width = _FAN if len(own) > _FEW else _FAN_FEW
+            fan_width = (_FAN if len(own) > _CHAIN_FEW
+                         else max(2, _CHAIN_FILL // len(own)))
             width = np.minimum(fan_width, budget[fi])
             first[fi] = False
             np.add.at(nrs, own[fi], width)
