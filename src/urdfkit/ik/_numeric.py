@@ -898,7 +898,7 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
     if setup is None:
         setup = t._cache[key] = _compile(t, tips, base_i, free_j, key[4])
 
-    N = int(np.prod(batch)) if batch else 1
+    N = math.prod(batch) if batch else 1
     T = (next(iter(poses.values())).reshape(N, 1, 4, 4) if len(poses) == 1 else
          np.stack([poses[name].reshape(N, 4, 4) for name in poses], axis=1))  # (N, k, 4, 4)
     start = as_configuration(t, q0)
@@ -1367,7 +1367,8 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
     Tk = T[0, 0]
     Tl = Tk[:3, :3].ravel().tolist() + Tk[:3, 3].tolist()
     TR = Tk[:3, :3]
-    lo, hi, wrap, turns, lin_q = _scalar_consts(s)
+    c = _scalar_consts(s)
+    lo, hi, wrap, turns, lin_q = c.lo, c.hi, c.wrap, c.turns, c.lin_q
     w_list: list[float] = w.tolist()
     wl = None if all(v == 1.0 for v in w_list) else w_list
     nc = ch.nc
@@ -1390,10 +1391,7 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
             cost += a * a
         return e, J, pos, rot, cost
 
-    lo_in = [v + 1e-12 for v in lo]    # at or below: on the lower limit
-    hi_in = [v - 1e-12 for v in hi]
-    walls = [k for k in range(nc) if k not in turns]
-    bounds = list(zip(lo, hi, strict=True))
+    lo_in, hi_in, walls, bounds = c.lo_in, c.hi_in, c.walls, c.bounds
 
     def advance(x: list[float], e: Any, J: Any, lam: float) -> list[float]:
         # As in `_step_chain`: held joints guessed from the gradient, then checked.
@@ -1470,7 +1468,7 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
                 lam *= _GROW
         if done or nrs >= restarts:
             break
-        start = _fresh(s, np.array([nrs]), rng)[0].tolist()
+        start = _fresh_one(c, nrs, rng)
         nrs += 1
     best_q = q0.copy()
     best_q[s.lin_q] = best_x
@@ -1478,15 +1476,50 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
     return best_q[None], ok, perr, rerr, np.array([nit]), np.array([nrs])
 
 
-def _scalar_consts(s: _Setup) -> tuple[list[float], list[float], list[int], set[int],
-                                        list[int]]:
-    """The setup's limits and index lists as Python objects (cached on the chain)."""
+@dataclass(frozen=True, slots=True)
+class _Scalars:
+    """A chain setup's limits and index lists as Python objects, for `_solve_chain_one`
+    (numpy's per-call cost dominates one problem's work)."""
+
+    lo: list[float]
+    hi: list[float]
+    wrap: list[int]
+    turns: set[int]
+    lin_q: list[int]
+    lo_in: list[float]      # at or below: on the lower limit
+    hi_in: list[float]
+    walls: list[int]        # solved entries whose limits are walls (not full turns)
+    bounds: list[tuple[float, float]]
+    mid: list[float]        # middle and half-width of where restarts are drawn
+    half: list[float]
+    lower: list[float]      # the tree's limits, all of q
+    upper: list[float]
+
+
+def _scalar_consts(s: _Setup) -> _Scalars:
+    """`_Scalars` of a chain setup, cached on the chain."""
     assert s.chain is not None
-    got: Any = s.chain.cache.get("consts")
+    got: _Scalars | None = s.chain.cache.get("consts")
     if got is None:
-        got = s.chain.cache["consts"] = (s.lo.tolist(), s.hi.tolist(), s.wrap_c.tolist(),
-                                         set(s.turn_c.tolist()), s.lin_q.tolist())
-    return got  # type: ignore[no-any-return]
+        lo, hi = s.lo.tolist(), s.hi.tolist()
+        turns = set(s.turn_c.tolist())
+        got = s.chain.cache["consts"] = _Scalars(
+            lo=lo, hi=hi, wrap=s.wrap_c.tolist(), turns=turns, lin_q=s.lin_q.tolist(),
+            lo_in=[v + 1e-12 for v in lo], hi_in=[v - 1e-12 for v in hi],
+            walls=[k for k in range(len(lo)) if k not in turns],
+            bounds=list(zip(lo, hi, strict=True)),
+            mid=(0.5 * (s.slo + s.shi)).tolist(), half=(0.5 * (s.shi - s.slo)).tolist(),
+            lower=s.tree.lower.tolist(), upper=s.tree.upper.tolist())
+    return got
+
+
+def _fresh_one(c: _Scalars, done: int, rng: Any) -> list[float]:
+    """`_fresh` for one restart on floats: the same draw from ``rng`` and the same
+    values."""
+    f = min(1.0, _SPREAD0 + _SPREAD_STEP * done)
+    u: list[float] = rng.uniform(-1.0, 1.0, size=len(c.lo)).tolist()
+    return [min(max(m + h * f * v, a), b)
+            for m, h, v, (a, b) in zip(c.mid, c.half, u, c.bounds, strict=True)]
 
 
 def _finish_one(s: _Setup, T: F64, q: F64, pose: bool, tol_p: float, tol_r: float
@@ -1501,8 +1534,8 @@ def _finish_one(s: _Setup, T: F64, q: F64, pose: bool, tol_p: float, tol_r: floa
         pos = max(pos, math.sqrt(ep[0] * ep[0] + ep[1] * ep[1] + ep[2] * ep[2]))
         rot = max(rot, _log3(T[0, k, :3, :3] @ Xt[:3, :3].T)[1])
     ql = q.tolist()
-    inside = all(a <= v <= b for a, v, b in zip(t.lower.tolist(), ql, t.upper.tolist(),
-                                                strict=True))
+    c = _scalar_consts(s)
+    inside = all(a <= v <= b for a, v, b in zip(c.lower, ql, c.upper, strict=True))
     for qi, mult, off, mlo, mhi in s.mimic_chk:
         inside = inside and mlo <= mult * ql[qi] + off <= mhi
     ok = pos <= tol_p and (rot <= tol_r or not pose) and inside
