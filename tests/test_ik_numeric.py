@@ -310,3 +310,51 @@ def test_a_tip_that_no_joint_moves_is_evaluated_once() -> None:
         many = robot.ik(np.stack([target, target]), "b")
         assert one.success is want and one.iterations == 1
         assert list(many.success) == [want, want]
+
+
+def test_a_single_restart_draws_the_same_start_as_the_batched_draw() -> None:
+    # The single solve draws restarts on floats; the batched loop through numpy.  From
+    # the same generator state both must give the same start, for every restart number
+    # (the box widens by 0.05 of the half range per restart and stops at the full range).
+    s = _setup(load_quiet(PANDA), "panda_hand_tcp")
+    c = num._scalar_consts(s)
+    for done in (0, 1, 7, 15, 40):
+        a = num._fresh(s, np.array([done]), np.random.default_rng(done))[0]
+        b = num._fresh_one(c, done, np.random.default_rng(done))
+        np.testing.assert_array_equal(a, b)
+        assert np.all((s.lo <= a) & (a <= s.hi))
+        # Inside the box: |start - middle| <= spread * half range.
+        spread = min(1.0, 0.25 + 0.05 * done)
+        mid, half = 0.5 * (s.slo + s.shi), 0.5 * (s.shi - s.slo)
+        assert np.all(np.abs(a - mid) <= spread * half + 1e-12)
+
+
+TWO_LINK = """<robot name="two">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="tip"/>
+  <joint name="q1" type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="q2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="1 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="tool" type="fixed"><parent link="l2"/><child link="tip"/>
+    <origin xyz="1 0 0"/></joint>
+</robot>"""
+
+
+@pytest.mark.parametrize("n", [None, 20])
+def test_the_last_attempt_on_an_unreachable_target_runs_to_the_closest_point(
+        n: int | None) -> None:
+    # Two 1 m links and a point 3 m away along (0.6, 0.8): the closest the tip gets is
+    # the stretched arm q = (atan2(0.8, 0.6), 0), 1 m short.  With no restart left the
+    # attempt is not stopped for slow progress, so it ends there, not on the way.
+    robot = loads_quiet(TWO_LINK)
+    p = np.array([1.8, 2.4, 0.0])
+    q0 = [0.2, 1.0]
+    target = p if n is None else np.repeat(p[None], n, axis=0)
+    start = q0 if n is None else np.repeat([q0], n, axis=0)
+    res = robot.ik(target, "tip", mode="position", q0=start, restarts=0, max_iter=200)
+    assert not np.any(res.success)
+    np.testing.assert_allclose(res.pos_error, 1.0, atol=1e-6)
+    q = np.atleast_2d(res.q)
+    np.testing.assert_allclose(q[:, 0], math.atan2(0.8, 0.6), atol=1e-3)
+    np.testing.assert_allclose(q[:, 1], 0.0, atol=1e-3)
