@@ -1378,7 +1378,6 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
     lo, hi, wrap, turns, lin_q = c.lo, c.hi, c.wrap, c.turns, c.lin_q
     w_list: list[float] = w.tolist()
     wl = None if all(v == 1.0 for v in w_list) else w_list
-    nc = ch.nc
     m = len(w)
     two_pi, pi = 2.0 * math.pi, math.pi
 
