@@ -37,7 +37,7 @@ from ..model import (
     Visual,
 )
 from . import _fast as fast
-from ._construct import _Link, _Origin
+from ._construct import _Link, _Origin, _Raw
 from ._fast import (
     _ACTUATORS,
     _AXIS,
@@ -51,7 +51,7 @@ from ._fast import (
     layout,
 )
 from ._parts import _NAME_ATTRS, _PartBuilder
-from ._reader import _Fatal, _fmt, _local, has_text
+from ._reader import TOP_LEVEL_EXTRAS, _Fatal, _fmt, _local, has_text
 
 __all__ = ["SUPPORTED_VERSIONS"]
 
@@ -471,7 +471,9 @@ class _Parser(_PartBuilder):
                     if tag == "robot":
                         self.report("nested-robot", c, "a <robot> inside <robot> (expected "
                                     "links, joints, materials); kept as an unknown element")
-                    extras.append(self.raw(c))
+                    # an extension vocabulary's block (gazebo...) needs no lint
+                    extras.append(_Raw(c, self.doc) if tag in TOP_LEVEL_EXTRAS
+                                  else self.raw(c))
                     layout.append("x")
             except _Fatal:
                 failed = True

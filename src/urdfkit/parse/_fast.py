@@ -146,7 +146,7 @@ def _geometry(p: _Reader, el: Any
         return None
     shape_el = None
     extras: tuple[model.RawElement, ...] = ()
-    for c in el.getchildren():
+    for c in (kids := el.getchildren()):
         if (t := c.tail) is not None and not t.isspace():
             return None
         if c.tag is _COMMENT:
@@ -160,7 +160,7 @@ def _geometry(p: _Reader, el: Any
     shape = _shape(p, shape_el)
     if shape is None:
         return None
-    return shape, extras, layout(el, _GEOMETRY_LETTERS) if extras else None
+    return shape, extras, layout(el, _GEOMETRY_LETTERS, "", kids) if extras else None
 
 
 def _shape(p: _Reader, c: Any) -> Any:
@@ -288,7 +288,7 @@ def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collisi
         return None
     org = geometry = material = None
     extras: tuple[model.RawElement, ...] = ()
-    for c in el.getchildren():
+    for c in (kids := el.getchildren()):
         if (t := c.tail) is not None and not t.isspace():
             return None
         tag = c.tag
@@ -312,10 +312,10 @@ def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collisi
         return None
     if collision:
         return _Collision(name, org or _Origin(_ZERO3, _ZERO3, None), geometry[0], geometry[1], extras,
-                          layout(el, _COLLISION_LETTERS) if extras else None, geometry[2],
+                          layout(el, _COLLISION_LETTERS, "", kids) if extras else None, geometry[2],
                           el.sourceline)
     return _Visual(name, org or _Origin(_ZERO3, _ZERO3, None), geometry[0], material, geometry[1], extras,
-                   layout(el, _VISUAL_LETTERS) if extras else None, geometry[2], el.sourceline)
+                   layout(el, _VISUAL_LETTERS, "", kids) if extras else None, geometry[2], el.sourceline)
 
 
 def inertial(p: _Reader, el: Any) -> model.Inertial | None:
@@ -325,7 +325,7 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
     org = mass = inertia = None
     extras: tuple[model.RawElement, ...] = ()
     fc = p.fcache
-    for c in el.getchildren():
+    for c in (kids := el.getchildren()):
         if (tx := c.tail) is not None and not tx.isspace():
             return None
         tag = c.tag
@@ -377,7 +377,7 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
         return None
     # mass as read: `mass or 0.0` would turn a -0.0 mass into +0.0
     return _Inertial(org or _Origin(_ZERO3, _ZERO3, None), mass, inertia, extras,
-                     layout(el, _INERTIAL_LETTERS) if extras else None, el.sourceline)
+                     layout(el, _INERTIAL_LETTERS, "", kids) if extras else None, el.sourceline)
 
 
 _INERTIA_TERMS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
@@ -500,7 +500,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
         return None
     org = parent = child = axis = limit = dynamics = calibration = mimic = safety = None
     extras: tuple[model.RawElement, ...] = ()
-    for c in el.getchildren():
+    for c in (kids := el.getchildren()):
         if (t := c.tail) is not None and not t.isspace():
             return None
         tag = c.tag
@@ -564,7 +564,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
         return None
     return _Joint(name, jtype, parent, child, org or _Origin(_ZERO3, _ZERO3, None), axis, limit, dynamics,
                   calibration, mimic, safety, extras,
-                  layout(el, _JOINT_LETTERS) if extras else None, el.sourceline)
+                  layout(el, _JOINT_LETTERS, "", kids) if extras else None, el.sourceline)
 
 
 _CALIB_ATTRS_T = ("rising", "falling", "reference_position")
@@ -627,7 +627,7 @@ def transmission(p: _Reader, el: Any) -> model.Transmission | None:
     joints: list[model.TransmissionJoint] = []
     actuators: list[model.Actuator] = []
     extras: tuple[model.RawElement, ...] = ()
-    for c in el.getchildren():
+    for c in (kids := el.getchildren()):
         if (t := c.tail) is not None and not t.isspace():
             return None
         tag = c.tag
@@ -668,7 +668,7 @@ def transmission(p: _Reader, el: Any) -> model.Transmission | None:
         else:  # kept as unknown
             extras += (_Raw(c, p.doc),)
     return _Transmission(it[0][1], ttype, False, tuple(joints), tuple(actuators), reduction,
-                         extras, (), layout(el, _TRANSMISSION_LETTERS, "ja") if extras else None,
+                         extras, (), layout(el, _TRANSMISSION_LETTERS, "ja", kids) if extras else None,
                          el.sourceline)
 
 

@@ -485,19 +485,14 @@ def _local(tag: str) -> str:
 _INERTIA_RTOL = 1e-5
 
 
-def _psd_minors(a: float, b: float, c: float, d: float, e: float, f: float) -> bool:
-    """True when every principal minor of [[a b c] [b d e] [c e f]] is >= 0 (it is PSD)."""
-    return (a >= 0.0 and d >= 0.0 and f >= 0.0 and a * d >= b * b and a * f >= c * c
-            and d * f >= e * e
-            and a * (d * f - e * e) - b * (b * f - e * c) + c * (b * e - d * c) >= 0.0)
-
-
 def _inertia_problem(t: list[float]) -> str | None:
     """What is unphysical about the inertia terms ``t`` (ixx ixy ixz iyy iyz izz), or None.
 
     A physical inertia is positive semi-definite and its principal moments (the
     eigenvalues, in any frame) obey the triangle inequality, which holds exactly when
-    trace/2 - I is positive semi-definite too.  Both are checked exactly first (the
+    B = trace/2 - I is positive semi-definite.  That one condition is enough: if every
+    moment is at most the sum of the other two, adding two of those inequalities shows
+    the third moment is >= 0.  So B's principal minors are checked exactly first (the
     common case needs no eigenvalues); a matrix that fails is judged on its
     eigenvalues, with a tolerance relative to its scale.
     """
@@ -506,9 +501,14 @@ def _inertia_problem(t: list[float]) -> str | None:
             and ixx + iyy >= izz and ixx + izz >= iyy and iyy + izz >= ixx:
         return None  # diagonal and physical: the common case
     h = 0.5 * (ixx + iyy + izz)
-    if _psd_minors(ixx, ixy, ixz, iyy, iyz, izz) \
-            and _psd_minors(h - ixx, -ixy, -ixz, h - iyy, -iyz, h - izz):
-        return None  # physical with no tolerance needed (NaN fails these and goes on)
+    a = h - ixx
+    d = h - iyy
+    f = h - izz
+    # B = [[a -ixy -ixz] [-ixy d -iyz] [-ixz -iyz f]]; its minors (NaN fails them and goes on)
+    if a >= 0.0 and d >= 0.0 and f >= 0.0 and a * d >= ixy * ixy and a * f >= ixz * ixz \
+            and d * f >= iyz * iyz and a * (d * f - iyz * iyz) - ixy * (ixy * f + iyz * ixz) \
+            - ixz * (ixy * iyz + d * ixz) >= 0.0:
+        return None  # physical with no tolerance needed
     scale = max(abs(ixx), abs(ixy), abs(ixz), abs(iyy), abs(iyz), abs(izz))
     if scale < 1e-15 or not math.isfinite(scale):
         return None  # all terms are zero (or round-off noise): nothing physical to check
