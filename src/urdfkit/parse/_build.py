@@ -86,7 +86,7 @@ class _Parser(_PartBuilder):
         collisions: list[Collision] = []
         extras: list[RawElement] = []
         kept: list[Any] = []  # children that could not be typed, kept as written
-        for c in self.children(el):
+        for c in self.typed_children(el):
             tag = c.tag
             # A link's parts are not needed by the kinematics: one that cannot be typed is
             # kept as written (an error, not fatal) and the rest of the link is read on.
@@ -442,7 +442,8 @@ class _Parser(_PartBuilder):
         joint_names: set[str] = set()
         material_names: set[str] = set()
         failed = False
-        for c in self.children(root):
+        self.find_holders(root)
+        for c in self.typed_children(root):
             tag = c.tag
             try:
                 if tag == "link":

@@ -13,8 +13,9 @@ only calls it makes that can report are the parser's number readers, made on the
 same attributes in the same order as the general builder makes them, so whatever
 they report is what the general builder reports first (the parser drops repeats),
 and a value they could not cache cleanly sends the element to the general builder.
-So does text inside an element (``el.text`` of a leaf, a container's text or a child's
-tail that is not whitespace): the general builder keeps and reports it as stray text.
+So does an element holding text that is not whitespace (a leaf's text, a container's
+text or a child's tail; `_Reader.holders` lists them): the general builder keeps and
+reports it as stray text.
 """
 
 from __future__ import annotations
@@ -105,7 +106,7 @@ def layout(el: Any, letters: dict[str, str], repeat: str = "", nodes: list[Any] 
 
 def origin(p: _Reader, el: Any) -> model.Origin | None:
     """``<origin/>`` with xyz and/or rpy only, and no children or text."""
-    if len(el) or el.text is not None:
+    if len(el) or el in p.holders:
         return None
     it = el.items()
     n = len(it)
@@ -142,13 +143,11 @@ def _geometry(p: _Reader, el: Any
               ) -> tuple[Any, tuple[model.RawElement, ...], str | None] | None:
     """``<geometry>`` holding one box, cylinder, sphere or mesh, and maybe comments:
     (shape, comments, their order)."""
-    if el.items() or ((t := el.text) is not None and not t.isspace()):
+    if el.items() or el in p.holders:
         return None
     shape_el = None
     extras: tuple[model.RawElement, ...] = ()
     for c in (kids := el.getchildren()):
-        if (t := c.tail) is not None and not t.isspace():
-            return None
         if c.tag is _COMMENT:
             extras += (_Raw(c, p.doc),)
         elif shape_el is None:
@@ -166,7 +165,7 @@ def _geometry(p: _Reader, el: Any
 def _shape(p: _Reader, c: Any) -> Any:
     """A box, cylinder, sphere or mesh with its usual attributes, clean and positive, and
     no children or text."""
-    if len(c) or c.text is not None:
+    if len(c) or c in p.holders:
         return None
     tag = c.tag
     it = c.items()
@@ -257,7 +256,7 @@ def _material(p: _Reader, el: Any) -> model.Material | None:
     it = el.items()
     if len(it) != 1 or it[0][0] != "name":
         return None
-    if (t := el.text) is not None and not t.isspace():
+    if el in p.holders:
         return None
     kids = el.getchildren()
     if not kids:
@@ -267,7 +266,7 @@ def _material(p: _Reader, el: Any) -> model.Material | None:
     c = kids[0]
     ci = c.items()
     if c.tag != "color" or len(ci) != 1 or ci[0][0] != "rgba" or len(c) \
-            or c.text is not None or ((t := c.tail) is not None and not t.isspace()):
+            or c in p.holders:
         return None
     rgba = _rgba(p, ci[0][1])
     if rgba is None:
@@ -284,13 +283,11 @@ def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collisi
         name = it[0][1]
     else:
         return None
-    if (t := el.text) is not None and not t.isspace():
+    if el in p.holders:
         return None
     org = geometry = material = None
     extras: tuple[model.RawElement, ...] = ()
     for c in (kids := el.getchildren()):
-        if (t := c.tail) is not None and not t.isspace():
-            return None
         tag = c.tag
         if tag == "origin" and org is None:
             org = origin(p, c)
@@ -320,14 +317,12 @@ def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collisi
 
 def inertial(p: _Reader, el: Any) -> model.Inertial | None:
     """``<inertial>`` with an optional origin, a mass and a physical inertia."""
-    if el.items() or ((tx := el.text) is not None and not tx.isspace()):
+    if el.items() or el in p.holders:
         return None
     org = mass = inertia = None
     extras: tuple[model.RawElement, ...] = ()
     fc = p.fcache
     for c in (kids := el.getchildren()):
-        if (tx := c.tail) is not None and not tx.isspace():
-            return None
         tag = c.tag
         if tag is _COMMENT:
             extras += (_Raw(c, p.doc),)
@@ -337,7 +332,7 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
                 return None
         elif tag == "mass" and mass is None:
             it = c.items()
-            if len(it) != 1 or it[0][0] != "value" or len(c) or c.text is not None:
+            if len(it) != 1 or it[0][0] != "value" or len(c) or c in p.holders:
                 return None
             s = it[0][1]
             mass = fc.get(s)
@@ -347,7 +342,7 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
                 return None
         elif tag == "inertia" and inertia is None:
             it = c.items()
-            if len(it) != 6 or len(c) or c.text is not None:
+            if len(it) != 6 or len(c) or c in p.holders:
                 return None
             (k0, s0), (k1, s1), (k2, s2), (k3, s3), (k4, s4), (k5, s5) = it
             if k0 == "ixx" and k1 == "ixy" and k2 == "ixz" and k3 == "iyy" and k4 == "iyz" \
@@ -416,7 +411,7 @@ def _limit(p: _Reader, el: Any) -> model.Limit | None:
             vs = s
         else:
             return None  # URDF 1.2's acceleration, deceleration, jerk go the general way
-    if es is None or vs is None or len(el) or el.text is not None:
+    if es is None or vs is None or len(el) or el in p.holders:
         return None
     fc = p.fcache
     lower = None if ls is None else fc.get(ls)
@@ -456,7 +451,7 @@ def _extra(d: dict[str, str], tag: str) -> tuple[tuple[str, str], ...] | None:
 
 def _dynamics(p: _Reader, el: Any) -> model.Dynamics | None:
     """``<dynamics>`` with damping and/or friction, clean."""
-    if len(el) or el.text is not None:
+    if len(el) or el in p.holders:
         return None
     d = dict(el.items())
     ds = d.pop("damping", None)
@@ -496,13 +491,11 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
     else:
         return None
     jtype = _JOINT_TYPES.get(tname)
-    if jtype is None or not name or ((t := el.text) is not None and not t.isspace()):
+    if jtype is None or not name or el in p.holders:
         return None
     org = parent = child = axis = limit = dynamics = calibration = mimic = safety = None
     extras: tuple[model.RawElement, ...] = ()
     for c in (kids := el.getchildren()):
-        if (t := c.tail) is not None and not t.isspace():
-            return None
         tag = c.tag
         if tag is _COMMENT:
             extras += (_Raw(c, p.doc),)
@@ -513,7 +506,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
         elif (tag == "parent" and parent is None) or (tag == "child" and child is None):
             ci = c.items()
             if len(ci) != 1 or ci[0][0] != "link" or not ci[0][1] or len(c) \
-                    or c.text is not None:
+                    or c in p.holders:
                 return None
             if tag == "parent":
                 parent = ci[0][1]
@@ -521,7 +514,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
                 child = ci[0][1]
         elif tag == "axis" and axis is None:
             ci = c.items()
-            if len(ci) != 1 or ci[0][0] != "xyz" or len(c) or c.text is not None:
+            if len(ci) != 1 or ci[0][0] != "xyz" or len(c) or c in p.holders:
                 return None
             s = ci[0][1]
             axis = p.v3cache.get(s) or p.vec3_miss(s, c, "xyz", _AXIS)
@@ -543,7 +536,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
             d = dict(c.items())
             vals = _floats(p, c, d, _CALIBRATION)
             extra = _extra(d, "calibration") if d else ()
-            if vals is None or extra is None or len(c) or c.text is not None:
+            if vals is None or extra is None or len(c) or c in p.holders:
                 return None
             calibration = _Calibration(*vals, extra, c.sourceline)
         elif tag == "safety_controller" and safety is None:
@@ -551,7 +544,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
             vals = _floats(p, c, d, _SAFETY)
             extra = _extra(d, "safety_controller") if d else ()
             if vals is None or vals[3] is None or extra is None or len(c) \
-                    or c.text is not None:
+                    or c in p.holders:
                 return None
             safety = _SafetyController(*vals, extra, c.sourceline)
         elif tag == "mimic" and mimic is None:
@@ -596,7 +589,7 @@ def _floats(p: _Reader, el: Any, d: dict[str, str], names: tuple[tuple[str, str]
 
 def _mimic(p: _Reader, el: Any) -> model.Mimic | None:
     """``<mimic joint multiplier offset/>``, clean."""
-    if len(el) or el.text is not None:
+    if len(el) or el in p.holders:
         return None
     d = dict(el.items())
     target = d.pop("joint", None)

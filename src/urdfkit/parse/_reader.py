@@ -16,6 +16,7 @@ from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
+from lxml import etree
 
 from ..errors import CODES, Diagnostic
 from ..model import Attrib, RawElement
@@ -57,8 +58,8 @@ class _Reader:
     per-document caches of number text.
     """
 
-    __slots__ = ("diags", "doc", "failed", "fcache", "linted", "namespaces", "rgba_cache",
-                 "seen", "source", "stray", "v3cache", "vcache", "version")
+    __slots__ = ("diags", "doc", "failed", "fcache", "holders", "linted", "namespaces",
+                 "rgba_cache", "seen", "source", "stray", "v3cache", "vcache", "version")
 
     def __init__(self, source: str) -> None:
         self.source = source
@@ -78,6 +79,10 @@ class _Reader:
         # Typed elements holding stray text -> their children with the text where it sits
         # (the fast builders leave such elements to the general ones, which fill this).
         self.stray: dict[Any, list[Any]] = {}
+        # The elements of URDF's typed content (the root, and links, joints and materials
+        # with all they hold) that hold text besides whitespace, found in one search of the
+        # document (`find_holders`), so that no element's text is looked at one by one.
+        self.holders: frozenset[Any] = frozenset()
         # The parsed document (`urdfkit.parse._xml.SourceDocument`) kept nodes are
         # written from; None for an element tree built elsewhere.
         self.doc: Any = None
@@ -320,6 +325,16 @@ class _Reader:
             return ()
         return tuple(self.raw(c) for c in self.children(el))
 
+    def find_holders(self, root: Any) -> None:
+        """Fill `holders` for the document of ``root`` (it keeps those elements alive, so
+        lxml hands out the very same objects for them while the parse runs)."""
+        self.holders = frozenset(_TEXT_HOLDERS(root))
+
+    def typed_children(self, el: Any) -> list[Any]:
+        """`children` of the root or an element inside a link, joint or material, whose
+        text `holders` already knows."""
+        return self.children(el) if el in self.holders else el.getchildren()  # type: ignore[no-any-return]
+
     def children(self, el: Any) -> list[Any]:
         """``el``'s child nodes, with its stray text (if any) where it sits: text in an
         element that holds only elements (whitespace is layout, not text)."""
@@ -432,6 +447,13 @@ _ALL_TAGS = frozenset().union(*_KNOWN_CHILDREN.values())
 
 def _one_of(names: frozenset[str]) -> str:
     return "one of " + ", ".join(sorted(names)) if len(names) > 1 else next(iter(names))
+
+
+#: The elements holding a text node besides whitespace, directly in the root or anywhere
+#: in its links, joints and materials (the content the typed builders read).  XPath's
+#: whitespace is XML's: text of other Unicode spaces is found and judged by the builder.
+_TEXT_HOLDERS = etree.XPath("(text() | link//text() | joint//text() | material//text())"
+                            "[normalize-space()]/..")
 
 
 def has_text(el: Any) -> bool:
