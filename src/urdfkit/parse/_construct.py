@@ -7,10 +7,10 @@ builders make their objects through the functions generated here.
 The model is frozen, so its ``__setattr__`` refuses every assignment, and going around
 it costs: ``object.__setattr__`` per field about 4x a plain slot store, a pre-bound
 member-descriptor ``__set__`` about 2.5x.  A generated constructor instead fills an
-object of a *draft* class, a plain slotted class with the very same slots (so the same
-memory layout), with ordinary slot stores, then gives it the model class by assigning
-``__class__``, which CPython allows between classes of equal layout: about 1.3x a
-plain slotted class (timings per six-field object: 0.38, 1.5, 0.96 and 0.50 us).
+object of a *draft* class, a subclass of the model class that adds no slots and takes
+assignments (so the same memory layout), with ordinary slot stores, then gives it the
+model class by assigning ``__class__``, which CPython allows between classes of equal
+layout, and checks quickest between a class and a subclass adding nothing.
 """
 
 
@@ -62,12 +62,18 @@ def positional(cls: type[_T], *names: str) -> Callable[..., _T]:
 
 
 def _draft(cls: type[Any]) -> type[Any]:
-    """A mutable slotted class with the memory layout of the frozen class ``cls``: its
-    objects are filled with plain slot stores and then become ``cls`` objects."""
+    """A mutable subclass of the frozen slotted class ``cls`` adding no slots: its objects
+    are filled with plain slot stores (its ``__setattr__`` and ``__delattr__`` are
+    ``object``'s, which CPython then calls directly) and become ``cls`` objects by a ``__class__`` store, which
+    CPython allows at once because the two share ``cls``'s layout."""
     slots = cls.__dict__.get("__slots__")
     if cls.__bases__ != (object,) or not isinstance(slots, tuple):
         raise TypeError(f"{cls.__name__} is not a slotted class of its own")
-    draft = type(f"_{cls.__name__}Draft", (), {"__slots__": slots})
+    # (both of object's: the frozen class's own __delattr__ would make CPython look
+    # __setattr__ up on every store, as it does for a class defining either in Python)
+    draft = type(f"_{cls.__name__}Draft", (cls,), {"__slots__": (),
+                                                    "__setattr__": object.__setattr__,
+                                                    "__delattr__": object.__delattr__})
     probe: Any = object.__new__(draft)
     probe.__class__ = cls  # raises TypeError unless the layouts are the same
     return draft
