@@ -18,14 +18,12 @@ applies the policy (warn, or raise).
 
 from __future__ import annotations
 
-import contextlib
 import gc
 import io
 import os
 import re
 import threading
 import warnings
-from collections.abc import Iterator
 from typing import IO, Any, cast
 
 from lxml import etree
@@ -98,31 +96,36 @@ def _finish(robot: Robot | None, diags: list[Diagnostic], strict: bool,
     return robot
 
 
-_GC_LOCK = threading.Lock()
-_GC_HOLDERS = 0  # parses running with the collector paused
-_GC_WAS_ENABLED = False
-
-
-@contextlib.contextmanager
-def _gc_paused() -> Iterator[None]:
-    """Pause the cyclic garbage collector while at least one parse runs.
+class _GCPause:
+    """Pauses the cyclic garbage collector while at least one parse runs (``with``).
 
     The collector's switch is process-wide: the first parse in turns it off, the last
-    out turns it back on if it was on, so concurrent parses never leave it off.
+    out turns it back on if it was on, so concurrent parses never leave it off.  (A
+    class rather than a generator context manager: it is entered on every load.)
     """
-    global _GC_HOLDERS, _GC_WAS_ENABLED
-    with _GC_LOCK:
-        if _GC_HOLDERS == 0:
-            _GC_WAS_ENABLED = gc.isenabled()
-            gc.disable()
-        _GC_HOLDERS += 1
-    try:
-        yield
-    finally:
-        with _GC_LOCK:
-            _GC_HOLDERS -= 1
-            if _GC_HOLDERS == 0 and _GC_WAS_ENABLED:
+
+    __slots__ = ("holders", "lock", "was_enabled")
+
+    def __init__(self) -> None:
+        self.lock = threading.Lock()
+        self.holders = 0  # parses running with the collector paused
+        self.was_enabled = False
+
+    def __enter__(self) -> None:
+        with self.lock:
+            if self.holders == 0:
+                self.was_enabled = gc.isenabled()
+                gc.disable()
+            self.holders += 1
+
+    def __exit__(self, *exc: object) -> None:
+        with self.lock:
+            self.holders -= 1
+            if self.holders == 0 and self.was_enabled:
                 gc.enable()
+
+
+_GC_PAUSE = _GCPause()
 
 
 def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None,
@@ -132,7 +135,7 @@ def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None
         return None, diags
     # Building the model allocates many small objects and no reference cycles, so the
     # cyclic garbage collector's passes over them would find nothing: pause it meanwhile.
-    with _gc_paused():
+    with _GC_PAUSE:
         robot, more = parse_element(doc.root, source, doc)
     all_diags = diags + more
     if robot is not None:

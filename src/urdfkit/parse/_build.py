@@ -37,7 +37,7 @@ from ..model import (
     Visual,
 )
 from . import _fast as fast
-from ._construct import _Link, _Origin, _Raw
+from ._construct import _NO_ORIGIN, _Link, _Raw
 from ._fast import (
     _ACTUATORS,
     _AXIS,
@@ -47,7 +47,6 @@ from ._fast import (
     _LINK_LETTERS,
     _SAFETY_ATTRS_T,
     _TRANSMISSION_LETTERS,
-    _ZERO3,
     layout,
 )
 from ._parts import _NAME_ATTRS, _PartBuilder
@@ -175,7 +174,7 @@ class _Parser(_PartBuilder):
                     origin = self.origin(c)
                 except _Fatal:
                     self.failed = True
-                    origin = _Origin(_ZERO3, _ZERO3, None)
+                    origin = _NO_ORIGIN
             elif (tag == "parent" and parent is None) or (tag == "child" and child is None):
                 ref = c.get("link")
                 if not ref:  # absent or empty
@@ -263,7 +262,7 @@ class _Parser(_PartBuilder):
             self.report("missing-limit", el, f"{jtype.value} joint {name!r} has no <limit> "
                         "(expected <limit lower upper effort velocity/>; urdfdom rejects it)")
         return Joint(name=name, type=jtype, parent=parent or "", child=child or "",
-                     origin=origin or _Origin(_ZERO3, _ZERO3, None),
+                     origin=origin or _NO_ORIGIN,
                      axis=axis,  # type: ignore[arg-type]
                      limit=limit, dynamics=dynamics, calibration=calibration, mimic=mimic,
                      safety_controller=safety, extras=tuple(extras),

@@ -64,8 +64,8 @@ def positional(cls: type[_T], *names: str) -> Callable[..., _T]:
 def _draft(cls: type[Any]) -> type[Any]:
     """A mutable subclass of the frozen slotted class ``cls`` adding no slots: its objects
     are filled with plain slot stores (its ``__setattr__`` and ``__delattr__`` are
-    ``object``'s, which CPython then calls directly) and become ``cls`` objects by a ``__class__`` store, which
-    CPython allows at once because the two share ``cls``'s layout."""
+    ``object``'s, which CPython then calls directly) and become ``cls`` objects by a
+    ``__class__`` store, which CPython allows at once: the two share ``cls``'s layout."""
     slots = cls.__dict__.get("__slots__")
     if cls.__bases__ != (object,) or not isinstance(slots, tuple):
         raise TypeError(f"{cls.__name__} is not a slotted class of its own")
@@ -83,6 +83,9 @@ _Origin = positional(model.Origin, "xyz", "rpy", "line")
 #: every field, for the general builders (a generated function takes keywords cheaply,
 #: unlike the frozen class's own ``__init__``: about 1 us against 3.8 us)
 _OriginAll = positional(model.Origin)
+#: The origin of an element written without one (the identity pose, no line): one
+#: object for all of them, as the model is immutable (thousands in a large file).
+_NO_ORIGIN = _Origin((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), None)
 _InertialAll = positional(model.Inertial)
 _VisualAll = positional(model.Visual)
 _CollisionAll = positional(model.Collision)

@@ -28,6 +28,7 @@ from .. import model
 from ..model import JointType
 from ..model.geometry import GEOMETRY_TAGS
 from ._construct import (
+    _NO_ORIGIN,
     _Actuator,
     _Box,
     _Calibration,
@@ -308,10 +309,10 @@ def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collisi
     if geometry is None:
         return None
     if collision:
-        return _Collision(name, org or _Origin(_ZERO3, _ZERO3, None), geometry[0], geometry[1], extras,
+        return _Collision(name, org or _NO_ORIGIN, geometry[0], geometry[1], extras,
                           layout(el, _COLLISION_LETTERS, "", kids) if extras else None, geometry[2],
                           el.sourceline)
-    return _Visual(name, org or _Origin(_ZERO3, _ZERO3, None), geometry[0], material, geometry[1], extras,
+    return _Visual(name, org or _NO_ORIGIN, geometry[0], material, geometry[1], extras,
                    layout(el, _VISUAL_LETTERS, "", kids) if extras else None, geometry[2], el.sourceline)
 
 
@@ -371,7 +372,7 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
     if mass is None or inertia is None:
         return None
     # mass as read: `mass or 0.0` would turn a -0.0 mass into +0.0
-    return _Inertial(org or _Origin(_ZERO3, _ZERO3, None), mass, inertia, extras,
+    return _Inertial(org or _NO_ORIGIN, mass, inertia, extras,
                      layout(el, _INERTIAL_LETTERS, "", kids) if extras else None, el.sourceline)
 
 
@@ -555,7 +556,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
             return None
     if parent is None or child is None or (limit is None and jtype in _NEEDS_LIMIT):
         return None
-    return _Joint(name, jtype, parent, child, org or _Origin(_ZERO3, _ZERO3, None), axis, limit, dynamics,
+    return _Joint(name, jtype, parent, child, org or _NO_ORIGIN, axis, limit, dynamics,
                   calibration, mimic, safety, extras,
                   layout(el, _JOINT_LETTERS, "", kids) if extras else None, el.sourceline)
 

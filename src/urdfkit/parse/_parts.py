@@ -23,7 +23,7 @@ from ..model import (
     Visual,
 )
 from ..model.geometry import GEOMETRY_TAGS, SHAPES, ShapeSpec
-from ._construct import _CollisionAll, _InertialAll, _Origin, _OriginAll, _VisualAll
+from ._construct import _NO_ORIGIN, _CollisionAll, _InertialAll, _OriginAll, _VisualAll
 from ._fast import (
     _COLLISION_LETTERS,
     _GEOMETRY_LETTERS,
@@ -264,7 +264,7 @@ class _PartBuilder(_Reader):
                         "urdfdom rejects it and drops the link's visuals and collisions)")
         if mass is None:  # (not `mass or 0.0`, which would turn a -0.0 mass into +0.0)
             mass = 0.0
-        return _InertialAll(origin=origin or _Origin(_ZERO3, _ZERO3, None), mass=mass,
+        return _InertialAll(origin=origin or _NO_ORIGIN, mass=mass,
                             inertia=inertia or Inertia(),
                             extras=tuple(extras), extra_attrib=self.extra_attrib(el, _NONE)
                             if len(el.attrib) else (), mass_extras=mass_extras,
@@ -307,12 +307,12 @@ class _PartBuilder(_Reader):
         order = layout(el, _COLLISION_LETTERS if collision else _VISUAL_LETTERS, "",
                        self.stray.get(el)) if extras else None
         if collision:
-            return _CollisionAll(name=name, origin=origin or _Origin(_ZERO3, _ZERO3, None),
+            return _CollisionAll(name=name, origin=origin or _NO_ORIGIN,
                                  geometry=geometry,
                                  geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
                                  extras=tuple(extras), extra_attrib=extra, line=el.sourceline,
                                  layout=order, geometry_layout=geometry_layout)
-        return _VisualAll(name=name, origin=origin or _Origin(_ZERO3, _ZERO3, None),
+        return _VisualAll(name=name, origin=origin or _NO_ORIGIN,
                           geometry=geometry, material=material,
                           geometry_extras=geometry_extras, geometry_attrib=geometry_attrib,
                           extras=tuple(extras), extra_attrib=extra, line=el.sourceline,

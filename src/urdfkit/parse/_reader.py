@@ -328,12 +328,13 @@ class _Reader:
     def find_holders(self, root: Any) -> None:
         """Fill `holders` for the document of ``root`` (it keeps those elements alive, so
         lxml hands out the very same objects for them while the parse runs)."""
-        self.holders = frozenset(_TEXT_HOLDERS(root))
+        found: Any = _TEXT_HOLDERS(root)  # a list of elements, for this expression
+        self.holders = frozenset(found)
 
     def typed_children(self, el: Any) -> list[Any]:
         """`children` of the root or an element inside a link, joint or material, whose
         text `holders` already knows."""
-        return self.children(el) if el in self.holders else el.getchildren()  # type: ignore[no-any-return]
+        return self.children(el) if el in self.holders else el.getchildren()
 
     def children(self, el: Any) -> list[Any]:
         """``el``'s child nodes, with its stray text (if any) where it sits: text in an
