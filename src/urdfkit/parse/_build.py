@@ -37,7 +37,7 @@ from ..model import (
     Visual,
 )
 from . import _fast as fast
-from ._construct import _Link, _Origin
+from ._construct import _NO_ORIGIN, _Link, _Raw
 from ._fast import (
     _ACTUATORS,
     _AXIS,
@@ -47,11 +47,10 @@ from ._fast import (
     _LINK_LETTERS,
     _SAFETY_ATTRS_T,
     _TRANSMISSION_LETTERS,
-    _ZERO3,
     layout,
 )
 from ._parts import _NAME_ATTRS, _PartBuilder
-from ._reader import _Fatal, _fmt, _local, has_text
+from ._reader import TOP_LEVEL_EXTRAS, _Fatal, _fmt, _local, has_text
 
 __all__ = ["SUPPORTED_VERSIONS"]
 
@@ -86,7 +85,7 @@ class _Parser(_PartBuilder):
         collisions: list[Collision] = []
         extras: list[RawElement] = []
         kept: list[Any] = []  # children that could not be typed, kept as written
-        for c in self.children(el):
+        for c in self.typed_children(el):
             tag = c.tag
             # A link's parts are not needed by the kinematics: one that cannot be typed is
             # kept as written (an error, not fatal) and the rest of the link is read on.
@@ -175,7 +174,7 @@ class _Parser(_PartBuilder):
                     origin = self.origin(c)
                 except _Fatal:
                     self.failed = True
-                    origin = _Origin(_ZERO3, _ZERO3, None)
+                    origin = _NO_ORIGIN
             elif (tag == "parent" and parent is None) or (tag == "child" and child is None):
                 ref = c.get("link")
                 if not ref:  # absent or empty
@@ -263,7 +262,7 @@ class _Parser(_PartBuilder):
             self.report("missing-limit", el, f"{jtype.value} joint {name!r} has no <limit> "
                         "(expected <limit lower upper effort velocity/>; urdfdom rejects it)")
         return Joint(name=name, type=jtype, parent=parent or "", child=child or "",
-                     origin=origin or _Origin(_ZERO3, _ZERO3, None),
+                     origin=origin or _NO_ORIGIN,
                      axis=axis,  # type: ignore[arg-type]
                      limit=limit, dynamics=dynamics, calibration=calibration, mimic=mimic,
                      safety_controller=safety, extras=tuple(extras),
@@ -442,7 +441,8 @@ class _Parser(_PartBuilder):
         joint_names: set[str] = set()
         material_names: set[str] = set()
         failed = False
-        for c in self.children(root):
+        self.find_holders(root)
+        for c in self.typed_children(root):
             tag = c.tag
             try:
                 if tag == "link":
@@ -471,7 +471,9 @@ class _Parser(_PartBuilder):
                     if tag == "robot":
                         self.report("nested-robot", c, "a <robot> inside <robot> (expected "
                                     "links, joints, materials); kept as an unknown element")
-                    extras.append(self.raw(c))
+                    # an extension vocabulary's block (gazebo...) needs no lint
+                    extras.append(_Raw(c, self.doc) if tag in TOP_LEVEL_EXTRAS
+                                  else self.raw(c))
                     layout.append("x")
             except _Fatal:
                 failed = True

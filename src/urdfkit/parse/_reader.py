@@ -16,6 +16,7 @@ from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
+from lxml import etree
 
 from ..errors import CODES, Diagnostic
 from ..model import Attrib, RawElement
@@ -57,8 +58,8 @@ class _Reader:
     per-document caches of number text.
     """
 
-    __slots__ = ("diags", "doc", "failed", "fcache", "linted", "namespaces", "rgba_cache",
-                 "seen", "source", "stray", "v3cache", "vcache", "version")
+    __slots__ = ("diags", "doc", "failed", "fcache", "holders", "linted", "namespaces",
+                 "rgba_cache", "seen", "source", "stray", "v3cache", "vcache", "version")
 
     def __init__(self, source: str) -> None:
         self.source = source
@@ -78,6 +79,10 @@ class _Reader:
         # Typed elements holding stray text -> their children with the text where it sits
         # (the fast builders leave such elements to the general ones, which fill this).
         self.stray: dict[Any, list[Any]] = {}
+        # The elements of URDF's typed content (the root, and links, joints and materials
+        # with all they hold) that hold text besides whitespace, found in one search of the
+        # document (`find_holders`), so that no element's text is looked at one by one.
+        self.holders: frozenset[Any] = frozenset()
         # The parsed document (`urdfkit.parse._xml.SourceDocument`) kept nodes are
         # written from; None for an element tree built elsewhere.
         self.doc: Any = None
@@ -320,6 +325,17 @@ class _Reader:
             return ()
         return tuple(self.raw(c) for c in self.children(el))
 
+    def find_holders(self, root: Any) -> None:
+        """Fill `holders` for the document of ``root`` (it keeps those elements alive, so
+        lxml hands out the very same objects for them while the parse runs)."""
+        found: Any = _TEXT_HOLDERS(root)  # a list of elements, for this expression
+        self.holders = frozenset(found)
+
+    def typed_children(self, el: Any) -> list[Any]:
+        """`children` of the root or an element inside a link, joint or material, whose
+        text `holders` already knows."""
+        return self.children(el) if el in self.holders else el.getchildren()
+
     def children(self, el: Any) -> list[Any]:
         """``el``'s child nodes, with its stray text (if any) where it sits: text in an
         element that holds only elements (whitespace is layout, not text)."""
@@ -434,6 +450,13 @@ def _one_of(names: frozenset[str]) -> str:
     return "one of " + ", ".join(sorted(names)) if len(names) > 1 else next(iter(names))
 
 
+#: The elements holding a text node besides whitespace, directly in the root or anywhere
+#: in its links, joints and materials (the content the typed builders read).  XPath's
+#: whitespace is XML's: text of other Unicode spaces is found and judged by the builder.
+_TEXT_HOLDERS = etree.XPath("(text() | link//text() | joint//text() | material//text())"
+                            "[normalize-space()]/..")
+
+
 def has_text(el: Any) -> bool:
     """Whether ``el`` holds text besides whitespace (before its first child)."""
     t = el.text
@@ -485,19 +508,14 @@ def _local(tag: str) -> str:
 _INERTIA_RTOL = 1e-5
 
 
-def _psd_minors(a: float, b: float, c: float, d: float, e: float, f: float) -> bool:
-    """True when every principal minor of [[a b c] [b d e] [c e f]] is >= 0 (it is PSD)."""
-    return (a >= 0.0 and d >= 0.0 and f >= 0.0 and a * d >= b * b and a * f >= c * c
-            and d * f >= e * e
-            and a * (d * f - e * e) - b * (b * f - e * c) + c * (b * e - d * c) >= 0.0)
-
-
 def _inertia_problem(t: list[float]) -> str | None:
     """What is unphysical about the inertia terms ``t`` (ixx ixy ixz iyy iyz izz), or None.
 
     A physical inertia is positive semi-definite and its principal moments (the
     eigenvalues, in any frame) obey the triangle inequality, which holds exactly when
-    trace/2 - I is positive semi-definite too.  Both are checked exactly first (the
+    B = trace/2 - I is positive semi-definite.  That one condition is enough: if every
+    moment is at most the sum of the other two, adding two of those inequalities shows
+    the third moment is >= 0.  So B's principal minors are checked exactly first (the
     common case needs no eigenvalues); a matrix that fails is judged on its
     eigenvalues, with a tolerance relative to its scale.
     """
@@ -506,9 +524,14 @@ def _inertia_problem(t: list[float]) -> str | None:
             and ixx + iyy >= izz and ixx + izz >= iyy and iyy + izz >= ixx:
         return None  # diagonal and physical: the common case
     h = 0.5 * (ixx + iyy + izz)
-    if _psd_minors(ixx, ixy, ixz, iyy, iyz, izz) \
-            and _psd_minors(h - ixx, -ixy, -ixz, h - iyy, -iyz, h - izz):
-        return None  # physical with no tolerance needed (NaN fails these and goes on)
+    a = h - ixx
+    d = h - iyy
+    f = h - izz
+    # B = [[a -ixy -ixz] [-ixy d -iyz] [-ixz -iyz f]]; its minors (NaN fails them and goes on)
+    if a >= 0.0 and d >= 0.0 and f >= 0.0 and a * d >= ixy * ixy and a * f >= ixz * ixz \
+            and d * f >= iyz * iyz and a * (d * f - iyz * iyz) - ixy * (ixy * f + iyz * ixz) \
+            - ixz * (ixy * iyz + d * ixz) >= 0.0:
+        return None  # physical with no tolerance needed
     scale = max(abs(ixx), abs(ixy), abs(ixz), abs(iyy), abs(iyz), abs(izz))
     if scale < 1e-15 or not math.isfinite(scale):
         return None  # all terms are zero (or round-off noise): nothing physical to check
