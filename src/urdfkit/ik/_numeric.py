@@ -423,7 +423,8 @@ def _chain_of(t: KinematicTree, tip: int, base: int,
         if got is None:
             continue
         src, mult = got
-        if src not in col0 or joint_spec(t.joint_types[src]).nv != 1:
+        source_spec = joint_spec(t.joint_types[src])
+        if src not in col0 or source_spec.nv != 1:  # one coordinate drives the joint
             return None
         off = float(t.mimic_off[j]) if t.q_index[j] < 0 else 0.0
         drive[j] = (col0[src], mult, off)
@@ -449,8 +450,8 @@ def _bounds(t: KinematicTree, lq: NDArray[np.int64], wrap: set[int]
     narrowed: set[int] = set()
     for j in range(len(t.joint_names)):
         src = int(t.mimic_src[j])
-        if t.q_index[j] >= 0 or src < 0 or joint_spec(t.joint_types[j]).nv != 1:
-            continue
+        if t.q_index[j] >= 0 or src < 0 or not joint_spec(t.joint_types[j]).limited:
+            continue  # not a mimic joint, or one whose <limit> bounds no single coordinate
         mlo, mhi = (v[0] for v in _limits(t.robot.joint(t.joint_names[j])))
         if not (math.isfinite(mlo) or math.isfinite(mhi)):
             continue
