@@ -31,7 +31,7 @@ error <= ``tol_rot`` at the returned ``q``, checked by forward kinematics.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal, Union
 
@@ -1362,6 +1362,53 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
     return best_q, ok, perr, rerr, nit, nrs
 
 
+def _damped_restarts(ev: Callable[[Any], tuple[Any, Any, float, float, float]],
+                     advance: Callable[[Any, Any, Any, float], Any], x0: Any,
+                     fresh: Callable[[int], Any], pose: bool, tol_p: float, tol_r: float,
+                     max_iter: int, restarts: int) -> tuple[Any, int, int]:
+    """One problem's damped least squares with restarts one after another, the same
+    steps as the batched loops: ``ev(x)`` gives (error, Jacobian, position error m,
+    rotation error rad, weighted cost), ``advance(x, e, J, lambda)`` the next trial,
+    ``fresh(done)`` the start after ``done`` restarts.  Returns the best x (the first
+    within tolerance, else the least cost), evaluations and restarts."""
+    best_x, best_cost = x0, math.inf
+    done = False
+    nit = nrs = 0
+    start = x0
+    while True:
+        x = start
+        e, J, pos, rot, cost = ev(x)
+        nit += 1
+        lam, ref = _LAMBDA0, math.inf
+        att = 1
+        while True:
+            if cost < best_cost:
+                best_x, best_cost = x, cost
+            if pos <= tol_p and (rot <= tol_r or not pose):
+                best_x, done = x, True
+                break
+            if att % _STALL_EVERY == 0 and nrs < restarts:
+                if cost > _STALL_RATIO * ref:
+                    break
+                ref = cost
+            if lam > _LAMBDA_MAX or att >= max_iter:
+                break
+            trial = advance(x, e, J, lam)
+            e_t, J_t, pos_t, rot_t, c_t = ev(trial)
+            nit += 1
+            att += 1
+            if c_t < cost:
+                x, e, J, pos, rot, cost = trial, e_t, J_t, pos_t, rot_t, c_t
+                lam = max(lam * _SHRINK, _LAMBDA_MIN)
+            else:
+                lam *= _GROW
+        if done or nrs >= restarts:
+            break
+        start = fresh(nrs)
+        nrs += 1
+    return best_x, nit, nrs
+
+
 def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float,
                      tol_r: float, max_iter: int, restarts: int, rng: np.random.Generator
                      ) -> tuple[F64, NDArray[np.bool_], F64, F64, NDArray[np.int64],
@@ -1442,41 +1489,8 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
     q0 = Q0[0]
     q0l = q0.tolist()
     x0 = [q0l[i] for i in lin_q]
-    best_x, best_cost = x0, math.inf
-    done = False
-    nit = nrs = 0
-    start = x0
-    while True:
-        x = start
-        e, J, pos, rot, cost = ev(x)
-        nit += 1
-        lam, ref = _LAMBDA0, math.inf
-        att = 1
-        while True:
-            if cost < best_cost:
-                best_x, best_cost = x, cost
-            if pos <= tol_p and (rot <= tol_r or not pose):
-                best_x, done = x, True
-                break
-            if att % _STALL_EVERY == 0 and nrs < restarts:
-                if cost > _STALL_RATIO * ref:
-                    break
-                ref = cost
-            if lam > _LAMBDA_MAX or att >= max_iter:
-                break
-            trial = advance(x, e, J, lam)
-            e_t, J_t, pos_t, rot_t, c_t = ev(trial)
-            nit += 1
-            att += 1
-            if c_t < cost:
-                x, e, J, pos, rot, cost = trial, e_t, J_t, pos_t, rot_t, c_t
-                lam = max(lam * _SHRINK, _LAMBDA_MIN)
-            else:
-                lam *= _GROW
-        if done or nrs >= restarts:
-            break
-        start = _fresh_one(c, nrs, rng)
-        nrs += 1
+    best_x, nit, nrs = _damped_restarts(ev, advance, x0, lambda done: _fresh_one(c, done, rng),
+                                        pose, tol_p, tol_r, max_iter, restarts)
     best_q = q0.copy()
     best_q[s.lin_q] = best_x
     ok, perr, rerr = _finish_one(s, T, best_q, pose, tol_p, tol_r)
@@ -1668,43 +1682,15 @@ def _solve_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, tol
     XB_inv = None
     if s.base_slot >= 0:
         XB_inv = _inv_one(fk_links(t, q0, (s.links[s.base_slot],))[0])
-    best_q, best_cost = q0.copy(), math.inf
-    done = False
-    nit = nrs = 0
-    start = q0
-    while True:
-        q = start
+
+    def ev(q: F64) -> tuple[F64, F64, float, float, float]:
         e, J, pos, rot = _evaluate_one(s, q, Tk, pose, XB_inv)
-        nit += 1
-        cost = float(np.sum((e * w) ** 2))
-        lam, ref = _LAMBDA0, math.inf
-        att = 1
-        while True:
-            if cost < best_cost:
-                best_q, best_cost = q, cost
-            if pos <= tol_p and (rot <= tol_r or not pose):
-                best_q, done = q, True
-                break
-            if att % _STALL_EVERY == 0 and nrs < restarts:
-                if cost > _STALL_RATIO * ref:
-                    break
-                ref = cost
-            if lam > _LAMBDA_MAX or att >= max_iter:
-                break
-            trial = _step_one(s, q, e, J, w, lam)
-            e_t, J_t, pos_t, rot_t = _evaluate_one(s, trial, Tk, pose, XB_inv)
-            nit += 1
-            att += 1
-            c_t = float(np.sum((e_t * w) ** 2))
-            if c_t < cost:
-                q, e, J, pos, rot, cost = trial, e_t, J_t, pos_t, rot_t, c_t
-                lam = max(lam * _SHRINK, _LAMBDA_MIN)
-            else:
-                lam *= _GROW
-        if done or nrs >= restarts:
-            break
-        start = _random_starts(s, q0[None], rng, nrs)[0]
-        nrs += 1
+        return e, J, pos, rot, float(np.sum((e * w) ** 2))
+
+    best_q, nit, nrs = _damped_restarts(
+        ev, lambda q, e, J, lam: _step_one(s, q, e, J, w, lam), q0.copy(),
+        lambda done: _random_starts(s, q0[None], rng, done)[0], pose, tol_p, tol_r,
+        max_iter, restarts)
     ok, perr, rerr = _finish(s, T, best_q[None], pose, tol_p, tol_r)
     return best_q[None], ok, perr, rerr, np.array([nit]), np.array([nrs])
 
