@@ -620,7 +620,8 @@ def attach(robot: Robot, other: Robot, at_link: str, *, origin: Origin | ArrayLi
 
 # -- reroot ------------------------------------------------------------------------------
 
-def _unique(name: str, taken: set[str]) -> str:
+def unique_name(name: str, taken: set[str]) -> str:
+    """``name``, or ``name_2``, ``name_3``, ... : the first not in ``taken``, which it joins."""
     out, k = name, 1
     while out in taken:
         k += 1
@@ -729,8 +730,8 @@ def reroot(robot: Robot, link: str, *, keep_axes: bool = False) -> Robot:
             continue
         # R(a, -q) O^-1: turn about -a at the old child's origin into a frame link on the
         # axis, then a fixed joint O^-1 to the old parent.
-        frame = _unique(f"{j.name}_reversed", taken_l)
-        fixed = _unique(f"{j.name}_reversed_fixed", taken_j)
+        frame = unique_name(f"{j.name}_reversed", taken_l)
+        fixed = unique_name(f"{j.name}_reversed_fixed", taken_j)
         ends.update(child=frame, child_extras=(), child_extra_attrib=())
         swapped[id(j)] = dataclasses.replace(j, origin=Origin(), axis=_vec(-sign * a), **ends)
         new_links.append(Link(name=frame))

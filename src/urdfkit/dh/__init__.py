@@ -42,6 +42,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._json import nulled
 from .._so3 import inverse_transform, matrix_to_rpy
+from ..edit import unique_name
 from ..errors import (
     BAD_ARGUMENT,
     BAD_ARGUMENT_TYPE,
@@ -994,15 +995,6 @@ def _box_along(t: F64, width: float) -> Visual:
                   material=Material(name="dh_link"))
 
 
-def _unique(name: str, taken: set[str]) -> str:
-    out, k = name, 1
-    while out in taken:
-        k += 1
-        out = f"{name}_{k}"
-    taken.add(out)
-    return out
-
-
 def to_robot(table: DHTable, name: str = "dh_robot", *, visuals: bool = True) -> Robot:
     """A URDF robot whose chain ``base_link`` -> ``tool_link`` has the table's FK.
 
@@ -1066,9 +1058,9 @@ def to_robot(table: DHTable, name: str = "dh_robot", *, visuals: bool = True) ->
         links.append(Link(name=lname, visuals=tuple(vis)))
     joints = [Joint(name="base_joint", type=JointType.FIXED, parent="base_link",
                     child="link0", origin=_origin(np.asarray(table.base)))]
-    renamed = {r.joint: _unique(r.joint, taken) for r in rows if r.mimic is None}
+    renamed = {r.joint: unique_name(r.joint, taken) for r in rows if r.mimic is None}
     for i, (r, T) in enumerate(zip(rows, origins, strict=True), 1):
-        jname = renamed[r.joint] if r.mimic is None else _unique(r.joint, taken)
+        jname = renamed[r.joint] if r.mimic is None else unique_name(r.joint, taken)
         mimic = None
         if r.mimic is not None and r.mimic[0] in renamed:
             mimic = Mimic(joint=renamed[r.mimic[0]], multiplier=r.mimic[1], offset=r.mimic[2])
