@@ -472,6 +472,25 @@ def _changes(what: str, allowed: frozenset[str], changes: dict[str, Any]) -> Non
                                code=BAD_ARGUMENT)
 
 
+def _replaced(robot: Robot, kind: Literal["joint", "link"], name: str, what: str,
+              changes: dict[str, Any]) -> Robot:
+    """The tail of replace_joint and replace_link: rename first (everywhere), then swap
+    the one element for its replaced copy, keeping every other element as it is."""
+    new_name = changes.pop("name", name)
+    if new_name != name:
+        robot = rename(robot, name, _check_name(new_name, what), kind=kind)
+        name = new_name
+    if not changes:
+        return robot
+    if kind == "joint":
+        j = robot.joint(name)
+        nj = dataclasses.replace(j, **changes)
+        return dataclasses.replace(robot, joints=tuple(nj if e is j else e for e in robot.joints))
+    lk = robot.link(name)
+    nl = dataclasses.replace(lk, **changes)
+    return dataclasses.replace(robot, links=tuple(nl if e is lk else e for e in robot.links))
+
+
 def replace_joint(robot: Robot, name: str, /, **changes: Any) -> Robot:
     """The robot with the joint ``name`` replaced by ``dataclasses.replace(joint,
     **changes)``; every other element is kept as it is.
@@ -490,15 +509,7 @@ def replace_joint(robot: Robot, name: str, /, **changes: Any) -> Robot:
             raise BadArgumentError(f"{what}: unknown joint type {changes['type']!r}; "
                                    f"expected one of {', '.join(t.value for t in JointType)}",
                                    code=BAD_ARGUMENT) from None
-    new_name = changes.pop("name", name)
-    if new_name != name:
-        robot = rename(robot, name, _check_name(new_name, what), kind="joint")
-        name = new_name
-    if not changes:
-        return robot
-    old = robot.joint(name)
-    new = dataclasses.replace(old, **changes)
-    return dataclasses.replace(robot, joints=tuple(new if j is old else j for j in robot.joints))
+    return _replaced(robot, "joint", name, what, changes)
 
 
 def replace_link(robot: Robot, name: str, /, **changes: Any) -> Robot:
@@ -507,15 +518,7 @@ def replace_link(robot: Robot, name: str, /, **changes: Any) -> Robot:
     robot.link(name)
     what = f"replace_link({name!r})"
     _changes(what, _LINK_FIELDS, changes)
-    new_name = changes.pop("name", name)
-    if new_name != name:
-        robot = rename(robot, name, _check_name(new_name, what), kind="link")
-        name = new_name
-    if not changes:
-        return robot
-    old = robot.link(name)
-    new = dataclasses.replace(old, **changes)
-    return dataclasses.replace(robot, links=tuple(new if lk is old else lk for lk in robot.links))
+    return _replaced(robot, "link", name, what, changes)
 
 
 def add_link(robot: Robot, link: Link, joint: Joint) -> Robot:
