@@ -81,6 +81,19 @@ class _Writer:
     def line(self, depth: int, text: str) -> None:
         self.out.append(self.indent * depth + text)
 
+    def top(self, depth: int, kind: str, obj: object) -> None:
+        """One top-level element of kind ``m`` (material), ``l``, ``j``, ``t`` or ``x``."""
+        if kind == "m":
+            self.material(depth, obj)  # type: ignore[arg-type]
+        elif kind == "l":
+            self.link(depth, obj)  # type: ignore[arg-type]
+        elif kind == "j":
+            self.joint(depth, obj)  # type: ignore[arg-type]
+        elif kind == "t":
+            self.transmission(depth, obj)  # type: ignore[arg-type]
+        else:
+            self.raw(depth, obj)  # type: ignore[arg-type]
+
     def raw(self, depth: int, x: RawElement) -> None:
         text = x.xml
         if self.root_ns and text.startswith("<") and not text.startswith(("<!", "<?")):
@@ -377,16 +390,7 @@ def _canon(obj: object, kind: str, indent: str, robot: Robot) -> str:
     """One top-level element (kind ``m``, ``l``, ``j``, ``t`` or ``x``) in the canonical
     style, at depth 0: what the format-preserving writer merges into the file's text."""
     w = _Writer(indent, {k: v for k, v in robot.namespaces if k is not None})
-    if kind == "m":
-        w.material(0, obj)  # type: ignore[arg-type]
-    elif kind == "l":
-        w.link(0, obj)  # type: ignore[arg-type]
-    elif kind == "j":
-        w.joint(0, obj)  # type: ignore[arg-type]
-    elif kind == "t":
-        w.transmission(0, obj)  # type: ignore[arg-type]
-    else:
-        w.raw(0, obj)  # type: ignore[arg-type]
+    w.top(0, kind, obj)
     return "\n".join(w.out)
 
 
@@ -416,16 +420,7 @@ def _canonical(robot: Robot, indent: str, xml_declaration: bool) -> str:
         w.out.append('<?xml version="1.0" encoding="utf-8"?>')
     w.out.append(_robot_head(robot))
     for kind, item in _ordered(robot):
-        if kind == "m":
-            w.material(1, item)  # type: ignore[arg-type]
-        elif kind == "l":
-            w.link(1, item)  # type: ignore[arg-type]
-        elif kind == "j":
-            w.joint(1, item)  # type: ignore[arg-type]
-        elif kind == "t":
-            w.transmission(1, item)  # type: ignore[arg-type]
-        else:
-            w.raw(1, item)  # type: ignore[arg-type]
+        w.top(1, kind, item)
     w.out.append("</robot>")
     text = "\n".join(w.out) + "\n"
     check_xml_chars(text, f"robot {robot.name!r}")
