@@ -232,3 +232,13 @@ def test_random_configuration_of_reversed_limits_names_the_joint() -> None:
     robot = loads_quiet(text)
     with pytest.raises(BadArgumentError, match="'elbow' has its lower limit above"):
         random_configuration(robot, 3)
+
+
+def test_a_mimic_joint_names_the_joint_to_give_instead(mix: urdfkit.KinematicTree) -> None:
+    # m mimics r (see MIX): the slice lookup and an FK mapping both say which joint to set.
+    with pytest.raises(BadArgumentError, match="'m' is a mimic joint \\(it follows 'r'\\)") as a:
+        mix.q_slice("m")
+    with pytest.raises(BadArgumentError, match="'m' is a mimic joint \\(it follows 'r'\\)") as b:
+        urdfkit.kinematics.fk(mix, {"m": 0.5})
+    assert a.value.code == b.value.code == "config-joint"
+    assert mix.q_slice("r") == slice(0, 1)  # r is the first actuated joint

@@ -29,7 +29,6 @@ from ..errors import (
     BAD_ARGUMENT,
     BAD_ARGUMENT_TYPE,
     CONFIG_COUNT,
-    CONFIG_JOINT,
     CONFIG_VALUE,
     BadArgumentError,
     BadArgumentTypeError,
@@ -141,26 +140,17 @@ def _from_mapping(t: KinematicTree, q: Mapping[str, Any]) -> F64:
     for name, value in q.items():
         if not isinstance(name, str) or name not in t._joint_idx:
             raise UnknownNameError("joint", str(name), t.joint_order)
-        j = t._joint_idx[name]
-        if t.q_index[j] < 0:
-            if joint_spec(t.joint_types[j]).kind is JointKind.FIXED:
-                raise BadArgumentError(f"joint {name!r} is fixed and takes no value; q "
-                                       f"holds: {_names_hint(t.joint_order)}",
-                                       code=CONFIG_JOINT)
-            src = int(t.mimic_src[j])
-            follows = t.joint_names[src] if src >= 0 else "a fixed joint"
-            raise BadArgumentError(f"joint {name!r} is a mimic joint (it follows "
-                                   f"{follows!r}); give the value of the joint it follows "
-                                   "instead", code=CONFIG_JOINT)
-        nq = t.joint_types[j].nq
+        where = t.q_slice(name)  # raises for a fixed or mimic joint
+        nq = where.stop - where.start
         try:
             v = np.asarray(value, dtype=np.float64)
         except (TypeError, ValueError):
             raise BadArgumentError(f"value of joint {name!r} is not a number: {value!r}",
                                    code=CONFIG_VALUE) from None
         if nq > 1 and (v.ndim == 0 or v.shape[-1] != nq):
-            raise BadArgumentError(f"value of {t.joint_types[j]} joint {name!r} has shape "
-                                   f"{v.shape}, expected (..., {nq})", code=CONFIG_COUNT)
+            kind = t.joint_types[t._joint_idx[name]]
+            raise BadArgumentError(f"value of {kind} joint {name!r} has shape {v.shape}, "
+                                   f"expected (..., {nq})", code=CONFIG_COUNT)
         vb = v.shape[:-1] if nq > 1 else v.shape
         try:
             batch = np.broadcast_shapes(batch, vb)
@@ -168,8 +158,7 @@ def _from_mapping(t: KinematicTree, q: Mapping[str, Any]) -> F64:
             raise BadArgumentError(f"value of joint {name!r} has batch shape {vb}, which "
                                    f"does not broadcast with {batch}",
                                    code=CONFIG_COUNT) from None
-        start = int(t.q_index[j])
-        parts.append((slice(start, start + nq), v, nq))
+        parts.append((where, v, nq))
     out: F64 = np.broadcast_to(neutral(t), batch + (t.dof,)).copy()
     for sl, v, nq in parts:
         out[..., sl] = v if nq > 1 else v[..., None]

@@ -224,11 +224,15 @@ class KinematicTree:
         j = self.joint_index(joint)
         start = int(self.q_index[j])
         if start < 0:
-            fixed = joint_spec(self.joint_types[j]).kind is JointKind.FIXED
-            why = "is fixed" if fixed else "mimics another joint"
-            raise BadArgumentError(f"joint {joint!r} {why} and has no entry in q; "
-                                   f"q holds: {', '.join(self.joint_order)}",
-                                   code=CONFIG_JOINT)
+            if joint_spec(self.joint_types[j]).kind is JointKind.FIXED:
+                why = "is fixed and takes no value"
+            else:
+                src = int(self.mimic_src[j])
+                follows = self.joint_names[src] if src >= 0 else "a fixed joint"
+                why = (f"is a mimic joint (it follows {follows!r}); give the value of the "
+                       "joint it follows instead")
+            raise BadArgumentError(f"joint {joint!r} {why}; q holds: "
+                                   f"{', '.join(self.joint_order)}", code=CONFIG_JOINT)
         return slice(start, start + self.joint_types[j].nq)
 
     # -- topology -------------------------------------------------------------------
