@@ -358,3 +358,74 @@ def test_the_last_attempt_on_an_unreachable_target_runs_to_the_closest_point(
     q = np.atleast_2d(res.q)
     np.testing.assert_allclose(q[:, 0], math.atan2(0.8, 0.6), atol=1e-3)
     np.testing.assert_allclose(q[:, 1], 0.0, atol=1e-3)
+
+
+def test_the_final_check_composes_the_tip_pose_from_the_tree() -> None:
+    # The single solve's success check (`_tip_pose_one`) against two other FKs: the
+    # tree's general engine on the odd chain (mimic, slide, folded fixed joints, axes
+    # off the coordinate axes) and pinocchio on panda.
+    robot = loads_quiet(ODD)
+    s = _setup(robot, "tip")
+    q = random_configuration(robot, 20, rng=41)
+    X = robot.fk(q, "tip")
+    for k in range(len(q)):
+        R, p = num._tip_pose_one(s, q[k].tolist())
+        np.testing.assert_allclose(np.array(R), X[k, :3, :3], atol=1e-12)
+        np.testing.assert_allclose(np.array(p), X[k, :3, 3], atol=1e-12)
+    panda = load_quiet(PANDA)
+    t = panda.tree()
+    s = _setup(panda, "panda_hand_tcp")
+    q = random_configuration(panda, 20, rng=42)
+    joints = tuple(j for j in t.chain(t.root, "panda_hand_tcp") if j in t.joint_order)
+    cols = [t.joint_order.index(j) for j in joints]
+    Xp = pin_chain_fk(pin.buildModelFromUrdf(str(PANDA)), t.root, "panda_hand_tcp", joints,
+                      q[:, cols])
+    for k in range(len(q)):
+        R, p = num._tip_pose_one(s, q[k].tolist())
+        np.testing.assert_allclose(np.array(R), Xp[k, :3, :3], atol=1e-12)
+        np.testing.assert_allclose(np.array(p), Xp[k, :3, 3], atol=1e-12)
+
+
+def test_the_final_check_of_a_tip_below_the_base_link_uses_the_relative_pose() -> None:
+    # The odd chain's tip in the frame of link b (below j1 and the fixed mount): only
+    # j2 and later move it; the check must give T_b^-1 T_tip by the tree's FK.
+    robot = loads_quiet(ODD)
+    s = _setup(robot, "tip", base="b")
+    q = random_configuration(robot, 10, rng=43)
+    Xb, Xt = robot.fk(q, "b"), robot.fk(q, "tip")
+    for k in range(len(q)):
+        rel = np.linalg.inv(Xb[k]) @ Xt[k]
+        R, p = num._tip_pose_one(s, q[k].tolist())
+        np.testing.assert_allclose(np.array(R), rel[:3, :3], atol=1e-12)
+        np.testing.assert_allclose(np.array(p), rel[:3, 3], atol=1e-12)
+
+
+def test_a_single_solve_does_not_take_the_chain_kernels_word_for_success() -> None:
+    # Kernels that place the tip 1 mm off along x: the loop converges on its own
+    # residual, but the final check (the tree's joint origins and axes) sees the
+    # real error and reports failure with it.
+    robot = load_quiet(PANDA)
+    q_goal = random_configuration(robot, 1, rng=44)[0]
+    T = robot.fk(q_goal, "panda_hand_tcp")
+    good = robot.ik(T, "panda_hand_tcp", q0=q_goal, restarts=0)
+    assert good.success and good.iterations == 1
+    s = robot.tree()._cache[("ik-setup", (robot.tree().link_index("panda_hand_tcp"),), -1,
+                             frozenset(), frozenset())]
+    evaluate, step = _chain.scalar_kernels(s.chain, True)
+
+    def shifted(x, Tl):
+        # The kernels' tip 1 mm short along x is the target 1 mm further along x.
+        return evaluate(x, Tl[:9] + [Tl[9] + 1e-3] + Tl[10:])
+
+    key = ("scalar", True)
+    s.chain.cache[key] = (shifted, step)
+    try:
+        bad = robot.ik(T, "panda_hand_tcp", q0=q_goal, restarts=0, max_iter=15)
+    finally:
+        s.chain.cache[key] = (evaluate, step)
+    assert not bad.success
+    # The pose it reached, by the general FK, is about 1 mm from the target.
+    X = robot.fk(bad.q, "panda_hand_tcp")
+    err = float(np.linalg.norm(X[:3, 3] - T[:3, 3]))
+    assert 5e-4 < err < 2e-3
+    assert bad.pos_error == pytest.approx(err, rel=1e-9)

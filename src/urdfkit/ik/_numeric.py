@@ -1545,16 +1545,23 @@ def _fresh_one(c: _Scalars, done: int, rng: Any) -> list[float]:
 
 def _finish_one(s: _Setup, T: F64, q: F64, pose: bool, tol_p: float, tol_r: float
                 ) -> tuple[NDArray[np.bool_], F64, F64]:
-    """`_finish` for one configuration: the tree's single-configuration FK engine."""
-    t = s.tree
-    X = run_single(t, s.plan, q)
-    pos = rot = 0.0
-    for k, f in enumerate(s.frames):
-        Xt = X[f.tip_slot] if s.base_slot < 0 else _inv_one(X[s.base_slot]) @ X[f.tip_slot]
-        ep = (T[0, k, :3, 3] - Xt[:3, 3]).tolist()
-        pos = max(pos, math.sqrt(ep[0] * ep[0] + ep[1] * ep[1] + ep[2] * ep[2]))
-        rot = max(rot, _log3(T[0, k, :3, :3] @ Xt[:3, :3].T)[1])
-    ql = q.tolist()
+    """`_finish` for one configuration on a chain: the tip's pose by `_tip_pose_one`
+    (the tree's joint origins and axes, not the chain's kernels)."""
+    ql: list[float] = q.tolist()
+    R, p = _tip_pose_one(s, ql)
+    Tk = T[0, 0]
+    (t00, t01, t02, tp0), (t10, t11, t12, tp1), (t20, t21, t22, tp2) = Tk[:3].tolist()
+    e0, e1, e2 = tp0 - p[0], tp1 - p[1], tp2 - p[2]
+    pos = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+    # M = T_R R^T: M[a][b] = row a of T_R . row b of R.
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
+    rot = _log3_rows(
+        (t00 * r00 + t01 * r01 + t02 * r02, t00 * r10 + t01 * r11 + t02 * r12,
+         t00 * r20 + t01 * r21 + t02 * r22),
+        (t10 * r00 + t11 * r01 + t12 * r02, t10 * r10 + t11 * r11 + t12 * r12,
+         t10 * r20 + t11 * r21 + t12 * r22),
+        (t20 * r00 + t21 * r01 + t22 * r02, t20 * r10 + t21 * r11 + t22 * r12,
+         t20 * r20 + t21 * r21 + t22 * r22))[1]
     c = _scalar_consts(s)
     inside = all(a <= v <= b for a, v, b in zip(c.lower, ql, c.upper, strict=True))
     for qi, mult, off, mlo, mhi in s.mimic_chk:
@@ -1563,11 +1570,120 @@ def _finish_one(s: _Setup, T: F64, q: F64, pose: bool, tol_p: float, tol_r: floa
     return np.array([ok]), np.array([pos]), np.array([rot])
 
 
+#: One step of `_tip_pose_one`'s program: a constant pose (rotation rows, None for the
+#: identity, and position: a joint origin, with the fixed joints before it folded in),
+#: then the joint's motion: 0 (none: the last step), 1 (turn) or 2 (slide), K and K @ K
+#: of its axis (rows), the axis, and the q index, multiplier and offset of its value.
+_TipStep = tuple[Union[tuple[tuple[float, ...], ...], None], tuple[float, ...], int,
+                 tuple[tuple[float, ...], ...], tuple[tuple[float, ...], ...],
+                 tuple[float, ...], int, float, float]
+
+
+def _tip_program(s: _Setup) -> list[_TipStep]:
+    """The joints from the base to the tip of a chain setup, read from the tree (cached
+    on the chain)."""
+    assert s.chain is not None
+    got: list[_TipStep] | None = s.chain.cache.get("tip")
+    if got is not None:
+        return got
+    t = s.tree
+    tip = t.link_index(s.links[s.frames[0].tip_slot])
+    path = t.joint_path(tip)
+    if s.base_slot >= 0:
+        path = path[len(t.joint_path(t.link_index(s.links[s.base_slot]))):]
+    prog: list[_TipStep] = []
+    F = np.eye(4)
+    zero3 = ((0.0,) * 3,) * 3
+
+    def const(F: F64) -> tuple[Any, tuple[float, ...]]:
+        XR = None if np.array_equal(F[:3, :3], np.eye(3)) else tuple(map(tuple, F[:3, :3].tolist()))
+        return XR, tuple(F[:3, 3].tolist())
+
+    for j in path:
+        spec = joint_spec(t.joint_types[j])
+        F = F @ t.X_PJ[j]
+        u = t.axis[j]
+        if t.q_index[j] >= 0:
+            qi, mult, off = int(t.q_index[j]), 1.0, 0.0
+        else:
+            src = int(t.mimic_src[j])
+            qi = int(t.q_index[src]) if src >= 0 else -1
+            mult, off = float(t.mimic_mult[j]), float(t.mimic_off[j])
+        if not spec.moves(u) or qi < 0:
+            continue
+        # A chain holds only turning and sliding joints (`_chain_of`).
+        assert spec.kind in (JointKind.ROTATION, JointKind.TRANSLATION)
+        K = np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
+        XR, Xp = const(F)
+        prog.append((XR, Xp, 1 if spec.kind is JointKind.ROTATION else 2,
+                     tuple(map(tuple, K.tolist())), tuple(map(tuple, (K @ K).tolist())),
+                     tuple(u.tolist()), qi, mult, off))
+        F = np.eye(4)
+    XR, Xp = const(F)
+    prog.append((XR, Xp, 0, zero3, zero3, (0.0, 0.0, 0.0), 0, 0.0, 0.0))
+    s.chain.cache["tip"] = prog
+    return prog
+
+
+def _tip_pose_one(s: _Setup, q: list[float]) -> tuple[tuple[tuple[float, ...], ...],
+                                                      tuple[float, float, float]]:
+    """The tip's pose (rotation rows, position) in the base frame at configuration q,
+    composed joint by joint from the tree's joint origins and axes (Rodrigues'
+    formula), on floats: the check of success does not rest on the chain's kernels."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0
+    p0 = p1 = p2 = 0.0
+    for XR, Xp, kind, K, K2, u, qi, mult, off in _tip_program(s):
+        # T <- T @ X (a joint origin with the fixed joints before it)
+        y0, y1, y2 = Xp
+        p0, p1, p2 = (p0 + r00 * y0 + r01 * y1 + r02 * y2, p1 + r10 * y0 + r11 * y1 + r12 * y2,
+                      p2 + r20 * y0 + r21 * y1 + r22 * y2)
+        if XR is not None:
+            (x00, x01, x02), (x10, x11, x12), (x20, x21, x22) = XR
+            r00, r01, r02, r10, r11, r12, r20, r21, r22 = (
+                r00 * x00 + r01 * x10 + r02 * x20, r00 * x01 + r01 * x11 + r02 * x21,
+                r00 * x02 + r01 * x12 + r02 * x22, r10 * x00 + r11 * x10 + r12 * x20,
+                r10 * x01 + r11 * x11 + r12 * x21, r10 * x02 + r11 * x12 + r12 * x22,
+                r20 * x00 + r21 * x10 + r22 * x20, r20 * x01 + r21 * x11 + r22 * x21,
+                r20 * x02 + r21 * x12 + r22 * x22)
+        if kind == 0:
+            break
+        v = mult * q[qi] + off
+        if kind == 1:
+            # T <- T @ Rot(u, v), Rot = I + sin v K + (1 - cos v) K^2
+            sv, cv = math.sin(v), 1.0 - math.cos(v)
+            (_, k01, k02), (k10, _, k12), (k20, k21, _) = K
+            (h00, h01, h02), (h10, h11, h12), (h20, h21, h22) = K2
+            x00, x01, x02 = 1.0 + cv * h00, sv * k01 + cv * h01, sv * k02 + cv * h02
+            x10, x11, x12 = sv * k10 + cv * h10, 1.0 + cv * h11, sv * k12 + cv * h12
+            x20, x21, x22 = sv * k20 + cv * h20, sv * k21 + cv * h21, 1.0 + cv * h22
+            r00, r01, r02, r10, r11, r12, r20, r21, r22 = (
+                r00 * x00 + r01 * x10 + r02 * x20, r00 * x01 + r01 * x11 + r02 * x21,
+                r00 * x02 + r01 * x12 + r02 * x22, r10 * x00 + r11 * x10 + r12 * x20,
+                r10 * x01 + r11 * x11 + r12 * x21, r10 * x02 + r11 * x12 + r12 * x22,
+                r20 * x00 + r21 * x10 + r22 * x20, r20 * x01 + r21 * x11 + r22 * x21,
+                r20 * x02 + r21 * x12 + r22 * x22)
+        else:
+            u0, u1, u2 = u
+            p0, p1, p2 = (p0 + v * (r00 * u0 + r01 * u1 + r02 * u2),
+                          p1 + v * (r10 * u0 + r11 * u1 + r12 * u2),
+                          p2 + v * (r20 * u0 + r21 * u1 + r22 * u2))
+    return ((r00, r01, r02), (r10, r11, r12), (r20, r21, r22)), (p0, p1, p2)
+
+
 # -- one problem: the same algorithm without the batch bookkeeping ----------------------
 
 def _log3(R: F64) -> tuple[list[float], float]:
     """Rotation vector and angle of one rotation matrix (Shepperd's method, floats)."""
-    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = R.tolist()
+    r0, r1, r2 = R.tolist()
+    return _log3_rows(r0, r1, r2)
+
+
+def _log3_rows(r0: Sequence[float], r1: Sequence[float], r2: Sequence[float]
+               ) -> tuple[list[float], float]:
+    """`_log3` of the rotation with rows r0, r1, r2."""
+    m00, m01, m02 = r0
+    m10, m11, m12 = r1
+    m20, m21, m22 = r2
     tr = m00 + m11 + m22
     if tr >= m00 and tr >= m11 and tr >= m22:
         s = 2.0 * math.sqrt(max(1.0 + tr, 1e-300))
