@@ -427,6 +427,93 @@ def _solve_source(m: int, nc: int) -> str:
     return "\n".join(L) + "\n"
 
 
+def _advance_source(m: int, nc: int, walls: list[int], lo: list[float], hi: list[float],
+                    turns: set[int], wrap: list[int]) -> str:
+    """Source of ``advance(x, e, J, lam, G)``: the damped step of `_solve_source` from x
+    with the limits applied (whole turns for ``turns``, then clipping to [lo, hi], then
+    wrapping to [-pi, pi) for ``wrap``), returned with the Gram entries G of the step's
+    matrix (J J^T or J^T J, without lambda) for the next call with the same J (pass
+    None to compute them).  None when a joint in ``walls`` sits on a limit: the caller
+    then decides which joints to hold.  The same operations, in the same order, as
+    `_solve_source` followed by the limits."""
+    small = m <= nc
+    n = m if small else nc
+    L = ["def advance(x, e, J, lam, G, sqrt=sqrt, ceil=ceil):"]
+    L.append("    " + ", ".join(f"x{c}" for c in range(nc)) + ", = x")
+    tests = ([f"x{k} <= {lo[k] + 1e-12!r}" for k in walls if math.isfinite(lo[k])]
+             + [f"x{k} >= {hi[k] - 1e-12!r}" for k in walls if math.isfinite(hi[k])])
+    if tests:
+        L.append("    if " + " or ".join(tests) + ":")
+        L.append("        return None")
+    L.append("    " + ", ".join(f"j{c}_{i}" for c in range(nc) for i in range(m)) + ", = J")
+    L.append("    " + ", ".join(f"e{i}" for i in range(m)) + ", = e")
+    names = [f"A{i}_{j}" for i in range(n) for j in range(i + 1)]
+    L.append("    if G is None:")
+    for i in range(n):
+        for j in range(i + 1):
+            if small:
+                terms = "+".join(f"j{c}_{i}*j{c}_{j}" for c in range(nc))
+            else:
+                terms = "+".join(f"j{i}_{r}*j{j}_{r}" for r in range(m))
+            L.append(f"        A{i}_{j} = {terms}")
+    L.append("        G = (" + ", ".join(names) + ",)")
+    L.append("    else:")
+    L.append("        " + ", ".join(names) + ", = G")
+    for i in range(n):
+        L.append(f"    A{i}_{i} = A{i}_{i}+lam")
+    if small:
+        L.append("    " + ", ".join(f"b{i}" for i in range(n)) + ", = e")
+    else:
+        for c in range(nc):
+            L.append(f"    b{c} = " + "+".join(f"j{c}_{r}*e{r}" for r in range(m)))
+    for i in range(n):
+        for j in range(i + 1):
+            acc = f"A{i}_{j}" + "".join(f"-L{i}_{q}*L{j}_{q}" for q in range(j))
+            if i == j:
+                L.append(f"    d{i} = 1.0/sqrt(max({acc}, 1e-300))")
+            else:
+                L.append(f"    L{i}_{j} = ({acc})*d{j}")
+    for i in range(n):
+        acc = f"b{i}" + "".join(f"-L{i}_{q}*y{q}" for q in range(i))
+        L.append(f"    y{i} = ({acc})*d{i}")
+    for i in reversed(range(n)):
+        acc = f"y{i}" + "".join(f"-L{q}_{i}*z{q}" for q in range(i + 1, n))
+        L.append(f"    z{i} = ({acc})*d{i}")
+    two_pi = 2.0 * math.pi
+    for c in range(nc):
+        d = "+".join(f"j{c}_{i}*z{i}" for i in range(m)) if small else f"z{c}"
+        L.append(f"    v{c} = x{c}+({d})")
+        if c in turns:
+            L.append(f"    if v{c} > {hi[c]!r}:")
+            L.append(f"        v{c} -= {two_pi!r}*ceil((v{c}-{hi[c]!r})/{two_pi!r})")
+            L.append(f"    elif v{c} < {lo[c]!r}:")
+            L.append(f"        v{c} += {two_pi!r}*ceil(({lo[c]!r}-v{c})/{two_pi!r})")
+        # (An infinite limit never clips.)
+        clip = [(f"v{c} < {lo[c]!r}", lo[c])] if math.isfinite(lo[c]) else []
+        clip += [(f"v{c} > {hi[c]!r}", hi[c])] if math.isfinite(hi[c]) else []
+        for k, (cond, val) in enumerate(clip):
+            L.append(f"    {'if' if k == 0 else 'elif'} {cond}:")
+            L.append(f"        v{c} = {val!r}")
+        if c in wrap:
+            L.append(f"    v{c} = (v{c}+{math.pi!r})%{two_pi!r}-{math.pi!r}")
+    L.append("    return [" + ", ".join(f"v{c}" for c in range(nc)) + "], G")
+    return "\n".join(L) + "\n"
+
+
+def advance_kernel(ch: Chain, pose: bool, walls: list[int], lo: list[float],
+                   hi: list[float], turns: set[int], wrap: list[int]) -> Any:
+    """``advance`` (`_advance_source`) for one problem on this chain with these limits,
+    compiled once and cached on the chain (a chain belongs to one solver setup)."""
+    key = ("advance", pose)
+    got = ch.cache.get(key)
+    if got is None:
+        env: dict[str, Any] = {"sqrt": math.sqrt, "ceil": math.ceil}
+        src = _advance_source(6 if pose else 3, ch.nc, walls, lo, hi, turns, wrap)
+        exec(compile(src, "<urdfkit.ik advance>", "exec"), env)
+        got = ch.cache[key] = env["advance"]
+    return got
+
+
 def scalar_kernels(ch: Chain, pose: bool) -> tuple[Any, Any]:
     """``(evaluate, step)`` for one problem on this chain (see `_fk_source` and
     `_solve_source`), compiled once and cached on the chain."""

@@ -56,6 +56,7 @@ from ..model.joint_types import JointKind, joint_spec
 from ._analytic import nearest_start
 from ._chain import (
     Chain,
+    advance_kernel,
     compile_chain,
     damped_step,
     pose_jacobian,
@@ -1446,8 +1447,17 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
         return e, J, pos, rot, cost
 
     lo_in, hi_in, walls, bounds = c.lo_in, c.hi_in, c.walls, c.bounds
+    fast = advance_kernel(ch, pose, walls, lo, hi, turns, c.wrap)
+    gram: list[Any] = [None, None]   # the last J and its Gram entries
 
     def advance(x: list[float], e: Any, J: Any, lam: float) -> list[float]:
+        # No joint on a limit (the usual case): the generated step; after a refused
+        # step (the same J, a larger lambda) it reuses J's Gram entries.
+        got = fast(x, e, J, lam, gram[1] if J is gram[0] else None)
+        if got is not None:
+            gram[0], gram[1] = J, got[1]
+            out: list[float] = got[0]
+            return out
         # As in `_step_chain`: held joints guessed from the gradient, then checked.
         at = [k for k in walls if x[k] <= lo_in[k] or x[k] >= hi_in[k]]
         Jb = J
