@@ -429,3 +429,47 @@ def test_a_single_solve_does_not_take_the_chain_kernels_word_for_success() -> No
     err = float(np.linalg.norm(X[:3, 3] - T[:3, 3]))
     assert 5e-4 < err < 2e-3
     assert bad.pos_error == pytest.approx(err, rel=1e-9)
+
+
+def test_the_generated_single_step_applies_the_limits_and_reuses_its_gram_matrix() -> None:
+    # advance(x, e, J, lam, G): x + dx clipped, dx = (J^T J + lam I)^-1 J^T e by numpy;
+    # coordinate 1 passes its limits by whole turns (range 5 pi), coordinate 2 is
+    # wrapped to [-pi, pi) (no limits), the others are clipped to [-1, 1].
+    rng = np.random.default_rng(5)
+    two_pi = 2 * math.pi
+    for m, nc in ((6, 7), (6, 4), (3, 5)):
+        lo = [-1.0] * nc
+        hi = [1.0] * nc
+        lo[1], hi[1] = -2.5 * math.pi, 2.5 * math.pi
+        lo[2], hi[2] = -math.inf, math.inf
+        walls = [k for k in range(nc) if k != 1]
+        src = _chain._advance_source(m, nc, walls, lo, hi, {1}, [2])
+        env: dict = {"sqrt": math.sqrt, "ceil": math.ceil}
+        exec(compile(src, "<test>", "exec"), env)
+        advance = env["advance"]
+        for _ in range(20):
+            J = rng.normal(size=(m, nc))
+            e = rng.normal(size=m) * 3.0
+            x = rng.uniform(-0.9, 0.9, size=nc)
+            lam = 0.05
+            dx = np.linalg.solve(J.T @ J + lam * np.eye(nc), J.T @ e)
+            want = x + dx
+            if want[1] > hi[1]:
+                want[1] -= two_pi * math.ceil((want[1] - hi[1]) / two_pi)
+            elif want[1] < lo[1]:
+                want[1] += two_pi * math.ceil((lo[1] - want[1]) / two_pi)
+            keep = [k for k in range(nc) if k != 2]
+            want[keep] = np.clip(want[keep], np.array(lo)[keep], np.array(hi)[keep])
+            want[2] = (want[2] + math.pi) % two_pi - math.pi
+            got, G = advance(x.tolist(), e.tolist(), J.T.ravel().tolist(), lam, None)
+            np.testing.assert_allclose(got, want, atol=1e-10)
+            assert -math.pi <= got[2] < math.pi and lo[1] <= got[1] <= hi[1]
+            # The same J with another lambda: the kept Gram entries give the same step
+            # as computing them again.
+            again, _ = advance(x.tolist(), e.tolist(), J.T.ravel().tolist(), 4 * lam, G)
+            fresh, _ = advance(x.tolist(), e.tolist(), J.T.ravel().tolist(), 4 * lam, None)
+            assert again == fresh
+        # A joint on a limit: no step, the caller decides which joints to hold.
+        x = np.zeros(nc)
+        x[0] = 1.0
+        assert advance(x.tolist(), e.tolist(), J.T.ravel().tolist(), 0.1, None) is None
