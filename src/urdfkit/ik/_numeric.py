@@ -723,15 +723,16 @@ def _as_poses(name: str, value: ArrayLike, pose: bool) -> F64:
             want = "(..., 4, 4) poses" if pose else "(..., 3) positions or (..., 4, 4) poses"
             raise BadArgumentError(f"target for {name!r} has shape {a.shape}, expected "
                                    f"{want} (metres)", code=BAD_POSE)
-        finite = (all(map(math.isfinite, a.ravel().tolist())) if a.ndim == 2
-                  else np.all(np.isfinite(a)))
+        rows = a.tolist() if a.ndim == 2 else None
+        finite = (all(map(math.isfinite, rows[0] + rows[1] + rows[2] + rows[3]))
+                  if rows is not None else np.all(np.isfinite(a)))
         if not finite:
             raise BadArgumentError(f"target for {name!r} holds NaN or infinite values",
                                    code=BAD_POSE)
         R = a[..., :3, :3]
-        if a.ndim == 2:
+        if rows is not None:
             # One pose: the same checks on floats (numpy's per-call cost dominates).
-            (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
+            (r00, r01, r02, _), (r10, r11, r12, _), (r20, r21, r22, _), _ = rows
             dev = max(abs(r00 * r00 + r01 * r01 + r02 * r02 - 1.0),
                       abs(r10 * r10 + r11 * r11 + r12 * r12 - 1.0),
                       abs(r20 * r20 + r21 * r21 + r22 * r22 - 1.0),
@@ -890,7 +891,8 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
                                    code=BAD_ARGUMENT)
         wt = {name: _positive("weights", weights) for name in poses}
     rows = 6 if pose else 3
-    w = np.repeat(np.array([wt[name] for name in poses]), rows)
+    w = (np.full(rows, wt[link]) if len(poses) == 1 and link is not None else
+         np.repeat(np.array([wt[name] for name in poses]), rows))
 
     free_j = _joints(t, free, "free")
     for j in free_j:
@@ -908,7 +910,7 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
          np.stack([poses[name].reshape(N, 4, 4) for name in poses], axis=1))  # (N, k, 4, 4)
     start = as_configuration(t, q0)
     if start.ndim == 1:
-        Q0 = np.repeat(start[None], N, axis=0)
+        Q0 = start[None].copy() if N == 1 else np.repeat(start[None], N, axis=0)
     else:
         try:
             Q0 = np.broadcast_to(start, batch + (t.dof,)).reshape(N, t.dof).copy()
@@ -922,12 +924,14 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
                                        "and no locked or free joints", code=BAD_ARGUMENT)
         else:
             Q0 = nearest_start(t, next(iter(poses)), base, T[:, 0], Q0, required=bool(analytic))
-    if len(setup.lin_q):
-        Q0[:, setup.lin_q] = np.minimum(np.maximum(Q0[:, setup.lin_q], setup.lo), setup.hi)
-    if len(setup.wrap_q):
-        Q0[:, setup.wrap_q] = _wrap(Q0[:, setup.wrap_q])
-    rng = seed if isinstance(seed, np.random.Generator) else _LazyRng(seed)
     one = _pick(setup, N)
+    if one is not _solve_chain_one:   # (which does the same on floats)
+        if len(setup.lin_q):
+            Q0[:, setup.lin_q] = np.minimum(np.maximum(Q0[:, setup.lin_q], setup.lo),
+                                            setup.hi)
+        if len(setup.wrap_q):
+            Q0[:, setup.wrap_q] = _wrap(Q0[:, setup.wrap_q])
+    rng = seed if isinstance(seed, np.random.Generator) else _LazyRng(seed)
     q, ok, perr, rerr, nit, nrs = one(setup, T, Q0, w, pose, tol_p, tol_r, iters,
                                       n_restarts, rng)
     if not batch:
@@ -1421,12 +1425,13 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
     assert ch is not None
     evaluate, step = scalar_kernels(ch, pose)
     Tk = T[0, 0]
-    Tl = Tk[:3, :3].ravel().tolist() + Tk[:3, 3].tolist()
+    r0, r1, r2, _ = Tk.tolist()
+    Tl = r0[:3] + r1[:3] + r2[:3] + [r0[3], r1[3], r2[3]]
     TR = Tk[:3, :3]
     c = _scalar_consts(s)
     lo, hi, wrap, turns, lin_q = c.lo, c.hi, c.wrap, c.turns, c.lin_q
     w_list: list[float] = w.tolist()
-    wl = None if all(v == 1.0 for v in w_list) else w_list
+    wl = None if w_list.count(1.0) == len(w_list) else w_list
     m = len(w)
     two_pi, pi = 2.0 * math.pi, math.pi
 
@@ -1498,12 +1503,15 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
 
     q0 = Q0[0]
     q0l = q0.tolist()
-    x0 = [q0l[i] for i in lin_q]
+    # The start clipped to the limits and wrapped, as `ik` does for the other solvers.
+    x0 = [min(max(q0l[i], a), b) for i, (a, b) in zip(lin_q, bounds, strict=True)]
+    for k in wrap:
+        x0[k] = (x0[k] + pi) % two_pi - pi
     best_x, nit, nrs = _damped_restarts(ev, advance, x0, lambda done: _fresh_one(c, done, rng),
                                         pose, tol_p, tol_r, max_iter, restarts)
     best_q = q0.copy()
     best_q[s.lin_q] = best_x
-    ok, perr, rerr = _finish_one(s, T, best_q, pose, tol_p, tol_r)
+    ok, perr, rerr = _finish_one(s, Tl, best_q, pose, tol_p, tol_r)
     return best_q[None], ok, perr, rerr, np.array([nit]), np.array([nrs])
 
 
@@ -1553,14 +1561,14 @@ def _fresh_one(c: _Scalars, done: int, rng: Any) -> list[float]:
             for m, h, v, (a, b) in zip(c.mid, c.half, u, c.bounds, strict=True)]
 
 
-def _finish_one(s: _Setup, T: F64, q: F64, pose: bool, tol_p: float, tol_r: float
+def _finish_one(s: _Setup, Tl: list[float], q: F64, pose: bool, tol_p: float, tol_r: float
                 ) -> tuple[NDArray[np.bool_], F64, F64]:
-    """`_finish` for one configuration on a chain: the tip's pose by `_tip_pose_one`
-    (the tree's joint origins and axes, not the chain's kernels)."""
+    """`_finish` for one configuration on a chain, the target given as 12 floats
+    (rotation rows, then position): the tip's pose by `_tip_pose_one` (the tree's joint
+    origins and axes, not the chain's kernels)."""
     ql: list[float] = q.tolist()
     R, p = _tip_pose_one(s, ql)
-    Tk = T[0, 0]
-    (t00, t01, t02, tp0), (t10, t11, t12, tp1), (t20, t21, t22, tp2) = Tk[:3].tolist()
+    t00, t01, t02, t10, t11, t12, t20, t21, t22, tp0, tp1, tp2 = Tl
     e0, e1, e2 = tp0 - p[0], tp1 - p[1], tp2 - p[2]
     pos = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
     # M = T_R R^T: M[a][b] = row a of T_R . row b of R.
