@@ -237,6 +237,9 @@ def spd_solve(A: F64, b: F64) -> F64:
 _FEW_SYSTEMS = 32
 #: Below this many problems `damped_step` uses batched matrix products and LAPACK.
 _FEW_PROBLEMS = 128
+#: From this many problems on, `damped_step` forms only the lower triangle of J J^T
+#: (one call per entry; fewer calls, the full product, pay below).
+_WIDE = 2048
 
 
 def damped_step(J: F64, e: F64, lam: F64) -> F64:
@@ -259,7 +262,14 @@ def damped_step(J: F64, e: F64, lam: F64) -> F64:
         res: F64 = np.linalg.solve(A, JtT @ e.T[:, :, None])[:, :, 0].T
         return res
     if m <= nc:
-        A = np.einsum("ikn,jkn->ijn", J, J)
+        if n >= _WIDE:
+            # Only the lower triangle, which is all `spd_solve` reads.
+            A = np.empty((m, m, n))
+            for i in range(m):
+                for j in range(i + 1):
+                    np.einsum("kn,kn->n", J[i], J[j], out=A[i, j])
+        else:
+            A = np.einsum("ikn,jkn->ijn", J, J)
         for i in range(m):
             A[i, i] += lam
         y = spd_solve(A, e)
