@@ -108,8 +108,9 @@ def test_scalar_step_solves_the_damped_normal_equations() -> None:
         want = np.linalg.solve(J.T @ J + lam * np.eye(nc), J.T @ e)
         got = env["step"](J.T.ravel().tolist(), e.tolist(), lam)
         np.testing.assert_allclose(got, want, atol=1e-12)
-        # The batched solver agrees (few problems: LAPACK; many: the column-wise code).
-        for n in (40, 200):
+        # The batched solver agrees (few problems: LAPACK; many: the column-wise code;
+        # a wide batch: only the lower triangle of the matrix formed).
+        for n in (40, 200, _chain._WIDE + 3):
             Jb = np.repeat(J[:, :, None], n, axis=2)
             eb = np.repeat(e[:, None], n, axis=1)
             got_b = _chain.damped_step(Jb, eb, np.full(n, lam))
