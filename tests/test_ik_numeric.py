@@ -433,9 +433,10 @@ def test_a_single_solve_does_not_take_the_chain_kernels_word_for_success() -> No
 
 
 def test_the_generated_single_step_applies_the_limits_and_reuses_its_gram_matrix() -> None:
-    # advance(x, e, J, lam, G): x + dx clipped, dx = (J^T J + lam I)^-1 J^T e by numpy;
-    # coordinate 1 passes its limits by whole turns (range 5 pi), coordinate 2 is
-    # wrapped to [-pi, pi) (no limits), the others are clipped to [-1, 1].
+    # advance(x, e, J, lam, G, hold): x + dx clipped, dx = (J^T J + lam I)^-1 J^T e by
+    # numpy with the held columns of J zeroed; coordinate 1 passes its limits by whole
+    # turns (range 5 pi), coordinate 2 is wrapped to [-pi, pi) (no limits), the others
+    # are clipped to [-1, 1].
     rng = np.random.default_rng(5)
     two_pi = 2 * math.pi
     for m, nc in ((6, 7), (6, 4), (3, 5)):
@@ -448,12 +449,16 @@ def test_the_generated_single_step_applies_the_limits_and_reuses_its_gram_matrix
         env: dict = {"sqrt": math.sqrt, "ceil": math.ceil}
         exec(compile(src, "<test>", "exec"), env)
         advance = env["advance"]
-        for _ in range(20):
+        for trial in range(20):
             J = rng.normal(size=(m, nc))
             e = rng.normal(size=m) * 3.0
             x = rng.uniform(-0.9, 0.9, size=nc)
             lam = 0.05
-            dx = np.linalg.solve(J.T @ J + lam * np.eye(nc), J.T @ e)
+            hold = None if trial % 2 else (0, nc - 1)
+            Jh = J.copy()
+            if hold is not None:
+                Jh[:, list(hold)] = 0.0
+            dx = np.linalg.solve(Jh.T @ Jh + lam * np.eye(nc), Jh.T @ e)
             want = x + dx
             if want[1] > hi[1]:
                 want[1] -= two_pi * math.ceil((want[1] - hi[1]) / two_pi)
@@ -462,15 +467,20 @@ def test_the_generated_single_step_applies_the_limits_and_reuses_its_gram_matrix
             keep = [k for k in range(nc) if k != 2]
             want[keep] = np.clip(want[keep], np.array(lo)[keep], np.array(hi)[keep])
             want[2] = (want[2] + math.pi) % two_pi - math.pi
-            got, G = advance(x.tolist(), e.tolist(), J.T.ravel().tolist(), lam, None)
+            args = (x.tolist(), e.tolist(), J.T.ravel().tolist())
+            got, G, d = advance(*args, lam, None, hold)
             np.testing.assert_allclose(got, want, atol=1e-10)
+            np.testing.assert_allclose(d, dx, atol=1e-10)     # the step before the limits
+            if hold is not None:
+                assert d[0] == 0.0 and d[nc - 1] == 0.0
             assert -math.pi <= got[2] < math.pi and lo[1] <= got[1] <= hi[1]
             # The same J with another lambda: the kept Gram entries give the same step
             # as computing them again.
-            again, _ = advance(x.tolist(), e.tolist(), J.T.ravel().tolist(), 4 * lam, G)
-            fresh, _ = advance(x.tolist(), e.tolist(), J.T.ravel().tolist(), 4 * lam, None)
+            again = advance(*args, 4 * lam, G, hold)[0]
+            fresh = advance(*args, 4 * lam, None, hold)[0]
             assert again == fresh
-        # A joint on a limit: no step, the caller decides which joints to hold.
+        # A joint on a limit, nothing held: no step, the caller decides what to hold.
         x = np.zeros(nc)
         x[0] = 1.0
-        assert advance(x.tolist(), e.tolist(), J.T.ravel().tolist(), 0.1, None) is None
+        assert advance(x.tolist(), e.tolist(), J.T.ravel().tolist(), 0.1, None, None) is None
+        assert advance(x.tolist(), e.tolist(), J.T.ravel().tolist(), 0.1, None, ()) is not None

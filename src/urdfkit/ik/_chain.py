@@ -441,23 +441,29 @@ def _solve_source(m: int, nc: int) -> str:
 
 def _advance_source(m: int, nc: int, walls: list[int], lo: list[float], hi: list[float],
                     turns: set[int], wrap: list[int]) -> str:
-    """Source of ``advance(x, e, J, lam, G)``: the damped step of `_solve_source` from x
-    with the limits applied (whole turns for ``turns``, then clipping to [lo, hi], then
-    wrapping to [-pi, pi) for ``wrap``), returned with the Gram entries G of the step's
-    matrix (J J^T or J^T J, without lambda) for the next call with the same J (pass
-    None to compute them).  None when a joint in ``walls`` sits on a limit: the caller
-    then decides which joints to hold.  The same operations, in the same order, as
-    `_solve_source` followed by the limits."""
+    """Source of ``advance(x, e, J, lam, G, hold)``: the damped step of `_solve_source`
+    from x with the columns of J in ``hold`` (joint positions) zeroed, and the limits
+    applied (whole turns for ``turns``, then clipping to [lo, hi], then wrapping to
+    [-pi, pi) for ``wrap``); returned with the Gram entries G of the step's matrix
+    (J J^T or J^T J, without lambda) for the next call with the same J and ``hold``
+    (pass None to compute them) and the step itself (before the limits).  With ``hold``
+    None, None when a joint in ``walls`` sits on a limit: the caller then decides which
+    joints to hold.  The same operations, in the same order, as `_solve_source` on the
+    held J followed by the limits."""
     small = m <= nc
     n = m if small else nc
-    L = ["def advance(x, e, J, lam, G, sqrt=sqrt, ceil=ceil):"]
+    L = ["def advance(x, e, J, lam, G, hold, sqrt=sqrt, ceil=ceil):"]
     L.append("    " + ", ".join(f"x{c}" for c in range(nc)) + ", = x")
     tests = ([f"x{k} <= {lo[k] + 1e-12!r}" for k in walls if math.isfinite(lo[k])]
              + [f"x{k} >= {hi[k] - 1e-12!r}" for k in walls if math.isfinite(hi[k])])
-    if tests:
-        L.append("    if " + " or ".join(tests) + ":")
-        L.append("        return None")
     L.append("    " + ", ".join(f"j{c}_{i}" for c in range(nc) for i in range(m)) + ", = J")
+    L.append("    if hold is not None:")
+    for c in range(nc):
+        L.append(f"        if {c} in hold:")
+        L.append("            " + " = ".join(f"j{c}_{i}" for i in range(m)) + " = 0.0")
+    if tests:
+        L.append("    elif " + " or ".join(tests) + ":")
+        L.append("        return None")
     L.append("    " + ", ".join(f"e{i}" for i in range(m)) + ", = e")
     names = [f"A{i}_{j}" for i in range(n) for j in range(i + 1)]
     L.append("    if G is None:")
@@ -494,7 +500,8 @@ def _advance_source(m: int, nc: int, walls: list[int], lo: list[float], hi: list
     two_pi = 2.0 * math.pi
     for c in range(nc):
         d = "+".join(f"j{c}_{i}*z{i}" for i in range(m)) if small else f"z{c}"
-        L.append(f"    v{c} = x{c}+({d})")
+        L.append(f"    u{c} = {d}")
+        L.append(f"    v{c} = x{c}+u{c}")
         if c in turns:
             L.append(f"    if v{c} > {hi[c]!r}:")
             L.append(f"        v{c} -= {two_pi!r}*ceil((v{c}-{hi[c]!r})/{two_pi!r})")
@@ -508,7 +515,8 @@ def _advance_source(m: int, nc: int, walls: list[int], lo: list[float], hi: list
             L.append(f"        v{c} = {val!r}")
         if c in wrap:
             L.append(f"    v{c} = (v{c}+{math.pi!r})%{two_pi!r}-{math.pi!r}")
-    L.append("    return [" + ", ".join(f"v{c}" for c in range(nc)) + "], G")
+    L.append("    return [" + ", ".join(f"v{c}" for c in range(nc)) + "], G, ["
+             + ", ".join(f"u{c}" for c in range(nc)) + "]")
     return "\n".join(L) + "\n"
 
 

@@ -1349,7 +1349,9 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
         ri = np.nonzero(restart)[0]
         ci = np.nonzero(~restart)[0]
         trial = np.empty_like(x)
-        if len(ci) == len(own):
+        if 4 * len(ri) <= len(own):
+            # Few restart: stepping every entry (the restarted ones' steps are thrown
+            # away) costs less than gathering the others' Jacobians.
             trial = _step_chain(s, x, e, J, ww, lam)
         elif len(ci):
             trial[:, ci] = _step_chain(s, x[:, ci], e[:, ci], J[:, :, ci], ww, lam[ci])
@@ -1453,52 +1455,35 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
 
     lo_in, hi_in, walls, bounds = c.lo_in, c.hi_in, c.walls, c.bounds
     fast = advance_kernel(ch, pose, walls, lo, hi, turns, c.wrap)
-    gram: list[Any] = [None, None]   # the last J and its Gram entries
+    gram: list[Any] = [None, None, None]   # the last J, the joints held, the Gram entries
 
     def advance(x: list[float], e: Any, J: Any, lam: float) -> list[float]:
-        # No joint on a limit (the usual case): the generated step; after a refused
-        # step (the same J, a larger lambda) it reuses J's Gram entries.
-        got = fast(x, e, J, lam, gram[1] if J is gram[0] else None)
-        if got is not None:
-            gram[0], gram[1] = J, got[1]
-            out: list[float] = got[0]
-            return out
-        # As in `_step_chain`: held joints guessed from the gradient, then checked.
+        # The generated step.  After a refused step (the same J and x, a larger lambda)
+        # the Gram entries of the same J and held joints are reused.
+        same = J is gram[0]
+        if not same or gram[1] is None:
+            got = fast(x, e, J, lam, gram[2] if same else None, None)
+            if got is not None:
+                gram[0], gram[1], gram[2] = J, None, got[1]
+                out: list[float] = got[0]
+                return out
+        # A joint on a limit.  As in `_step_chain`: the joints held are guessed from
+        # the gradient, then checked against the step.
         at = [k for k in walls if x[k] <= lo_in[k] or x[k] >= hi_in[k]]
-        Jb = J
         held: list[int] = []
-        if at:
-            for k in at:
-                g = 0.0
-                for i in range(m):
-                    g += J[k * m + i] * e[i]
-                if (g < 0.0) if x[k] <= lo_in[k] else (g > 0.0):
-                    held.append(k)
-            if held:
-                Jb = list(J)
-                for k in held:
-                    Jb[k * m:(k + 1) * m] = [0.0] * m
-        dv = step(Jb, e, lam)
-        if at:
-            more = [k for k in at if k not in held
-                    and (dv[k] < 0.0 if x[k] <= lo_in[k] else dv[k] > 0.0)]
-            if more:
-                Jb = list(Jb)
-                for k in more:
-                    Jb[k * m:(k + 1) * m] = [0.0] * m
-                dv = step(Jb, e, lam)
-        out = [a + b for a, b in zip(x, dv, strict=True)]
-        for k in turns:
-            v = out[k]
-            if v > hi[k]:
-                v -= two_pi * math.ceil((v - hi[k]) / two_pi)
-            elif v < lo[k]:
-                v += two_pi * math.ceil((lo[k] - v) / two_pi)
-            out[k] = v
-        out = [lo_k if v < lo_k else hi_k if v > hi_k else v
-               for v, (lo_k, hi_k) in zip(out, bounds, strict=True)]
-        for k in wrap:
-            out[k] = (out[k] + pi) % two_pi - pi
+        for k in at:
+            g = 0.0
+            for i in range(m):
+                g += J[k * m + i] * e[i]
+            if (g < 0.0) if x[k] <= lo_in[k] else (g > 0.0):
+                held.append(k)
+        hold = tuple(held)
+        out, G, dv = fast(x, e, J, lam, gram[2] if same and gram[1] == hold else None, hold)
+        gram[0], gram[1], gram[2] = J, hold, G
+        more = [k for k in at if k not in held
+                and (dv[k] < 0.0 if x[k] <= lo_in[k] else dv[k] > 0.0)]
+        if more:
+            out = fast(x, e, J, lam, None, hold + tuple(more))[0]
         return out
 
     q0 = Q0[0]
