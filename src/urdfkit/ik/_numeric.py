@@ -1425,7 +1425,7 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
     stall test and limits; restarts one after another."""
     ch = s.chain
     assert ch is not None
-    evaluate, step = scalar_kernels(ch, pose)
+    evaluate, _step = scalar_kernels(ch, pose)
     Tk = T[0, 0]
     r0, r1, r2, _ = Tk.tolist()
     Tl = r0[:3] + r1[:3] + r2[:3] + [r0[3], r1[3], r2[3]]
