@@ -465,14 +465,14 @@ def _advance_source(m: int, nc: int, walls: list[int], lo: list[float], hi: list
     L.append("    " + ", ".join(f"x{c}" for c in range(nc)) + ", = x")
     tests = ([f"x{k} <= {lo[k] + 1e-12!r}" for k in walls if math.isfinite(lo[k])]
              + [f"x{k} >= {hi[k] - 1e-12!r}" for k in walls if math.isfinite(hi[k])])
+    if tests:
+        L.append("    if hold is None and (" + " or ".join(tests) + "):")
+        L.append("        return None")
     L.append("    " + ", ".join(f"j{c}_{i}" for c in range(nc) for i in range(m)) + ", = J")
     L.append("    if hold is not None:")
     for c in range(nc):
         L.append(f"        if {c} in hold:")
         L.append("            " + " = ".join(f"j{c}_{i}" for i in range(m)) + " = 0.0")
-    if tests:
-        L.append("    elif " + " or ".join(tests) + ":")
-        L.append("        return None")
     L.append("    " + ", ".join(f"e{i}" for i in range(m)) + ", = e")
     names = [f"A{i}_{j}" for i in range(n) for j in range(i + 1)]
     L.append("    if G is None:")
@@ -497,7 +497,8 @@ def _advance_source(m: int, nc: int, walls: list[int], lo: list[float], hi: list
         for j in range(i + 1):
             acc = f"A{i}_{j}" + "".join(f"-L{i}_{q}*L{j}_{q}" for q in range(j))
             if i == j:
-                L.append(f"    d{i} = 1.0/sqrt(max({acc}, 1e-300))")
+                L.append(f"    d{i} = {acc}")
+                L.append(f"    d{i} = 1.0/sqrt(1e-300 if d{i} < 1e-300 else d{i})")
             else:
                 L.append(f"    L{i}_{j} = ({acc})*d{j}")
     for i in range(n):
