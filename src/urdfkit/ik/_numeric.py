@@ -95,9 +95,12 @@ _SPREAD_STEP = 0.05
 #: microseconds per attempt: once at most `_CHAIN_FEW` attempts are in progress, a
 #: stuck attempt fans out so that about `_CHAIN_FILL` attempts run side by side (at
 #: least two, within the problem's restart budget).  The last problems, which need
-#: many restarts, then take far fewer passes (on panda about half as many).
+#: many restarts, then take far fewer passes (on panda about half as many).  512
+#: rather than 1024 side by side: fewer evaluations spent on attempts that another
+#: attempt of the same problem makes useless (batched N = 10,000, paired runs: panda,
+#: ur5, iiwa14, talos arm 3-14 % more solves per second, the same success).
 _CHAIN_FEW = 512
-_CHAIN_FILL = 1024
+_CHAIN_FILL = 512
 #: An attempt counts as stuck when its cost has not dropped by a fifth in this many
 #: evaluations (checking every two catches a local minimum sooner than halving in four:
 #: on panda 9 % fewer evaluations per problem, 3-7 % on the other benchmark arms).
