@@ -135,14 +135,16 @@ def pose_jacobian(ch: Chain, x: F64, pose: bool) -> tuple[F64, F64, F64]:
     s *= 2.0
     rows = 6 if pose else 3
     J = np.empty((rows, k, n))
-    # Joint i's frame, right after its constant factor, is HH[i]: its z axis (row 2)
-    # and origin (row 3) are what the Jacobian needs, read in place.
-    HH = np.empty((k, 4, 3, n))
-    HH[0] = ch.G[0][:, :3, None]
+    # The joint axes go straight into the angular rows (component, joint, problem).
+    Z = J[3:] if pose else np.empty((3, k, n))
+    Og = np.empty((3, k, n))
+    H = np.empty((4, 3, n))
+    H[...] = ch.G[0][:, :3, None]
     for i in range(k):
-        H = HH[i]
         if i:
-            np.matmul(ch.G[i], HH[i - 1].reshape(4, 3 * n), out=H.reshape(4, 3 * n))
+            H = (ch.G[i] @ H.reshape(4, 3 * n)).reshape(4, 3, n)
+        Z[:, i] = H[2]
+        Og[:, i] = H[3]
         if ch.prismatic[i]:
             H[3] += th[i] * H[2]
         else:
@@ -154,10 +156,6 @@ def pose_jacobian(ch: Chain, x: F64, pose: bool) -> tuple[F64, F64, F64]:
             H[1] = h1
     H = (ch.G[k] @ H.reshape(4, 3 * n)).reshape(4, 3, n)
     p = H[3]
-    Z = HH[:, 2].transpose(1, 0, 2)                      # (3, k, n) views
-    Og = HH[:, 3].transpose(1, 0, 2)
-    if pose:
-        J[3:] = Z
     r = p[:, None] - Og                                  # (3, k, n)
     np.multiply(Z[1], r[2], out=J[0])
     J[0] -= Z[2] * r[1]
