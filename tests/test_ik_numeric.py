@@ -108,8 +108,9 @@ def test_scalar_step_solves_the_damped_normal_equations() -> None:
         want = np.linalg.solve(J.T @ J + lam * np.eye(nc), J.T @ e)
         got = env["step"](J.T.ravel().tolist(), e.tolist(), lam)
         np.testing.assert_allclose(got, want, atol=1e-12)
-        # The batched solver agrees (few problems: LAPACK; many: the column-wise code).
-        for n in (40, 200):
+        # The batched solver agrees (few problems: LAPACK; many: the column-wise code;
+        # a wide batch: only the lower triangle of the matrix formed).
+        for n in (40, 200, _chain._WIDE + 3):
             Jb = np.repeat(J[:, :, None], n, axis=2)
             eb = np.repeat(e[:, None], n, axis=1)
             got_b = _chain.damped_step(Jb, eb, np.full(n, lam))
@@ -358,3 +359,128 @@ def test_the_last_attempt_on_an_unreachable_target_runs_to_the_closest_point(
     q = np.atleast_2d(res.q)
     np.testing.assert_allclose(q[:, 0], math.atan2(0.8, 0.6), atol=1e-3)
     np.testing.assert_allclose(q[:, 1], 0.0, atol=1e-3)
+
+
+def test_the_final_check_composes_the_tip_pose_from_the_tree() -> None:
+    # The single solve's success check (`_tip_pose_one`) against two other FKs: the
+    # tree's general engine on the odd chain (mimic, slide, folded fixed joints, axes
+    # off the coordinate axes) and pinocchio on panda.
+    robot = loads_quiet(ODD)
+    s = _setup(robot, "tip")
+    q = random_configuration(robot, 20, rng=41)
+    X = robot.fk(q, "tip")
+    for k in range(len(q)):
+        R, p = num._tip_pose_one(s, q[k].tolist())
+        np.testing.assert_allclose(np.array(R), X[k, :3, :3], atol=1e-12)
+        np.testing.assert_allclose(np.array(p), X[k, :3, 3], atol=1e-12)
+    panda = load_quiet(PANDA)
+    t = panda.tree()
+    s = _setup(panda, "panda_hand_tcp")
+    q = random_configuration(panda, 20, rng=42)
+    joints = tuple(j for j in t.chain(t.root, "panda_hand_tcp") if j in t.joint_order)
+    cols = [t.joint_order.index(j) for j in joints]
+    Xp = pin_chain_fk(pin.buildModelFromUrdf(str(PANDA)), t.root, "panda_hand_tcp", joints,
+                      q[:, cols])
+    for k in range(len(q)):
+        R, p = num._tip_pose_one(s, q[k].tolist())
+        np.testing.assert_allclose(np.array(R), Xp[k, :3, :3], atol=1e-12)
+        np.testing.assert_allclose(np.array(p), Xp[k, :3, 3], atol=1e-12)
+
+
+def test_the_final_check_of_a_tip_below_the_base_link_uses_the_relative_pose() -> None:
+    # The odd chain's tip in the frame of link b (below j1 and the fixed mount): only
+    # j2 and later move it; the check must give T_b^-1 T_tip by the tree's FK.
+    robot = loads_quiet(ODD)
+    s = _setup(robot, "tip", base="b")
+    q = random_configuration(robot, 10, rng=43)
+    Xb, Xt = robot.fk(q, "b"), robot.fk(q, "tip")
+    for k in range(len(q)):
+        rel = np.linalg.inv(Xb[k]) @ Xt[k]
+        R, p = num._tip_pose_one(s, q[k].tolist())
+        np.testing.assert_allclose(np.array(R), rel[:3, :3], atol=1e-12)
+        np.testing.assert_allclose(np.array(p), rel[:3, 3], atol=1e-12)
+
+
+def test_a_single_solve_does_not_take_the_chain_kernels_word_for_success() -> None:
+    # Kernels that place the tip 1 mm off along x: the loop converges on its own
+    # residual, but the final check (the tree's joint origins and axes) sees the
+    # real error and reports failure with it.
+    robot = load_quiet(PANDA)
+    q_goal = random_configuration(robot, 1, rng=44)[0]
+    T = robot.fk(q_goal, "panda_hand_tcp")
+    good = robot.ik(T, "panda_hand_tcp", q0=q_goal, restarts=0)
+    assert good.success and good.iterations == 1
+    s = robot.tree()._cache[("ik-setup", (robot.tree().link_index("panda_hand_tcp"),), -1,
+                             frozenset(), frozenset())]
+    evaluate, step = _chain.scalar_kernels(s.chain, True)
+
+    def shifted(x, Tl):
+        # The kernels' tip 1 mm short along x is the target 1 mm further along x.
+        return evaluate(x, Tl[:9] + [Tl[9] + 1e-3] + Tl[10:])
+
+    key = ("scalar", True)
+    s.chain.cache[key] = (shifted, step)
+    try:
+        bad = robot.ik(T, "panda_hand_tcp", q0=q_goal, restarts=0, max_iter=15)
+    finally:
+        s.chain.cache[key] = (evaluate, step)
+    assert not bad.success
+    # The pose it reached, by the general FK, is about 1 mm from the target.
+    X = robot.fk(bad.q, "panda_hand_tcp")
+    err = float(np.linalg.norm(X[:3, 3] - T[:3, 3]))
+    assert 5e-4 < err < 2e-3
+    assert bad.pos_error == pytest.approx(err, rel=1e-9)
+
+
+def test_the_generated_single_step_applies_the_limits_and_reuses_its_gram_matrix() -> None:
+    # advance(x, e, J, lam, G, hold): x + dx clipped, dx = (J^T J + lam I)^-1 J^T e by
+    # numpy with the held columns of J zeroed; coordinate 1 passes its limits by whole
+    # turns (range 5 pi), coordinate 2 is wrapped to [-pi, pi) (no limits), the others
+    # are clipped to [-1, 1].
+    rng = np.random.default_rng(5)
+    two_pi = 2 * math.pi
+    for m, nc in ((6, 7), (6, 4), (3, 5)):
+        lo = [-1.0] * nc
+        hi = [1.0] * nc
+        lo[1], hi[1] = -2.5 * math.pi, 2.5 * math.pi
+        lo[2], hi[2] = -math.inf, math.inf
+        walls = [k for k in range(nc) if k != 1]
+        src = _chain._advance_source(m, nc, walls, lo, hi, {1}, [2])
+        env: dict = {"sqrt": math.sqrt, "ceil": math.ceil}
+        exec(compile(src, "<test>", "exec"), env)
+        advance = env["advance"]
+        for trial in range(20):
+            J = rng.normal(size=(m, nc))
+            e = rng.normal(size=m) * 3.0
+            x = rng.uniform(-0.9, 0.9, size=nc)
+            lam = 0.05
+            hold = None if trial % 2 else (0, nc - 1)
+            Jh = J.copy()
+            if hold is not None:
+                Jh[:, list(hold)] = 0.0
+            dx = np.linalg.solve(Jh.T @ Jh + lam * np.eye(nc), Jh.T @ e)
+            want = x + dx
+            if want[1] > hi[1]:
+                want[1] -= two_pi * math.ceil((want[1] - hi[1]) / two_pi)
+            elif want[1] < lo[1]:
+                want[1] += two_pi * math.ceil((lo[1] - want[1]) / two_pi)
+            keep = [k for k in range(nc) if k != 2]
+            want[keep] = np.clip(want[keep], np.array(lo)[keep], np.array(hi)[keep])
+            want[2] = (want[2] + math.pi) % two_pi - math.pi
+            args = (x.tolist(), e.tolist(), J.T.ravel().tolist())
+            got, G, d = advance(*args, lam, None, hold)
+            np.testing.assert_allclose(got, want, atol=1e-10)
+            np.testing.assert_allclose(d, dx, atol=1e-10)     # the step before the limits
+            if hold is not None:
+                assert d[0] == 0.0 and d[nc - 1] == 0.0
+            assert -math.pi <= got[2] < math.pi and lo[1] <= got[1] <= hi[1]
+            # The same J with another lambda: the kept Gram entries give the same step
+            # as computing them again.
+            again = advance(*args, 4 * lam, G, hold)[0]
+            fresh = advance(*args, 4 * lam, None, hold)[0]
+            assert again == fresh
+        # A joint on a limit, nothing held: no step, the caller decides what to hold.
+        x = np.zeros(nc)
+        x[0] = 1.0
+        assert advance(x.tolist(), e.tolist(), J.T.ravel().tolist(), 0.1, None, None) is None
+        assert advance(x.tolist(), e.tolist(), J.T.ravel().tolist(), 0.1, None, ()) is not None

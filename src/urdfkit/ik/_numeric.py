@@ -56,6 +56,7 @@ from ..model.joint_types import JointKind, joint_spec
 from ._analytic import nearest_start
 from ._chain import (
     Chain,
+    advance_kernel,
     compile_chain,
     damped_step,
     pose_jacobian,
@@ -94,9 +95,12 @@ _SPREAD_STEP = 0.05
 #: microseconds per attempt: once at most `_CHAIN_FEW` attempts are in progress, a
 #: stuck attempt fans out so that about `_CHAIN_FILL` attempts run side by side (at
 #: least two, within the problem's restart budget).  The last problems, which need
-#: many restarts, then take far fewer passes (on panda about half as many).
+#: many restarts, then take far fewer passes (on panda about half as many).  512
+#: rather than 1024 side by side: fewer evaluations spent on attempts that another
+#: attempt of the same problem makes useless (batched N = 10,000, paired runs: panda,
+#: ur5, iiwa14, talos arm 3-14 % more solves per second, the same success).
 _CHAIN_FEW = 512
-_CHAIN_FILL = 1024
+_CHAIN_FILL = 512
 #: An attempt counts as stuck when its cost has not dropped by a fifth in this many
 #: evaluations (checking every two catches a local minimum sooner than halving in four:
 #: on panda 9 % fewer evaluations per problem, 3-7 % on the other benchmark arms).
@@ -722,15 +726,16 @@ def _as_poses(name: str, value: ArrayLike, pose: bool) -> F64:
             want = "(..., 4, 4) poses" if pose else "(..., 3) positions or (..., 4, 4) poses"
             raise BadArgumentError(f"target for {name!r} has shape {a.shape}, expected "
                                    f"{want} (metres)", code=BAD_POSE)
-        finite = (all(map(math.isfinite, a.ravel().tolist())) if a.ndim == 2
-                  else np.all(np.isfinite(a)))
+        rows = a.tolist() if a.ndim == 2 else None
+        finite = (all(map(math.isfinite, rows[0] + rows[1] + rows[2] + rows[3]))
+                  if rows is not None else np.all(np.isfinite(a)))
         if not finite:
             raise BadArgumentError(f"target for {name!r} holds NaN or infinite values",
                                    code=BAD_POSE)
         R = a[..., :3, :3]
-        if a.ndim == 2:
+        if rows is not None:
             # One pose: the same checks on floats (numpy's per-call cost dominates).
-            (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
+            (r00, r01, r02, _), (r10, r11, r12, _), (r20, r21, r22, _), _ = rows
             dev = max(abs(r00 * r00 + r01 * r01 + r02 * r02 - 1.0),
                       abs(r10 * r10 + r11 * r11 + r12 * r12 - 1.0),
                       abs(r20 * r20 + r21 * r21 + r22 * r22 - 1.0),
@@ -889,7 +894,8 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
                                    code=BAD_ARGUMENT)
         wt = {name: _positive("weights", weights) for name in poses}
     rows = 6 if pose else 3
-    w = np.repeat(np.array([wt[name] for name in poses]), rows)
+    w = (np.full(rows, wt[link]) if len(poses) == 1 and link is not None else
+         np.repeat(np.array([wt[name] for name in poses]), rows))
 
     free_j = _joints(t, free, "free")
     for j in free_j:
@@ -907,7 +913,7 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
          np.stack([poses[name].reshape(N, 4, 4) for name in poses], axis=1))  # (N, k, 4, 4)
     start = as_configuration(t, q0)
     if start.ndim == 1:
-        Q0 = np.repeat(start[None], N, axis=0)
+        Q0 = start[None].copy() if N == 1 else np.repeat(start[None], N, axis=0)
     else:
         try:
             Q0 = np.broadcast_to(start, batch + (t.dof,)).reshape(N, t.dof).copy()
@@ -921,12 +927,14 @@ def ik(tree: TreeLike, target: Target | None = None, link: str | None = None, *,
                                        "and no locked or free joints", code=BAD_ARGUMENT)
         else:
             Q0 = nearest_start(t, next(iter(poses)), base, T[:, 0], Q0, required=bool(analytic))
-    if len(setup.lin_q):
-        Q0[:, setup.lin_q] = np.minimum(np.maximum(Q0[:, setup.lin_q], setup.lo), setup.hi)
-    if len(setup.wrap_q):
-        Q0[:, setup.wrap_q] = _wrap(Q0[:, setup.wrap_q])
-    rng = seed if isinstance(seed, np.random.Generator) else _LazyRng(seed)
     one = _pick(setup, N)
+    if one is not _solve_chain_one:   # (which does the same on floats)
+        if len(setup.lin_q):
+            Q0[:, setup.lin_q] = np.minimum(np.maximum(Q0[:, setup.lin_q], setup.lo),
+                                            setup.hi)
+        if len(setup.wrap_q):
+            Q0[:, setup.wrap_q] = _wrap(Q0[:, setup.wrap_q])
+    rng = seed if isinstance(seed, np.random.Generator) else _LazyRng(seed)
     q, ok, perr, rerr, nit, nrs = one(setup, T, Q0, w, pose, tol_p, tol_r, iters,
                                       n_restarts, rng)
     if not batch:
@@ -1344,7 +1352,9 @@ def _solve_chain(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: float, t
         ri = np.nonzero(restart)[0]
         ci = np.nonzero(~restart)[0]
         trial = np.empty_like(x)
-        if len(ci) == len(own):
+        if 4 * len(ri) <= len(own):
+            # Few restart: stepping every entry (the restarted ones' steps are thrown
+            # away) costs less than gathering the others' Jacobians.
             trial = _step_chain(s, x, e, J, ww, lam)
         elif len(ci):
             trial[:, ci] = _step_chain(s, x[:, ci], e[:, ci], J[:, :, ci], ww, lam[ci])
@@ -1418,14 +1428,15 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
     stall test and limits; restarts one after another."""
     ch = s.chain
     assert ch is not None
-    evaluate, step = scalar_kernels(ch, pose)
+    evaluate, _step = scalar_kernels(ch, pose)
     Tk = T[0, 0]
-    Tl = Tk[:3, :3].ravel().tolist() + Tk[:3, 3].tolist()
+    r0, r1, r2, _ = Tk.tolist()
+    Tl = r0[:3] + r1[:3] + r2[:3] + [r0[3], r1[3], r2[3]]
     TR = Tk[:3, :3]
     c = _scalar_consts(s)
     lo, hi, wrap, turns, lin_q = c.lo, c.hi, c.wrap, c.turns, c.lin_q
     w_list: list[float] = w.tolist()
-    wl = None if all(v == 1.0 for v in w_list) else w_list
+    wl = None if w_list.count(1.0) == len(w_list) else w_list
     m = len(w)
     two_pi, pi = 2.0 * math.pi, math.pi
 
@@ -1446,54 +1457,49 @@ def _solve_chain_one(s: _Setup, T: F64, Q0: F64, w: F64, pose: bool, tol_p: floa
         return e, J, pos, rot, cost
 
     lo_in, hi_in, walls, bounds = c.lo_in, c.hi_in, c.walls, c.bounds
+    fast = advance_kernel(ch, pose, walls, lo, hi, turns, c.wrap)
+    gram: list[Any] = [None, None, None]   # the last J, the joints held, the Gram entries
 
     def advance(x: list[float], e: Any, J: Any, lam: float) -> list[float]:
-        # As in `_step_chain`: held joints guessed from the gradient, then checked.
+        # The generated step.  After a refused step (the same J and x, a larger lambda)
+        # the Gram entries of the same J and held joints are reused.
+        same = J is gram[0]
+        if not same or gram[1] is None:
+            got = fast(x, e, J, lam, gram[2] if same else None, None)
+            if got is not None:
+                gram[0], gram[1], gram[2] = J, None, got[1]
+                out: list[float] = got[0]
+                return out
+        # A joint on a limit.  As in `_step_chain`: the joints held are guessed from
+        # the gradient, then checked against the step.
         at = [k for k in walls if x[k] <= lo_in[k] or x[k] >= hi_in[k]]
-        Jb = J
         held: list[int] = []
-        if at:
-            for k in at:
-                g = 0.0
-                for i in range(m):
-                    g += J[k * m + i] * e[i]
-                if (g < 0.0) if x[k] <= lo_in[k] else (g > 0.0):
-                    held.append(k)
-            if held:
-                Jb = list(J)
-                for k in held:
-                    Jb[k * m:(k + 1) * m] = [0.0] * m
-        dv = step(Jb, e, lam)
-        if at:
-            more = [k for k in at if k not in held
-                    and (dv[k] < 0.0 if x[k] <= lo_in[k] else dv[k] > 0.0)]
-            if more:
-                Jb = list(Jb)
-                for k in more:
-                    Jb[k * m:(k + 1) * m] = [0.0] * m
-                dv = step(Jb, e, lam)
-        out = [a + b for a, b in zip(x, dv, strict=True)]
-        for k in turns:
-            v = out[k]
-            if v > hi[k]:
-                v -= two_pi * math.ceil((v - hi[k]) / two_pi)
-            elif v < lo[k]:
-                v += two_pi * math.ceil((lo[k] - v) / two_pi)
-            out[k] = v
-        out = [lo_k if v < lo_k else hi_k if v > hi_k else v
-               for v, (lo_k, hi_k) in zip(out, bounds, strict=True)]
-        for k in wrap:
-            out[k] = (out[k] + pi) % two_pi - pi
+        for k in at:
+            g = 0.0
+            for i in range(m):
+                g += J[k * m + i] * e[i]
+            if (g < 0.0) if x[k] <= lo_in[k] else (g > 0.0):
+                held.append(k)
+        hold = tuple(held)
+        out, G, dv = fast(x, e, J, lam, gram[2] if same and gram[1] == hold else None, hold)
+        gram[0], gram[1], gram[2] = J, hold, G
+        more = [k for k in at if k not in held
+                and (dv[k] < 0.0 if x[k] <= lo_in[k] else dv[k] > 0.0)]
+        if more:
+            out = fast(x, e, J, lam, None, hold + tuple(more))[0]
         return out
 
     q0 = Q0[0]
     q0l = q0.tolist()
-    x0 = [q0l[i] for i in lin_q]
+    # The start clipped to the limits and wrapped, as `ik` does for the other solvers.
+    x0 = [min(max(q0l[i], a), b) for i, (a, b) in zip(lin_q, bounds, strict=True)]
+    for k in wrap:
+        x0[k] = (x0[k] + pi) % two_pi - pi
     best_x, nit, nrs = _damped_restarts(ev, advance, x0, lambda done: _fresh_one(c, done, rng),
                                         pose, tol_p, tol_r, max_iter, restarts)
     best_q = q0.copy()
     best_q[s.lin_q] = best_x
-    ok, perr, rerr = _finish_one(s, T, best_q, pose, tol_p, tol_r)
+    ok, perr, rerr = _finish_one(s, Tl, best_q, pose, tol_p, tol_r)
     return best_q[None], ok, perr, rerr, np.array([nit]), np.array([nrs])
 
 
@@ -1543,18 +1549,25 @@ def _fresh_one(c: _Scalars, done: int, rng: Any) -> list[float]:
             for m, h, v, (a, b) in zip(c.mid, c.half, u, c.bounds, strict=True)]
 
 
-def _finish_one(s: _Setup, T: F64, q: F64, pose: bool, tol_p: float, tol_r: float
+def _finish_one(s: _Setup, Tl: list[float], q: F64, pose: bool, tol_p: float, tol_r: float
                 ) -> tuple[NDArray[np.bool_], F64, F64]:
-    """`_finish` for one configuration: the tree's single-configuration FK engine."""
-    t = s.tree
-    X = run_single(t, s.plan, q)
-    pos = rot = 0.0
-    for k, f in enumerate(s.frames):
-        Xt = X[f.tip_slot] if s.base_slot < 0 else _inv_one(X[s.base_slot]) @ X[f.tip_slot]
-        ep = (T[0, k, :3, 3] - Xt[:3, 3]).tolist()
-        pos = max(pos, math.sqrt(ep[0] * ep[0] + ep[1] * ep[1] + ep[2] * ep[2]))
-        rot = max(rot, _log3(T[0, k, :3, :3] @ Xt[:3, :3].T)[1])
-    ql = q.tolist()
+    """`_finish` for one configuration on a chain, the target given as 12 floats
+    (rotation rows, then position): the tip's pose by `_tip_pose_one` (the tree's joint
+    origins and axes, not the chain's kernels)."""
+    ql: list[float] = q.tolist()
+    R, p = _tip_pose_one(s, ql)
+    t00, t01, t02, t10, t11, t12, t20, t21, t22, tp0, tp1, tp2 = Tl
+    e0, e1, e2 = tp0 - p[0], tp1 - p[1], tp2 - p[2]
+    pos = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+    # M = T_R R^T: M[a][b] = row a of T_R . row b of R.
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
+    rot = _log3_rows(
+        (t00 * r00 + t01 * r01 + t02 * r02, t00 * r10 + t01 * r11 + t02 * r12,
+         t00 * r20 + t01 * r21 + t02 * r22),
+        (t10 * r00 + t11 * r01 + t12 * r02, t10 * r10 + t11 * r11 + t12 * r12,
+         t10 * r20 + t11 * r21 + t12 * r22),
+        (t20 * r00 + t21 * r01 + t22 * r02, t20 * r10 + t21 * r11 + t22 * r12,
+         t20 * r20 + t21 * r21 + t22 * r22))[1]
     c = _scalar_consts(s)
     inside = all(a <= v <= b for a, v, b in zip(c.lower, ql, c.upper, strict=True))
     for qi, mult, off, mlo, mhi in s.mimic_chk:
@@ -1563,11 +1576,120 @@ def _finish_one(s: _Setup, T: F64, q: F64, pose: bool, tol_p: float, tol_r: floa
     return np.array([ok]), np.array([pos]), np.array([rot])
 
 
+#: One step of `_tip_pose_one`'s program: a constant pose (rotation rows, None for the
+#: identity, and position: a joint origin, with the fixed joints before it folded in),
+#: then the joint's motion: 0 (none: the last step), 1 (turn) or 2 (slide), K and K @ K
+#: of its axis (rows), the axis, and the q index, multiplier and offset of its value.
+_TipStep = tuple[Union[tuple[tuple[float, ...], ...], None], tuple[float, ...], int,
+                 tuple[tuple[float, ...], ...], tuple[tuple[float, ...], ...],
+                 tuple[float, ...], int, float, float]
+
+
+def _tip_program(s: _Setup) -> list[_TipStep]:
+    """The joints from the base to the tip of a chain setup, read from the tree (cached
+    on the chain)."""
+    assert s.chain is not None
+    got: list[_TipStep] | None = s.chain.cache.get("tip")
+    if got is not None:
+        return got
+    t = s.tree
+    tip = t.link_index(s.links[s.frames[0].tip_slot])
+    path = t.joint_path(tip)
+    if s.base_slot >= 0:
+        path = path[len(t.joint_path(t.link_index(s.links[s.base_slot]))):]
+    prog: list[_TipStep] = []
+    F = np.eye(4)
+    zero3 = ((0.0,) * 3,) * 3
+
+    def const(F: F64) -> tuple[Any, tuple[float, ...]]:
+        XR = None if np.array_equal(F[:3, :3], np.eye(3)) else tuple(map(tuple, F[:3, :3].tolist()))
+        return XR, tuple(F[:3, 3].tolist())
+
+    for j in path:
+        spec = joint_spec(t.joint_types[j])
+        F = F @ t.X_PJ[j]
+        u = t.axis[j]
+        if t.q_index[j] >= 0:
+            qi, mult, off = int(t.q_index[j]), 1.0, 0.0
+        else:
+            src = int(t.mimic_src[j])
+            qi = int(t.q_index[src]) if src >= 0 else -1
+            mult, off = float(t.mimic_mult[j]), float(t.mimic_off[j])
+        if not spec.moves(u) or qi < 0:
+            continue
+        # A chain holds only turning and sliding joints (`_chain_of`).
+        assert spec.kind in (JointKind.ROTATION, JointKind.TRANSLATION)
+        K = np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
+        XR, Xp = const(F)
+        prog.append((XR, Xp, 1 if spec.kind is JointKind.ROTATION else 2,
+                     tuple(map(tuple, K.tolist())), tuple(map(tuple, (K @ K).tolist())),
+                     tuple(u.tolist()), qi, mult, off))
+        F = np.eye(4)
+    XR, Xp = const(F)
+    prog.append((XR, Xp, 0, zero3, zero3, (0.0, 0.0, 0.0), 0, 0.0, 0.0))
+    s.chain.cache["tip"] = prog
+    return prog
+
+
+def _tip_pose_one(s: _Setup, q: list[float]) -> tuple[tuple[tuple[float, ...], ...],
+                                                      tuple[float, float, float]]:
+    """The tip's pose (rotation rows, position) in the base frame at configuration q,
+    composed joint by joint from the tree's joint origins and axes (Rodrigues'
+    formula), on floats: the check of success does not rest on the chain's kernels."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0
+    p0 = p1 = p2 = 0.0
+    for XR, Xp, kind, K, K2, u, qi, mult, off in _tip_program(s):
+        # T <- T @ X (a joint origin with the fixed joints before it)
+        y0, y1, y2 = Xp
+        p0, p1, p2 = (p0 + r00 * y0 + r01 * y1 + r02 * y2, p1 + r10 * y0 + r11 * y1 + r12 * y2,
+                      p2 + r20 * y0 + r21 * y1 + r22 * y2)
+        if XR is not None:
+            (x00, x01, x02), (x10, x11, x12), (x20, x21, x22) = XR
+            r00, r01, r02, r10, r11, r12, r20, r21, r22 = (
+                r00 * x00 + r01 * x10 + r02 * x20, r00 * x01 + r01 * x11 + r02 * x21,
+                r00 * x02 + r01 * x12 + r02 * x22, r10 * x00 + r11 * x10 + r12 * x20,
+                r10 * x01 + r11 * x11 + r12 * x21, r10 * x02 + r11 * x12 + r12 * x22,
+                r20 * x00 + r21 * x10 + r22 * x20, r20 * x01 + r21 * x11 + r22 * x21,
+                r20 * x02 + r21 * x12 + r22 * x22)
+        if kind == 0:
+            break
+        v = mult * q[qi] + off
+        if kind == 1:
+            # T <- T @ Rot(u, v), Rot = I + sin v K + (1 - cos v) K^2
+            sv, cv = math.sin(v), 1.0 - math.cos(v)
+            (_, k01, k02), (k10, _, k12), (k20, k21, _) = K
+            (h00, h01, h02), (h10, h11, h12), (h20, h21, h22) = K2
+            x00, x01, x02 = 1.0 + cv * h00, sv * k01 + cv * h01, sv * k02 + cv * h02
+            x10, x11, x12 = sv * k10 + cv * h10, 1.0 + cv * h11, sv * k12 + cv * h12
+            x20, x21, x22 = sv * k20 + cv * h20, sv * k21 + cv * h21, 1.0 + cv * h22
+            r00, r01, r02, r10, r11, r12, r20, r21, r22 = (
+                r00 * x00 + r01 * x10 + r02 * x20, r00 * x01 + r01 * x11 + r02 * x21,
+                r00 * x02 + r01 * x12 + r02 * x22, r10 * x00 + r11 * x10 + r12 * x20,
+                r10 * x01 + r11 * x11 + r12 * x21, r10 * x02 + r11 * x12 + r12 * x22,
+                r20 * x00 + r21 * x10 + r22 * x20, r20 * x01 + r21 * x11 + r22 * x21,
+                r20 * x02 + r21 * x12 + r22 * x22)
+        else:
+            u0, u1, u2 = u
+            p0, p1, p2 = (p0 + v * (r00 * u0 + r01 * u1 + r02 * u2),
+                          p1 + v * (r10 * u0 + r11 * u1 + r12 * u2),
+                          p2 + v * (r20 * u0 + r21 * u1 + r22 * u2))
+    return ((r00, r01, r02), (r10, r11, r12), (r20, r21, r22)), (p0, p1, p2)
+
+
 # -- one problem: the same algorithm without the batch bookkeeping ----------------------
 
 def _log3(R: F64) -> tuple[list[float], float]:
     """Rotation vector and angle of one rotation matrix (Shepperd's method, floats)."""
-    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = R.tolist()
+    r0, r1, r2 = R.tolist()
+    return _log3_rows(r0, r1, r2)
+
+
+def _log3_rows(r0: Sequence[float], r1: Sequence[float], r2: Sequence[float]
+               ) -> tuple[list[float], float]:
+    """`_log3` of the rotation with rows r0, r1, r2."""
+    m00, m01, m02 = r0
+    m10, m11, m12 = r1
+    m20, m21, m22 = r2
     tr = m00 + m11 + m22
     if tr >= m00 and tr >= m11 and tr >= m22:
         s = 2.0 * math.sqrt(max(1.0 + tr, 1e-300))
