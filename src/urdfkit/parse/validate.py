@@ -9,6 +9,9 @@ element's line and a name-based path.
 
 from __future__ import annotations
 
+from itertools import chain as _chain
+from operator import eq
+
 from ..errors import CODES, Diagnostic, did_you_mean
 from ..model import Joint, JointType, Robot
 
@@ -24,62 +27,82 @@ def _path(kind: str, name: str, rest: str = "") -> str:
 
 
 def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
-    """Reference and topology diagnostics of ``robot``, in a stable order."""
+    """Reference and topology diagnostics of ``robot``, in a stable order.
+
+    Each check first asks, in a few whole-set operations, whether it can find anything,
+    and walks the elements one by one (in document order, as it reports) only then.
+    """
     src = source if source is not None else (robot.source or "<robot>")
     out: list[Diagnostic] = []
 
     def add(code: str, line: int | None, path: str, message: str) -> None:
         out.append(Diagnostic(code, CODES[code].severity, message, src, line, path))
 
-    if not robot.links:
+    links = robot.links
+    joints = robot.joints
+    if not links:
         add("no-links", robot.line, "/robot", "the robot has no <link> (expected at least one; "
             "urdfdom rejects it)")
-    link_names = {lk.name for lk in robot.links}
-    joints_by_name: dict[str, Joint] = {}
-    for j in robot.joints:
-        joints_by_name.setdefault(j.name, j)
+    link_names = {lk.name for lk in links}
+    joints_by_name: dict[str, Joint] = dict(zip([j.name for j in joints], joints, strict=True))
+    if len(joints_by_name) != len(joints):  # a name given twice: the first joint of each
+        joints_by_name = {}
+        for j in joints:
+            joints_by_name.setdefault(j.name, j)
+    mimics = [j for j in joints if j.mimic is not None]
 
-    # Joint references and parents (one pass also collects what the later checks need).
-    parents_of: dict[str, list[Joint]] = {}
-    parent_link: dict[str, str] = {}  # child link -> its first parent link, both defined
-    mimics: list[Joint] = []
+    # Joint references and parents: one pass over the joints when whole-set tests say
+    # that there is something to report.
+    parents = [j.parent for j in joints]
+    children = [j.child for j in joints]
+    child_set = set(children)
+    named = child_set.union(parents)
+    has_parent: set[str] | dict[str, list[Joint]] = child_set
     unknown_children: list[tuple[str, str]] = []  # (joint, the child link it names)
-    for j in robot.joints:
-        parent, child = j.parent, j.child
-        if j.mimic is not None:
-            mimics.append(j)
-        if parent in link_names and child in link_names:
-            if child != parent and child not in parent_link:
-                parent_link[child] = parent
-        elif (parent and parent not in link_names) or (child and child not in link_names):
-            for role, target in (("parent", parent), ("child", child)):
-                if target and target not in link_names:
-                    if role == "child":
-                        unknown_children.append((j.name, target))
-                    add("unknown-link", j.line, _path("joint", j.name, f"/{role}/@link"),
-                        f"joint {j.name!r} names {role} link {target!r}, which this document "
-                        "does not define (expected a <link> of that name; a fragment of a "
-                        f"larger robot?){did_you_mean(target, link_names)}")
-        if parent and parent == child:
-            add("self-loop", j.line, _path("joint", j.name),
-                f"joint {j.name!r} connects link {parent!r} to itself (expected two "
-                "different links)")
-        if child:
-            known = parents_of.get(child)
-            if known is None:
-                parents_of[child] = [j]
-            else:
-                known.append(j)
-    for child, js in parents_of.items():
-        if len(js) > 1 and child in link_names:
-            names = ", ".join(repr(j.name) for j in js)
-            add("two-parents", js[1].line, _path("joint", js[1].name),
-                f"link {child!r} is the child of {len(js)} joints ({names}); urdfdom keeps the "
-                "last by name (expected one parent joint per link)")
+    if len(child_set) == len(children) and "" not in named and named <= link_names \
+            and not any(map(eq, parents, children)):
+        # The usual document: every joint joins two different links it defines, and no
+        # link has two parent joints; none of the checks below can find anything.
+        parent_link = dict(zip(children, parents, strict=True))  # child link -> its parent link
+    else:
+        parents_of: dict[str, list[Joint]] = {}
+        parent_link = {}  # child link -> its first parent link, both defined
+        for j in joints:
+            parent, child = j.parent, j.child
+            if parent in link_names and child in link_names:
+                if child != parent and child not in parent_link:
+                    parent_link[child] = parent
+            elif (parent and parent not in link_names) or (child and child not in link_names):
+                for role, target in (("parent", parent), ("child", child)):
+                    if target and target not in link_names:
+                        if role == "child":
+                            unknown_children.append((j.name, target))
+                        add("unknown-link", j.line, _path("joint", j.name, f"/{role}/@link"),
+                            f"joint {j.name!r} names {role} link {target!r}, which this "
+                            "document does not define (expected a <link> of that name; a "
+                            f"fragment of a larger robot?){did_you_mean(target, link_names)}")
+            if parent and parent == child:
+                add("self-loop", j.line, _path("joint", j.name),
+                    f"joint {j.name!r} connects link {parent!r} to itself (expected two "
+                    "different links)")
+            if child:
+                known = parents_of.get(child)
+                if known is None:
+                    parents_of[child] = [j]
+                else:
+                    known.append(j)
+        for child, js in parents_of.items():
+            if len(js) > 1 and child in link_names:
+                names = ", ".join(repr(j.name) for j in js)
+                add("two-parents", js[1].line, _path("joint", js[1].name),
+                    f"link {child!r} is the child of {len(js)} joints ({names}); urdfdom "
+                    "keeps the last by name (expected one parent joint per link)")
+        has_parent = parents_of
 
     # Roots.
-    if robot.links:
-        roots = [lk for lk in robot.links if lk.name not in parents_of]
+    if links and (len(link_names) != len(links)
+                  or len(link_names.difference(has_parent)) != 1):  # (one: nothing to say)
+        roots = [lk for lk in links if lk.name not in has_parent]
         if len(roots) > 1:
             names = ", ".join(repr(lk.name) for lk in roots)
             cause = "".join(f"; probably because joint {jn!r} names child link {target!r} "
@@ -98,7 +121,7 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
     # Cycles not connected to the root: walk up from each link.
     reported: set[str] = set()
     state: dict[str, int] = {}
-    for lk in robot.links:
+    for lk in links if not _reaches_roots(parent_link) else ():
         if lk.name in state:
             continue  # reached from a link below it
         path: list[str] = []
@@ -154,7 +177,8 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
 
     # Materials.
     material_names = {m.name for m in robot.materials if m.name is not None}
-    for lk in robot.links:
+    used = {vm.name for lk in links for v in lk.visuals if (vm := v.material) is not None}
+    for lk in links if None in used or not used <= material_names else ():
         for v in lk.visuals:
             mat = v.material
             if mat is None:
@@ -173,7 +197,8 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
                     "<color>)")
 
     # Transmissions and gazebo references.
-    for t in robot.transmissions:
+    driven = {tj.name for t in robot.transmissions for tj in t.joints}
+    for t in robot.transmissions if not joints_by_name.keys() >= driven else ():
         for tj in t.joints:
             if tj.name not in joints_by_name:
                 add("transmission-joint", tj.line, _path("transmission", t.name, "/joint"),
@@ -183,11 +208,37 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
     for extra in robot.extras:
         el = extra._el
         if (el.tag if el is not None else extra.tag) == "gazebo":
-            ref = extra.get("reference")
+            ref = el.get("reference") if el is not None else extra.get("reference")
             if ref is not None and ref not in link_names and ref not in joints_by_name:
                 add("gazebo-reference", extra.line,
                     f"/robot/gazebo[@reference={ref!r}]",
                     f"<gazebo reference={ref!r}> names neither a link nor a joint (expected "
-                    "the name of one)" + did_you_mean(ref, [*link_names, *joints_by_name]))
+                    "the name of one)" + did_you_mean(ref, _chain(link_names, joints_by_name)))
     out.sort(key=lambda d: d.code in CASCADE)  # stable: causes first, in document order
     return out
+
+
+def _reaches_roots(up: dict[str, str]) -> bool:
+    """Whether walking up ``up`` (child link -> parent link) from every link ends at a
+    link without a parent: True when the links form no cycle.  False says only that
+    this quick test did not show it.
+
+    Files list a parent joint before its children, mostly, so one pass in that order
+    sees each link's parent already known to reach a root; a few more passes take what
+    came before its parent, and anything left is for the walk from each link."""
+    reached: set[str] = set()  # links whose walk up ends at a root
+    add = reached.add
+    pending = list(up.items())
+    for _ in range(3):
+        left = []
+        for c, p in pending:
+            if p in reached or p not in up:
+                add(c)
+            else:
+                left.append((c, p))
+        if not left:
+            return True
+        if len(left) == len(pending):
+            return False  # no progress: a cycle (or what leads into one)
+        pending = left
+    return False
