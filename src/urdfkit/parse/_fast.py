@@ -107,7 +107,7 @@ def layout(el: Any, letters: dict[str, str], repeat: str = "", nodes: list[Any] 
 
 def origin(p: _Reader, el: Any) -> model.Origin | None:
     """``<origin/>`` with xyz and/or rpy only, and no children or text."""
-    if len(el) or el in p.holders:
+    if len(el) or (p.any_text and el in p.holders):
         return None
     it = el.items()
     n = len(it)
@@ -144,7 +144,7 @@ def _geometry(p: _Reader, el: Any
               ) -> tuple[Any, tuple[model.RawElement, ...], str | None] | None:
     """``<geometry>`` holding one box, cylinder, sphere or mesh, and maybe comments:
     (shape, comments, their order)."""
-    if el.items() or el in p.holders:
+    if el.items() or (p.any_text and el in p.holders):
         return None
     shape_el = None
     extras: tuple[model.RawElement, ...] = ()
@@ -166,7 +166,7 @@ def _geometry(p: _Reader, el: Any
 def _shape(p: _Reader, c: Any) -> Any:
     """A box, cylinder, sphere or mesh with its usual attributes, clean and positive, and
     no children or text."""
-    if len(c) or c in p.holders:
+    if len(c) or (p.any_text and c in p.holders):
         return None
     tag = c.tag
     it = c.items()
@@ -257,7 +257,7 @@ def _material(p: _Reader, el: Any) -> model.Material | None:
     it = el.items()
     if len(it) != 1 or it[0][0] != "name":
         return None
-    if el in p.holders:
+    if p.any_text and el in p.holders:
         return None
     kids = el.getchildren()
     if not kids:
@@ -267,7 +267,7 @@ def _material(p: _Reader, el: Any) -> model.Material | None:
     c = kids[0]
     ci = c.items()
     if c.tag != "color" or len(ci) != 1 or ci[0][0] != "rgba" or len(c) \
-            or c in p.holders:
+            or (p.any_text and c in p.holders):
         return None
     rgba = _rgba(p, ci[0][1])
     if rgba is None:
@@ -284,7 +284,7 @@ def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collisi
         name = it[0][1]
     else:
         return None
-    if el in p.holders:
+    if p.any_text and el in p.holders:
         return None
     org = geometry = material = None
     extras: tuple[model.RawElement, ...] = ()
@@ -318,7 +318,7 @@ def visual(p: _Reader, el: Any, collision: bool) -> model.Visual | model.Collisi
 
 def inertial(p: _Reader, el: Any) -> model.Inertial | None:
     """``<inertial>`` with an optional origin, a mass and a physical inertia."""
-    if el.items() or el in p.holders:
+    if el.items() or (p.any_text and el in p.holders):
         return None
     org = mass = inertia = None
     extras: tuple[model.RawElement, ...] = ()
@@ -333,7 +333,7 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
                 return None
         elif tag == "mass" and mass is None:
             it = c.items()
-            if len(it) != 1 or it[0][0] != "value" or len(c) or c in p.holders:
+            if len(it) != 1 or it[0][0] != "value" or len(c) or (p.any_text and c in p.holders):
                 return None
             s = it[0][1]
             mass = fc.get(s)
@@ -343,7 +343,7 @@ def inertial(p: _Reader, el: Any) -> model.Inertial | None:
                 return None
         elif tag == "inertia" and inertia is None:
             it = c.items()
-            if len(it) != 6 or len(c) or c in p.holders:
+            if len(it) != 6 or len(c) or (p.any_text and c in p.holders):
                 return None
             (k0, s0), (k1, s1), (k2, s2), (k3, s3), (k4, s4), (k5, s5) = it
             if k0 == "ixx" and k1 == "ixy" and k2 == "ixz" and k3 == "iyy" and k4 == "iyz" \
@@ -412,7 +412,7 @@ def _limit(p: _Reader, el: Any) -> model.Limit | None:
             vs = s
         else:
             return None  # URDF 1.2's acceleration, deceleration, jerk go the general way
-    if es is None or vs is None or len(el) or el in p.holders:
+    if es is None or vs is None or len(el) or (p.any_text and el in p.holders):
         return None
     fc = p.fcache
     lower = None if ls is None else fc.get(ls)
@@ -452,7 +452,7 @@ def _extra(d: dict[str, str], tag: str) -> tuple[tuple[str, str], ...] | None:
 
 def _dynamics(p: _Reader, el: Any) -> model.Dynamics | None:
     """``<dynamics>`` with damping and/or friction, clean."""
-    if len(el) or el in p.holders:
+    if len(el) or (p.any_text and el in p.holders):
         return None
     d = dict(el.items())
     ds = d.pop("damping", None)
@@ -492,7 +492,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
     else:
         return None
     jtype = _JOINT_TYPES.get(tname)
-    if jtype is None or not name or el in p.holders:
+    if jtype is None or not name or (p.any_text and el in p.holders):
         return None
     org = parent = child = axis = limit = dynamics = calibration = mimic = safety = None
     extras: tuple[model.RawElement, ...] = ()
@@ -507,7 +507,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
         elif (tag == "parent" and parent is None) or (tag == "child" and child is None):
             ci = c.items()
             if len(ci) != 1 or ci[0][0] != "link" or not ci[0][1] or len(c) \
-                    or c in p.holders:
+                    or (p.any_text and c in p.holders):
                 return None
             if tag == "parent":
                 parent = ci[0][1]
@@ -515,7 +515,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
                 child = ci[0][1]
         elif tag == "axis" and axis is None:
             ci = c.items()
-            if len(ci) != 1 or ci[0][0] != "xyz" or len(c) or c in p.holders:
+            if len(ci) != 1 or ci[0][0] != "xyz" or len(c) or (p.any_text and c in p.holders):
                 return None
             s = ci[0][1]
             axis = p.v3cache.get(s) or p.vec3_miss(s, c, "xyz", _AXIS)
@@ -537,7 +537,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
             d = dict(c.items())
             vals = _floats(p, c, d, _CALIBRATION)
             extra = _extra(d, "calibration") if d else ()
-            if vals is None or extra is None or len(c) or c in p.holders:
+            if vals is None or extra is None or len(c) or (p.any_text and c in p.holders):
                 return None
             calibration = _Calibration(*vals, extra, c.sourceline)
         elif tag == "safety_controller" and safety is None:
@@ -545,7 +545,7 @@ def joint(p: _Reader, el: Any) -> model.Joint | None:
             vals = _floats(p, c, d, _SAFETY)
             extra = _extra(d, "safety_controller") if d else ()
             if vals is None or vals[3] is None or extra is None or len(c) \
-                    or c in p.holders:
+                    or (p.any_text and c in p.holders):
                 return None
             safety = _SafetyController(*vals, extra, c.sourceline)
         elif tag == "mimic" and mimic is None:
@@ -590,7 +590,7 @@ def _floats(p: _Reader, el: Any, d: dict[str, str], names: tuple[tuple[str, str]
 
 def _mimic(p: _Reader, el: Any) -> model.Mimic | None:
     """``<mimic joint multiplier offset/>``, clean."""
-    if len(el) or el in p.holders:
+    if len(el) or (p.any_text and el in p.holders):
         return None
     d = dict(el.items())
     target = d.pop("joint", None)

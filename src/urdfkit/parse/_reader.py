@@ -58,7 +58,7 @@ class _Reader:
     per-document caches of number text.
     """
 
-    __slots__ = ("diags", "doc", "failed", "fcache", "holders", "linted", "namespaces",
+    __slots__ = ("any_text", "diags", "doc", "failed", "fcache", "holders", "linted", "namespaces",
                  "rgba_cache", "seen", "source", "stray", "v3cache", "vcache", "version")
 
     def __init__(self, source: str) -> None:
@@ -83,6 +83,9 @@ class _Reader:
         # with all they hold) that hold text besides whitespace, found in one search of the
         # document (`find_holders`), so that no element's text is looked at one by one.
         self.holders: frozenset[Any] = frozenset()
+        # Whether `holders` has any: the fast builders test this first (a typical file has
+        # none, and a flag costs a third of a set lookup).
+        self.any_text = False
         # The parsed document (`urdfkit.parse._xml.SourceDocument`) kept nodes are
         # written from; None for an element tree built elsewhere.
         self.doc: Any = None
@@ -330,11 +333,13 @@ class _Reader:
         lxml hands out the very same objects for them while the parse runs)."""
         found: Any = _TEXT_HOLDERS(root)  # a list of elements, for this expression
         self.holders = frozenset(found)
+        self.any_text = bool(found)
 
     def typed_children(self, el: Any) -> list[Any]:
         """`children` of the root or an element inside a link, joint or material, whose
         text `holders` already knows."""
-        return self.children(el) if el in self.holders else el.getchildren()
+        return self.children(el) if self.any_text and el in self.holders \
+            else el.getchildren()
 
     def children(self, el: Any) -> list[Any]:
         """``el``'s child nodes, with its stray text (if any) where it sits: text in an
