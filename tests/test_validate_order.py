@@ -106,3 +106,27 @@ def test_real_files_give_no_tree_diagnostics() -> None:
         topology = {"unknown-link", "self-loop", "two-parents", "multiple-roots",
                     "no-root", "cycle", "no-links"}
         assert not topology & {d.code for d in validate_robot(robot)}
+
+
+def test_stray_text_is_found_in_whichever_link_or_joint_holds_it() -> None:
+    # The builders look for stray text only inside the top-level elements that hold
+    # some: here the second link (in a visual's origin, line 4) and the joint (in its
+    # axis, line 8), between clean ones.
+    text = """<robot name="r">
+  <link name="a"><visual><origin xyz="1 0 0"/><geometry><box size="1 1 1"/></geometry></visual></link>
+  <link name="b"><visual>
+    <origin xyz="0 1 0">left over</origin><geometry><box size="1 1 1"/></geometry></visual></link>
+  <link name="c"><visual><origin xyz="0 0 1"/><geometry><box size="1 1 1"/></geometry></visual></link>
+  <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <joint name="bc" type="continuous"><parent link="b"/><child link="c"/>
+    <axis xyz="0 0 1">x</axis></joint>
+</robot>"""
+    robot = loads_quiet(text)
+    stray = [(d.line, d.path) for d in robot.diagnostics if d.code == "stray-text"]
+    assert stray == [(4, "/robot/link[@name='b']/visual/origin/text()"),
+                     (8, "/robot/joint[@name='bc']/axis/text()")]
+    # the clean links were built as usual, and the text is written back where it was
+    assert robot.link("a").visuals[0].origin.xyz == (1.0, 0.0, 0.0)
+    assert robot.link("c").visuals[0].origin.xyz == (0.0, 0.0, 1.0)
+    written = robot.to_xml()
+    assert "left over" in written and ">x</axis>" in written

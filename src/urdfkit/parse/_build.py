@@ -442,8 +442,11 @@ class _Parser(_PartBuilder):
         material_names: set[str] = set()
         failed = False
         self.find_holders(root)
+        holders = self.holders
         for c in self.typed_children(root):
             tag = c.tag
+            if holders:
+                self.enter(c)
             try:
                 if tag == "link":
                     lk = self.link(c)

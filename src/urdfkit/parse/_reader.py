@@ -58,8 +58,9 @@ class _Reader:
     per-document caches of number text.
     """
 
-    __slots__ = ("any_text", "diags", "doc", "failed", "fcache", "holders", "linted", "namespaces",
-                 "rgba_cache", "seen", "source", "stray", "v3cache", "vcache", "version")
+    __slots__ = ("any_text", "diags", "doc", "failed", "fcache", "holders", "linted",
+                 "namespaces", "rgba_cache", "seen", "source", "stray", "text_tops", "v3cache",
+                 "vcache", "version")
 
     def __init__(self, source: str) -> None:
         self.source = source
@@ -83,9 +84,11 @@ class _Reader:
         # with all they hold) that hold text besides whitespace, found in one search of the
         # document (`find_holders`), so that no element's text is looked at one by one.
         self.holders: frozenset[Any] = frozenset()
-        # Whether `holders` has any: the fast builders test this first (a typical file has
-        # none, and a flag costs a third of a set lookup).
+        # Whether the element being built may hold any of `holders` (a typical file has
+        # none, a few files some in one link): the fast builders test this flag first,
+        # which costs a third of a set lookup.
         self.any_text = False
+        self.text_tops: frozenset[Any] = frozenset()  # root children holding `holders`
         # The parsed document (`urdfkit.parse._xml.SourceDocument`) kept nodes are
         # written from; None for an element tree built elsewhere.
         self.doc: Any = None
@@ -334,6 +337,19 @@ class _Reader:
         found: Any = _TEXT_HOLDERS(root)  # a list of elements, for this expression
         self.holders = frozenset(found)
         self.any_text = bool(found)
+        tops = set()  # the root's children holding them
+        for el in found:
+            up = el.getparent()
+            while up is not None and up is not root:
+                el, up = up, up.getparent()
+            if up is root:
+                tops.add(el)
+        self.text_tops = frozenset(tops)
+
+    def enter(self, top: Any) -> None:
+        """Start on the root's child ``top``: `any_text` says whether it holds any of
+        `holders`, so the builders of its content test the flag alone when it does not."""
+        self.any_text = top in self.text_tops
 
     def typed_children(self, el: Any) -> list[Any]:
         """`children` of the root or an element inside a link, joint or material, whose
