@@ -37,37 +37,41 @@ def test_a_chain_in_any_order_is_a_tree(n: int, reverse: bool) -> None:
     assert _codes(_chain(n, reverse)) == []
 
 
+@pytest.mark.parametrize("n", [2, 20])  # (a small robot is walked; a large one tested first)
 @pytest.mark.parametrize("reverse", [False, True])
-def test_a_cycle_away_from_the_root_is_found(reverse: bool) -> None:
+def test_a_cycle_away_from_the_root_is_found(reverse: bool, n: int) -> None:
     # l0 -> l1 is the tree; a and b are each other's parent: every joint names two
     # defined, different links and no link has two parents, yet a and b never reach
     # the root.  Walking up from a: a -> b -> a, reported once, as the walk sees it.
     cycle = ('<link name="a"/><link name="b"/>'
              '<joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>'
              '<joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint>')
-    robot = loads_quiet(_chain(2, reverse, cycle))
+    robot = loads_quiet(_chain(n, reverse, cycle))
     diags = [d for d in robot.diagnostics if d.code == "cycle"]
     assert len(diags) == 1
     assert "'b' -> 'a' -> 'b' form a cycle" in diags[0].message
 
 
-def test_a_link_below_a_cycle_is_no_second_cycle() -> None:
+@pytest.mark.parametrize("n", [3, 20])
+def test_a_link_below_a_cycle_is_no_second_cycle(n: int) -> None:
     # c hangs from the cycle a <-> b: it never reaches a root, but the cycle is the
     # only problem (one diagnostic, not two).
     cycle = ('<link name="a"/><link name="b"/><link name="c"/>'
              '<joint name="bc" type="fixed"><parent link="b"/><child link="c"/></joint>'
              '<joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>'
              '<joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint>')
-    assert _codes(_chain(3, True, cycle)) == ["cycle"]
+    assert _codes(_chain(n, True, cycle)) == ["cycle"]
 
 
-def test_a_second_root_is_reported_with_clean_joints() -> None:
+@pytest.mark.parametrize("n", [3, 20])
+def test_a_second_root_is_reported_with_clean_joints(n: int) -> None:
     # Every joint is clean, but link "x" hangs from nothing: two roots, l0 and x.
-    codes = _codes(_chain(3, False, '<link name="x"/>'))
+    codes = _codes(_chain(n, False, '<link name="x"/>'))
     assert codes == ["multiple-roots"]
 
 
-def test_material_transmission_and_gazebo_names_are_checked() -> None:
+@pytest.mark.parametrize("n", [2, 20])
+def test_material_transmission_and_gazebo_names_are_checked(n: int) -> None:
     extra = ('<material name="grey"><color rgba="0.5 0.5 0.5 1"/></material>'
              '<link name="v"><visual><geometry><box size="1 1 1"/></geometry>'
              '<material name="blue"/></visual></link>'
@@ -76,7 +80,7 @@ def test_material_transmission_and_gazebo_names_are_checked() -> None:
              '<gazebo reference="l1"/><gazebo reference="jv"/><gazebo reference="ghost"/>')
     # blue is neither defined nor inline; the transmission drives a joint that does not
     # exist; one gazebo block of three names nothing (l1 is a link, jv a joint).
-    assert sorted(_codes(_chain(2, False, extra))) == [
+    assert sorted(_codes(_chain(n, False, extra))) == [
         "gazebo-reference", "material-undefined", "transmission-joint"]
 
 
@@ -130,3 +134,14 @@ def test_stray_text_is_found_in_whichever_link_or_joint_holds_it() -> None:
     assert robot.link("c").visuals[0].origin.xyz == (0.0, 0.0, 1.0)
     written = robot.to_xml()
     assert "left over" in written and ">x</axis>" in written
+
+
+@pytest.mark.parametrize("n", [3, 20])
+def test_one_transmission_of_many_naming_nothing_is_reported(n: int) -> None:
+    # n - 1 transmissions drive the chain's joints j1..j{n-1}; one more drives "ghost".
+    names = [f"j{i}" for i in range(1, n)] + ["ghost"]
+    extra = "".join(f'<transmission name="t_{x}"><joint name="{x}"/></transmission>'
+                    for x in names)
+    robot = loads_quiet(_chain(n, False, extra))
+    found = [d.path for d in robot.diagnostics if d.code == "transmission-joint"]
+    assert found == ["/robot/transmission[@name='t_ghost']/joint"]

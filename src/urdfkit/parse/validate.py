@@ -21,6 +21,9 @@ __all__ = ["validate_robot"]
 #: a parent): listed after every other diagnostic, so the cause comes first.
 CASCADE = frozenset({"multiple-roots"})
 
+#: From this many joints (or transmissions) on, each check first tests whole sets.
+_FEW = 16
+
 
 def _path(kind: str, name: str, rest: str = "") -> str:
     return f"/robot/{kind}[@name={name!r}]{rest}"
@@ -44,8 +47,12 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
         add("no-links", robot.line, "/robot", "the robot has no <link> (expected at least one; "
             "urdfdom rejects it)")
     link_names = {lk.name for lk in links}
-    joints_by_name: dict[str, Joint] = dict(zip([j.name for j in joints], joints, strict=True))
-    if len(joints_by_name) != len(joints):  # a name given twice: the first joint of each
+    # The whole-set tests cost more than they save on a small robot: it is walked.
+    big = len(joints) >= _FEW
+    joints_by_name: dict[str, Joint] = {}
+    if big:
+        joints_by_name = dict(zip([j.name for j in joints], joints, strict=True))
+    if len(joints_by_name) != len(joints):  # small, or a name given twice: the first of each
         joints_by_name = {}
         for j in joints:
             joints_by_name.setdefault(j.name, j)
@@ -53,17 +60,18 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
 
     # Joint references and parents: one pass over the joints when whole-set tests say
     # that there is something to report.
-    parents = [j.parent for j in joints]
-    children = [j.child for j in joints]
-    child_set = set(children)
-    named = child_set.union(parents)
-    has_parent: set[str] | dict[str, list[Joint]] = child_set
     unknown_children: list[tuple[str, str]] = []  # (joint, the child link it names)
-    if len(child_set) == len(children) and "" not in named and named <= link_names \
-            and not any(map(eq, parents, children)):
+    if big:
+        parents = [j.parent for j in joints]
+        children = [j.child for j in joints]
+        child_set = set(children)
+        named = child_set.union(parents)
+    if big and len(child_set) == len(children) and "" not in named \
+            and named <= link_names and not any(map(eq, parents, children)):
         # The usual document: every joint joins two different links it defines, and no
         # link has two parent joints; none of the checks below can find anything.
         parent_link = dict(zip(children, parents, strict=True))  # child link -> its parent link
+        has_parent: set[str] | dict[str, list[Joint]] = child_set
     else:
         parents_of: dict[str, list[Joint]] = {}
         parent_link = {}  # child link -> its first parent link, both defined
@@ -121,7 +129,7 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
     # Cycles not connected to the root: walk up from each link.
     reported: set[str] = set()
     state: dict[str, int] = {}
-    for lk in links if not _reaches_roots(parent_link) else ():
+    for lk in links if not big or not _reaches_roots(parent_link) else ():
         if lk.name in state:
             continue  # reached from a link below it
         path: list[str] = []
@@ -177,7 +185,8 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
 
     # Materials.
     material_names = {m.name for m in robot.materials if m.name is not None}
-    used = {vm.name for lk in links for v in lk.visuals if (vm := v.material) is not None}
+    used = {vm.name for lk in links for v in lk.visuals if (vm := v.material) is not None} \
+        if big else {None}
     for lk in links if None in used or not used <= material_names else ():
         for v in lk.visuals:
             mat = v.material
@@ -197,8 +206,12 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
                     "<color>)")
 
     # Transmissions and gazebo references.
-    driven = {tj.name for t in robot.transmissions for tj in t.joints}
-    for t in robot.transmissions if not joints_by_name.keys() >= driven else ():
+    transmissions = robot.transmissions
+    if len(transmissions) >= _FEW:
+        driven = {tj.name for t in transmissions for tj in t.joints}
+        if joints_by_name.keys() >= driven:
+            transmissions = ()  # each drives a joint of this document
+    for t in transmissions:
         for tj in t.joints:
             if tj.name not in joints_by_name:
                 add("transmission-joint", tj.line, _path("transmission", t.name, "/joint"),
@@ -214,7 +227,8 @@ def validate_robot(robot: Robot, source: str | None = None) -> list[Diagnostic]:
                     f"/robot/gazebo[@reference={ref!r}]",
                     f"<gazebo reference={ref!r}> names neither a link nor a joint (expected "
                     "the name of one)" + did_you_mean(ref, _chain(link_names, joints_by_name)))
-    out.sort(key=lambda d: d.code in CASCADE)  # stable: causes first, in document order
+    if out:
+        out.sort(key=lambda d: d.code in CASCADE)  # stable: causes first, in document order
     return out
 
 
