@@ -42,6 +42,7 @@ from ._fast import (
     _ACTUATORS,
     _AXIS,
     _CALIB_ATTRS_T,
+    _COMMENT,
     _JOINT_LETTERS,
     _JOINT_TYPES,
     _LINK_LETTERS,
@@ -450,12 +451,16 @@ class _Parser(_PartBuilder):
             try:
                 if tag == "link":
                     lk = self.link(c)
-                    failed |= self._duplicate("link", lk.name, link_names, c)
+                    if lk.name in link_names:
+                        failed |= self._duplicate("link", lk.name, link_names, c)
+                    link_names.add(lk.name)
                     links.append(lk)
                     layout.append("l")
                 elif tag == "joint":
                     jt = fast.joint(self, c) or self.joint(c)
-                    failed |= self._duplicate("joint", jt.name, joint_names, c)
+                    if jt.name in joint_names:
+                        failed |= self._duplicate("joint", jt.name, joint_names, c)
+                    joint_names.add(jt.name)
                     joints.append(jt)
                     layout.append("j")
                 elif tag == "material":
@@ -474,8 +479,8 @@ class _Parser(_PartBuilder):
                     if tag == "robot":
                         self.report("nested-robot", c, "a <robot> inside <robot> (expected "
                                     "links, joints, materials); kept as an unknown element")
-                    # an extension vocabulary's block (gazebo...) needs no lint
-                    extras.append(_Raw(c, self.doc) if tag in TOP_LEVEL_EXTRAS
+                    # an extension vocabulary's block (gazebo...) and a comment need no lint
+                    extras.append(_Raw(c, self.doc) if tag is _COMMENT or tag in TOP_LEVEL_EXTRAS
                                   else self.raw(c))
                     layout.append("x")
             except _Fatal:
