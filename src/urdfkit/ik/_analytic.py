@@ -112,6 +112,13 @@ def _inv(T: F64) -> F64:
     return out
 
 
+_EYE4 = np.eye(4)
+
+
+def _is_identity(T: F64) -> bool:
+    return bool(np.array_equal(T, _EYE4))
+
+
 def _cos_sin(x: F64) -> tuple[F64, F64]:
     """cos x and sin x from t = tan(x / 2): (1 - t^2) / (1 + t^2) and 2 t / (1 + t^2)."""
     t = np.tan(0.5 * x)
@@ -477,7 +484,10 @@ class AnalyticIK:
         shape = (2, 2, 2, n)
         with np.errstate(all="ignore"):
             # The pose of the last DH frame in the first one's base, as (4, 4, n) entries.
-            T06 = np.ascontiguousarray((self._base_inv @ a @ self._tool_inv).transpose(1, 2, 0))
+            # (An identity base or tool, the usual case, is not multiplied in.)
+            B = a if _is_identity(self._base_inv) else self._base_inv @ a
+            B = B if _is_identity(self._tool_inv) else B @ self._tool_inv
+            T06 = np.ascontiguousarray(B.transpose(1, 2, 0))
             solver = _wrist if self.family == "spherical-wrist" else _parallel
             phi, ok = solver(self._geom, T06)
             q, valid = self._joint_values(phi, ok)
