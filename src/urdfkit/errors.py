@@ -607,12 +607,18 @@ def did_you_mean(name: str, known: Iterable[str]) -> str:
     A name that still holds xacro template text (``wheel_{side}_joint``, ``${prefix}x``)
     is a file that was not expanded, not a typo: it gets no suggestion (and costs no
     search, which over a few hundred names takes milliseconds)."""
-    import difflib
-
     if "{" in name and "}" in name:
         return ""
-    close = difflib.get_close_matches(name, list(known), n=3)
+    close = close_names(name, known, 3)
     return f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+
+
+def close_names(name: str, known: Iterable[str], n: int = 3) -> list[str]:
+    """The up to ``n`` names of ``known`` closest to ``name``, best first (difflib's
+    ratio, cutoff 0.6): what every suggestion of urdfkit is drawn from."""
+    import difflib
+
+    return difflib.get_close_matches(name, list(known), n=n, cutoff=0.6)
 
 
 #: The packages each optional extra of urdfkit installs (pyproject.toml's extras).

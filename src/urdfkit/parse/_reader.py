@@ -10,7 +10,6 @@ problem with the file, the line and the element path
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import math
 from collections.abc import Iterable
 from typing import Any
@@ -18,7 +17,7 @@ from typing import Any
 import numpy as np
 from lxml import etree
 
-from ..errors import CODES, Diagnostic
+from ..errors import CODES, Diagnostic, close_names
 from ..model import Attrib, RawElement
 from ._construct import _Raw
 
@@ -263,7 +262,7 @@ class _Reader:
         if (tag, key) in TOLERATED_ATTRS or (tag, "@" + key) in self.linted:
             return
         self.linted.add((tag, "@" + key))
-        hint = difflib.get_close_matches(key, sorted(known), n=1, cutoff=0.6)
+        hint = close_names(key, sorted(known), 1)
         expected = f"expected {_one_of(known)}" if known else "it takes no attributes"
         self.report("unknown-attribute", el, f"<{tag}> has no attribute {key!r}"
                     f"{f'; did you mean {hint[0]!r}?' if hint else ''} ({expected}; kept "
@@ -293,7 +292,7 @@ class _Reader:
             return
         self.linted.add((ptag, tag))
         pool = known if known else _ALL_TAGS
-        hint = difflib.get_close_matches(tag, sorted(pool), n=1, cutoff=0.6)
+        hint = close_names(tag, sorted(pool), 1)
         expected = f"expected {_one_of(known)}" if known else "it holds no elements"
         self.report("unknown-element", el, f"<{ptag}> holds an unknown element <{tag}>"
                     f"{f'; did you mean <{hint[0]}>?' if hint else ''} ({expected}; kept "
