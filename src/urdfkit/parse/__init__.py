@@ -128,8 +128,10 @@ class _GCPause:
 _GC_PAUSE = _GCPause()
 
 
-def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None,
-                                                                   list[Diagnostic]]:
+def _parse_bytes(data: bytes, source: str, max_bytes: int, keep: str | bytes | None = None
+                 ) -> tuple[Robot | None, list[Diagnostic]]:
+    """Parse ``data``; the robot keeps ``keep`` (default ``data``) as the text it was
+    read from, for the format-preserving writer."""
     doc, diags = _xml.parse_xml(data, source, max_bytes=max_bytes)
     if doc is None:
         return None, diags
@@ -141,7 +143,7 @@ def _parse_bytes(data: bytes, source: str, max_bytes: int) -> tuple[Robot | None
     if robot is not None:
         if diags:
             _settle(robot, diagnostics=tuple(all_diags))
-        _keep_text(robot, data)
+        _keep_text(robot, data if keep is None else keep)
     return robot, all_diags
 
 
@@ -192,8 +194,6 @@ def loads(text: str | bytes, *, strict: bool = False, source: str = "<string>",
     robot, diags = _loads(text, source=source, max_bytes=max_bytes, xacro=xacro,
                           xacro_args=xacro_args, packages=packages,
                           xacro_timeout=xacro_timeout, xacro_memory=xacro_memory)
-    if robot is not None and not xacro and isinstance(text, str):
-        _keep_text(robot, text)  # the text as given (its declaration not rewritten)
     return _finish(robot, diags, strict)
 
 
@@ -206,7 +206,8 @@ def _loads(text: str | bytes, *, source: str = "<string>", max_bytes: int = _xml
         if xacro_args or packages:
             raise BadArgumentError("xacro_args and packages need xacro=True (the text is "
                                    "parsed as URDF, not expanded)", code=BAD_ARGUMENT)
-        return _parse_bytes(_to_bytes(text), source, max_bytes)
+        # A str is kept as given (its declaration not rewritten).
+        return _parse_bytes(_to_bytes(text), source, max_bytes, text)
     if isinstance(text, bytes):
         try:
             text = text.decode("utf-8")

@@ -420,7 +420,7 @@ def fix(robot: Robot) -> tuple[Robot, tuple[Repair, ...]]:
     """The robot with its text repaired (see [`fix_text`][urdfkit.parse.fix.fix_text]) and
     the repairs.  The robot must be one read from text and not edited since (the repairs
     are made to that text, located by its diagnostics' lines)."""
-    from . import _keep_text, _parse_bytes, _settle
+    from . import _parse_bytes, _settle
 
     doc = robot._doc
     if doc is None:
@@ -435,11 +435,11 @@ def fix(robot: Robot) -> tuple[Robot, tuple[Repair, ...]]:
     text, encoding, repairs = fix_text(doc.data, robot.diagnostics, source)
     if not any(r.fixed for r in repairs):
         return robot, tuple(repairs)
-    fixed, _diags = _parse_bytes(text.encode(encoding, "xmlcharrefreplace"), source,
-                                 max(len(text) * 4, 1 << 20))
+    data = text.encode(encoding, "xmlcharrefreplace")
+    fixed, _diags = _parse_bytes(data, source, max(len(text) * 4, 1 << 20),
+                                 text if isinstance(doc.data, str) else text.encode(encoding))
     if fixed is None:  # never expected: every repair keeps the document readable
         raise BadArgumentError(f"{source}: the repaired text does not load", code=BAD_ARGUMENT)
-    _keep_text(fixed, text if isinstance(doc.data, str) else text.encode(encoding))
     _settle(fixed, source=robot.source, packages=robot.packages,
             display_source=robot.display_source)
     return fixed, tuple(repairs)
