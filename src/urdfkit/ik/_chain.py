@@ -404,89 +404,27 @@ def _fk_source(ch: Chain, pose: bool) -> str:
     return "\n".join(L) + "\n"
 
 
-def _solve_source(m: int, nc: int) -> str:
-    """Source of ``step(J, e, lam)``: the damped least-squares step (nc floats) for a
-    Jacobian given column after column (nc * m floats) and a residual (m floats)."""
-    L = ["def step(J, e, lam, sqrt=sqrt):"]
-    L.append("    " + ", ".join(f"j{c}_{i}" for c in range(nc) for i in range(m)) + ", = J")
-    L.append("    " + ", ".join(f"e{i}" for i in range(m)) + ", = e")
-    small = m <= nc
-    n = m if small else nc
+def _gram_terms(m: int, nc: int) -> list[tuple[int, int, str]]:
+    """(i, j, sum) for the lower triangle of the step's matrix, J J^T when m <= nc
+    (J given column after column as j<c>_<row>), J^T J otherwise."""
+    out = []
+    n = min(m, nc)
     for i in range(n):
         for j in range(i + 1):
-            if small:   # A = J J^T
-                terms = "+".join(f"j{c}_{i}*j{c}_{j}" for c in range(nc))
-            else:       # A = J^T J
-                terms = "+".join(f"j{i}_{r}*j{j}_{r}" for r in range(m))
-            L.append(f"    A{i}_{j} = {terms}" + ("+lam" if i == j else ""))
-    if small:
-        L.append("    " + ", ".join(f"b{i}" for i in range(n)) + ", = e")
-    else:
-        for c in range(nc):
-            L.append(f"    b{c} = " + "+".join(f"j{c}_{r}*e{r}" for r in range(m)))
-    # Cholesky A = L L^T (L over the A names), then L y = b, L^T z = y.
-    for i in range(n):
-        for j in range(i + 1):
-            acc = f"A{i}_{j}" + "".join(f"-L{i}_{q}*L{j}_{q}" for q in range(j))
-            if i == j:
-                L.append(f"    d{i} = 1.0/sqrt(max({acc}, 1e-300))")
-            else:
-                L.append(f"    L{i}_{j} = ({acc})*d{j}")
-    for i in range(n):
-        acc = f"b{i}" + "".join(f"-L{i}_{q}*y{q}" for q in range(i))
-        L.append(f"    y{i} = ({acc})*d{i}")
-    for i in reversed(range(n)):
-        acc = f"y{i}" + "".join(f"-L{q}_{i}*z{q}" for q in range(i + 1, n))
-        L.append(f"    z{i} = ({acc})*d{i}")
-    if small:
-        outs = ["+".join(f"j{c}_{i}*z{i}" for i in range(m)) for c in range(nc)]
-    else:
-        outs = [f"z{c}" for c in range(nc)]
-    L.append("    return [" + ", ".join(outs) + "]")
-    return "\n".join(L) + "\n"
-
-
-def _advance_source(m: int, nc: int, walls: list[int], lo: list[float], hi: list[float],
-                    turns: set[int], wrap: list[int]) -> str:
-    """Source of ``advance(x, e, J, lam, G, hold)``: the damped step of `_solve_source`
-    from x with the columns of J in ``hold`` (joint positions) zeroed, and the limits
-    applied (whole turns for ``turns``, then clipping to [lo, hi], then wrapping to
-    [-pi, pi) for ``wrap``); returned with the Gram entries G of the step's matrix
-    (J J^T or J^T J, without lambda) for the next call with the same J and ``hold``
-    (pass None to compute them) and the step itself (before the limits).  With ``hold``
-    None, None when a joint in ``walls`` sits on a limit: the caller then decides which
-    joints to hold.  The same operations, in the same order, as `_solve_source` on the
-    held J followed by the limits."""
-    small = m <= nc
-    n = m if small else nc
-    L = ["def advance(x, e, J, lam, G, hold, sqrt=sqrt, ceil=ceil):"]
-    L.append("    " + ", ".join(f"x{c}" for c in range(nc)) + ", = x")
-    tests = ([f"x{k} <= {lo[k] + 1e-12!r}" for k in walls if math.isfinite(lo[k])]
-             + [f"x{k} >= {hi[k] - 1e-12!r}" for k in walls if math.isfinite(hi[k])])
-    if tests:
-        L.append("    if hold is None and (" + " or ".join(tests) + "):")
-        L.append("        return None")
-    L.append("    " + ", ".join(f"j{c}_{i}" for c in range(nc) for i in range(m)) + ", = J")
-    L.append("    if hold is not None:")
-    for c in range(nc):
-        L.append(f"        if {c} in hold:")
-        L.append("            " + " = ".join(f"j{c}_{i}" for i in range(m)) + " = 0.0")
-    L.append("    " + ", ".join(f"e{i}" for i in range(m)) + ", = e")
-    names = [f"A{i}_{j}" for i in range(n) for j in range(i + 1)]
-    L.append("    if G is None:")
-    for i in range(n):
-        for j in range(i + 1):
-            if small:
+            if m <= nc:
                 terms = "+".join(f"j{c}_{i}*j{c}_{j}" for c in range(nc))
             else:
                 terms = "+".join(f"j{i}_{r}*j{j}_{r}" for r in range(m))
-            L.append(f"        A{i}_{j} = {terms}")
-    L.append("        G = (" + ", ".join(names) + ",)")
-    L.append("    else:")
-    L.append("        " + ", ".join(names) + ", = G")
-    for i in range(n):
-        L.append(f"    A{i}_{i} = A{i}_{i}+lam")
-    if small:
+            out.append((i, j, terms))
+    return out
+
+
+def _solve_lines(m: int, nc: int) -> list[str]:
+    """The right-hand side b (e, or J^T e), the Cholesky factors of the matrix named
+    A<i>_<j> (pivots clamped at 1e-300), then L y = b and L^T z = y."""
+    n = min(m, nc)
+    L = []
+    if m <= nc:
         L.append("    " + ", ".join(f"b{i}" for i in range(n)) + ", = e")
     else:
         for c in range(nc):
@@ -505,9 +443,65 @@ def _advance_source(m: int, nc: int, walls: list[int], lo: list[float], hi: list
     for i in reversed(range(n)):
         acc = f"y{i}" + "".join(f"-L{q}_{i}*z{q}" for q in range(i + 1, n))
         L.append(f"    z{i} = ({acc})*d{i}")
-    two_pi = 2.0 * math.pi
+    return L
+
+
+def _step_outputs(m: int, nc: int) -> list[str]:
+    """The step, joint by joint: J^T z when m <= nc, else z."""
+    if m <= nc:
+        return ["+".join(f"j{c}_{i}*z{i}" for i in range(m)) for c in range(nc)]
+    return [f"z{c}" for c in range(nc)]
+
+
+def _solve_source(m: int, nc: int) -> str:
+    """Source of ``step(J, e, lam)``: the damped least-squares step (nc floats) for a
+    Jacobian given column after column (nc * m floats) and a residual (m floats)."""
+    L = ["def step(J, e, lam, sqrt=sqrt):"]
+    L.append("    " + ", ".join(f"j{c}_{i}" for c in range(nc) for i in range(m)) + ", = J")
+    L.append("    " + ", ".join(f"e{i}" for i in range(m)) + ", = e")
+    for i, j, terms in _gram_terms(m, nc):
+        L.append(f"    A{i}_{j} = {terms}" + ("+lam" if i == j else ""))
+    L += _solve_lines(m, nc)
+    L.append("    return [" + ", ".join(_step_outputs(m, nc)) + "]")
+    return "\n".join(L) + "\n"
+
+
+def _advance_source(m: int, nc: int, walls: list[int], lo: list[float], hi: list[float],
+                    turns: set[int], wrap: list[int]) -> str:
+    """Source of ``advance(x, e, J, lam, G, hold)``: the damped step of `_solve_source`
+    from x with the columns of J in ``hold`` (joint positions) zeroed, and the limits
+    applied (whole turns for ``turns``, then clipping to [lo, hi], then wrapping to
+    [-pi, pi) for ``wrap``); returned with the Gram entries G of the step's matrix
+    (J J^T or J^T J, without lambda) for the next call with the same J and ``hold``
+    (pass None to compute them) and the step itself (before the limits).  With ``hold``
+    None, None when a joint in ``walls`` sits on a limit: the caller then decides which
+    joints to hold.  The same operations, in the same order, as `_solve_source` on the
+    held J followed by the limits."""
+    L = ["def advance(x, e, J, lam, G, hold, sqrt=sqrt, ceil=ceil):"]
+    L.append("    " + ", ".join(f"x{c}" for c in range(nc)) + ", = x")
+    tests = ([f"x{k} <= {lo[k] + 1e-12!r}" for k in walls if math.isfinite(lo[k])]
+             + [f"x{k} >= {hi[k] - 1e-12!r}" for k in walls if math.isfinite(hi[k])])
+    if tests:
+        L.append("    if hold is None and (" + " or ".join(tests) + "):")
+        L.append("        return None")
+    L.append("    " + ", ".join(f"j{c}_{i}" for c in range(nc) for i in range(m)) + ", = J")
+    L.append("    if hold is not None:")
     for c in range(nc):
-        d = "+".join(f"j{c}_{i}*z{i}" for i in range(m)) if small else f"z{c}"
+        L.append(f"        if {c} in hold:")
+        L.append("            " + " = ".join(f"j{c}_{i}" for i in range(m)) + " = 0.0")
+    L.append("    " + ", ".join(f"e{i}" for i in range(m)) + ", = e")
+    gram = _gram_terms(m, nc)
+    names = [f"A{i}_{j}" for i, j, _ in gram]
+    L.append("    if G is None:")
+    L += [f"        A{i}_{j} = {terms}" for i, j, terms in gram]
+    L.append("        G = (" + ", ".join(names) + ",)")
+    L.append("    else:")
+    L.append("        " + ", ".join(names) + ", = G")
+    for i in range(min(m, nc)):
+        L.append(f"    A{i}_{i} = A{i}_{i}+lam")
+    L += _solve_lines(m, nc)
+    two_pi = 2.0 * math.pi
+    for c, d in enumerate(_step_outputs(m, nc)):
         L.append(f"    u{c} = {d}")
         L.append(f"    v{c} = x{c}+u{c}")
         if c in turns:
