@@ -1643,8 +1643,18 @@ def _tip_pose_one(s: _Setup, q: list[float]) -> tuple[tuple[tuple[float, ...], .
         y0, y1, y2 = Xp
         p0, p1, p2 = (p0 + r00 * y0 + r01 * y1 + r02 * y2, p1 + r10 * y0 + r11 * y1 + r12 * y2,
                       p2 + r20 * y0 + r21 * y1 + r22 * y2)
-        if XR is not None:
-            (x00, x01, x02), (x10, x11, x12), (x20, x21, x22) = XR
+        # The rotations to append, in order: the origin's, then a turn's.
+        rots = [] if XR is None else [XR]
+        v = mult * q[qi] + off if kind else 0.0
+        if kind == 1:
+            # Rot(u, v) = I + sin v K + (1 - cos v) K^2
+            sv, cv = math.sin(v), 1.0 - math.cos(v)
+            (_, k01, k02), (k10, _, k12), (k20, k21, _) = K
+            (h00, h01, h02), (h10, h11, h12), (h20, h21, h22) = K2
+            rots.append(((1.0 + cv * h00, sv * k01 + cv * h01, sv * k02 + cv * h02),
+                         (sv * k10 + cv * h10, 1.0 + cv * h11, sv * k12 + cv * h12),
+                         (sv * k20 + cv * h20, sv * k21 + cv * h21, 1.0 + cv * h22)))
+        for (x00, x01, x02), (x10, x11, x12), (x20, x21, x22) in rots:
             r00, r01, r02, r10, r11, r12, r20, r21, r22 = (
                 r00 * x00 + r01 * x10 + r02 * x20, r00 * x01 + r01 * x11 + r02 * x21,
                 r00 * x02 + r01 * x12 + r02 * x22, r10 * x00 + r11 * x10 + r12 * x20,
@@ -1653,22 +1663,7 @@ def _tip_pose_one(s: _Setup, q: list[float]) -> tuple[tuple[tuple[float, ...], .
                 r20 * x02 + r21 * x12 + r22 * x22)
         if kind == 0:
             break
-        v = mult * q[qi] + off
-        if kind == 1:
-            # T <- T @ Rot(u, v), Rot = I + sin v K + (1 - cos v) K^2
-            sv, cv = math.sin(v), 1.0 - math.cos(v)
-            (_, k01, k02), (k10, _, k12), (k20, k21, _) = K
-            (h00, h01, h02), (h10, h11, h12), (h20, h21, h22) = K2
-            x00, x01, x02 = 1.0 + cv * h00, sv * k01 + cv * h01, sv * k02 + cv * h02
-            x10, x11, x12 = sv * k10 + cv * h10, 1.0 + cv * h11, sv * k12 + cv * h12
-            x20, x21, x22 = sv * k20 + cv * h20, sv * k21 + cv * h21, 1.0 + cv * h22
-            r00, r01, r02, r10, r11, r12, r20, r21, r22 = (
-                r00 * x00 + r01 * x10 + r02 * x20, r00 * x01 + r01 * x11 + r02 * x21,
-                r00 * x02 + r01 * x12 + r02 * x22, r10 * x00 + r11 * x10 + r12 * x20,
-                r10 * x01 + r11 * x11 + r12 * x21, r10 * x02 + r11 * x12 + r12 * x22,
-                r20 * x00 + r21 * x10 + r22 * x20, r20 * x01 + r21 * x11 + r22 * x21,
-                r20 * x02 + r21 * x12 + r22 * x22)
-        else:
+        if kind == 2:
             u0, u1, u2 = u
             p0, p1, p2 = (p0 + v * (r00 * u0 + r01 * u1 + r02 * u2),
                           p1 + v * (r10 * u0 + r11 * u1 + r12 * u2),
