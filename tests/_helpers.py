@@ -4,7 +4,8 @@
   time, and pinocchio's pose of a chain's tip (test_dh, test_dh_property);
 * the fuzzer's inputs: seed documents and their structural and byte-level mutants
   (test_fuzz, test_parse_fast);
-* the fast-versus-general parser comparison (test_parse_fast, test_lossless).
+* the fast-versus-general parser comparison (test_parse_fast, test_lossless);
+* a two-link planar arm for the IK tests (test_ik, test_ik_numeric).
 """
 
 from __future__ import annotations
@@ -32,6 +33,28 @@ from urdfkit import URDFError, URDFWarning
 from urdfkit.dh import DHTable
 from urdfkit.model import RawElement
 from urdfkit.parse import _fast as _parse_fast
+
+# -- a two-link planar arm ---------------------------------------------------------------
+
+_PLANAR_ARM = """<robot name="planar">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="tip"/>
+  <joint name="q1" type="{t1}"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 1"/>{lim1}</joint>
+  <joint name="q2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="1 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="{lo2}" upper="{hi2}" effort="1" velocity="1"/></joint>
+  <joint name="tool" type="fixed"><parent link="l2"/><child link="tip"/>
+    <origin xyz="1 0 0"/></joint>
+</robot>"""
+
+
+def planar_arm(t1: str = "continuous", lim1: str = "", lo2: float = -3.0,
+               hi2: float = 3.0) -> str:
+    """URDF text of two 1 m links turning about z (q1 of type ``t1`` with the limit
+    element ``lim1``, q2 revolute in [lo2, hi2] rad) and a fixed tool link at the end:
+    the tip is Rz(q1) Tx(1) Rz(q2) Tx(1) (test_ik, test_ik_numeric)."""
+    return _PLANAR_ARM.format(t1=t1, lim1=lim1, lo2=lo2, hi2=hi2)
+
 
 # -- DH references ---------------------------------------------------------------------
 

@@ -17,7 +17,7 @@ import pytest
 import rtbdata
 
 import urdfkit
-from _helpers import pin_chain_fk, rz, tx
+from _helpers import pin_chain_fk, planar_arm, rz, tx
 from conftest import erd_file, load_quiet, loads_quiet
 from urdfkit.errors import BadArgumentError, UnknownNameError
 from urdfkit.ik import IKResult, rotation_error, rotation_log
@@ -125,21 +125,9 @@ def test_tolerance_is_never_reported_met_when_it_is_not() -> None:
 
 # -- synthetic robots: written here, FK by hand ------------------------------------------
 
-PLANAR = """<robot name="planar">
-  <link name="base"/><link name="l1"/><link name="l2"/><link name="tip"/>
-  <joint name="q1" type="{t1}"><parent link="base"/><child link="l1"/>
-    <axis xyz="0 0 1"/>{lim1}</joint>
-  <joint name="q2" type="revolute"><parent link="l1"/><child link="l2"/>
-    <origin xyz="1 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="{lo2}" upper="{hi2}" effort="1" velocity="1"/></joint>
-  <joint name="tool" type="fixed"><parent link="l2"/><child link="tip"/>
-    <origin xyz="1 0 0"/></joint>
-</robot>"""
-
-
 def _planar(t1: str = "continuous", lim1: str = "", lo2: float = -3.0,
             hi2: float = 3.0) -> urdfkit.Robot:
-    return loads_quiet(PLANAR.format(t1=t1, lim1=lim1, lo2=lo2, hi2=hi2))
+    return loads_quiet(planar_arm(t1, lim1, lo2, hi2))
 
 
 def _planar_tip(q1: float, q2: float) -> np.ndarray:

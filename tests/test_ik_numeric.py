@@ -14,7 +14,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from _helpers import pin_chain_fk
+from _helpers import pin_chain_fk, planar_arm
 from conftest import erd_file, load_quiet, loads_quiet
 from urdfkit.ik import _chain, rotation_log
 from urdfkit.ik import _numeric as num
@@ -330,16 +330,8 @@ def test_a_single_restart_draws_the_same_start_as_the_batched_draw() -> None:
         assert np.all(np.abs(a - mid) <= spread * half + 1e-12)
 
 
-TWO_LINK = """<robot name="two">
-  <link name="base"/><link name="l1"/><link name="l2"/><link name="tip"/>
-  <joint name="q1" type="revolute"><parent link="base"/><child link="l1"/>
-    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
-  <joint name="q2" type="revolute"><parent link="l1"/><child link="l2"/>
-    <origin xyz="1 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
-  <joint name="tool" type="fixed"><parent link="l2"/><child link="tip"/>
-    <origin xyz="1 0 0"/></joint>
-</robot>"""
+# Two 1 m links, both revolute in [-3, 3] rad, and a fixed tool at the end.
+TWO_LINK = planar_arm("revolute", '<limit lower="-3" upper="3" effort="1" velocity="1"/>')
 
 
 @pytest.mark.parametrize("n", [None, 20])
