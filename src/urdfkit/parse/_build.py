@@ -452,14 +452,16 @@ class _Parser(_PartBuilder):
                 if tag == "link":
                     lk = self.link(c)
                     if lk.name in link_names:
-                        failed |= self._duplicate("link", lk.name, link_names, c)
+                        self._duplicate("link", lk.name, c)
+                        failed = True
                     link_names.add(lk.name)
                     links.append(lk)
                     layout.append("l")
                 elif tag == "joint":
                     jt = fast.joint(self, c) or self.joint(c)
                     if jt.name in joint_names:
-                        failed |= self._duplicate("joint", jt.name, joint_names, c)
+                        self._duplicate("joint", jt.name, c)
+                        failed = True
                     joint_names.add(jt.name)
                     joints.append(jt)
                     layout.append("j")
@@ -500,15 +502,10 @@ class _Parser(_PartBuilder):
                      namespaces=nsmap, layout="".join(layout), source=self.source,
                      line=root.sourceline)
 
-    def _duplicate(self, kind: str, name: str, seen: set[str], el: Any) -> bool:
-        """Note ``name`` as a ``kind`` (link or joint) name; True, reported, when it is a
-        second one."""
-        if name in seen:
-            self.report(f"duplicate-{kind}", el, f"{kind} {name!r} is defined twice (expected "
-                        f"unique {kind} names)", "name")
-            return True
-        seen.add(name)
-        return False
+    def _duplicate(self, kind: str, name: str, el: Any) -> None:
+        """Report a second ``kind`` (link or joint) named ``name``."""
+        self.report(f"duplicate-{kind}", el, f"{kind} {name!r} is defined twice (expected "
+                    f"unique {kind} names)", "name")
 
     def _version(self, root: Any, version: str) -> tuple[int, int]:
         m = _VERSION_EXACT.match(version.lstrip())  # urdfdom skips leading blanks
